@@ -1,0 +1,5 @@
+file(GLOB SINEW_APP_SOURCES CONFIGURE_DEPENDS *.cpp)
+if(SINEW_APP_SOURCES)
+  add_executable(sinew ${SINEW_APP_SOURCES})
+  target_link_libraries(sinew PRIVATE sinew_engine CLI11::CLI11)
+endif()

@@ -1,0 +1,5 @@
+file(GLOB SINEW_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+if(SINEW_BENCH_SOURCES)
+  add_executable(sinew_bench ${SINEW_BENCH_SOURCES})
+  target_link_libraries(sinew_bench PRIVATE sinew_engine)
+endif()

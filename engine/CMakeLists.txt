@@ -1,0 +1,22 @@
+# The engine: one static library per module so each can be built and tested on
+# its own. Nothing here links GL, GLFW or ImGui.
+
+add_library(sinew_common STATIC common/atomic_file.cpp)
+target_include_directories(sinew_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sinew_common PUBLIC Eigen3::Eigen)
+
+file(GLOB SINEW_MESH_SOURCES CONFIGURE_DEPENDS mesh/*.cpp)
+add_library(sinew_mesh STATIC ${SINEW_MESH_SOURCES})
+target_link_libraries(sinew_mesh PUBLIC sinew_common PRIVATE assimp::assimp sinew::tetgen)
+
+file(GLOB SINEW_SPEC_SOURCES CONFIGURE_DEPENDS spec/*.cpp)
+add_library(sinew_spec STATIC ${SINEW_SPEC_SOURCES})
+target_link_libraries(sinew_spec PUBLIC sinew_common nlohmann_json::nlohmann_json)
+
+# physics: model compilation, energies, Newton solver, time stepping
+file(GLOB SINEW_PHYSICS_SOURCES CONFIGURE_DEPENDS model/*.cpp energy/*.cpp sim/*.cpp diff/*.cpp)
+add_library(sinew_physics STATIC ${SINEW_PHYSICS_SOURCES})
+target_link_libraries(sinew_physics PUBLIC sinew_common sinew_mesh sinew_spec sinew::cholmod Threads::Threads)
+
+add_library(sinew_engine INTERFACE)
+target_link_libraries(sinew_engine INTERFACE sinew_physics sinew_mesh sinew_spec sinew_common)

@@ -1,0 +1,25 @@
+#pragma once
+// Ground contact (paper II-C) on the plane y = 0, for every contact node i:
+//   E_i = Q(-y_i) + mu * N_i^{k-1} * ((x_i - x_i^{k-1})^2 + (z_i - z_i^{k-1})^2)
+// with N^{k-1} = Q'(-y^{k-1}) the normal force magnitude at the previous step.
+// An incline is modelled by rotating gravity, so the plane stays y = 0.
+#include <Eigen/Core>
+
+#include "model/block_pattern.hpp"
+#include "model/model.hpp"
+
+namespace sinew {
+
+// normal force magnitude per contact node at positions x [N]
+Eigen::VectorXd contact_normal_forces(const Model& model, const Eigen::VectorXd& x);
+
+// normal penalty plus friction anchored at x_prev (nullptr: no friction term)
+double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd* x_prev,
+                      Eigen::VectorXd* grad, BlockMatrix* hess);
+
+// d(grad E_contact)/d x_prev as one 3x3 block per node (zero for non-contact nodes);
+// includes the dependence of N^{k-1} on y^{k-1}
+void contact_gradient_prev_derivative(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
+                                      NodeBlocks& out);
+
+}  // namespace sinew

@@ -1,0 +1,38 @@
+#include "energy/inertia.hpp"
+
+namespace sinew {
+
+double inertia_energy(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
+                      const Eigen::VectorXd& x_prev2, Eigen::VectorXd* grad, BlockMatrix* hess) {
+  const double inv_h2 = 1.0 / (model.time_step * model.time_step);
+  double energy = 0;
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    const double m = model.node_mass[i];
+    const Eigen::Vector3d d = x.segment<3>(3 * i) - 2 * x_prev.segment<3>(3 * i) + x_prev2.segment<3>(3 * i);
+    energy += 0.5 * m * inv_h2 * d.squaredNorm();
+    if (grad) grad->segment<3>(3 * i) += m * inv_h2 * d;
+    if (hess) hess->add(i, i, m * inv_h2 * Eigen::Matrix3d::Identity());
+  }
+  return energy;
+}
+
+void inertia_gradient_prev_derivatives(const Model& model, NodeBlocks& d_prev, NodeBlocks& d_prev2) {
+  const double inv_h2 = 1.0 / (model.time_step * model.time_step);
+  d_prev.resize(model.num_nodes());
+  d_prev2.resize(model.num_nodes());
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    d_prev[i] = -2 * model.node_mass[i] * inv_h2 * Eigen::Matrix3d::Identity();
+    d_prev2[i] = model.node_mass[i] * inv_h2 * Eigen::Matrix3d::Identity();
+  }
+}
+
+double gravity_energy(const Model& model, const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
+  double energy = 0;
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    energy -= model.node_mass[i] * model.gravity.dot(x.segment<3>(3 * i));
+    if (grad) grad->segment<3>(3 * i) -= model.node_mass[i] * model.gravity;
+  }
+  return energy;
+}
+
+}  // namespace sinew

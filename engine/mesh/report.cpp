@@ -1,0 +1,113 @@
+// Surface validation: topology (open, non-manifold, inconsistently oriented
+// edges), degenerate faces, and the enclosed signed volume.
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "mesh/mesh_io.hpp"
+
+namespace sinew {
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+SurfaceReport analyze_surface(const SurfaceMesh& surface) {
+  SurfaceReport r;
+  const auto& V = surface.vertices;
+  const auto& F = surface.triangles;
+  r.vertices = static_cast<int>(V.rows());
+  r.triangles = static_cast<int>(F.rows());
+  if (V.rows() > 0) {
+    r.bbox_min = V.colwise().minCoeff().transpose();
+    r.bbox_max = V.colwise().maxCoeff().transpose();
+  }
+  // volume about the box centre: the same for a closed surface, but with far less cancellation
+  const Eigen::Vector3d centre = 0.5 * (r.bbox_min + r.bbox_max);
+
+  struct HalfEdge {
+    int lo, hi;
+    bool forward;  // lo -> hi in the triangle's order
+    bool operator<(const HalfEdge& o) const { return lo != o.lo ? lo < o.lo : hi < o.hi; }
+  };
+  std::vector<HalfEdge> edges;
+  edges.reserve(static_cast<size_t>(F.rows()) * 3);
+  double volume6 = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    const bool in_range = a >= 0 && b >= 0 && c >= 0 && a < V.rows() && b < V.rows() && c < V.rows();
+    if (!in_range || a == b || b == c || a == c) {
+      ++r.degenerate_triangles;  // not a triangle at all: left out of the edge analysis
+      continue;
+    }
+    const Eigen::Vector3d pa = V.row(a).transpose() - centre, pb = V.row(b).transpose() - centre,
+                          pc = V.row(c).transpose() - centre;
+    const Eigen::Vector3d n = (pb - pa).cross(pc - pa);
+    const double longest2 = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+    if (n.norm() <= 1e-12 * longest2) ++r.degenerate_triangles;
+    volume6 += pa.dot(pb.cross(pc));
+    const std::array<int, 3> t{a, b, c};
+    for (int k = 0; k < 3; ++k) {
+      const int u = t[k], w = t[(k + 1) % 3];
+      edges.push_back({std::min(u, w), std::max(u, w), u < w});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    int forward = 0;
+    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) {
+      forward += edges[j].forward ? 1 : 0;
+      ++j;
+    }
+    const size_t uses = j - i;
+    if (uses == 1) ++r.open_edges;
+    else if (uses >= 3) ++r.non_manifold_edges;
+    else if (forward != 1) ++r.inconsistent_edges;
+    i = j;
+  }
+  r.signed_volume = volume6 / 6.0;
+  r.closed = r.triangles > 0 && r.open_edges == 0 && r.non_manifold_edges == 0;
+  r.outward = r.closed && r.signed_volume > 0.0;
+  return r;
+}
+
+std::string SurfaceReport::summary() const {
+  std::string s = std::to_string(vertices) + " vertices, " + std::to_string(triangles) + " triangles\n";
+  if (vertices > 0) {
+    const Eigen::Vector3d size = bbox_max - bbox_min;
+    s += "bounding box " + fmt("%.6g", size.x()) + " x " + fmt("%.6g", size.y()) + " x " + fmt("%.6g", size.z()) +
+         " m, from (" + fmt("%.6g", bbox_min.x()) + ", " + fmt("%.6g", bbox_min.y()) + ", " +
+         fmt("%.6g", bbox_min.z()) + ")\n";
+  }
+  if (triangles == 0) s += "no triangles: the surface is empty\n";
+  if (degenerate_triangles > 0)
+    s += std::to_string(degenerate_triangles) + " degenerate (zero-area) triangles: remove them in your mesh tool\n";
+  if (open_edges > 0)
+    s += std::to_string(open_edges) + " open edges (holes in the surface): close the holes so the part is watertight\n";
+  if (non_manifold_edges > 0)
+    s += std::to_string(non_manifold_edges) +
+         " non-manifold edges (shared by three or more triangles): separate the touching parts\n";
+  if (inconsistent_edges > 0)
+    s += std::to_string(inconsistent_edges) +
+         " edges between triangles of opposite orientation: recompute consistent normals\n";
+  if (closed) {
+    s += "closed surface, enclosed volume " + fmt("%.6g", signed_volume) + " m^3\n";
+    if (signed_volume < 0) s += "the surface is inside out (normals point inward)\n";
+    else if (signed_volume == 0) s += "the surface encloses no volume\n";
+  } else if (triangles > 0) {
+    s += "not closed: the volume " + fmt("%.6g", signed_volume) + " m^3 is meaningless\n";
+  }
+  return s;
+}
+
+}  // namespace sinew

@@ -1,0 +1,188 @@
+#include "model/compile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <Eigen/Dense>
+
+#include "mesh/mesh_io.hpp"
+#include "model/block_pattern.hpp"
+
+namespace sinew {
+namespace {
+
+std::string resolve(const RobotSpec& spec, const std::string& path) {
+  std::filesystem::path p(path);
+  if (p.is_absolute() || spec.base_dir.empty()) return p.string();
+  return (std::filesystem::path(spec.base_dir) / p).string();
+}
+
+}  // namespace
+
+double lame_mu(double E, double nu) { return E / (2 * (1 + nu)); }
+double lame_lambda(double E, double nu) { return E * nu / ((1 + nu) * (1 - 2 * nu)); }
+
+Eigen::VectorXd Model::rest_positions() const {
+  Eigen::VectorXd x(num_dofs());
+  for (int i = 0; i < num_nodes(); ++i) x.segment<3>(3 * i) = mesh.nodes.row(i).transpose();
+  return x;
+}
+
+Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double m = 0;
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    c += model.node_mass[i] * x.segment<3>(3 * i);
+    m += model.node_mass[i];
+  }
+  return m > 0 ? Eigen::Vector3d(c / m) : c;
+}
+
+Result<TetMesh> load_body_mesh(const RobotSpec& spec) {
+  if (!spec.body.tet_mesh_path.empty()) {
+    auto mesh = read_medit(resolve(spec, spec.body.tet_mesh_path));
+    if (!mesh) return Error{mesh.error().code, "body.tet_mesh: " + mesh.error().message};
+    return mesh;
+  }
+  if (spec.body.surface_mesh_path.empty())
+    return Error::invalid("body: give either 'tet_mesh' or 'surface_mesh'");
+  auto surface = import_surface(resolve(spec, spec.body.surface_mesh_path), spec.body.import_options);
+  if (!surface) return Error{surface.error().code, "body.surface_mesh: " + surface.error().message};
+  auto tets = tetrahedralize(*surface, spec.body.tet_options);
+  if (!tets) return Error{tets.error().code, "body.tetrahedralize: " + tets.error().message};
+  return tets;
+}
+
+Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec) {
+  auto mesh = load_body_mesh(spec);
+  if (!mesh) return mesh.error();
+  return compile_model(spec, *mesh);
+}
+
+Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const TetMesh& mesh) {
+  if (auto st = validate_robot(spec); !st) return st.error();
+  auto model = std::make_shared<Model>();
+  Model& m = *model;
+  m.name = spec.name;
+  m.mesh = mesh;
+  const int N = static_cast<int>(mesh.nodes.rows());
+  const int T = static_cast<int>(mesh.tets.rows());
+  if (N < 4 || T < 1) return Error::invalid("body: the tet mesh is empty (" + std::to_string(N) + " nodes, " +
+                                            std::to_string(T) + " tets)");
+  if (!mesh.nodes.allFinite()) return Error::invalid("body: the tet mesh has non-finite node coordinates");
+  if (mesh.tets.minCoeff() < 0 || mesh.tets.maxCoeff() >= N)
+    return Error::invalid("body: a tet refers to a node that does not exist");
+
+  // rest shapes, volumes, lumped mass (each tet gives a quarter of its mass to each node)
+  m.mu = lame_mu(spec.material.youngs_modulus, spec.material.poisson_ratio);
+  m.lambda = lame_lambda(spec.material.youngs_modulus, spec.material.poisson_ratio);
+  m.rest_shape_inverse.resize(T);
+  m.rest_volume.resize(T);
+  m.node_mass = Eigen::VectorXd::Zero(N);
+  for (int t = 0; t < T; ++t) {
+    Eigen::Matrix3d Dm;
+    for (int c = 0; c < 3; ++c) Dm.col(c) = (mesh.nodes.row(mesh.tets(t, c + 1)) - mesh.nodes.row(mesh.tets(t, 0))).transpose();
+    const double vol = Dm.determinant() / 6.0;
+    if (!(vol > 0))
+      return Error::invalid("body: tet " + std::to_string(t) + " is inverted or flat (volume " + std::to_string(vol) +
+                            " m^3); re-mesh the body");
+    m.rest_shape_inverse[t] = Dm.inverse();
+    m.rest_volume[t] = vol;
+    for (int c = 0; c < 4; ++c) m.node_mass[mesh.tets(t, c)] += spec.material.density * vol / 4;
+  }
+  m.body_mass = m.node_mass.sum();
+  m.body_length = mesh.nodes.col(0).maxCoeff() - mesh.nodes.col(0).minCoeff();
+
+  // boundary surface, the triangles cables refer to; its nodes are the contact nodes
+  m.surface = boundary_triangles(mesh);
+  {
+    std::set<int> b(m.surface.data(), m.surface.data() + m.surface.size());
+    m.contact_nodes.assign(b.begin(), b.end());
+  }
+
+  // motor assembly: extra mass spread over the chosen (default: topmost) nodes
+  if (spec.motor_mass.mass > 0) {
+    if (!spec.motor_mass.nodes.empty()) {
+      for (size_t k = 0; k < spec.motor_mass.nodes.size(); ++k) {
+        const int n = spec.motor_mass.nodes[k];
+        if (n < 0 || n >= N)
+          return Error::invalid("motor_mass.nodes[" + std::to_string(k) + "]: node " + std::to_string(n) +
+                                " does not exist (the mesh has " + std::to_string(N) + " nodes)");
+      }
+      m.motor_nodes = spec.motor_mass.nodes;
+    } else {
+      const double top = mesh.nodes.col(1).maxCoeff();
+      for (int i = 0; i < N; ++i)
+        if (mesh.nodes(i, 1) >= top - spec.motor_mass.top_band) m.motor_nodes.push_back(i);
+    }
+    std::sort(m.motor_nodes.begin(), m.motor_nodes.end());
+    m.motor_nodes.erase(std::unique(m.motor_nodes.begin(), m.motor_nodes.end()), m.motor_nodes.end());
+    for (int n : m.motor_nodes) m.node_mass[n] += spec.motor_mass.mass / m.motor_nodes.size();
+    m.motor_mass = spec.motor_mass.mass;
+  }
+
+  // motors first, so cables know their driver
+  for (const auto& ms : spec.motors) {
+    MotorModel mm;
+    mm.name = ms.name;
+    mm.cables = ms.cables;
+    mm.spool_radius = ms.spool_radius;
+    mm.min_contraction = ms.min_contraction;
+    mm.max_contraction = ms.max_contraction;
+    mm.mirror = ms.mirror;
+    m.motors.push_back(mm);
+  }
+
+  // cables: surface-bound points -> node triples and weights
+  const Eigen::VectorXd X = m.rest_positions();
+  const int F = static_cast<int>(m.surface.rows());
+  for (size_t ci = 0; ci < spec.cables.size(); ++ci) {
+    const CableSpec& cs = spec.cables[ci];
+    CableModel c;
+    c.name = cs.name;
+    c.spring.stiffness = cs.stiffness;
+    c.spring.delta = 1e-3;
+    for (size_t j = 0; j < cs.points.size(); ++j) {
+      const CablePoint& pt = cs.points[j];
+      if (pt.triangle < 0 || pt.triangle >= F)
+        return Error::invalid("cables[" + std::to_string(ci) + "].points[" + std::to_string(j) + "].triangle: " +
+                              std::to_string(pt.triangle) + " does not exist (the body surface has " +
+                              std::to_string(F) + " triangles)");
+      std::array<int, 3> tri{m.surface(pt.triangle, 0), m.surface(pt.triangle, 1), m.surface(pt.triangle, 2)};
+      c.point_nodes.push_back(tri);
+      c.point_weights.emplace_back(pt.barycentric[0], pt.barycentric[1], pt.barycentric[2]);
+      c.nodes.insert(c.nodes.end(), tri.begin(), tri.end());
+    }
+    std::sort(c.nodes.begin(), c.nodes.end());
+    c.nodes.erase(std::unique(c.nodes.begin(), c.nodes.end()), c.nodes.end());
+    m.cables.push_back(std::move(c));
+    m.cables.back().assembly_length = cs.assembly_length ? *cs.assembly_length : cable_length(m, static_cast<int>(ci), X);
+  }
+  for (int mi = 0; mi < m.num_motors(); ++mi)
+    for (int ci : m.motors[mi].cables) m.cables[ci].motor = mi;
+
+  // environment: an incline of angle theta rising along +x is gravity rotated about +z
+  const double theta = spec.ground.incline_deg * M_PI / 180.0;
+  m.gravity = spec.simulation.gravity * Eigen::Vector3d(-std::sin(theta), -std::cos(theta), 0);
+  m.ground = spec.ground.enabled;
+  m.contact.stiffness = spec.ground.stiffness;
+  m.contact.delta = 1e-3;
+  m.friction = spec.ground.friction;
+
+  m.time_step = spec.simulation.time_step;
+  m.default_steps = spec.simulation.steps;
+  m.max_newton_iterations = spec.simulation.max_newton_iterations;
+  m.newton_tolerance = spec.simulation.newton_tolerance;
+
+  // one sparsity pattern for every Hessian of this model: tets plus cable cliques
+  std::vector<std::vector<int>> cliques;
+  cliques.reserve(T + m.cables.size());
+  for (int t = 0; t < T; ++t) cliques.push_back({mesh.tets(t, 0), mesh.tets(t, 1), mesh.tets(t, 2), mesh.tets(t, 3)});
+  for (const auto& c : m.cables) cliques.push_back(c.nodes);
+  m.pattern = std::make_shared<BlockPattern>(N, cliques);
+  return std::shared_ptr<const Model>(model);
+}
+
+}  // namespace sinew

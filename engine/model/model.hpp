@@ -1,0 +1,92 @@
+#pragma once
+// Model: the immutable, compiled form of a robot (MuJoCo's mjModel idea).
+// Built once by compile() from a RobotSpec; simulation functions take it by
+// const reference and keep everything mutable in their own workspaces.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "energy/penalty.hpp"
+#include "mesh/mesh.hpp"
+
+namespace sinew {
+
+class BlockPattern;
+
+// a cable polyline whose points are barycentric combinations of surface nodes
+struct CableModel {
+  std::string name;
+  std::vector<std::array<int, 3>> point_nodes;      // #P node triples
+  std::vector<Eigen::Vector3d> point_weights;       // #P barycentric weights
+  std::vector<int> nodes;                           // distinct nodes the cable touches, sorted
+  OneSidedQuadratic spring;                         // energy Q(Gamma), stiffness [N/m], delta [m]
+  double assembly_length = 0;                       // alpha0 [m]
+  int motor = -1;                                   // driving motor, -1 if undriven
+};
+
+struct MotorModel {
+  std::string name;
+  std::vector<int> cables;
+  double spool_radius = 0.005;                      // [m]
+  double min_contraction = 0, max_contraction = 0;  // bounds on u [m]
+  int mirror = -1;
+};
+
+struct Model {
+  std::string name;
+
+  // geometry
+  TetMesh mesh;                       // rest shape: nodes #N by 3 [m], tets #T by 4
+  RowMatrixX3i surface;               // boundary triangles (node indices), the order cables refer to
+  int num_nodes() const { return static_cast<int>(mesh.nodes.rows()); }
+  int num_dofs() const { return 3 * num_nodes(); }
+  Eigen::VectorXd rest_positions() const;  // 3N, node-major (x0 y0 z0 x1 ...)
+
+  // elasticity (Eq. 1): compressible neo-Hookean with Lame parameters
+  double mu = 0, lambda = 0;                       // [Pa]
+  std::vector<Eigen::Matrix3d> rest_shape_inverse; // #T: Dm^-1 with Dm = [X1-X0, X2-X0, X3-X0]
+  std::vector<double> rest_volume;                 // #T [m^3]
+
+  // mass: lumped body mass plus motor-assembly mass on the carrying nodes
+  Eigen::VectorXd node_mass;                       // #N [kg]
+  std::vector<int> motor_nodes;
+  double body_mass = 0, motor_mass = 0;            // [kg]
+  double total_mass() const { return body_mass + motor_mass; }
+  double body_length = 0;                          // extent along x at rest [m] (for body lengths per minute)
+
+  // actuation
+  std::vector<CableModel> cables;
+  std::vector<MotorModel> motors;
+  int num_motors() const { return static_cast<int>(motors.size()); }
+
+  // environment
+  Eigen::Vector3d gravity{0, -9.81, 0};            // [m/s^2], rotated for an incline
+  bool ground = true;                              // ground plane y = 0
+  std::vector<int> contact_nodes;                  // boundary nodes that touch the ground
+  OneSidedQuadratic contact;                       // Q(-y), stiffness [N/m], delta [m]
+  double friction = 0;                             // mu [1/m]
+
+  // Dirichlet constraints: pinned degrees of freedom keep their value from the initial guess
+  std::vector<char> pinned;                        // 3N flags (empty: none pinned)
+  bool is_pinned(int dof) const { return !pinned.empty() && pinned[dof]; }
+
+  // time stepping and Newton settings
+  double time_step = 0.033;                        // h [s]
+  int default_steps = 168;
+  int max_newton_iterations = 30;
+  double newton_tolerance = 1e-6;                  // max residual force per node / robot weight
+
+  // fixed sparsity of every Hessian this model produces (tets + cable cliques)
+  std::shared_ptr<const BlockPattern> pattern;
+};
+
+// centre of mass of positions x (3N) under the model's masses
+Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x);
+
+// current length L(x) of a cable polyline
+double cable_length(const Model& model, int cable, const Eigen::VectorXd& x);
+
+}  // namespace sinew

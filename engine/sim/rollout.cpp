@@ -1,0 +1,52 @@
+#include "sim/rollout.hpp"
+
+namespace sinew {
+
+Trajectory rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::VectorXd& x_prev,
+                   const Eigen::MatrixXd& controls, const RolloutOptions& options, ControlMode mode) {
+  Trajectory tr;
+  tr.initial_prev = x_prev;
+  tr.controls = controls;
+  tr.mode = mode;
+  tr.states.reserve(controls.rows() + 1);
+  tr.reports.reserve(controls.rows());
+  tr.states.push_back(x0);
+  Eigen::VectorXd x;
+  for (int k = 1; k <= controls.rows(); ++k) {
+    const Eigen::VectorXd u = controls.row(k - 1).transpose();
+    StepReport r = sim.step(tr.states[k - 1], tr.prev_of(k - 1), u, x, mode);
+    tr.states.push_back(x);
+    tr.reports.push_back(r);
+    if (!succeeded(r.status) && tr.failed_step < 0) tr.failed_step = k;
+    if (options.on_step && !options.on_step(k, r)) {
+      tr.cancelled = true;
+      break;
+    }
+    if (!succeeded(r.status) && options.stop_on_failure) break;
+  }
+  return tr;
+}
+
+SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_steps, double velocity_tolerance) {
+  const Model& m = sim.model();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.num_motors());
+  SettleResult out;
+  Eigen::VectorXd prev = x_start, cur = x_start, next;
+  for (int k = 0; k < max_steps; ++k) {
+    StepReport r = sim.step(cur, prev, zero, next);
+    out.steps = k + 1;
+    out.status = r.status;
+    if (!succeeded(r.status)) break;
+    double vmax = 0;
+    for (int i = 0; i < m.num_nodes(); ++i)
+      vmax = std::max(vmax, (next.segment<3>(3 * i) - cur.segment<3>(3 * i)).norm() / m.time_step);
+    prev = cur;
+    cur = next;
+    out.max_speed = vmax;
+    if (vmax < velocity_tolerance && k > 2) break;
+  }
+  out.x = cur;
+  return out;
+}
+
+}  // namespace sinew

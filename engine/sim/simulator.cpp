@@ -1,0 +1,180 @@
+#include "sim/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace sinew {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void zero_pinned(const Model& m, Eigen::VectorXd& v) {
+  if (m.pinned.empty()) return;
+  for (int d = 0; d < v.size(); ++d)
+    if (m.pinned[d]) v[d] = 0;
+}
+
+}  // namespace
+
+const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::kConverged: return "converged";
+    case StepStatus::kIterationLimit: return "iteration limit";
+    case StepStatus::kLineSearchFailed: return "line search failed";
+    case StepStatus::kNonFinite: return "non-finite";
+    case StepStatus::kNotPositiveDefinite: return "not positive definite";
+  }
+  return "unknown";
+}
+
+Simulator::Simulator(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), hessian_(model_->pattern.get()) {
+  cholesky_ = std::make_unique<SparseCholesky>(*model_->pattern);
+  options_.max_iterations = model_->max_newton_iterations;
+  options_.tolerance = model_->newton_tolerance;
+  const double w = model_->total_mass() * model_->gravity.norm();
+  weight_scale_ = w > 0 ? w : 1.0;
+}
+
+double Simulator::residual(const Eigen::VectorXd& g) const {
+  double r = 0;
+  for (int i = 0; i < model_->num_nodes(); ++i) {
+    Eigen::Vector3d gi = g.segment<3>(3 * i);
+    for (int a = 0; a < 3; ++a)
+      if (model_->is_pinned(3 * i + a)) gi[a] = 0;
+    r = std::max(r, gi.norm());
+  }
+  return r / weight_scale_;
+}
+
+StepReport Simulator::step(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& x_prev2,
+                           const Eigen::VectorXd& controls, Eigen::VectorXd& x, ControlMode mode) {
+  StepProblem p;
+  p.model = model_.get();
+  p.x_prev = &x_prev;
+  p.x_prev2 = &x_prev2;
+  p.motor_controls = controls;
+  p.mode = mode;
+  // inertial prediction 2x^{k-1} - x^{k-2} + h^2 g; pinned DOFs stay where they were
+  const Model& m = *model_;
+  const double h2 = m.time_step * m.time_step;
+  x = 2 * x_prev - x_prev2;
+  for (int i = 0; i < m.num_nodes(); ++i) x.segment<3>(3 * i) += h2 * m.gravity;
+  if (!m.pinned.empty())
+    for (int d = 0; d < x.size(); ++d)
+      if (m.pinned[d]) x[d] = x_prev[d];
+  return minimize(p, x);
+}
+
+StepReport Simulator::solve_static(const Eigen::VectorXd& controls, Eigen::VectorXd& x,
+                                   const Eigen::VectorXd* friction_anchor, ControlMode mode) {
+  StepProblem p;
+  p.model = model_.get();
+  p.friction_anchor = friction_anchor;
+  p.motor_controls = controls;
+  p.mode = mode;
+  return minimize(p, x);
+}
+
+bool Simulator::factorize_exact(const StepProblem& problem, const Eigen::VectorXd& x) {
+  hessian_.set_zero();
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
+  problem.evaluate(x, &g, &hessian_, false);
+  return cholesky_->factorize(hessian_, model_->pinned);
+}
+
+StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
+  const auto t0 = Clock::now();
+  const Model& m = *model_;
+  StepReport rep;
+  auto finish = [&](StepStatus s) {
+    rep.status = s;
+    rep.seconds = seconds_since(t0);
+    return rep;
+  };
+  if (!p.motor_controls.allFinite() || !x.allFinite()) return finish(StepStatus::kNonFinite);
+
+  Eigen::VectorXd g(x.size()), g_trial(x.size()), x_trial(x.size());
+  g.setZero();
+  double energy = p.evaluate(x, &g, nullptr);
+  if (!std::isfinite(energy) || !g.allFinite()) return finish(StepStatus::kNonFinite);
+  zero_pinned(m, g);
+  rep.energy = energy;
+  rep.residual = residual(g);
+
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
+
+    // Newton direction: exact Hessian first; if it is indefinite, project each
+    // element's tangent to PSD; as a last resort add a growing diagonal shift
+    const auto tf = Clock::now();
+    hessian_.set_zero();
+    p.evaluate(x, nullptr, &hessian_, false);
+    bool ok = cholesky_->factorize(hessian_, m.pinned);
+    if (!ok) {
+      rep.projected = true;
+      hessian_.set_zero();
+      p.evaluate(x, nullptr, &hessian_, true);
+      ok = cholesky_->factorize(hessian_, m.pinned);
+      double shift = 1e-8 * (hessian_.values().empty() ? 1.0 : std::abs(hessian_.values()[0]) + 1.0);
+      for (int attempt = 0; !ok && attempt < 20; ++attempt, shift *= 10) {
+        BlockMatrix shifted = hessian_;
+        for (int i = 0; i < m.num_nodes(); ++i) shifted.add(i, i, shift * Eigen::Matrix3d::Identity());
+        ok = cholesky_->factorize(shifted, m.pinned);
+      }
+    }
+    rep.factorization_seconds += seconds_since(tf);
+    ++rep.iterations;
+    if (!ok) return finish(StepStatus::kNotPositiveDefinite);
+    Eigen::VectorXd dx = -cholesky_->solve(g);
+    zero_pinned(m, dx);
+    if (!dx.allFinite()) return finish(StepStatus::kNonFinite);
+    const double slope = g.dot(dx);
+
+    // backtracking line search: accept only finite energy (no inverted tet) with sufficient decrease
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k <= options_.max_halvings; ++k, alpha *= 0.5) {
+      x_trial = x + alpha * dx;
+      const double e_trial = p.evaluate(x_trial, nullptr, nullptr);
+      if (std::isfinite(e_trial) && e_trial <= energy + options_.armijo * alpha * slope) {
+        accepted = true;
+        break;
+      }
+      ++rep.line_search_halvings;
+    }
+    if (!accepted) {
+      // at the limit of floating point, the energy stops resolving decrease; a full
+      // step that still lowers the residual is then taken
+      x_trial = x + dx;
+      g_trial.setZero();
+      const double e_trial = p.evaluate(x_trial, &g_trial, nullptr);
+      zero_pinned(m, g_trial);
+      if (std::isfinite(e_trial) && g_trial.allFinite() && residual(g_trial) < 0.5 * rep.residual &&
+          std::abs(e_trial - energy) <= 1e-10 * (std::abs(energy) + 1e-12)) {
+        x = x_trial;
+        g = g_trial;
+        energy = e_trial;
+        rep.energy = energy;
+        rep.residual = residual(g);
+        continue;
+      }
+      return finish(StepStatus::kLineSearchFailed);
+    }
+    x = x_trial;
+    g.setZero();
+    energy = p.evaluate(x, &g, nullptr);
+    if (!std::isfinite(energy) || !g.allFinite()) return finish(StepStatus::kNonFinite);
+    zero_pinned(m, g);
+    rep.energy = energy;
+    rep.residual = residual(g);
+  }
+  if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
+  return finish(StepStatus::kIterationLimit);
+}
+
+}  // namespace sinew

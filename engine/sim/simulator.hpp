@@ -1,0 +1,86 @@
+#pragma once
+// The time stepper: Newton's method with a backtracking line search on the
+// step problem (sim/step_problem.hpp), sparse Cholesky through CHOLMOD.
+// A Simulator is the mutable workspace for one immutable Model: it owns the
+// symbolic factorization, the Hessian storage and the numeric factor. It is
+// not thread-safe; make one per thread (they can share the Model).
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "model/block_pattern.hpp"
+#include "model/model.hpp"
+#include "sim/cholesky.hpp"
+#include "sim/step_problem.hpp"
+
+namespace sinew {
+
+enum class StepStatus {
+  kConverged,           // residual below tolerance
+  kIterationLimit,      // Newton ran out of iterations; x is the best iterate
+  kLineSearchFailed,    // no decrease along the Newton direction (x is the last accepted iterate)
+  kNonFinite,           // NaN or infinity in the energy, gradient or controls
+  kNotPositiveDefinite, // even the regularized Hessian could not be factorized
+};
+const char* to_string(StepStatus status);
+inline bool succeeded(StepStatus s) { return s == StepStatus::kConverged; }
+
+struct StepReport {
+  StepStatus status = StepStatus::kConverged;
+  int iterations = 0;        // Newton iterations (= numeric factorizations)
+  int line_search_halvings = 0;
+  bool projected = false;    // the exact Hessian was indefinite somewhere and a PSD projection was used
+  double residual = 0;       // max node residual force / robot weight at the returned x
+  double energy = 0;         // Phi at the returned x
+  double seconds = 0;        // wall time of the step
+  double factorization_seconds = 0;
+};
+
+struct NewtonOptions {
+  int max_iterations = 30;
+  double tolerance = 1e-6;      // max_i |grad_i| / (total mass * |g|), pinned DOFs excluded
+  double armijo = 1e-4;
+  int max_halvings = 40;
+};
+
+class Simulator {
+ public:
+  explicit Simulator(std::shared_ptr<const Model> model);
+
+  const Model& model() const { return *model_; }
+  std::shared_ptr<const Model> model_ptr() const { return model_; }
+  NewtonOptions& options() { return options_; }
+
+  // one implicit Euler step: x (out) from x_prev = x^{k-1}, x_prev2 = x^{k-2} and the
+  // motors' controls at step k. The initial guess is the inertial prediction;
+  // pinned DOFs keep their x_prev values.
+  StepReport step(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& x_prev2, const Eigen::VectorXd& controls,
+                  Eigen::VectorXd& x, ControlMode mode = ControlMode::kContraction);
+
+  // quasi-static equilibrium: x is the initial guess (and the pinned values) on entry,
+  // the equilibrium on exit. friction_anchor, if given, anchors ground friction.
+  StepReport solve_static(const Eigen::VectorXd& controls, Eigen::VectorXd& x,
+                          const Eigen::VectorXd* friction_anchor = nullptr,
+                          ControlMode mode = ControlMode::kContraction);
+
+  // Newton on an arbitrary step problem; x: initial guess in, solution out
+  StepReport minimize(const StepProblem& problem, Eigen::VectorXd& x);
+
+  // assembles and factorizes the exact Hessian of the problem at x (for sensitivity
+  // analysis); false if it is not positive definite
+  bool factorize_exact(const StepProblem& problem, const Eigen::VectorXd& x);
+  const SparseCholesky& factor() const { return *cholesky_; }
+
+  // the residual measure used for convergence
+  double residual(const Eigen::VectorXd& grad) const;
+
+ private:
+  std::shared_ptr<const Model> model_;
+  NewtonOptions options_;
+  BlockMatrix hessian_;
+  std::unique_ptr<SparseCholesky> cholesky_;
+  double weight_scale_ = 1;
+};
+
+}  // namespace sinew

@@ -1,0 +1,49 @@
+#pragma once
+// The function one implicit Euler step minimizes (the paper's Eq. 4 as an
+// optimization, after its reference [16]):
+//   Phi(x) = E_FEM(x) + E_cables(x, u) + E_contact(x; x^{k-1}) + E_gravity(x)
+//            + 1/(2h^2) (x - 2x^{k-1} + x^{k-2})^T M (x - 2x^{k-1} + x^{k-2})
+// Its gradient is -g_k (g = f - M a) and its Hessian is -dg_k/dx_k. The mixed
+// derivatives of grad Phi with respect to the controls and the two previous
+// states are what forward sensitivity analysis (paper Eq. 10) needs.
+// Without previous states the same function is the quasi-static problem.
+#include <Eigen/Core>
+
+#include "model/block_pattern.hpp"
+#include "model/model.hpp"
+
+namespace sinew {
+
+enum class ControlMode {
+  kContraction,  // controls are contracted lengths u per motor [m] (paper II-B)
+  kTension,      // controls are cable tensions tau >= 0 per motor [N] (paper appendix A)
+};
+
+// per-cable values of per-motor controls (a tendon pair shares its motor's value)
+Eigen::VectorXd cable_values_from_motors(const Model& model, const Eigen::VectorXd& motor_values);
+
+struct StepProblem {
+  const Model* model = nullptr;
+  const Eigen::VectorXd* x_prev = nullptr;   // x^{k-1} (3N); nullptr for quasi-static
+  const Eigen::VectorXd* x_prev2 = nullptr;  // x^{k-2} (3N)
+  const Eigen::VectorXd* friction_anchor = nullptr;  // friction's x^{k-1}; defaults to x_prev
+  Eigen::VectorXd motor_controls;            // #motors, meaning set by mode
+  ControlMode mode = ControlMode::kContraction;
+
+  bool dynamic() const { return x_prev != nullptr; }
+  const Eigen::VectorXd* anchor() const { return friction_anchor ? friction_anchor : x_prev; }
+
+  // Phi(x); adds grad Phi and its Hessian when given (outputs must be zeroed by the caller).
+  // +inf when a tet is inverted.
+  double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess, bool project_psd = false) const;
+};
+
+// couplings of grad Phi at x to the step's inputs
+struct StepCouplings {
+  Eigen::MatrixXd d_grad_d_controls;  // 3N by #motors: d(grad Phi)/d(motor controls)
+  NodeBlocks d_grad_d_prev;           // per node: d(grad Phi)_i / d x_i^{k-1} (inertia + friction)
+  NodeBlocks d_grad_d_prev2;          // per node: d(grad Phi)_i / d x_i^{k-2} (inertia)
+};
+StepCouplings step_couplings(const StepProblem& problem, const Eigen::VectorXd& x);
+
+}  // namespace sinew

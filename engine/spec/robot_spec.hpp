@@ -1,0 +1,105 @@
+#pragma once
+// RobotSpec: the editable, serializable description of a robot (the project
+// file, robots/*.json). The editor and the command line edit a spec; the
+// engine compiles it into an immutable Model (model/compile.hpp).
+// All quantities are SI: metres, kilograms, seconds, pascals, newtons.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/result.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/mesh_io.hpp"
+
+namespace sinew {
+
+inline constexpr int kRobotFileVersion = 1;
+
+// where the body's tet mesh comes from
+struct BodySpec {
+  // either a stored tet mesh (Medit .mesh, path relative to the robot file) ...
+  std::string tet_mesh_path;
+  // ... or a surface mesh to tetrahedralize at compile time
+  std::string surface_mesh_path;
+  ImportOptions import_options;
+  TetrahedralizeOptions tet_options;
+};
+
+struct MaterialSpec {
+  double youngs_modulus = 3.0e4;   // [Pa]
+  double poisson_ratio = 0.35;     // [-], in (-1, 0.5)
+  double density = 48.0;           // [kg/m^3]
+};
+
+// the motor assembly sits on top of the body and is modelled as extra mass on nodes
+struct MotorMassSpec {
+  double mass = 0.0;               // [kg], spread evenly over the carrying nodes
+  std::vector<int> nodes;          // explicit node indices; if empty, `top_band` selects them
+  double top_band = 0.005;         // [m]: every node within this distance of the highest node
+};
+
+// one point of a cable polyline, bound to a boundary triangle of the tet mesh
+struct CablePoint {
+  int triangle = 0;                          // index into boundary_triangles(tet mesh)
+  std::array<double, 3> barycentric{1.0 / 3, 1.0 / 3, 1.0 / 3};  // sums to 1, each >= 0
+};
+
+struct CableSpec {
+  std::string name;
+  std::vector<CablePoint> points;  // at least 2
+  double stiffness = 2000.0;       // [N/m] of the one-sided spring
+  std::optional<double> assembly_length;  // alpha0 [m]; default: the rest-shape length
+};
+
+struct MotorSpec {
+  std::string name;
+  std::vector<int> cables;         // one cable, or a tendon pair driven together
+  double spool_radius = 0.005;     // [m]; u = r * theta
+  double min_contraction = -0.01;  // [m] bounds on the contracted length u
+  double max_contraction = 0.03;   // [m]
+  int mirror = -1;                 // index of the mirror-partner motor for bilateral symmetry, -1 for none
+};
+
+struct GroundSpec {
+  bool enabled = true;
+  double friction = 50.0;          // mu [1/m]: tangential energy mu * N_prev * |dx_t|^2
+  double stiffness = 2000.0;       // [N/m] of the one-sided normal penalty per node
+  double incline_deg = 0.0;        // ground tilt, realized by rotating gravity about +z
+};
+
+struct SimulationSpec {
+  double time_step = 0.033;        // h [s]
+  int steps = 168;                 // default rollout length
+  double gravity = 9.81;           // [m/s^2]
+  int max_newton_iterations = 30;
+  double newton_tolerance = 1e-6;  // residual force per node relative to the robot's weight
+};
+
+struct RobotSpec {
+  int version = kRobotFileVersion;
+  std::string name;
+  std::string description;
+  BodySpec body;
+  MaterialSpec material;
+  MotorMassSpec motor_mass;
+  std::vector<CableSpec> cables;
+  std::vector<MotorSpec> motors;
+  GroundSpec ground;
+  SimulationSpec simulation;
+  // gait settings are free-form JSON text owned by the optimizer (opt/); kept verbatim
+  std::string gaits_json = "{}";
+  // directory that relative paths resolve against; set by load_robot, never saved
+  std::string base_dir;
+};
+
+// JSON <-> spec. Paths inside the spec are kept as written; `base_dir` resolves them.
+Result<RobotSpec> parse_robot_json(const std::string& json_text);
+std::string robot_to_json(const RobotSpec& spec);
+Result<RobotSpec> load_robot(const std::string& path);                  // read + parse + validate
+Status save_robot(const std::string& path, const RobotSpec& spec);      // atomic
+
+// checks ranges and cross references that do not need the mesh (names the field on error)
+Status validate_robot(const RobotSpec& spec);
+
+}  // namespace sinew

@@ -1,0 +1,230 @@
+// validate_robot: range and cross-reference checks that need no mesh. Every
+// message starts with the JSON path of the offending field, so the same text
+// works for a file on disk and for a spec edited in memory.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "spec/robot_spec.hpp"
+
+namespace sinew {
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+std::string at(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+// first failure wins; every check is a no-op once one has failed
+class Checker {
+ public:
+  bool failed() const { return !message_.empty(); }
+  const std::string& message() const { return message_; }
+
+  void fail(const std::string& path, const std::string& reason) {
+    if (!failed()) message_ = path + ": " + reason;
+  }
+  bool finite(const std::string& path, double v) {
+    if (failed()) return false;
+    if (!std::isfinite(v)) {
+      fail(path, "must be a finite number, got " + num(v));
+      return false;
+    }
+    return true;
+  }
+  void positive(const std::string& path, double v) {
+    if (finite(path, v) && !(v > 0)) fail(path, "must be > 0, got " + num(v));
+  }
+  void non_negative(const std::string& path, double v) {
+    if (finite(path, v) && !(v >= 0)) fail(path, "must be >= 0, got " + num(v));
+  }
+  void at_least(const std::string& path, double v, double lo) {
+    if (finite(path, v) && !(v >= lo)) fail(path, "must be >= " + num(lo) + ", got " + num(v));
+  }
+  void open_interval(const std::string& path, double v, double lo, double hi) {
+    if (finite(path, v) && !(v > lo && v < hi))
+      fail(path, "must be in (" + num(lo) + ", " + num(hi) + "), got " + num(v));
+  }
+
+ private:
+  std::string message_;
+};
+
+}  // namespace
+
+Status validate_robot(const RobotSpec& spec) {
+  Checker c;
+
+  if (spec.version > kRobotFileVersion) {
+    c.fail("version", "this file was written by a newer Sinew (version " + std::to_string(spec.version) +
+                          "); this build reads version " + std::to_string(kRobotFileVersion));
+  } else if (spec.version < 1) {
+    c.fail("version", "must be >= 1, got " + std::to_string(spec.version));
+  }
+  if (spec.name.empty()) c.fail("name", "must not be empty");
+
+  // body
+  const BodySpec& b = spec.body;
+  const bool has_tet = !b.tet_mesh_path.empty(), has_surface = !b.surface_mesh_path.empty();
+  if (has_tet && has_surface) {
+    c.fail("body", "expected exactly one of tet_mesh or surface_mesh, got both");
+  } else if (!has_tet && !has_surface) {
+    c.fail("body", "expected exactly one of tet_mesh or surface_mesh, got neither");
+  }
+  if (has_surface) {
+    c.positive("body.import.unit_scale", b.import_options.unit_scale);
+    const auto axis = b.import_options.up_axis;
+    if (axis != UpAxis::kX && axis != UpAxis::kY && axis != UpAxis::kZ)
+      c.fail("body.import.up_axis", "expected \"x\", \"y\" or \"z\"");
+    c.at_least("body.tetrahedralize.max_radius_edge_ratio", b.tet_options.max_radius_edge_ratio, 1.0);
+    c.non_negative("body.tetrahedralize.max_volume", b.tet_options.max_volume);
+  }
+
+  // material
+  c.positive("material.youngs_modulus", spec.material.youngs_modulus);
+  c.open_interval("material.poisson_ratio", spec.material.poisson_ratio, -1.0, 0.5);
+  c.positive("material.density", spec.material.density);
+
+  // motor mass
+  c.non_negative("motor_mass.mass", spec.motor_mass.mass);
+  for (size_t i = 0; i < spec.motor_mass.nodes.size(); ++i) {
+    const int n = spec.motor_mass.nodes[i];
+    if (n < 0) c.fail(at("motor_mass.nodes", i), "node index must be >= 0, got " + std::to_string(n));
+    for (size_t k = 0; k < i; ++k) {
+      if (spec.motor_mass.nodes[k] == n)
+        c.fail(at("motor_mass.nodes", i), "node " + std::to_string(n) + " is listed twice (also at " +
+                                              at("motor_mass.nodes", k) + ")");
+    }
+  }
+  c.non_negative("motor_mass.top_band", spec.motor_mass.top_band);
+
+  // cables
+  std::map<std::string, size_t> cable_names;
+  for (size_t i = 0; i < spec.cables.size(); ++i) {
+    const CableSpec& cable = spec.cables[i];
+    const std::string p = at("cables", i);
+    if (cable.name.empty()) {
+      c.fail(p + ".name", "must not be empty");
+    } else if (auto [it, inserted] = cable_names.emplace(cable.name, i); !inserted) {
+      c.fail(p + ".name", "duplicate cable name " + quoted(cable.name) + " (also used by " +
+                              at("cables", it->second) + ")");
+    }
+    c.positive(p + ".stiffness", cable.stiffness);
+    if (cable.assembly_length) c.positive(p + ".assembly_length", *cable.assembly_length);
+    if (cable.points.size() < 2) {
+      c.fail(p + ".points", "a cable needs at least 2 points, got " + std::to_string(cable.points.size()));
+    }
+    for (size_t k = 0; k < cable.points.size(); ++k) {
+      const CablePoint& pt = cable.points[k];
+      const std::string pp = at(p + ".points", k);
+      if (pt.triangle < 0)
+        c.fail(pp + ".triangle", "triangle index must be >= 0, got " + std::to_string(pt.triangle));
+      double sum = 0;
+      for (size_t a = 0; a < 3; ++a) {
+        const double w = pt.barycentric[a];
+        const std::string bp = at(pp + ".barycentric", a);
+        if (!c.finite(bp, w)) break;
+        if (w < -1e-9 || w > 1 + 1e-9) c.fail(bp, "must be in [0, 1], got " + num(w));
+        sum += w;
+      }
+      if (!c.failed() && std::abs(sum - 1.0) > 1e-6)
+        c.fail(pp + ".barycentric", "expected 3 numbers summing to 1, got sum " + num(sum));
+    }
+  }
+
+  // motors
+  const size_t n_cables = spec.cables.size(), n_motors = spec.motors.size();
+  std::map<std::string, size_t> motor_names;
+  std::map<int, size_t> cable_owner;  // cable index -> motor index driving it
+  for (size_t i = 0; i < n_motors; ++i) {
+    const MotorSpec& m = spec.motors[i];
+    const std::string p = at("motors", i);
+    if (m.name.empty()) {
+      c.fail(p + ".name", "must not be empty");
+    } else if (auto [it, inserted] = motor_names.emplace(m.name, i); !inserted) {
+      c.fail(p + ".name", "duplicate motor name " + quoted(m.name) + " (also used by " +
+                              at("motors", it->second) + ")");
+    }
+    if (m.cables.empty()) c.fail(p + ".cables", "a motor must drive at least one cable");
+    for (size_t k = 0; k < m.cables.size(); ++k) {
+      const int ci = m.cables[k];
+      const std::string cp = at(p + ".cables", k);
+      if (ci < 0 || static_cast<size_t>(ci) >= n_cables) {
+        c.fail(cp, "cable " + std::to_string(ci) + " does not exist (the file has " + std::to_string(n_cables) +
+                       (n_cables == 1 ? " cable)" : " cables)"));
+        continue;
+      }
+      auto [it, inserted] = cable_owner.emplace(ci, i);
+      if (!inserted) {
+        const std::string cname = quoted(spec.cables[static_cast<size_t>(ci)].name);
+        if (it->second == i) {
+          c.fail(cp, "cable " + std::to_string(ci) + " (" + cname + ") is listed twice for this motor");
+        } else {
+          c.fail(cp, "cable " + std::to_string(ci) + " (" + cname + ") is already driven by " +
+                         at("motors", it->second) + " (" + quoted(spec.motors[it->second].name) +
+                         "); a cable can belong to only one motor");
+        }
+      }
+    }
+    c.positive(p + ".spool_radius", m.spool_radius);
+    if (c.finite(p + ".min_contraction", m.min_contraction) && c.finite(p + ".max_contraction", m.max_contraction) &&
+        m.min_contraction > m.max_contraction) {
+      c.fail(p + ".min_contraction", "must be <= max_contraction, got min " + num(m.min_contraction) + " > max " +
+                                         num(m.max_contraction));
+    }
+    if (m.mirror != -1) {
+      if (m.mirror < 0 || static_cast<size_t>(m.mirror) >= n_motors) {
+        c.fail(p + ".mirror", "motor " + std::to_string(m.mirror) + " does not exist (the file has " +
+                                  std::to_string(n_motors) + (n_motors == 1 ? " motor)" : " motors)"));
+      } else if (static_cast<size_t>(m.mirror) == i) {
+        c.fail(p + ".mirror", "a motor cannot mirror itself");
+      } else {
+        const MotorSpec& partner = spec.motors[static_cast<size_t>(m.mirror)];
+        if (partner.mirror != static_cast<int>(i)) {
+          c.fail(p + ".mirror", "mirrors must be reciprocal: this is motor " + std::to_string(i) + " and mirrors motor " +
+                                    std::to_string(m.mirror) + ", but motor " + std::to_string(m.mirror) + "'s mirror is " +
+                                    (partner.mirror == -1 ? std::string("none") : std::to_string(partner.mirror)));
+        }
+      }
+    }
+  }
+
+  // ground
+  c.non_negative("ground.friction", spec.ground.friction);
+  c.non_negative("ground.stiffness", spec.ground.stiffness);
+  c.open_interval("ground.incline_deg", spec.ground.incline_deg, -90.0, 90.0);
+
+  // simulation
+  const SimulationSpec& s = spec.simulation;
+  if (c.finite("simulation.time_step", s.time_step) && !(s.time_step > 0 && s.time_step <= 1))
+    c.fail("simulation.time_step", "must be in (0, 1] seconds, got " + num(s.time_step));
+  if (s.steps < 1) c.fail("simulation.steps", "must be >= 1, got " + std::to_string(s.steps));
+  c.non_negative("simulation.gravity", s.gravity);
+  if (s.max_newton_iterations < 1)
+    c.fail("simulation.max_newton_iterations", "must be >= 1, got " + std::to_string(s.max_newton_iterations));
+  c.positive("simulation.newton_tolerance", s.newton_tolerance);
+
+  // gaits: free-form, but must be a JSON object
+  if (!c.failed()) {
+    const auto g = nlohmann::ordered_json::parse(spec.gaits_json, nullptr, /*allow_exceptions=*/false);
+    if (g.is_discarded()) {
+      c.fail("gaits", "is not valid JSON");
+    } else if (!g.is_object()) {
+      c.fail("gaits", std::string("expected an object, got ") + g.type_name());
+    }
+  }
+
+  if (c.failed()) return Error::invalid(c.message());
+  return ok_status();
+}
+
+}  // namespace sinew

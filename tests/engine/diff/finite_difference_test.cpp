@@ -1,0 +1,68 @@
+// Every energy term's gradient, Hessian and mixed derivatives against central
+// finite differences, on a small inline robot in a deformed, in-contact state.
+#include "diff/finite_difference.hpp"
+
+#include <gtest/gtest.h>
+
+#include "../test_robots.hpp"
+#include "energy/elastic.hpp"
+
+namespace sinew {
+namespace {
+
+TEST(FiniteDifference, RelativeErrorDetectsDifference) {
+  Eigen::VectorXd a(2), b(2);
+  a << 1, 2;
+  b << 1, 2.2;
+  EXPECT_NEAR(relative_error(a, b), 0.2 / b.norm(), 1e-12);
+  EXPECT_EQ(relative_error(b, b), 0.0);
+}
+
+TEST(FiniteDifference, AllTermsOnBoxRobot) {
+  auto robot = testing::make_box_robot();
+  auto model = testing::compile_or_die(robot.spec, robot.mesh);
+  ASSERT_TRUE(model);
+  DerivativeCheckOptions opt;
+  opt.max_columns = 1000;  // small enough to check every column
+  const auto checks = check_all_derivatives(*model, opt);
+  EXPECT_EQ(checks.size(), 19u);
+  for (const auto& c : checks) {
+    EXPECT_TRUE(c.passed()) << c.term << ": relative error " << c.error << " > " << c.tolerance;
+  }
+}
+
+// the checker itself must catch a wrong derivative: perturb a stress formula
+TEST(FiniteDifference, NeoHookeanTangentMatchesStressDifferences) {
+  Eigen::Matrix3d F;
+  F << 1.1, 0.05, -0.02, 0.03, 0.93, 0.04, -0.01, 0.02, 1.05;
+  const double mu = 1e4, lambda = 3e4;
+  const auto C = neo_hookean_tangent(F, mu, lambda);
+  const double eps = 1e-7;
+  Eigen::Matrix<double, 9, 9> fd;
+  for (int k = 0; k < 9; ++k) {
+    Eigen::Matrix3d Fp = F, Fm = F;
+    Fp.data()[k] += eps;
+    Fm.data()[k] -= eps;
+    const Eigen::Matrix3d dP = (neo_hookean_stress(Fp, mu, lambda) - neo_hookean_stress(Fm, mu, lambda)) / (2 * eps);
+    fd.col(k) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(dP.data());
+  }
+  EXPECT_LT(relative_error(C, fd), 1e-7);
+  // and the stress is the derivative of the density
+  Eigen::Matrix3d fdP;
+  for (int k = 0; k < 9; ++k) {
+    Eigen::Matrix3d Fp = F, Fm = F;
+    Fp.data()[k] += eps;
+    Fm.data()[k] -= eps;
+    fdP.data()[k] = (neo_hookean_density(Fp, mu, lambda) - neo_hookean_density(Fm, mu, lambda)) / (2 * eps);
+  }
+  EXPECT_LT(relative_error(neo_hookean_stress(F, mu, lambda), fdP), 1e-7);
+}
+
+TEST(FiniteDifference, InvertedTetHasInfiniteEnergy) {
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(2, 2) = -0.5;
+  EXPECT_TRUE(std::isinf(neo_hookean_density(F, 1, 1)));
+}
+
+}  // namespace
+}  // namespace sinew

@@ -1,0 +1,781 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_file.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// ---------------------------------------------------------------- helpers
+
+// a spec where every field differs from its default
+RobotSpec full_spec() {
+  RobotSpec s;
+  s.name = "quadruped \"Q\" \u00e9";
+  s.description = "line one\nline two";
+  s.body.surface_mesh_path = "meshes/body.obj";
+  s.body.import_options.unit_scale = 0.001;
+  s.body.import_options.up_axis = UpAxis::kZ;
+  s.body.tet_options.max_radius_edge_ratio = 1.2;
+  s.body.tet_options.max_volume = 1.0 / 3.0 * 1e-7;
+  s.body.tet_options.keep_surface = true;
+  s.material.youngs_modulus = 123456.789;
+  s.material.poisson_ratio = 0.1 + 0.2;  // not exactly representable as written
+  s.material.density = 1070.5;
+  s.motor_mass.mass = 0.0875;
+  s.motor_mass.nodes = {3, 1, 4, 15};
+  s.motor_mass.top_band = 0.0025;
+  for (int i = 0; i < 3; ++i) {
+    CableSpec c;
+    c.name = std::string("cable").append(std::to_string(i));
+    c.stiffness = 1500.0 + i;
+    if (i != 1) c.assembly_length = 0.0421 + i * 1e-17 + 1e-3 * i;
+    for (int k = 0; k < 2 + i; ++k) {
+      CablePoint p;
+      p.triangle = 10 * i + k;
+      p.barycentric = {0.2, 0.7, 0.1};  // 0.2 + 0.7 + 0.1 is not exactly 1 in doubles
+      if (k == 1) p.barycentric = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+      c.points.push_back(p);
+    }
+    s.cables.push_back(c);
+  }
+  MotorSpec a, b, c;
+  a.name = "left";
+  a.cables = {0};
+  a.spool_radius = 0.0065;
+  a.min_contraction = -0.002;
+  a.max_contraction = 0.04;
+  a.mirror = 1;
+  b = a;
+  b.name = "right";
+  b.cables = {1};
+  b.mirror = 0;
+  c.name = "tail";
+  c.cables = {2};
+  s.motors = {a, b, c};
+  s.ground.enabled = false;
+  s.ground.friction = 12.5;
+  s.ground.stiffness = 3500;
+  s.ground.incline_deg = -7.5;
+  s.simulation.time_step = 0.01;
+  s.simulation.steps = 300;
+  s.simulation.gravity = 1.62;
+  s.simulation.max_newton_iterations = 50;
+  s.simulation.newton_tolerance = 1e-8;
+  s.gaits_json = R"({"zeta":{"period":1.25,"phases":[0,0.5]},"alpha":"walk","nested":{"b":[true,null,{"x":1e-300}]}})";
+  return s;
+}
+
+void expect_same(const RobotSpec& a, const RobotSpec& b) {
+  EXPECT_EQ(a.version, b.version);
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.description, b.description);
+  EXPECT_EQ(a.body.tet_mesh_path, b.body.tet_mesh_path);
+  EXPECT_EQ(a.body.surface_mesh_path, b.body.surface_mesh_path);
+  EXPECT_EQ(a.body.import_options.unit_scale, b.body.import_options.unit_scale);
+  EXPECT_EQ(a.body.import_options.up_axis, b.body.import_options.up_axis);
+  EXPECT_EQ(a.body.tet_options.max_radius_edge_ratio, b.body.tet_options.max_radius_edge_ratio);
+  EXPECT_EQ(a.body.tet_options.max_volume, b.body.tet_options.max_volume);
+  EXPECT_EQ(a.body.tet_options.keep_surface, b.body.tet_options.keep_surface);
+  EXPECT_EQ(a.material.youngs_modulus, b.material.youngs_modulus);
+  EXPECT_EQ(a.material.poisson_ratio, b.material.poisson_ratio);
+  EXPECT_EQ(a.material.density, b.material.density);
+  EXPECT_EQ(a.motor_mass.mass, b.motor_mass.mass);
+  EXPECT_EQ(a.motor_mass.nodes, b.motor_mass.nodes);
+  EXPECT_EQ(a.motor_mass.top_band, b.motor_mass.top_band);
+  ASSERT_EQ(a.cables.size(), b.cables.size());
+  for (size_t i = 0; i < a.cables.size(); ++i) {
+    SCOPED_TRACE("cable " + std::to_string(i));
+    EXPECT_EQ(a.cables[i].name, b.cables[i].name);
+    EXPECT_EQ(a.cables[i].stiffness, b.cables[i].stiffness);
+    EXPECT_EQ(a.cables[i].assembly_length, b.cables[i].assembly_length);
+    ASSERT_EQ(a.cables[i].points.size(), b.cables[i].points.size());
+    for (size_t k = 0; k < a.cables[i].points.size(); ++k) {
+      EXPECT_EQ(a.cables[i].points[k].triangle, b.cables[i].points[k].triangle);
+      EXPECT_EQ(a.cables[i].points[k].barycentric, b.cables[i].points[k].barycentric);
+    }
+  }
+  ASSERT_EQ(a.motors.size(), b.motors.size());
+  for (size_t i = 0; i < a.motors.size(); ++i) {
+    SCOPED_TRACE("motor " + std::to_string(i));
+    EXPECT_EQ(a.motors[i].name, b.motors[i].name);
+    EXPECT_EQ(a.motors[i].cables, b.motors[i].cables);
+    EXPECT_EQ(a.motors[i].spool_radius, b.motors[i].spool_radius);
+    EXPECT_EQ(a.motors[i].min_contraction, b.motors[i].min_contraction);
+    EXPECT_EQ(a.motors[i].max_contraction, b.motors[i].max_contraction);
+    EXPECT_EQ(a.motors[i].mirror, b.motors[i].mirror);
+  }
+  EXPECT_EQ(a.ground.enabled, b.ground.enabled);
+  EXPECT_EQ(a.ground.friction, b.ground.friction);
+  EXPECT_EQ(a.ground.stiffness, b.ground.stiffness);
+  EXPECT_EQ(a.ground.incline_deg, b.ground.incline_deg);
+  EXPECT_EQ(a.simulation.time_step, b.simulation.time_step);
+  EXPECT_EQ(a.simulation.steps, b.simulation.steps);
+  EXPECT_EQ(a.simulation.gravity, b.simulation.gravity);
+  EXPECT_EQ(a.simulation.max_newton_iterations, b.simulation.max_newton_iterations);
+  EXPECT_EQ(a.simulation.newton_tolerance, b.simulation.newton_tolerance);
+  EXPECT_EQ(a.gaits_json, b.gaits_json);
+  EXPECT_EQ(a.base_dir, b.base_dir);
+}
+
+// a small valid file: 4 cables, 2 mirrored motors (motor 0 drives a tendon pair)
+Json base_json() {
+  Json j = Json::parse(R"({
+    "format": "sinew-robot",
+    "version": 1,
+    "name": "test bot",
+    "body": {"tet_mesh": "body.mesh"},
+    "material": {"youngs_modulus": 30000, "poisson_ratio": 0.35, "density": 48},
+    "cables": [],
+    "motors": [
+      {"name": "m0", "cables": [0, 1], "mirror": 1},
+      {"name": "m1", "cables": [2], "mirror": 0}
+    ]
+  })");
+  for (int i = 0; i < 4; ++i) {
+    j["cables"].push_back({{"name", std::string("c").append(std::to_string(i))},
+                           {"points",
+                            {{{"triangle", i}, {"barycentric", {0.25, 0.25, 0.5}}},
+                             {{"triangle", i + 1}, {"barycentric", {1, 0, 0}}}}}});
+  }
+  return j;
+}
+
+std::string parse_error(const std::string& text) {
+  Result<RobotSpec> r = parse_robot_json(text);
+  if (r.ok()) return "<parsed without error>";
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidInput) << r.error().message;
+  return r.error().message;
+}
+
+std::string mutate_error(const std::function<void(Json&)>& edit) {
+  Json j = base_json();
+  edit(j);
+  return parse_error(j.dump(2));
+}
+
+// a fresh, empty directory per test, removed afterwards
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("sinew_spec_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// ---------------------------------------------------------------- round trip
+
+TEST(RobotJson, BaseFileIsValid) {
+  Result<RobotSpec> r = parse_robot_json(base_json().dump());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->cables.size(), 4u);
+  EXPECT_EQ(r->motors[0].cables, (std::vector<int>{0, 1}));
+  EXPECT_EQ(r->body.tet_mesh_path, "body.mesh");
+}
+
+TEST(RobotJson, RoundTripSurfaceBodyEveryField) {
+  const RobotSpec s = full_spec();
+  ASSERT_TRUE(validate_robot(s).ok()) << validate_robot(s).error().message;
+  const std::string text = robot_to_json(s);
+  Result<RobotSpec> back = parse_robot_json(text);
+  ASSERT_TRUE(back.ok()) << back.error().message << "\n" << text;
+  expect_same(s, *back);
+  // writing again gives the same bytes
+  EXPECT_EQ(robot_to_json(*back), text);
+}
+
+TEST(RobotJson, RoundTripTetBody) {
+  RobotSpec s = full_spec();
+  s.body = BodySpec{};
+  s.body.tet_mesh_path = "../meshes/body with spaces.mesh";
+  s.motors[0].mirror = -1;
+  s.motors[1].mirror = -1;
+  s.gaits_json = "{}";
+  Result<RobotSpec> back = parse_robot_json(robot_to_json(s));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  expect_same(s, *back);
+}
+
+TEST(RobotJson, RoundTripAwkwardDoubles) {
+  RobotSpec s = full_spec();
+  s.material.youngs_modulus = std::nextafter(3.0e4, 1e9);
+  s.motor_mass.mass = 5e-324;  // smallest subnormal
+  s.ground.incline_deg = -std::nextafter(0.0, 1.0);
+  s.ground.friction = 1.7976931348623157e308;
+  s.cables[0].points[0].barycentric = {0.1, 0.2, 0.7};
+  Result<RobotSpec> back = parse_robot_json(robot_to_json(s));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  expect_same(s, *back);
+}
+
+TEST(RobotJson, WritesTheDocumentedShape) {
+  const std::string text = robot_to_json(full_spec());
+  // 2-space indent, keys in the documented order
+  EXPECT_EQ(text.rfind("{\n  \"format\": \"sinew-robot\",\n  \"version\": 1,\n  \"name\": ", 0), 0u) << text;
+  const Json j = Json::parse(text);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "name", "description", "body", "material",
+                                            "motor_mass", "cables", "motors", "ground", "simulation", "gaits"}));
+  EXPECT_EQ(j["body"]["surface_mesh"], "meshes/body.obj");
+  EXPECT_FALSE(j["body"].contains("tet_mesh"));
+  EXPECT_EQ(j["body"]["import"]["up_axis"], "z");
+  EXPECT_EQ(j["body"]["tetrahedralize"]["keep_surface"], true);
+  EXPECT_EQ(j["material"]["youngs_modulus"], 123456.789);
+  EXPECT_EQ(j["cables"][0]["points"][1]["triangle"], 1);
+  EXPECT_FALSE(j["cables"][1].contains("assembly_length"));  // absent optional stays absent
+  EXPECT_EQ(j["motors"][0]["mirror"], 1);
+  EXPECT_TRUE(j["motors"][2]["mirror"].is_null());
+  EXPECT_TRUE(j["simulation"]["steps"].is_number_integer());
+  EXPECT_FALSE(j.contains("base_dir"));
+  EXPECT_EQ(text.back(), '\n');
+}
+
+TEST(RobotJson, GaitsAreKeptVerbatim) {
+  Json j = base_json();
+  j["gaits"] = Json::parse(R"({"zz": {"b": 1, "a": [1, 2.5, "x"]}, "aa": null, "Odd Key": {"typo_ok": true}})");
+  Result<RobotSpec> r = parse_robot_json(j.dump(4));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  // key order and content preserved exactly; no unknown-key checks inside gaits
+  EXPECT_EQ(r->gaits_json, R"({"zz":{"b":1,"a":[1,2.5,"x"]},"aa":null,"Odd Key":{"typo_ok":true}})");
+  const Json written = Json::parse(robot_to_json(*r));
+  EXPECT_EQ(written["gaits"], j["gaits"]);
+  Result<RobotSpec> again = parse_robot_json(robot_to_json(*r));
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->gaits_json, r->gaits_json);
+}
+
+TEST(RobotJson, OptionalSectionsTakeDefaults) {
+  Json j = base_json();
+  j["motors"] = Json::array();
+  Result<RobotSpec> r = parse_robot_json(j.dump());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const RobotSpec d;
+  EXPECT_EQ(r->version, 1);
+  EXPECT_EQ(r->description, "");
+  EXPECT_EQ(r->motor_mass.mass, d.motor_mass.mass);
+  EXPECT_TRUE(r->motor_mass.nodes.empty());
+  EXPECT_EQ(r->motor_mass.top_band, d.motor_mass.top_band);
+  EXPECT_EQ(r->cables[0].stiffness, CableSpec{}.stiffness);
+  EXPECT_FALSE(r->cables[0].assembly_length.has_value());
+  EXPECT_EQ(r->ground.enabled, d.ground.enabled);
+  EXPECT_EQ(r->ground.friction, d.ground.friction);
+  EXPECT_EQ(r->simulation.time_step, d.simulation.time_step);
+  EXPECT_EQ(r->simulation.steps, d.simulation.steps);
+  EXPECT_EQ(r->simulation.max_newton_iterations, d.simulation.max_newton_iterations);
+  EXPECT_EQ(r->gaits_json, "{}");
+  EXPECT_EQ(r->base_dir, "");
+
+  // optional keys inside a section, null mirror / assembly_length, cable point without barycentric
+  j = base_json();
+  j["motors"][0]["spool_radius"] = 0.01;
+  j["motors"][0]["mirror"] = nullptr;
+  j["motors"][1]["mirror"] = nullptr;
+  j["cables"][0]["assembly_length"] = nullptr;
+  j["cables"][1]["points"][0].erase("barycentric");
+  j["simulation"] = {{"steps", 10}};
+  j["body"] = {{"surface_mesh", "a.stl"}, {"import", {{"unit_scale", 0.001}}}};
+  r = parse_robot_json(j.dump());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->motors[0].spool_radius, 0.01);
+  EXPECT_EQ(r->motors[0].min_contraction, MotorSpec{}.min_contraction);
+  EXPECT_EQ(r->motors[0].mirror, -1);
+  EXPECT_FALSE(r->cables[0].assembly_length.has_value());
+  EXPECT_EQ(r->cables[1].points[0].barycentric, CablePoint{}.barycentric);
+  EXPECT_EQ(r->simulation.steps, 10);
+  EXPECT_EQ(r->simulation.time_step, d.simulation.time_step);
+  EXPECT_EQ(r->body.import_options.unit_scale, 0.001);
+  EXPECT_EQ(r->body.import_options.up_axis, UpAxis::kY);
+  EXPECT_EQ(r->body.tet_options.max_radius_edge_ratio, 1.414);
+}
+
+TEST(RobotJson, AcceptsBarycentricWithinTolerance) {
+  Json j = base_json();
+  j["cables"][0]["points"][0]["barycentric"] = {1 + 5e-10, -5e-10, 0};
+  j["cables"][0]["points"][1]["barycentric"] = {0.5, 0.5, 5e-7};
+  Result<RobotSpec> r = parse_robot_json(j.dump());
+  EXPECT_TRUE(r.ok()) << r.error().message;
+}
+
+TEST(RobotJson, AcceptsIntegralFloatsForIntegers) {
+  Json j = base_json();
+  j["simulation"] = {{"steps", 12.0}};
+  Result<RobotSpec> r = parse_robot_json(j.dump());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->simulation.steps, 12);
+}
+
+// ---------------------------------------------------------------- errors
+
+TEST(RobotJsonErrors, BarycentricSum) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][2]["points"][0]["barycentric"] = {0.5, 0.6, 0.6}; }),
+            "cables[2].points[0].barycentric: expected 3 numbers summing to 1, got sum 1.7");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"][1]["barycentric"] = {0.5, 0.5, 2e-6}; }),
+            "cables[0].points[1].barycentric: expected 3 numbers summing to 1, got sum 1.000002");
+}
+
+TEST(RobotJsonErrors, BarycentricComponents) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"][0]["barycentric"] = {1.5, -0.5, 0}; }),
+            "cables[0].points[0].barycentric[0]: must be in [0, 1], got 1.5");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["points"][1]["barycentric"] = {0.5, 0.5 + 1e-8, -1e-8}; }),
+            "cables[1].points[1].barycentric[2]: must be in [0, 1], got -1e-08");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"][0]["barycentric"] = {0.5, 0.5}; }),
+            "cables[0].points[0].barycentric: expected 3 numbers summing to 1, got 2 numbers");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"][0]["barycentric"] = {0.5, "0.5", 0}; }),
+            "cables[0].points[0].barycentric[1]: expected a number, got string");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"][0]["barycentric"] = "centroid"; }),
+            "cables[0].points[0].barycentric: expected an array, got string");
+}
+
+TEST(RobotJsonErrors, PoissonRatio) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["poisson_ratio"] = 0.5; }),
+            "material.poisson_ratio: must be in (-1, 0.5), got 0.5");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["poisson_ratio"] = -1; }),
+            "material.poisson_ratio: must be in (-1, 0.5), got -1");
+}
+
+TEST(RobotJsonErrors, MotorCableDoesNotExist) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1]["cables"][0] = 9; }),
+            "motors[1].cables[0]: cable 9 does not exist (the file has 4 cables)");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][0]["cables"][1] = -1; }),
+            "motors[0].cables[1]: cable -1 does not exist (the file has 4 cables)");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][0]["cables"] = Json::array(); }),
+            "motors[0].cables: a motor must drive at least one cable");
+}
+
+TEST(RobotJsonErrors, CableUsedByTwoMotors) {
+  const std::string e = mutate_error([](Json& j) { j["motors"][1]["cables"][0] = 1; });
+  EXPECT_EQ(e.rfind("motors[1].cables[0]: cable 1 (\"c1\") is already driven by motors[0] (\"m0\")", 0), 0u) << e;
+  const std::string twice = mutate_error([](Json& j) { j["motors"][0]["cables"] = {3, 3}; });
+  EXPECT_EQ(twice.rfind("motors[0].cables[1]: cable 3", 0), 0u) << twice;
+}
+
+TEST(RobotJsonErrors, MissingRequiredFields) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"].erase("youngs_modulus"); }), "material.youngs_modulus: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"].erase("density"); }), "material.density: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("material"); }), "material: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("name"); }), "name: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("body"); }), "body: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("cables"); }), "cables: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("motors"); }), "motors: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][3].erase("points"); }), "cables[3].points: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][3].erase("name"); }), "cables[3].name: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["points"][1].erase("triangle"); }),
+            "cables[1].points[1].triangle: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1].erase("cables"); }), "motors[1].cables: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("version"); }), "version: missing");
+  EXPECT_EQ(mutate_error([](Json& j) { j.erase("format"); }).rfind("format: missing", 0), 0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["name"] = ""; }), "name: must not be empty");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][0]["name"] = ""; }), "motors[0].name: must not be empty");
+}
+
+TEST(RobotJsonErrors, WrongTypes) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", "0.01"}}; }),
+            "simulation.time_step: expected a number, got string");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["density"] = true; }),
+            "material.density: expected a number, got boolean");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["density"] = nullptr; }),
+            "material.density: expected a number, got null");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"steps", 1.5}}; }),
+            "simulation.steps: expected an integer, got number 1.5");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"steps", 1e10}}; }),
+            "simulation.steps: integer 1e+10 is out of range");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"steps", 4294967296LL}}; }),
+            "simulation.steps: integer 4294967296 is out of range");
+  EXPECT_EQ(mutate_error([](Json& j) { j["ground"] = {{"enabled", "yes"}}; }),
+            "ground.enabled: expected true or false, got string");
+  EXPECT_EQ(mutate_error([](Json& j) { j["name"] = 7; }), "name: expected a string, got number");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"] = Json::array(); }), "material: expected an object, got array");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"] = Json::object(); }), "cables: expected an array, got object");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][2] = 5; }), "cables[2]: expected an object, got number");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][0]["mirror"] = "m1"; }),
+            "motors[0].mirror: expected an integer, got string");
+  EXPECT_EQ(mutate_error([](Json& j) { j["gaits"] = Json::array(); }), "gaits: expected an object, got array");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motor_mass"] = {{"nodes", {1, "2"}}}; }),
+            "motor_mass.nodes[1]: expected an integer, got string");
+}
+
+TEST(RobotJsonErrors, NumbersThatOverflowToInfinity) {
+  std::string text = base_json().dump();
+  auto replace = [](std::string s, const std::string& from, const std::string& to) {
+    const auto pos = s.find(from);
+    EXPECT_NE(pos, std::string::npos);
+    return s.replace(pos, from.size(), to);
+  };
+  const std::string e1 = parse_error(replace(text, "\"youngs_modulus\":30000", "\"youngs_modulus\":1e999"));
+  EXPECT_EQ(e1.rfind("material.youngs_modulus: must be a finite number", 0), 0u) << e1;
+  EXPECT_NE(e1.find("1e999"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("line 1, column"), std::string::npos) << e1;
+  const std::string e2 = parse_error(replace(text, "\"density\":48", "\"density\":-1e400"));
+  EXPECT_EQ(e2.rfind("material.density: must be a finite number", 0), 0u) << e2;
+  const std::string e3 = parse_error(replace(text, "[0.25,0.25,0.5]", "[0.25,0.25,1e999]"));
+  EXPECT_EQ(e3.rfind("cables[0].points[0].barycentric[2]: must be a finite number", 0), 0u) << e3;
+  // NaN literals are not JSON at all
+  const std::string e4 = parse_error(replace(text, "\"density\":48", "\"density\":NaN"));
+  EXPECT_EQ(e4.rfind("invalid JSON: parse error at line 1, column", 0), 0u) << e4;
+}
+
+TEST(RobotJsonErrors, RangeChecks) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["motor_mass"] = {{"mass", -0.1}}; }),
+            "motor_mass.mass: must be >= 0, got -0.1");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["density"] = -48; }), "material.density: must be > 0, got -48");
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["youngs_modulus"] = 0; }),
+            "material.youngs_modulus: must be > 0, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"steps", 0}}; }), "simulation.steps: must be >= 1, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", 0}}; }),
+            "simulation.time_step: must be in (0, 1] seconds, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", -0.01}}; }),
+            "simulation.time_step: must be in (0, 1] seconds, got -0.01");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", 1.5}}; }),
+            "simulation.time_step: must be in (0, 1] seconds, got 1.5");
+  EXPECT_TRUE(parse_robot_json([] {
+                Json j = base_json();
+                j["simulation"] = {{"time_step", 1}};
+                return j.dump();
+              }())
+                  .ok());
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"max_newton_iterations", 0}}; }),
+            "simulation.max_newton_iterations: must be >= 1, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"newton_tolerance", 0}}; }),
+            "simulation.newton_tolerance: must be > 0, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["points"][1]["triangle"] = -1; }),
+            "cables[1].points[1].triangle: triangle index must be >= 0, got -1");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["stiffness"] = -5; }), "cables[1].stiffness: must be > 0, got -5");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["assembly_length"] = 0; }),
+            "cables[1].assembly_length: must be > 0, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["motors"][0]["min_contraction"] = 0.02;
+              j["motors"][0]["max_contraction"] = 0.01;
+            }),
+            "motors[0].min_contraction: must be <= max_contraction, got min 0.02 > max 0.01");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1]["spool_radius"] = 0; }),
+            "motors[1].spool_radius: must be > 0, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1]["spool_radius"] = -0.005; }),
+            "motors[1].spool_radius: must be > 0, got -0.005");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motor_mass"] = {{"nodes", {2, -3}}}; }),
+            "motor_mass.nodes[1]: node index must be >= 0, got -3");
+  EXPECT_EQ(mutate_error([](Json& j) { j["ground"] = {{"incline_deg", 90}}; }),
+            "ground.incline_deg: must be in (-90, 90), got 90");
+  EXPECT_EQ(mutate_error([](Json& j) { j["ground"] = {{"friction", -1}}; }), "ground.friction: must be >= 0, got -1");
+}
+
+TEST(RobotJsonErrors, Version) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["version"] = 3; }),
+            "version: this file was written by a newer Sinew (version 3); this build reads version 1");
+  // a newer file with keys this build does not know still reports the version first
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["version"] = 2;
+              j["muscles"] = Json::array();
+            }),
+            "version: this file was written by a newer Sinew (version 2); this build reads version 1");
+  EXPECT_EQ(mutate_error([](Json& j) { j["version"] = 0; }), "version: must be >= 1, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) { j["version"] = "1"; }), "version: expected an integer, got string");
+}
+
+TEST(RobotJsonErrors, Format) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["format"] = "sinew-gait"; }),
+            "format: expected \"sinew-robot\", got \"sinew-gait\"");
+  EXPECT_EQ(parse_error("[1, 2]"), "(top level): expected a JSON object, got array");
+}
+
+TEST(RobotJsonErrors, Mirrors) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][0]["mirror"] = 5; }),
+            "motors[0].mirror: motor 5 does not exist (the file has 2 motors)");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][0]["mirror"] = -2; }).rfind("motors[0].mirror: ", 0), 0u);
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["motors"][0]["mirror"] = 0;
+              j["motors"][1]["mirror"] = nullptr;
+            }),
+            "motors[0].mirror: a motor cannot mirror itself");
+  const std::string e = mutate_error([](Json& j) { j["motors"][1].erase("mirror"); });
+  EXPECT_EQ(e.rfind("motors[0].mirror: mirrors must be reciprocal", 0), 0u) << e;
+  const std::string e3 = mutate_error([](Json& j) {
+    j["motors"].push_back({{"name", "m2"}, {"cables", {3}}, {"mirror", 0}});
+  });
+  EXPECT_EQ(e3.rfind("motors[2].mirror: mirrors must be reciprocal", 0), 0u) << e3;
+}
+
+TEST(RobotJsonErrors, DuplicateNames) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][3]["name"] = "c1"; }),
+            "cables[3].name: duplicate cable name \"c1\" (also used by cables[1])");
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1]["name"] = "m0"; }),
+            "motors[1].name: duplicate motor name \"m0\" (also used by motors[0])");
+}
+
+TEST(RobotJsonErrors, CableNeedsTwoPoints) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][3]["points"].erase(1); }),
+            "cables[3].points: a cable needs at least 2 points, got 1");
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"] = Json::array(); }),
+            "cables[0].points: a cable needs at least 2 points, got 0");
+}
+
+TEST(RobotJsonErrors, UnknownKeys) {
+  const std::string e = mutate_error([](Json& j) { j["cables"][2]["stifness"] = 100; });
+  EXPECT_EQ(e.rfind("cables[2].stifness: unknown key", 0), 0u) << e;
+  EXPECT_NE(e.find("stiffness"), std::string::npos) << e;  // lists what is allowed
+  EXPECT_EQ(mutate_error([](Json& j) { j["colour"] = "red"; }).rfind("colour: unknown key", 0), 0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["material"]["poisson"] = 0.3; }).rfind("material.poisson: unknown key", 0),
+            0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["cables"][0]["points"][1]["bary"] = 1; })
+                .rfind("cables[0].points[1].bary: unknown key", 0),
+            0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1]["radius"] = 1; }).rfind("motors[1].radius: unknown key", 0), 0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"timestep", 0.01}}; })
+                .rfind("simulation.timestep: unknown key", 0),
+            0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["ground"] = {{"mu", 1}}; }).rfind("ground.mu: unknown key", 0), 0u);
+  EXPECT_EQ(mutate_error([](Json& j) { j["motor_mass"] = {{"kg", 1}}; }).rfind("motor_mass.kg: unknown key", 0), 0u);
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"scale", 2}}}};
+            }).rfind("body.import.scale: unknown key", 0),
+            0u);
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["body"] = {{"surface_mesh", "a.obj"}, {"tetrahedralize", {{"quality", 2}}}};
+            }).rfind("body.tetrahedralize.quality: unknown key", 0),
+            0u);
+}
+
+TEST(RobotJsonErrors, Body) {
+  EXPECT_EQ(mutate_error([](Json& j) { j["body"]["surface_mesh"] = "a.obj"; }),
+            "body: expected exactly one of tet_mesh or surface_mesh, got both");
+  EXPECT_EQ(mutate_error([](Json& j) { j["body"] = Json::object(); }),
+            "body: expected exactly one of tet_mesh or surface_mesh, got neither");
+  EXPECT_EQ(mutate_error([](Json& j) { j["body"]["tet_mesh"] = ""; }), "body.tet_mesh: must not be empty");
+  EXPECT_EQ(mutate_error([](Json& j) { j["body"]["import"] = Json::object(); }).rfind("body.import: only applies", 0),
+            0u);
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"up_axis", "w"}}}};
+            }),
+            "body.import.up_axis: expected \"x\", \"y\" or \"z\", got \"w\"");
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"unit_scale", 0}}}};
+            }),
+            "body.import.unit_scale: must be > 0, got 0");
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["body"] = {{"surface_mesh", "a.obj"}, {"tetrahedralize", {{"max_radius_edge_ratio", 0.9}}}};
+            }),
+            "body.tetrahedralize.max_radius_edge_ratio: must be >= 1, got 0.9");
+  EXPECT_EQ(mutate_error([](Json& j) {
+              j["body"] = {{"surface_mesh", "a.obj"}, {"tetrahedralize", {{"max_volume", -1}}}};
+            }),
+            "body.tetrahedralize.max_volume: must be >= 0, got -1");
+}
+
+TEST(RobotJsonErrors, DuplicateKeys) {
+  EXPECT_EQ(parse_error(R"({"format": "sinew-robot", "version": 1, "version": 1})"),
+            "version: duplicate key (each key may appear only once)");
+  std::string text = base_json().dump();
+  const std::string from = "{\"triangle\":3,";
+  const auto pos = text.find(from);
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, from.size(), "{\"triangle\":3,\"triangle\":4,");
+  EXPECT_EQ(parse_error(text), "cables[2].points[1].triangle: duplicate key (each key may appear only once)");
+}
+
+TEST(RobotJsonErrors, MalformedJson) {
+  const std::string e = parse_error("{\n  \"format\": \"sinew-robot\",\n  \"version\": 1,,\n}");
+  EXPECT_EQ(e.rfind("invalid JSON: parse error at line 3, column 16", 0), 0u) << e;
+  EXPECT_EQ(parse_error("").rfind("the robot file is empty", 0), 0u);
+  EXPECT_EQ(parse_error(" \n\t ").rfind("the robot file is empty", 0), 0u);
+  EXPECT_EQ(parse_error("{\"format\": \"sinew-robot\"").rfind("invalid JSON: parse error at line 1", 0), 0u);
+}
+
+// ---------------------------------------------------------------- validate_robot on specs built in memory
+
+TEST(ValidateRobot, AcceptsAValidSpecAndRejectsNonFinite) {
+  RobotSpec s = full_spec();
+  EXPECT_TRUE(validate_robot(s).ok());
+
+  s.material.density = std::numeric_limits<double>::quiet_NaN();
+  Status st = validate_robot(s);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, ErrorCode::kInvalidInput);
+  EXPECT_EQ(st.error().message.rfind("material.density: must be a finite number", 0), 0u) << st.error().message;
+
+  s = full_spec();
+  s.cables[1].points[0].barycentric[1] = std::numeric_limits<double>::infinity();
+  st = validate_robot(s);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message.rfind("cables[1].points[0].barycentric[1]: must be a finite number", 0), 0u);
+
+  s = full_spec();
+  s.gaits_json = "{not json";
+  st = validate_robot(s);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message.rfind("gaits:", 0), 0u);
+  s.gaits_json = "[1]";
+  EXPECT_FALSE(validate_robot(s).ok());
+
+  s = full_spec();
+  s.version = 2;
+  EXPECT_FALSE(validate_robot(s).ok());
+
+  s = full_spec();
+  s.body.tet_mesh_path = "x.mesh";  // now both
+  st = validate_robot(s);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message, "body: expected exactly one of tet_mesh or surface_mesh, got both");
+}
+
+// ---------------------------------------------------------------- files
+
+TEST(RobotFiles, LoadSetsBaseDirAndValidates) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "robots");
+  const std::string path = (dir.path() / "robots" / "bot.json").string();
+  write_text(path, base_json().dump(2));
+  Result<RobotSpec> r = load_robot(path);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(fs::path(r->base_dir), dir.path() / "robots");
+  EXPECT_EQ(r->body.tet_mesh_path, "body.mesh");  // kept as written
+  EXPECT_EQ(r->cables.size(), 4u);
+}
+
+TEST(RobotFiles, LoadRelativePathInCurrentDir) {
+  TempDir dir;
+  write_text(dir.file("bot.json"), base_json().dump());
+  const fs::path old = fs::current_path();
+  fs::current_path(dir.path());
+  Result<RobotSpec> r = load_robot("bot.json");
+  fs::current_path(old);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->base_dir, ".");
+}
+
+TEST(RobotFiles, LoadErrorsNameTheFileAndField) {
+  TempDir dir;
+  Json j = base_json();
+  j["material"]["poisson_ratio"] = 0.5;
+  write_text(dir.file("bad.json"), j.dump(2));
+  Result<RobotSpec> r = load_robot(dir.file("bad.json"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidInput);
+  EXPECT_EQ(r.error().message, dir.file("bad.json") + ": material.poisson_ratio: must be in (-1, 0.5), got 0.5");
+
+  write_text(dir.file("broken.json"), "{\n  \"format\": \"sinew-robot\",\n  oops\n}");
+  r = load_robot(dir.file("broken.json"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("line 3, column"), std::string::npos) << r.error().message;
+  EXPECT_EQ(r.error().message.rfind(dir.file("broken.json"), 0), 0u);
+}
+
+TEST(RobotFiles, MissingEmptyAndUnreadableFiles) {
+  TempDir dir;
+  Result<RobotSpec> r = load_robot(dir.file("nope.json"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kIo);
+  EXPECT_NE(r.error().message.find("nope.json"), std::string::npos);
+  EXPECT_NE(r.error().message.find("does not exist"), std::string::npos);
+
+  write_text(dir.file("empty.json"), "");
+  r = load_robot(dir.file("empty.json"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalidInput);
+  EXPECT_NE(r.error().message.find("empty"), std::string::npos) << r.error().message;
+
+  write_text(dir.file("blank.json"), "\n\n   \n");
+  r = load_robot(dir.file("blank.json"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("empty"), std::string::npos) << r.error().message;
+
+  r = load_robot(dir.path().string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kIo);
+  EXPECT_NE(r.error().message.find("folder"), std::string::npos) << r.error().message;
+
+  if (::geteuid() != 0) {  // root reads files regardless of permissions
+    write_text(dir.file("locked.json"), base_json().dump());
+    fs::permissions(dir.file("locked.json"), fs::perms::none);
+    r = load_robot(dir.file("locked.json"));
+    fs::permissions(dir.file("locked.json"), fs::perms::owner_all);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, ErrorCode::kIo);
+    EXPECT_NE(r.error().message.find("locked.json"), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(RobotFiles, SaveThenLoadRoundTrips) {
+  TempDir dir;
+  RobotSpec s = full_spec();
+  s.base_dir = "/somewhere/else";  // never saved
+  const std::string path = dir.file("saved.json");
+  Status st = save_robot(path, s);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  Result<std::string> text = read_file(path);
+  ASSERT_TRUE(text.ok());
+  EXPECT_EQ(*text, robot_to_json(s));
+  EXPECT_EQ(text->find("/somewhere/else"), std::string::npos);
+
+  Result<RobotSpec> back = load_robot(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->base_dir, dir.path().string());
+  back->base_dir = s.base_dir;
+  expect_same(s, *back);
+
+  // overwrite with a changed spec
+  s.name = "renamed";
+  ASSERT_TRUE(save_robot(path, s).ok());
+  back = load_robot(path);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->name, "renamed");
+}
+
+TEST(RobotFiles, SaveRefusesInvalidSpecAndKeepsOriginal) {
+  TempDir dir;
+  const std::string path = dir.file("keep.json");
+  ASSERT_TRUE(save_robot(path, full_spec()).ok());
+  const std::string before = *read_file(path);
+
+  RobotSpec bad = full_spec();
+  bad.motors[0].spool_radius = -1;
+  Status st = save_robot(path, bad);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, ErrorCode::kInvalidInput);
+  EXPECT_NE(st.error().message.find("motors[0].spool_radius"), std::string::npos) << st.error().message;
+  EXPECT_EQ(*read_file(path), before);
+
+  st = save_robot(dir.file("never.json"), bad);
+  EXPECT_FALSE(st.ok());
+  EXPECT_FALSE(fs::exists(dir.file("never.json")));
+}
+
+TEST(RobotFiles, SaveIntoMissingFolderFails) {
+  TempDir dir;
+  Status st = save_robot(dir.file("no/such/folder/bot.json"), full_spec());
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, ErrorCode::kIo);
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+}  // namespace
+}  // namespace sinew
