@@ -73,14 +73,30 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
                                                           aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
                                                           aiComponent_TEXTURES | aiComponent_LIGHTS |
                                                           aiComponent_CAMERAS | aiComponent_MATERIALS);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_RemoveComponent);
-  if (scene == nullptr) {
+  // triangulate first and check the coordinates: JoinIdenticalVertices can silently merge a
+  // NaN vertex into a finite one, which would hide a broken file
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_RemoveComponent);
+  auto import_failed = [&]() {
     std::string reason = importer.GetErrorString();
     if (reason.empty()) reason = "unknown reason";
     return Error::invalid("importing '" + path + "' failed: " + reason +
                           " (is it a valid OBJ, STL, PLY or OFF file? try re-exporting it from your CAD tool)");
+  };
+  if (scene == nullptr) return import_failed();
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene->mMeshes[m];
+    for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
+      const aiVector3D& p = mesh.mVertices[i];
+      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+        return Error::invalid("importing '" + path + "': vertex " + std::to_string(i) + " of mesh " +
+                              std::to_string(m) + " has a NaN or infinite coordinate (" + std::to_string(p.x) +
+                              ", " + std::to_string(p.y) + ", " + std::to_string(p.z) +
+                              "); repair or re-export the file");
+      }
+    }
   }
+  scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr) return import_failed();
 
   RawSurface raw;
   std::vector<bool> used(scene->mNumMeshes, false);
@@ -119,12 +135,9 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
   const double s = options.unit_scale;
   for (size_t i = 0; i < welded.size(); ++i) {
     const double x = welded[i][0] * s, y = welded[i][1] * s, z = welded[i][2] * s;
-    Eigen::Vector3d q;
-    switch (options.up_axis) {
-      case UpAxis::kY: q = {x, y, z}; break;
-      case UpAxis::kZ: q = {x, z, -y}; break;   // rotation about x: file +z becomes +y
-      case UpAxis::kX: q = {-y, x, z}; break;   // rotation about z: file +x becomes +y
-    }
+    Eigen::Vector3d q(x, y, z);  // UpAxis::kY: the file's axes are the engine's
+    if (options.up_axis == UpAxis::kZ) q = {x, z, -y};  // rotation about x: file +z becomes +y
+    if (options.up_axis == UpAxis::kX) q = {-y, x, z};  // rotation about z: file +x becomes +y
     if (!q.allFinite()) {
       return Error::invalid("importing '" + path + "': vertex " + std::to_string(i) +
                             " overflows after scaling by " + std::to_string(s) + "; check the unit scale");

@@ -74,11 +74,16 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
       report.inconsistent_edges > 0) {
     std::string m = "tetrahedralize: the surface is not a clean closed solid (" +
                     std::to_string(report.triangles) + " triangles):";
-    if (report.degenerate_triangles > 0) m += " " + std::to_string(report.degenerate_triangles) + " degenerate triangles;";
-    if (report.open_edges > 0) m += " " + std::to_string(report.open_edges) + " open edges (holes);";
-    if (report.non_manifold_edges > 0) m += " " + std::to_string(report.non_manifold_edges) + " non-manifold edges;";
-    if (report.inconsistent_edges > 0)
-      m += " " + std::to_string(report.inconsistent_edges) + " inconsistently oriented edges;";
+    auto add = [&m](int count, const char* what) {
+      if (count <= 0) return;
+      m += ' ';
+      m += std::to_string(count);
+      m += what;
+    };
+    add(report.degenerate_triangles, " degenerate triangles;");
+    add(report.open_edges, " open edges (holes);");
+    add(report.non_manifold_edges, " non-manifold edges;");
+    add(report.inconsistent_edges, " inconsistently oriented edges;");
     m += " repair it (close holes, remove zero-area faces, separate touching parts, unify normals) and import again";
     return Error::meshing(m);
   }

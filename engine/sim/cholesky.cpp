@@ -20,7 +20,10 @@ SparseCholesky::SparseCholesky(const BlockPattern& pattern) : impl_(std::make_un
   cholmod_start(&c);
   c.print = 0;
   c.error_handler = nullptr;
-  c.quick_return_if_not_posdef = 1;  // a failed factorization is a signal, not work to finish
+  c.quick_return_if_not_posdef = 1;
+  // always LL' (supernodal): CHOLMOD's simplicial LDL' "succeeds" on indefinite
+  // matrices with negative pivots, which would hand Newton an ascent direction
+  c.supernodal = CHOLMOD_SUPERNODAL;  // a failed factorization is a signal, not work to finish
   impl_->pattern = &pattern;
   n_ = 3 * pattern.num_nodes();
   const auto& colp = pattern.csc_col_ptr();

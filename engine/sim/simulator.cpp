@@ -59,14 +59,29 @@ StepReport Simulator::step(const Eigen::VectorXd& x_prev, const Eigen::VectorXd&
   p.x_prev2 = &x_prev2;
   p.motor_controls = controls;
   p.mode = mode;
-  // inertial prediction 2x^{k-1} - x^{k-2} + h^2 g; pinned DOFs stay where they were
+  // initial guess: the cheapest (lowest Phi) of the inertial prediction
+  // 2x^{k-1} - x^{k-2} + h^2 g (exact in free flight), the constant-velocity
+  // extrapolation, and the previous state (best for bodies resting on the ground)
   const Model& m = *model_;
   const double h2 = m.time_step * m.time_step;
-  x = 2 * x_prev - x_prev2;
-  for (int i = 0; i < m.num_nodes(); ++i) x.segment<3>(3 * i) += h2 * m.gravity;
-  if (!m.pinned.empty())
-    for (int d = 0; d < x.size(); ++d)
-      if (m.pinned[d]) x[d] = x_prev[d];
+  Eigen::VectorXd candidates[3];
+  candidates[1] = 2 * x_prev - x_prev2;
+  candidates[0] = candidates[1];
+  for (int i = 0; i < m.num_nodes(); ++i) candidates[0].segment<3>(3 * i) += h2 * m.gravity;
+  candidates[2] = x_prev;
+  double best = std::numeric_limits<double>::infinity();
+  int pick = 2;
+  for (int c = 0; c < 3; ++c) {
+    if (!m.pinned.empty())
+      for (int d = 0; d < x_prev.size(); ++d)
+        if (m.pinned[d]) candidates[c][d] = x_prev[d];
+    const double e = p.evaluate(candidates[c], nullptr, nullptr);
+    if (e < best) {
+      best = e;
+      pick = c;
+    }
+  }
+  x = std::move(candidates[pick]);
   return minimize(p, x);
 }
 
@@ -135,37 +150,40 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     if (!dx.allFinite()) return finish(StepStatus::kNonFinite);
     const double slope = g.dot(dx);
 
-    // backtracking line search: accept only finite energy (no inverted tet) with sufficient decrease
-    double alpha = 1.0;
+    // the full Newton step first, with its gradient (reused when accepted)
+    x_trial = x + dx;
+    g_trial.setZero();
+    double e_trial = p.evaluate(x_trial, &g_trial, nullptr);
     bool accepted = false;
-    for (int k = 0; k <= options_.max_halvings; ++k, alpha *= 0.5) {
+    if (std::isfinite(e_trial) && g_trial.allFinite()) {
+      zero_pinned(m, g_trial);
+      const double r_trial = residual(g_trial);
+      if (e_trial <= energy + options_.armijo * slope) accepted = true;
+      // at the floating-point floor the energy no longer resolves the decrease
+      // (its change is roundoff); Newton's step is then judged by the residual
+      else if (std::abs(e_trial - energy) <= 1e-11 * std::abs(energy) && r_trial < rep.residual) accepted = true;
+      if (accepted) {
+        x.swap(x_trial);
+        g.swap(g_trial);
+        energy = e_trial;
+        rep.energy = energy;
+        rep.residual = r_trial;
+        continue;
+      }
+    }
+    // backtracking: accept only finite energy (no inverted tet) with sufficient decrease
+    double alpha = 0.5;
+    for (int k = 1; k <= options_.max_halvings; ++k, alpha *= 0.5) {
+      ++rep.line_search_halvings;
       x_trial = x + alpha * dx;
-      const double e_trial = p.evaluate(x_trial, nullptr, nullptr);
+      e_trial = p.evaluate(x_trial, nullptr, nullptr);
       if (std::isfinite(e_trial) && e_trial <= energy + options_.armijo * alpha * slope) {
         accepted = true;
         break;
       }
-      ++rep.line_search_halvings;
     }
-    if (!accepted) {
-      // at the limit of floating point, the energy stops resolving decrease; a full
-      // step that still lowers the residual is then taken
-      x_trial = x + dx;
-      g_trial.setZero();
-      const double e_trial = p.evaluate(x_trial, &g_trial, nullptr);
-      zero_pinned(m, g_trial);
-      if (std::isfinite(e_trial) && g_trial.allFinite() && residual(g_trial) < 0.5 * rep.residual &&
-          std::abs(e_trial - energy) <= 1e-10 * (std::abs(energy) + 1e-12)) {
-        x = x_trial;
-        g = g_trial;
-        energy = e_trial;
-        rep.energy = energy;
-        rep.residual = residual(g);
-        continue;
-      }
-      return finish(StepStatus::kLineSearchFailed);
-    }
-    x = x_trial;
+    if (!accepted) return finish(StepStatus::kLineSearchFailed);
+    x.swap(x_trial);
     g.setZero();
     energy = p.evaluate(x, &g, nullptr);
     if (!std::isfinite(energy) || !g.allFinite()) return finish(StepStatus::kNonFinite);

@@ -8,6 +8,7 @@
 #include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
+#include "sim/rollout.hpp"
 
 namespace sinew::testing {
 
@@ -56,6 +57,13 @@ inline std::shared_ptr<const Model> compile_or_die(const RobotSpec& spec, const 
     return nullptr;
   }
   return *m;
+}
+
+inline std::string describe(const Trajectory& tr) {
+  if (tr.reports.empty()) return "no steps";
+  const StepReport& r = tr.reports.back();
+  return "step " + std::to_string(tr.steps()) + ": " + to_string(r.status) + " after " + std::to_string(r.iterations) +
+         " iterations, residual " + std::to_string(r.residual);
 }
 
 }  // namespace sinew::testing

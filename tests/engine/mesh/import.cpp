@@ -34,7 +34,8 @@ TEST(ImportSurface, ObjQuadsWithTexcoordsAndNormalsAreTriangulatedAndWelded) {
   for (int q = 0; q < 6; ++q) {
     obj += "f";
     for (int k = 0; k < 4; ++k)
-      obj += " " + std::to_string(quads[q][k] + 1) + "/" + std::to_string(4 * q + k + 1) + "/" + std::to_string(q + 1);
+      obj += std::string(" ") + std::to_string(quads[q][k] + 1) + "/" + std::to_string(4 * q + k + 1) + "/" +
+             std::to_string(q + 1);
     obj += "\n";
   }
   TempDir dir;

@@ -52,7 +52,7 @@ TEST(Medit, ReadsForeignLayoutAndSkipsUnknownSections) {
                                      "Triangles\n2\n1 2 3 0\n2 3 4 0\n"
                                      "Tetrahedra 2\n"
                                      "1 2 3 4 1\n"
-                                     "2 3 4 5 2\n"
+                                     "2 3 5 4 2\n"
                                      "Corners\n2\n1\n2\n"
                                      "End\n");
   auto r = read_medit(path);
@@ -62,7 +62,7 @@ TEST(Medit, ReadsForeignLayoutAndSkipsUnknownSections) {
   EXPECT_EQ(r->nodes.row(4), Eigen::RowVector3d(1, 1, 1));
   EXPECT_EQ(r->tets.row(0), Eigen::RowVector4i(0, 1, 2, 3));
   // the second tet was negative and is stored with two nodes swapped
-  EXPECT_EQ(r->tets.row(1), Eigen::RowVector4i(1, 2, 4, 3));
+  EXPECT_EQ(r->tets.row(1), Eigen::RowVector4i(1, 2, 3, 4));
   EXPECT_GT(test::tet_volume(*r, 1), 0.0);
 }
 
