@@ -24,6 +24,7 @@ include(third_party/dependencies.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(app)
+add_subdirectory(app/make_robots)
 if(SINEW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
