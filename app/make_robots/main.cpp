@@ -213,7 +213,7 @@ void make_puppy(const fs::path& root, bool fine) {
   d.lx = L; d.ly = top; d.lz = W;
   d.cell_cm = fine ? 0.5 : 1.0;
   d.tet.max_radius_edge_ratio = fine ? 1.4 : 2.0;
-  d.tet.max_volume = fine ? 0.12e-6 : 4.0e-6;
+  d.tet.max_volume = fine ? 0.13e-6 : 4.0e-6;
   d.body_mass = 0.090;
   d.motor_mass = 0.140;
   const Built b = build(d);
