@@ -2,4 +2,10 @@ file(GLOB SINEW_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(SINEW_BENCH_SOURCES)
   add_executable(sinew_bench ${SINEW_BENCH_SOURCES})
   target_link_libraries(sinew_bench PRIVATE sinew_engine)
+  # the default --robots directory is the source tree's robots/
+  target_compile_definitions(sinew_bench PRIVATE SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(SINEW_BUILD_TESTS)
+    # a smoke run, not a timing test: it only has to build and succeed
+    add_test(NAME bench_smoke COMMAND sinew_bench --quick --only beams)
+  endif()
 endif()

@@ -18,5 +18,10 @@ file(GLOB SINEW_PHYSICS_SOURCES CONFIGURE_DEPENDS model/*.cpp energy/*.cpp sim/*
 add_library(sinew_physics STATIC ${SINEW_PHYSICS_SOURCES})
 target_link_libraries(sinew_physics PUBLIC sinew_common sinew_mesh sinew_spec sinew::cholmod Threads::Threads)
 
+# file formats shared by the command line and the editor (controls, trajectories, ParaView animations)
+file(GLOB SINEW_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+add_library(sinew_io STATIC ${SINEW_IO_SOURCES})
+target_link_libraries(sinew_io PUBLIC sinew_physics PRIVATE nlohmann_json::nlohmann_json)
+
 add_library(sinew_engine INTERFACE)
-target_link_libraries(sinew_engine INTERFACE sinew_physics sinew_mesh sinew_spec sinew_common)
+target_link_libraries(sinew_engine INTERFACE sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)

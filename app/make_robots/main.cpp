@@ -197,6 +197,33 @@ void make_tripod(const fs::path& root) {
   write_robot(root, d, b, s, "tripod");
 }
 
+// a hand-made trot for the headless demo (not optimized): diagonal legs in phase,
+// each leg's forward and backward tendons alternating, 72-step cycle, 168 steps
+void write_demo_controls(const fs::path& path, const RobotSpec& s) {
+  std::string csv = "step";
+  for (const auto& m : s.motors) csv += "," + m.name;
+  csv += "\n";
+  const int steps = 168, period = 72;
+  char buf[64];
+  for (int k = 0; k < steps; ++k) {
+    csv += std::to_string(k + 1);
+    const double ramp = std::min(1.0, (k + 1) / 24.0);
+    for (size_t mi = 0; mi < s.motors.size(); ++mi) {
+      const int leg = static_cast<int>(mi) / 2, face = static_cast<int>(mi) % 2;
+      const bool diagonal_a = (leg == 0 || leg == 3);  // front_left with hind_right
+      const double phase = (diagonal_a ? 0.0 : M_PI) + (face ? M_PI : 0.0);
+      const double u = ramp * 0.006 * (0.5 - 0.5 * std::cos(2 * M_PI * k / period + phase));
+      std::snprintf(buf, sizeof buf, ",%.6f", u);
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  if (auto st = write_file_atomic(path.string(), csv); !st) {
+    std::fprintf(stderr, "%s\n", st.error().message.c_str());
+    std::exit(1);
+  }
+}
+
 // Puppy: 13 cm long, 90 g body, 140 g motor assembly, four legs each bent forward
 // and backward by two motors; each motor drives a tendon pair (two cables on the
 // same face of the leg, near its left and right edges): 8 motors, 16 cables.
@@ -245,6 +272,7 @@ void make_puppy(const fs::path& root, bool fine) {
       s.motors[bb].mirror = a;
     }
   write_robot(root, d, b, s, d.name);
+  if (!fine) write_demo_controls(root / "robots" / "puppy_demo_controls.csv", s);
 }
 
 }  // namespace
