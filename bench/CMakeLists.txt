@@ -7,5 +7,6 @@ if(SINEW_BENCH_SOURCES)
   if(SINEW_BUILD_TESTS)
     # a smoke run, not a timing test: it only has to build and succeed
     add_test(NAME bench_smoke COMMAND sinew_bench --quick --only beams)
+    set_tests_properties(bench_smoke PROPERTIES TIMEOUT 300)
   endif()
 endif()

@@ -3,10 +3,11 @@
 //      Newton iterations, step time and a 168-step rollout under a cyclic gait
 //   B) the cantilever beams SOFA was timed on (PLATFORM.md, "Peer figure: SOFA")
 //   C) CHOLMOD factorization and solve times per case, and where a rollout's time goes
-// Usage: sinew_bench [--quick] [--only robots|beams] [--robots DIR] [--json FILE]
+// Usage: sinew_bench [--quick] [--only robots|beams] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -43,15 +44,17 @@ struct Options {
   bool robots = true, beams = true;
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
+  int blas_threads = 0;          // > 0: openblas_set_num_threads(n) before measuring
 };
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams] [--robots DIR] [--json FILE]\n"
+      "usage: %s [--quick] [--only robots|beams] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table or only the SOFA beams\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
-      "  --json FILE     also write the figures as JSON\n",
+      "  --json FILE     also write the figures as JSON\n"
+      "  --blas-threads N  set OpenBLAS's thread count (openblas_set_num_threads) before measuring\n",
       argv0, SINEW_SOURCE_DIR);
 }
 
@@ -84,6 +87,14 @@ std::optional<Options> parse_args(int argc, char** argv) {
       const char* v = value();
       if (!v) return std::nullopt;
       o.json_path = v;
+    } else if (a == "--blas-threads") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.blas_threads = std::atoi(v);
+      if (o.blas_threads < 1) {
+        std::fprintf(stderr, "--blas-threads needs a positive count, not '%s'\n", v);
+        return std::nullopt;
+      }
     } else if (a == "-h" || a == "--help") {
       usage(argv[0]);
       std::exit(0);
@@ -105,10 +116,16 @@ struct Machine {
   std::string omp_env;           // OMP_NUM_THREADS
   int openblas_threads = -1;     // openblas_get_num_threads() if the BLAS is OpenBLAS
   std::string openblas_config;   // openblas_get_config()
+  std::string load_average;      // /proc/loadavg at start: other work on the machine skews timings
 };
 
-Machine discover_machine() {
+Machine discover_machine(int set_blas_threads) {
   Machine m;
+  if (set_blas_threads > 0) {
+    using SetFn = void (*)(int);
+    if (void* f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<SetFn>(f)(set_blas_threads);
+    else std::fprintf(stderr, "--blas-threads: the BLAS in use is not OpenBLAS; ignored\n");
+  }
   m.hardware_threads = std::thread::hardware_concurrency();
   m.online_cpus = sysconf(_SC_NPROCESSORS_ONLN);
   const char* e = std::getenv("OPENBLAS_NUM_THREADS");
@@ -123,6 +140,20 @@ Machine discover_machine() {
   if (void* f = dlsym(RTLD_DEFAULT, "openblas_get_config")) {
     const char* s = reinterpret_cast<StrFn>(f)();
     if (s) m.openblas_config = s;
+  }
+  if (auto la = read_file("/proc/loadavg"); la.ok()) {
+    std::string s = *la;
+    int fields = 0;
+    size_t end = 0;
+    while (end < s.size() && fields < 3) {
+      end = s.find(' ', end);
+      if (end == std::string::npos) end = s.size();
+      else ++end;
+      ++fields;
+    }
+    m.load_average = s.substr(0, end);
+    while (!m.load_average.empty() && std::isspace(static_cast<unsigned char>(m.load_average.back())))
+      m.load_average.pop_back();
   }
   return m;
 }
@@ -332,8 +363,9 @@ void print_robots(const std::vector<RobotResult>& robots, double dt) {
     std::printf("  %-12s ratio %.2f <= 2.5: %s;  all %d steps converged: %s%s%s\n", f.name.c_str(), f.ratio(),
                 verdict(f.ratio() <= 2.5), f.rollout.steps, verdict(f.rollout.converged == f.rollout.steps),
                 f.rollout.first_failure.empty() ? "" : "  first failure ", f.rollout.first_failure.c_str());
-    std::printf("  %-12s (settled in %d steps; %d of the rollout's steps needed the PSD projection)\n", "",
-                r.settle_steps, f.rollout.projected_steps);
+    std::printf("  %-12s (settled in %d steps; rollout: at most %d Newton iterations a step, %d steps with none, "
+                "%d needed the PSD projection)\n",
+                "", r.settle_steps, f.rollout.max_iterations, f.rollout.zero_iteration_steps, f.rollout.projected_steps);
   }
   if (!any) std::printf("  (no robot measured)\n");
 }
@@ -365,8 +397,10 @@ void print_beams(const std::vector<BeamResult>& beams) {
   rule(w);
   for (const BeamResult& b : beams) {
     if (!b.note.empty()) continue;
-    std::printf("  %s: static solve %s in %d Newton iterations (%.3f s)%s%s\n", b.fig.name.c_str(),
-                b.static_status.c_str(), b.static_iterations, b.static_seconds,
+    std::printf("  %s: rollout: at most %d Newton iterations a step, %d of %d steps with none (at rest); "
+                "static solve %s in %d Newton iterations (%.3f s)%s%s\n",
+                b.fig.name.c_str(), b.fig.rollout.max_iterations, b.fig.rollout.zero_iteration_steps,
+                b.fig.rollout.steps, b.static_status.c_str(), b.static_iterations, b.static_seconds,
                 b.fig.rollout.first_failure.empty() ? "" : "; rollout's first failure ",
                 b.fig.rollout.first_failure.c_str());
   }
@@ -438,6 +472,8 @@ Json to_json(const CaseFigures& c) {
                 {"ms_per_step", r.ms_per_step},
                 {"halvings_per_step", r.halvings_mean},
                 {"projected_steps", r.projected_steps},
+                {"zero_iteration_steps", r.zero_iteration_steps},
+                {"max_iterations", r.max_iterations},
                 {"assembly_factor_seconds", r.assembly_factor_seconds},
                 {"first_failure", r.first_failure}}},
               {"ratio_rollout_over_factorizations", c.ratio()},
@@ -458,13 +494,15 @@ int main(int argc, char** argv) {
   const auto opt = parse_args(argc, argv);
   if (!opt) return 2;
 
-  const Machine mach = discover_machine();
+  const Machine mach = discover_machine(opt->blas_threads);
   std::printf("sinew_bench%s: %u hardware threads (%ld CPUs online); OPENBLAS_NUM_THREADS=%s, OMP_NUM_THREADS=%s",
               opt->quick ? " --quick" : "", mach.hardware_threads, mach.online_cpus, mach.openblas_env.c_str(),
               mach.omp_env.c_str());
   if (mach.openblas_threads >= 0)
     std::printf("; OpenBLAS uses %d thread(s) [%s]\n", mach.openblas_threads, mach.openblas_config.c_str());
   else std::printf("; BLAS is not OpenBLAS (openblas_get_num_threads not found)\n");
+  if (!mach.load_average.empty())
+    std::printf("load average at start: %s (timings assume an otherwise idle machine)\n", mach.load_average.c_str());
   std::fflush(stdout);
 
   bool failed = false;
@@ -511,7 +549,8 @@ int main(int argc, char** argv) {
                     {"OPENBLAS_NUM_THREADS", mach.openblas_env},
                     {"OMP_NUM_THREADS", mach.omp_env},
                     {"openblas_threads", mach.openblas_threads},
-                    {"openblas_config", mach.openblas_config}};
+                    {"openblas_config", mach.openblas_config},
+                    {"load_average", mach.load_average}};
     j["quick"] = opt->quick;
     j["steps"] = kSteps;
     j["robots"] = Json::array();

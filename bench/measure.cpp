@@ -104,6 +104,8 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
     step_seconds += r.seconds;
     f.assembly_factor_seconds += r.factorization_seconds;
     if (r.projected) ++f.projected_steps;
+    if (r.iterations == 0) ++f.zero_iteration_steps;
+    f.max_iterations = std::max(f.max_iterations, r.iterations);
   }
   if (f.steps > 0) {
     f.newton_mean = static_cast<double>(iterations) / f.steps;

@@ -51,6 +51,8 @@ struct RolloutFigures {
   double ms_per_step = 0;        // mean wall time of a step
   double halvings_mean = 0;      // line-search halvings per step
   int projected_steps = 0;       // steps that needed the PSD projection
+  int zero_iteration_steps = 0;  // steps whose initial guess already met the tolerance
+  int max_iterations = 0;        // most Newton iterations any step took
   double assembly_factor_seconds = 0;  // sum of StepReport::factorization_seconds (assembly + factorization)
   std::string first_failure;     // "step k: status" of the first non-converged step, empty if none
   Eigen::VectorXd final_state;

@@ -14,7 +14,7 @@ add_library(sinew_spec STATIC ${SINEW_SPEC_SOURCES})
 target_link_libraries(sinew_spec PUBLIC sinew_common nlohmann_json::nlohmann_json)
 
 # physics: model compilation, energies, Newton solver, time stepping
-file(GLOB SINEW_PHYSICS_SOURCES CONFIGURE_DEPENDS model/*.cpp energy/*.cpp sim/*.cpp diff/*.cpp)
+file(GLOB SINEW_PHYSICS_SOURCES CONFIGURE_DEPENDS model/*.cpp energy/*.cpp sim/*.cpp diff/*.cpp control/*.cpp opt/*.cpp)
 add_library(sinew_physics STATIC ${SINEW_PHYSICS_SOURCES})
 target_link_libraries(sinew_physics PUBLIC sinew_common sinew_mesh sinew_spec sinew::cholmod Threads::Threads)
 

@@ -100,7 +100,7 @@ std::string index_path(const std::string& base, size_t i) { return base + "[" + 
 Json parse_json_text(const std::string& text, const std::string& source, const char* what_to_try) {
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse errors, and numbers too large for a double
     std::string m = source;
     m += ": not valid JSON (";
     m += e.what();

@@ -1,0 +1,76 @@
+// sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "diff/finite_difference.hpp"
+#include "model/compile.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew::cli {
+namespace {
+
+constexpr const char* kName = "check-derivatives";
+
+struct CheckOptions {
+  std::string robot;
+  int columns = DerivativeCheckOptions{}.max_columns;
+  unsigned seed = DerivativeCheckOptions{}.seed;
+};
+
+int run_check(const CheckOptions& o) {
+  Result<RobotSpec> spec = load_robot(o.robot);
+  if (!spec) return report_error(kName, spec.error());
+  auto model = compile_model(*spec);
+  if (!model)
+    return report_error(kName, Error{model.error().code, o.robot + ": " + model.error().message +
+                                                             " (fix the robot file, then try again)"});
+  std::printf("robot '%s': %d nodes, %d tets, %d cables, %d motors; seed %u, up to %d columns per check\n",
+              (*model)->name.c_str(), (*model)->num_nodes(), static_cast<int>((*model)->mesh.tets.rows()),
+              static_cast<int>((*model)->cables.size()), (*model)->num_motors(), o.seed, o.columns);
+  std::fflush(stdout);
+
+  DerivativeCheckOptions opt;
+  opt.seed = o.seed;
+  opt.max_columns = o.columns;
+  const Stopwatch t;
+  const std::vector<DerivativeCheck> checks = check_all_derivatives(**model, opt);
+
+  size_t width = 4;
+  for (const DerivativeCheck& c : checks) width = std::max(width, c.term.size());
+  std::printf("%-*s  %12s  %10s  %s\n", static_cast<int>(width), "term", "rel. error", "tolerance", "result");
+  int failed = 0;
+  for (const DerivativeCheck& c : checks) {
+    std::printf("%-*s  %12.3e  %10.1e  %s\n", static_cast<int>(width), c.term.c_str(), c.error, c.tolerance,
+                c.passed() ? "PASS" : "FAIL");
+    if (!c.passed()) ++failed;
+  }
+  std::printf("%d of %d checks passed (%.2f s)\n", static_cast<int>(checks.size()) - failed,
+              static_cast<int>(checks.size()), t.seconds());
+  if (checks.empty()) return report_error(kName, "no derivative checks were run for this robot", kExitFailed);
+  if (failed > 0)
+    return report_error(kName,
+                        format("%d derivative check%s failed: an energy's analytic derivative disagrees with finite "
+                               "differences (a bug in the engine, or a badly conditioned robot; try another --seed)",
+                               failed, failed == 1 ? "" : "s"),
+                        kExitFailed);
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> attach_check_derivatives(CLI::App& app) {
+  auto o = std::make_shared<CheckOptions>();
+  app.add_option("ROBOT", o->robot, "robot file (JSON)")->required();
+  app.add_option("--columns", o->columns, "Hessian/Jacobian columns sampled per check (all if the robot is smaller)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", o->seed, "seed of the random test state and column sample")->capture_default_str();
+  return [o] { return run_check(*o); };
+}
+
+}  // namespace sinew::cli

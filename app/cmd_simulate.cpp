@@ -1,0 +1,197 @@
+// sinew --headless simulate ROBOT.json --out TRAJECTORY.json [--controls FILE] [--steps N] [--vtu DIR] [--no-settle]
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "io/trajectory_io.hpp"
+#include "model/compile.hpp"
+#include "sim/rollout.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew::cli {
+namespace {
+
+constexpr const char* kName = "simulate";
+
+struct SimulateOptions {
+  std::string robot;
+  std::string controls;
+  std::string out;
+  std::string vtu;
+  int steps = -1;
+  bool no_settle = false;
+};
+
+// progress on stderr: one updating line on a terminal, plain lines otherwise
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(isatty(STDERR_FILENO) == 1) {}
+  ~Progress() { finish(); }
+
+  void update(int step, const StepReport& r, double mean_ms) {
+    if (step % 10 != 0 && step != total_) return;
+    const std::string line = format("step %d/%d  %d Newton iterations  %.1f ms/step", step, total_, r.iterations,
+                                    mean_ms);
+    if (tty_) {
+      std::fprintf(stderr, "\r%s\033[K", line.c_str());
+      open_line_ = true;
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (open_line_) std::fputc('\n', stderr);
+    open_line_ = false;
+  }
+
+ private:
+  int total_;
+  bool tty_;
+  bool open_line_ = false;
+};
+
+std::string mm(const Eigen::Vector3d& v) { return format("(%.3f, %.3f, %.3f) mm", 1e3 * v.x(), 1e3 * v.y(), 1e3 * v.z()); }
+
+int run_simulate(const SimulateOptions& o) {
+  const Stopwatch total;
+
+  // check the outputs first so a long simulation is not lost to a typo
+  if (Status s = check_output_file(o.out, "--out"); !s) return report_error(kName, s.error());
+  if (!o.vtu.empty())
+    if (Status s = ensure_output_folder(o.vtu, "--vtu"); !s) return report_error(kName, s.error());
+
+  Result<RobotSpec> spec = load_robot(o.robot);
+  if (!spec) return report_error(kName, spec.error());
+  auto compiled = compile_model(*spec);
+  if (!compiled)
+    return report_error(kName, Error{compiled.error().code, o.robot + ": " + compiled.error().message +
+                                                                " (fix the robot file, then try again)"});
+  const std::shared_ptr<const Model> model = *compiled;
+  std::printf("robot '%s': %d nodes, %d tets, %d motors, time step %g s\n", model->name.c_str(), model->num_nodes(),
+              static_cast<int>(model->mesh.tets.rows()), model->num_motors(), model->time_step);
+
+  // controls: from the file, or zero
+  int steps = o.steps > 0 ? o.steps : model->default_steps;
+  Eigen::MatrixXd controls;
+  ControlMode mode = ControlMode::kContraction;
+  if (!o.controls.empty()) {
+    Result<ControlSequence> seq = load_controls(o.controls);
+    if (!seq) return report_error(kName, seq.error());
+    if (o.steps <= 0 && seq->length() > 0) steps = seq->length();
+    Result<Eigen::MatrixXd> u = match_controls(*seq, *model, steps, o.controls);
+    if (!u) return report_error(kName, u.error());
+    controls = std::move(*u);
+    mode = seq->mode;
+    std::printf("controls: %s (%d steps in the file%s)\n", o.controls.c_str(), seq->length(),
+                seq->length() < steps ? ", the last values are held" : "");
+  } else {
+    controls = Eigen::MatrixXd::Zero(steps, model->num_motors());
+    std::printf("controls: none (all motors at zero)\n");
+  }
+
+  Simulator sim(model);
+  Eigen::VectorXd x0 = model->rest_positions();
+  if (!o.no_settle) {
+    const Stopwatch t;
+    const SettleResult settled = settle(sim, x0);
+    if (!succeeded(settled.status))
+      return report_error(kName,
+                          format("settling under gravity failed at step %d: %s. The robot could not come to rest; "
+                                 "check the material and the mesh, or skip settling with --no-settle",
+                                 settled.steps, to_string(settled.status)),
+                          kExitFailed);
+    x0 = settled.x;
+    std::printf("settled in %d steps (%.2f s), fastest node %.2g m/s\n", settled.steps, t.seconds(), settled.max_speed);
+  }
+
+  // the rollout
+  std::printf("simulating %d steps (%.3f s of robot time)\n", steps, steps * model->time_step);
+  std::fflush(stdout);
+  Progress progress(steps);
+  double step_seconds = 0;
+  RolloutOptions ro;
+  ro.on_step = [&](int k, const StepReport& r) {
+    step_seconds += r.seconds;
+    progress.update(k, r, 1e3 * step_seconds / k);
+    return true;
+  };
+  const Stopwatch sim_time;
+  const Trajectory tr = rollout(sim, x0, x0, controls, ro, mode);
+  const double sim_seconds = sim_time.seconds();
+  progress.finish();
+
+  // write what was computed, complete or not
+  const TrajectoryRecord record = make_trajectory_record(*model, tr, o.robot, steps);
+  int exit_code = kExitOk;
+  if (Status s = save_trajectory(o.out, record); !s) exit_code = report_error(kName, s.error().message, kExitFailed);
+  if (!o.vtu.empty()) {
+    if (Status s = write_vtu_animation(o.vtu, model->mesh, tr.states, model->time_step); !s)
+      exit_code = report_error(kName, s.error().message, kExitFailed);
+    else
+      std::printf("wrote %d ParaView frames to %s (open %s/motion.pvd)\n", static_cast<int>(tr.states.size()),
+                  o.vtu.c_str(), o.vtu.c_str());
+  }
+
+  // summary
+  const int taken = tr.steps();
+  int max_iterations = 0;
+  double sum_iterations = 0;
+  for (const StepReport& r : tr.reports) {
+    max_iterations = std::max(max_iterations, r.iterations);
+    sum_iterations += r.iterations;
+  }
+  const Eigen::Vector3d c0 = record.com.front(), c1 = record.com.back();
+  std::printf("%s %d of %d steps in %.2f s\n", tr.ok() ? "simulated" : "stopped after", taken, steps, sim_seconds);
+  std::printf("centre of mass: %s -> %s, displacement %s, |d| = %.3f mm\n", mm(c0).c_str(), mm(c1).c_str(),
+              mm(c1 - c0).c_str(), 1e3 * (c1 - c0).norm());
+  if (taken > 0) {
+    std::printf("Newton iterations per step: mean %.2f, max %d\n", sum_iterations / taken, max_iterations);
+    std::printf("time per step: mean %.2f ms\n", 1e3 * step_seconds / taken);
+  }
+  if (exit_code == kExitOk)
+    std::printf("wrote %s (%d states%s)\n", o.out.c_str(), static_cast<int>(tr.states.size()),
+                tr.ok() ? "" : ", marked \"complete\": false");
+  std::printf("total: %.2f s\n", total.seconds());
+  std::fflush(stdout);
+
+  if (tr.failed_step > 0) {
+    const StepReport& r = tr.reports[static_cast<size_t>(tr.failed_step - 1)];
+    report_error(kName,
+                 format("step %d of %d did not converge: %s (residual %.3g after %d Newton iterations). The "
+                        "trajectory up to it was saved. Try smaller or smoother controls, a smaller "
+                        "simulation.time_step, or more simulation.max_newton_iterations in the robot file",
+                        tr.failed_step, steps, to_string(r.status), r.residual, r.iterations),
+                 kExitFailed);
+    return kExitFailed;
+  }
+  return exit_code;
+}
+
+}  // namespace
+
+std::function<int()> attach_simulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  app.add_option("ROBOT", o->robot, "robot file (JSON, e.g. robots/NAME.json)")->required();
+  app.add_option("--out", o->out, "trajectory file to write (JSON, \"format\": \"sinew-trajectory\")")->required();
+  app.add_option("--controls", o->controls,
+                 "motor controls, one value per step: JSON {\"dt\": s, \"motors\": [{\"name\": .., \"u\": [..]}]} "
+                 "(or an optimization result with such an object under \"controls\"), or CSV with the header "
+                 "step,<motor names>. Default: all motors at zero");
+  app.add_option("--steps", o->steps,
+                 "number of steps (default: the length of --controls, else the robot's simulation.steps); "
+                 "short controls hold their last value")
+      ->check(CLI::Range(1, 100000000));
+  app.add_option("--vtu", o->vtu, "folder for ParaView frames (frame_0000.vtu ... and motion.pvd); created if needed");
+  app.add_flag("--no-settle", o->no_settle,
+               "start from the rest shape instead of first letting the robot come to rest under gravity");
+  return [o] { return run_simulate(*o); };
+}
+
+}  // namespace sinew::cli

@@ -1,0 +1,116 @@
+// sinew: the command-line entry point. `sinew --headless <command> ...` runs one
+// of the commands in kCommands below; without --headless sinew would open the
+// graphical editor (not written yet). To add a command: write app/cmd_<name>.cpp
+// with an attach function (see cli_common.hpp) and add a row to kCommands.
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+
+#ifndef SINEW_VERSION
+#define SINEW_VERSION "unknown"
+#endif
+
+namespace sinew::cli {
+namespace {
+
+const Command kCommands[] = {
+    {"simulate", "simulate a robot under motor controls and write its trajectory", attach_simulate},
+    {"mesh", "import a surface mesh, tetrahedralize it and write a tet mesh or a robot file skeleton", attach_mesh},
+    {"check-derivatives", "check every energy derivative of a robot against finite differences",
+     attach_check_derivatives},
+};
+
+std::string command_list() {
+  std::string s;
+  for (const Command& c : kCommands) {
+    if (!s.empty()) s += ", ";
+    s += c.name;
+  }
+  return s;
+}
+
+std::string usage_examples() {
+  return "Headless commands:\n"
+         "  sinew --headless simulate ROBOT.json --out TRAJECTORY.json [--controls FILE] [--steps N] [--vtu DIR] "
+         "[--no-settle]\n"
+         "  sinew --headless mesh INPUT [--out OUT.vtu|OUT.mesh|OUT.json] [--scale S] [--up y|z|x] [--quality Q] "
+         "[--max-volume V] [--keep-surface]\n"
+         "  sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]\n"
+         "Run 'sinew --headless <command> --help' for the options of a command.";
+}
+
+// the graphical editor's entry point; replaced when the editor exists
+int run_editor(const std::vector<std::string>& files) {
+  std::string what = "sinew: the graphical editor is not available in this version";
+  if (!files.empty()) {
+    what += ", so '";
+    what += files.front();
+    what += "' cannot be opened in it";
+  }
+  std::fprintf(stderr, "%s.\nUse the headless commands instead.\n%s\n", what.c_str(), usage_examples().c_str());
+  return kExitBadInput;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Sinew: a design tool for cable-driven soft robots.", "sinew"};
+  app.set_version_flag("--version", std::string("sinew ") + SINEW_VERSION, "print the version and exit");
+  bool headless = false;
+  app.add_flag("--headless", headless, "run a command without the graphical editor");
+  std::vector<std::string> files;
+  app.add_option("ROBOT", files, "robot file to open in the graphical editor (not available yet)");
+  app.footer(usage_examples());
+  app.require_subcommand(0, 1);
+  // argument errors: what went wrong, and where to read about the options
+  app.failure_message([](const CLI::App* main_app, const CLI::Error& e) {
+    std::string help = "sinew --help";
+    for (const CLI::App* sub : main_app->get_subcommands()) help = "sinew --headless " + sub->get_name() + " --help";
+    std::string m = "sinew: error: ";
+    m += e.what();
+    m += "\nRun '" + help + "' for the usage and the options.\n";
+    return m;
+  });
+
+  std::vector<std::pair<CLI::App*, std::function<int()>>> commands;
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.summary);
+    commands.emplace_back(sub, c.attach(*sub));
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, the version, or the error with a hint
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  for (auto& [sub, run_command] : commands) {
+    if (!sub->parsed()) continue;
+    if (!headless)
+      return report_error(sub->get_name(),
+                          format("commands run without the editor: add --headless, e.g. 'sinew --headless %s ...'",
+                                 sub->get_name().c_str()),
+                          kExitBadInput);
+    return run_command();
+  }
+  if (headless) {
+    if (files.empty())
+      return report_error("--headless", std::string("no command given; the commands are: ") + command_list() + "\n" +
+                                            usage_examples(), kExitBadInput);
+    return report_error("--headless", "unknown command '" + files.front() + "'; the commands are: " +
+                                          command_list() + " (see 'sinew --help')", kExitBadInput);
+  }
+  if (files.size() > 1)
+    return report_error("", std::string("give at most one robot file to open, got ") + std::to_string(files.size()),
+                        kExitBadInput);
+  return run_editor(files);
+}
+
+}  // namespace
+}  // namespace sinew::cli
+
+int main(int argc, char** argv) { return sinew::cli::run(argc, argv); }

@@ -1,0 +1,140 @@
+#include "diff/sensitivity.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "energy/cable.hpp"
+#include "sim/simulator.hpp"
+
+namespace sinew {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// per-step data a worker prepares (factorization aside): couplings at x_k
+struct StepWork {
+  StepCouplings couplings;
+  Eigen::MatrixXd length_gradients;  // dL_c/dx at x_k, 3N by #cables
+  bool factor_ok = false;
+};
+
+}  // namespace
+
+Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const Model>& model_ptr,
+                                                     const Trajectory& tr, const ControlParameterization& param,
+                                                     const SensitivityOptions& options) {
+  const auto t0 = Clock::now();
+  const Model& m = *model_ptr;
+  const int K = tr.steps();
+  if (!tr.ok()) return Error::solver("sensitivities need a complete trajectory; step " +
+                                     std::to_string(tr.failed_step) + " did not converge");
+  if (K != param.steps()) return Error::invalid("trajectory has " + std::to_string(K) + " steps, the parameterization " +
+                                                std::to_string(param.steps()));
+  const int n = m.num_dofs(), P = param.num_parameters(), C = static_cast<int>(m.cables.size());
+
+  TrajectoryJacobians out;
+  out.com.resize(K);
+  out.gamma.resize(K);
+
+  // workers: each owns a Simulator (its own CHOLMOD factor); worker w factorizes
+  // steps w, w + T, ... and solves them once the previous two steps are done
+  const int T = std::max(1, std::min(options.threads, 8));
+  std::vector<std::unique_ptr<Simulator>> sims;
+  for (int w = 0; w < T; ++w) sims.push_back(std::make_unique<Simulator>(model_ptr));
+
+  std::vector<Eigen::MatrixXd> X(K + 1);  // X[k] = dx_k/dz; X[0] = 0
+  X[0] = Eigen::MatrixXd::Zero(n, P);
+  std::mutex mu;
+  std::condition_variable cv;
+  int done = 0;  // steps 1..done are solved
+  std::string failure;
+  std::vector<double> fact_seconds(T, 0.0);
+
+  const Eigen::VectorXd com_weights = m.node_mass / m.node_mass.sum();
+
+  auto worker = [&](int w) {
+    Simulator& sim = *sims[w];
+    for (int k = 1 + w; k <= K; k += T) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failure.empty()) return;
+      }
+      StepProblem p;
+      p.model = &m;
+      p.x_prev = &tr.states[k - 1];
+      p.x_prev2 = &tr.prev_of(k - 1);
+      p.motor_controls = tr.controls.row(k - 1).transpose();
+      p.mode = tr.mode;
+      const Eigen::VectorXd& xk = tr.states[k];
+      // the factorization and couplings do not depend on the recurrence: overlap them
+      const auto tf = Clock::now();
+      StepWork work;
+      work.factor_ok = sim.factorize_exact(p, xk);
+      fact_seconds[w] += std::chrono::duration<double>(Clock::now() - tf).count();
+      if (!work.factor_ok) {
+        std::lock_guard<std::mutex> lock(mu);
+        failure = "the exact Hessian of step " + std::to_string(k) +
+                  " is not positive definite, so its sensitivities are not defined (the state is not a stable "
+                  "equilibrium of the step); try a smaller time step or a tighter Newton tolerance";
+        cv.notify_all();
+        return;
+      }
+      work.couplings = step_couplings(p, xk);
+      cable_gradient_tension_derivative(m, xk, work.length_gradients);
+      const Eigen::MatrixXd& Sk = param.jacobian(k);
+
+      // wait for X_{k-1} (and so X_{k-2})
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait(lock, [&] { return done >= k - 1 || !failure.empty(); });
+        if (!failure.empty()) return;
+      }
+      // rhs = -(B_k S_k + C1_k X_{k-1} + C2_k X_{k-2})
+      Eigen::MatrixXd rhs = -work.couplings.d_grad_d_controls * Sk;
+      const Eigen::MatrixXd& X1 = X[k - 1];
+      const Eigen::MatrixXd* X2 = k >= 2 ? &X[k - 2] : nullptr;
+      for (int i = 0; i < m.num_nodes(); ++i) {
+        rhs.middleRows<3>(3 * i).noalias() -= work.couplings.d_grad_d_prev[i] * X1.middleRows<3>(3 * i);
+        if (X2) rhs.middleRows<3>(3 * i).noalias() -= work.couplings.d_grad_d_prev2[i] * X2->middleRows<3>(3 * i);
+      }
+      if (!m.pinned.empty())
+        for (int d = 0; d < n; ++d)
+          if (m.pinned[d]) rhs.row(d).setZero();
+      Eigen::MatrixXd Xk = sim.factor().solve(rhs);
+
+      // projections the objective needs: COM and cable deformations
+      Eigen::MatrixXd dcom = Eigen::MatrixXd::Zero(3, P);
+      for (int i = 0; i < m.num_nodes(); ++i) dcom += com_weights[i] * Xk.middleRows<3>(3 * i);
+      Eigen::MatrixXd dgamma = work.length_gradients.transpose() * Xk;  // dL/dz
+      if (tr.mode == ControlMode::kContraction)
+        for (int c = 0; c < C; ++c)
+          if (m.cables[c].motor >= 0) dgamma.row(c) += Sk.row(m.cables[c].motor);  // Gamma = L - alpha0 + u
+      if (options.on_state) options.on_state(k, Xk);  // in order: k follows k-1
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        out.com[k - 1] = std::move(dcom);
+        out.gamma[k - 1] = std::move(dgamma);
+        X[k] = std::move(Xk);
+        if (k >= 3) X[k - 2].resize(0, 0);  // no longer needed
+        done = k;
+      }
+      cv.notify_all();
+    }
+  };
+
+  if (T == 1) {
+    worker(0);
+  } else {
+    std::vector<std::thread> threads;
+    for (int w = 0; w < T; ++w) threads.emplace_back(worker, w);
+    for (auto& th : threads) th.join();
+  }
+  if (!failure.empty()) return Error::solver(failure);
+  for (double s : fact_seconds) out.factorization_seconds += s;
+  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace sinew

@@ -1,0 +1,332 @@
+// Runs the built `sinew` binary (SINEW_BINARY) on a small box robot generated
+// in a temporary folder, and checks exit codes, messages and output files.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../engine/test_robots.hpp"
+#include "common/atomic_file.hpp"
+#include "mesh/mesh_io.hpp"
+#include "mesh/primitives.hpp"
+#include "spec/robot_spec.hpp"
+
+#ifndef SINEW_BINARY
+#error "SINEW_BINARY must name the sinew executable"
+#endif
+
+namespace sinew {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  q += "'";
+  return q;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// the box robot of the physics tests, stored as files: box.json + box.mesh
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    static int counter = 0;
+    dir_ = fs::temp_directory_path() / ("sinew_cli_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+    fs::create_directories(dir_);
+    testing::BoxRobot robot = testing::make_box_robot();
+    robot.spec.body.tet_mesh_path = "box.mesh";
+    robot.spec.simulation.steps = 8;
+    spec_ = robot.spec;
+    ASSERT_TRUE(write_medit(file("box.mesh"), robot.mesh).ok());
+    ASSERT_TRUE(save_robot(file("box.json"), robot.spec).ok());
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(file(name), std::ios::binary) << content;
+    return file(name);
+  }
+
+  // runs `sinew args...` with stdout and stderr captured
+  Outcome sinew(const std::string& args) const {
+    const std::string out = file("stdout.txt"), err = file("stderr.txt");
+    const std::string cmd = quote(SINEW_BINARY) + " " + args + " >" + quote(out) + " 2>" + quote(err);
+    const int status = std::system(cmd.c_str());
+    Outcome r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path dir_;
+  RobotSpec spec_;
+};
+
+#define EXPECT_EXIT_CODE(run, code) EXPECT_EQ((run).exit_code, code) << "stdout:\n" << (run).out << "\nstderr:\n" << (run).err
+
+TEST_F(CliTest, VersionAndHelp) {
+  Outcome v = sinew("--version");
+  EXPECT_EXIT_CODE(v, 0);
+  EXPECT_TRUE(contains(v.out, "sinew ")) << v.out;
+  Outcome h = sinew("--help");
+  EXPECT_EXIT_CODE(h, 0);
+  EXPECT_TRUE(contains(h.out, "--headless")) << h.out;
+  EXPECT_TRUE(contains(h.out, "check-derivatives")) << h.out;
+  for (const char* cmd : {"simulate", "mesh", "check-derivatives"}) {
+    Outcome c = sinew(std::string("--headless ") + cmd + " --help");
+    EXPECT_EXIT_CODE(c, 0);
+    EXPECT_TRUE(contains(c.out, "--")) << c.out;
+  }
+}
+
+TEST_F(CliTest, WithoutHeadlessTheMissingEditorIsExplained) {
+  for (const std::string& args : {std::string(), quote(file("box.json"))}) {
+    Outcome r = sinew(args);
+    EXPECT_EXIT_CODE(r, 2);
+    EXPECT_TRUE(contains(r.err, "editor")) << r.err;
+    EXPECT_TRUE(contains(r.err, "sinew --headless simulate")) << r.err;
+  }
+  Outcome r = sinew("simulate " + quote(file("box.json")) + " --out " + quote(file("t.json")));
+  EXPECT_EXIT_CODE(r, 2);
+  EXPECT_TRUE(contains(r.err, "--headless")) << r.err;
+}
+
+TEST_F(CliTest, UnknownCommandsAndOptionsAreBadInput) {
+  Outcome r = sinew("--headless frobnicate " + quote(file("box.json")));
+  EXPECT_EXIT_CODE(r, 2);
+  EXPECT_TRUE(contains(r.err, "unknown command 'frobnicate'")) << r.err;
+  EXPECT_TRUE(contains(r.err, "simulate")) << r.err;
+  Outcome none = sinew("--headless");
+  EXPECT_EXIT_CODE(none, 2);
+  EXPECT_TRUE(contains(none.err, "no command")) << none.err;
+  Outcome opt = sinew("--headless simulate " + quote(file("box.json")) + " --out " + quote(file("t.json")) + " --fast");
+  EXPECT_EXIT_CODE(opt, 2);
+  EXPECT_TRUE(contains(opt.err, "--fast")) << opt.err;
+  Outcome missing_out = sinew("--headless simulate " + quote(file("box.json")));
+  EXPECT_EXIT_CODE(missing_out, 2);
+  EXPECT_TRUE(contains(missing_out.err, "--out")) << missing_out.err;
+  Outcome bad_steps = sinew("--headless simulate " + quote(file("box.json")) + " --out " + quote(file("t.json")) +
+                        " --steps -3");
+  EXPECT_EXIT_CODE(bad_steps, 2);
+}
+
+TEST_F(CliTest, SimulateWritesTheTrajectory) {
+  Outcome r = sinew("--headless simulate " + quote(file("box.json")) + " --steps 5 --out " + quote(file("traj.json")));
+  EXPECT_EXIT_CODE(r, 0);
+  EXPECT_TRUE(contains(r.out, "settled in")) << r.out;
+  EXPECT_TRUE(contains(r.out, "centre of mass")) << r.out;
+  EXPECT_TRUE(contains(r.out, "Newton iterations per step")) << r.out;
+  EXPECT_TRUE(contains(r.out, "ms")) << r.out;
+  EXPECT_TRUE(contains(r.err, "step 5/5")) << r.err;  // progress (stderr is not a terminal here)
+
+  const nlohmann::json j = nlohmann::json::parse(slurp(file("traj.json")));
+  const int nodes = 5 * 3 * 3;  // make_box_robot: 4 x 2 x 2 cells
+  EXPECT_EQ(j["format"], "sinew-trajectory");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["robot_name"], "box");
+  EXPECT_EQ(j["steps"], 5);
+  EXPECT_EQ(j["nodes"], nodes);
+  EXPECT_EQ(j["complete"], true);
+  EXPECT_DOUBLE_EQ(j["dt"].get<double>(), spec_.simulation.time_step);
+  ASSERT_EQ(j["states"].size(), 6u);
+  EXPECT_EQ(j["states"][5].size(), static_cast<size_t>(3 * nodes));
+  EXPECT_EQ(j["com"].size(), 6u);
+  ASSERT_EQ(j["reports"].size(), 5u);
+  EXPECT_EQ(j["reports"][4]["status"], "converged");
+}
+
+TEST_F(CliTest, SimulateDefaultsToTheRobotsStepsAndWritesParaViewFrames) {
+  Outcome r = sinew("--headless simulate " + quote(file("box.json")) + " --no-settle --out " + quote(file("traj.json")) +
+                " --vtu " + quote(file("frames")));
+  EXPECT_EXIT_CODE(r, 0);
+  EXPECT_FALSE(contains(r.out, "settled in")) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(file("traj.json")));
+  EXPECT_EQ(j["steps"], 8);  // simulation.steps of the robot file
+  for (int k = 0; k <= 8; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/frame_%04d.vtu", k);
+    EXPECT_TRUE(fs::exists(file(name))) << name;
+  }
+  const std::string pvd = slurp(file("frames/motion.pvd"));
+  EXPECT_TRUE(contains(pvd, "frame_0008.vtu")) << pvd;
+}
+
+TEST_F(CliTest, SimulateReadsJsonResultAndCsvControls) {
+  write("u.json", R"({"dt": 0.033, "motors": [{"name": "m0", "u": [0.0, 0.001, 0.002, 0.003]}]})");
+  write("result.json", R"({"objective": 2.0, "controls": {"dt": 0.033, "motors": [{"name": "m0", "u": [0.001]}]}})");
+  write("u.csv", "step,m0\n1,0.0\n2,0.002\n3,0.004\n");
+  Outcome json = sinew("--headless simulate " + quote(file("box.json")) + " --controls " + quote(file("u.json")) +
+                   " --out " + quote(file("a.json")));
+  EXPECT_EXIT_CODE(json, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(file("a.json")))["steps"], 4);  // the controls' length
+  Outcome result = sinew("--headless simulate " + quote(file("box.json")) + " --controls " + quote(file("result.json")) +
+                     " --steps 3 --out " + quote(file("b.json")));
+  EXPECT_EXIT_CODE(result, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(file("b.json")))["steps"], 3);  // --steps wins, the last value is held
+  Outcome csv = sinew("--headless simulate " + quote(file("box.json")) + " --controls " + quote(file("u.csv")) +
+                  " --out " + quote(file("c.json")));
+  EXPECT_EXIT_CODE(csv, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(file("c.json")))["steps"], 3);
+}
+
+TEST_F(CliTest, BadControlsAreBadInput) {
+  write("unknown.csv", "step,m0,tail\n0,0,0\n");
+  write("missing.json", R"({"dt": 0.033, "motors": []})");
+  write("dt.json", R"({"dt": 0.01, "motors": [{"name": "m0", "u": [0]}]})");
+  const std::pair<const char*, const char*> cases[] = {
+      {"unknown.csv", "motor 'tail' is not in the robot"},
+      {"missing.json", "no values for the robot's motor 'm0'"},
+      {"dt.json", "dt = 0.01"},
+      {"nope.json", "does not exist"},
+  };
+  for (const auto& [name, expected] : cases) {
+    Outcome r = sinew("--headless simulate " + quote(file("box.json")) + " --controls " + quote(file(name)) + " --out " +
+                  quote(file("t.json")));
+    EXPECT_EXIT_CODE(r, 2);
+    EXPECT_TRUE(contains(r.err, expected)) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(file("t.json"))) << name;
+  }
+}
+
+TEST_F(CliTest, MissingAndInvalidRobotFilesAreBadInput) {
+  Outcome missing = sinew("--headless simulate " + quote(file("nope.json")) + " --out " + quote(file("t.json")));
+  EXPECT_EXIT_CODE(missing, 2);
+  EXPECT_TRUE(contains(missing.err, "does not exist")) << missing.err;
+
+  write("garbage.json", "{ this is not json");
+  Outcome garbage = sinew("--headless simulate " + quote(file("garbage.json")) + " --out " + quote(file("t.json")));
+  EXPECT_EXIT_CODE(garbage, 2);
+  EXPECT_TRUE(contains(garbage.err, "garbage.json")) << garbage.err;
+
+  // valid JSON, invalid robot: a negative Young's modulus
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurp(file("box.json")));
+  j["material"]["youngs_modulus"] = -1.0;
+  write("invalid.json", j.dump(2));
+  Outcome invalid = sinew("--headless simulate " + quote(file("invalid.json")) + " --out " + quote(file("t.json")));
+  EXPECT_EXIT_CODE(invalid, 2);
+  EXPECT_TRUE(contains(invalid.err, "youngs_modulus")) << invalid.err;
+
+  // valid robot file whose mesh is missing
+  fs::remove(file("box.mesh"));
+  Outcome no_mesh = sinew("--headless check-derivatives " + quote(file("box.json")));
+  EXPECT_EXIT_CODE(no_mesh, 2);
+  EXPECT_TRUE(contains(no_mesh.err, "box.mesh")) << no_mesh.err;
+  EXPECT_FALSE(fs::exists(file("t.json")));
+}
+
+TEST_F(CliTest, UnwritableOutputIsReportedBeforeSimulating) {
+  Outcome r = sinew("--headless simulate " + quote(file("box.json")) + " --out " + quote(file("no/such/folder/t.json")));
+  EXPECT_EXIT_CODE(r, 2);
+  EXPECT_TRUE(contains(r.err, "does not exist")) << r.err;
+  EXPECT_FALSE(contains(r.out, "simulating")) << r.out;
+}
+
+TEST_F(CliTest, AStepThatDoesNotConvergeStopsAndKeepsTheTrajectory) {
+  // one Newton iteration and an unreachable tolerance: the first step cannot converge
+  RobotSpec s = spec_;
+  s.simulation.max_newton_iterations = 1;
+  s.simulation.newton_tolerance = 1e-14;
+  ASSERT_TRUE(save_robot(file("strict.json"), s).ok());
+  Outcome r = sinew("--headless simulate " + quote(file("strict.json")) + " --no-settle --steps 5 --out " +
+                quote(file("t.json")));
+  EXPECT_EXIT_CODE(r, 1);
+  EXPECT_TRUE(contains(r.err, "step 1 of 5 did not converge")) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(file("t.json")));
+  EXPECT_EQ(j["complete"], false);
+  EXPECT_EQ(j["steps"], 1);
+  EXPECT_EQ(j["states"].size(), 2u);
+  EXPECT_EQ(j["reports"][0]["status"], "iteration limit");
+}
+
+TEST_F(CliTest, CheckDerivativesPassesOnTheBox) {
+  Outcome r = sinew("--headless check-derivatives " + quote(file("box.json")) + " --columns 12 --seed 3");
+  EXPECT_EXIT_CODE(r, 0);
+  EXPECT_TRUE(contains(r.out, "PASS")) << r.out;
+  EXPECT_FALSE(contains(r.out, "FAIL")) << r.out;
+  EXPECT_TRUE(contains(r.out, "checks passed")) << r.out;
+}
+
+TEST_F(CliTest, MeshWritesTetMeshesAndARobotSkeleton) {
+  const RowMatrixX3i surface = boundary_triangles(make_box_tets({2, 1, 1}, 2, 1, 1));
+  const TetMesh box = make_box_tets({2, 1, 1}, 2, 1, 1);
+  std::string obj;
+  for (Eigen::Index i = 0; i < box.nodes.rows(); ++i)
+    obj += "v " + std::to_string(box.nodes(i, 0)) + " " + std::to_string(box.nodes(i, 1)) + " " +
+           std::to_string(box.nodes(i, 2)) + "\n";
+  for (Eigen::Index f = 0; f < surface.rows(); ++f)
+    obj += "f " + std::to_string(surface(f, 0) + 1) + " " + std::to_string(surface(f, 1) + 1) + " " +
+           std::to_string(surface(f, 2) + 1) + "\n";
+  write("block.obj", obj);
+
+  Outcome vtu = sinew("--headless mesh " + quote(file("block.obj")) + " --scale 0.02 --out " + quote(file("block.vtu")));
+  EXPECT_EXIT_CODE(vtu, 0);
+  EXPECT_TRUE(contains(vtu.out, "closed")) << vtu.out;
+  EXPECT_TRUE(contains(vtu.out, "tets")) << vtu.out;
+  EXPECT_TRUE(fs::exists(file("block.vtu")));
+
+  Outcome medit = sinew("--headless mesh " + quote(file("block.obj")) + " --scale 0.02 --out " + quote(file("b.mesh")));
+  EXPECT_EXIT_CODE(medit, 0);
+  EXPECT_TRUE(read_medit(file("b.mesh")).ok());
+
+  Outcome robot = sinew("--headless mesh " + quote(file("block.obj")) + " --scale 0.02 --up z --max-volume 1e-6 --out " +
+                    quote(file("block.json")));
+  EXPECT_EXIT_CODE(robot, 0);
+  auto spec = load_robot(file("block.json"));
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  EXPECT_EQ(spec->body.tet_mesh_path, "block.mesh");
+  EXPECT_TRUE(spec->cables.empty());
+  EXPECT_TRUE(fs::exists(file("block.mesh")));
+  Outcome sim = sinew("--headless simulate " + quote(file("block.json")) + " --steps 2 --out " + quote(file("t.json")));
+  EXPECT_EXIT_CODE(sim, 0);
+}
+
+TEST_F(CliTest, MeshInputErrors) {
+  Outcome missing = sinew("--headless mesh " + quote(file("nope.obj")));
+  EXPECT_EXIT_CODE(missing, 2);
+  EXPECT_TRUE(contains(missing.err, "does not exist")) << missing.err;
+  write("junk.obj", "this is not a mesh\n");
+  Outcome junk = sinew("--headless mesh " + quote(file("junk.obj")));
+  EXPECT_EXIT_CODE(junk, 2);
+  Outcome ext = sinew("--headless mesh " + quote(file("nope.obj")) + " --out " + quote(file("x.stl")));
+  EXPECT_EXIT_CODE(ext, 2);
+  EXPECT_TRUE(contains(ext.err, ".vtu")) << ext.err;
+  Outcome up = sinew("--headless mesh " + quote(file("nope.obj")) + " --up w");
+  EXPECT_EXIT_CODE(up, 2);
+  // an open surface (one triangle) cannot be meshed: the job fails
+  write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  Outcome open = sinew("--headless mesh " + quote(file("open.obj")));
+  EXPECT_EXIT_CODE(open, 1);
+}
+
+}  // namespace
+}  // namespace sinew
