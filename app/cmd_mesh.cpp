@@ -88,11 +88,7 @@ int run_mesh(const MeshOptions& o) {
   topt.keep_surface = o.keep_surface;
   const Stopwatch t;
   Result<TetMesh> tets = tetrahedralize(*surface, topt);
-  if (!tets) {
-    Error e = tets.error();
-    if (e.code == ErrorCode::kMeshing) e.message += " (repair the surface, e.g. close holes, or relax --quality)";
-    return report_error(kName, e);
-  }
+  if (!tets) return report_error(kName, tets.error());  // the engine's message says what to repair
   std::printf("tetrahedralized in %.2f s: %d nodes, %d tets\n", t.seconds(), static_cast<int>(tets->nodes.rows()),
               static_cast<int>(tets->tets.rows()));
   std::printf("%s\n", trimmed(analyze_tets(*tets).summary()).c_str());

@@ -36,7 +36,7 @@ class Progress {
 
   void update(int step, const StepReport& r, double mean_ms) {
     if (step % 10 != 0 && step != total_) return;
-    const std::string line = format("step %d/%d  %d Newton iterations  %.1f ms/step", step, total_, r.iterations,
+    const std::string line = format("step %d/%d  Newton iterations %d  %.1f ms/step", step, total_, r.iterations,
                                     mean_ms);
     if (tty_) {
       std::fprintf(stderr, "\r%s\033[K", line.c_str());

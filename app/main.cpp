@@ -3,6 +3,7 @@
 // graphical editor (not written yet). To add a command: write app/cmd_<name>.cpp
 // with an attach function (see cli_common.hpp) and add a row to kCommands.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,15 @@ std::string usage_examples() {
          "Run 'sinew --headless <command> --help' for the options of a command.";
 }
 
+// help text: commands are shown the way they are typed, "sinew --headless <command>"
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_usage(const CLI::App* app, std::string name) const override {
+    if (app->get_parent() != nullptr) name = "sinew --headless " + app->get_name();
+    return CLI::Formatter::make_usage(app, name);
+  }
+};
+
 // the graphical editor's entry point; replaced when the editor exists
 int run_editor(const std::vector<std::string>& files) {
   std::string what = "sinew: the graphical editor is not available in this version";
@@ -63,6 +73,7 @@ int run(int argc, char** argv) {
   app.add_flag("--headless", headless, "run a command without the graphical editor");
   std::vector<std::string> files;
   app.add_option("ROBOT", files, "robot file to open in the graphical editor (not available yet)");
+  app.formatter(std::make_shared<HelpFormatter>());
   app.footer(usage_examples());
   app.require_subcommand(0, 1);
   // argument errors: what went wrong, and where to read about the options
@@ -78,6 +89,7 @@ int run(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, std::function<int()>>> commands;
   for (const Command& c : kCommands) {
     CLI::App* sub = app.add_subcommand(c.name, c.summary);
+    sub->footer("");
     commands.emplace_back(sub, c.attach(*sub));
   }
 
