@@ -334,8 +334,8 @@ void print_robots(const std::vector<RobotResult>& robots, double dt) {
               kSteps, kGaitPeriod);
   const int w = 128;
   rule(w);
-  std::printf("%-12s %7s %7s %6s | %10s %7s | %9s %8s %9s %10s | %10s %7s\n", "robot", "nodes", "tets", "motors",
-              "factor ms", "reps", "Newton/st", "ms/step", "halv/st", "converged", "rollout s", "ratio");
+  std::printf("%-12s %7s %7s %6s | %10s %7s | %9s %9s %8s %9s %10s | %10s %7s\n", "robot", "nodes", "tets", "motors",
+              "factor ms", "reps", "Newton/st", "factor/st", "ms/step", "halv/st", "converged", "rollout s", "ratio");
   rule(w);
   for (const RobotResult& r : robots) {
     if (!r.note.empty()) {
@@ -343,8 +343,9 @@ void print_robots(const std::vector<RobotResult>& robots, double dt) {
       continue;
     }
     const CaseFigures& f = r.fig;
-    std::printf("%-12s %7d %7d %6d | %10.2f %7d | %9.2f %8.1f %9.2f %6d/%-3d | %10.3f %7.2f\n", f.name.c_str(), f.nodes,
-                f.tets, f.motors, f.kernels.factor_ms, f.kernels.factor_reps, f.rollout.newton_mean,
+    std::printf("%-12s %7d %7d %6d | %10.2f %7d | %9.2f %9.2f %8.1f %9.2f %6d/%-3d | %10.3f %7.2f\n", f.name.c_str(),
+                f.nodes, f.tets, f.motors, f.kernels.factor_ms, f.kernels.factor_reps, f.rollout.newton_mean,
+                f.rollout.factorizations_mean,
                 f.rollout.ms_per_step, f.rollout.halvings_mean, f.rollout.converged, f.rollout.steps,
                 f.rollout.seconds, f.ratio());
   }
@@ -469,6 +470,7 @@ Json to_json(const CaseFigures& c) {
                 {"converged", r.converged},
                 {"seconds", r.seconds},
                 {"newton_iterations_per_step", r.newton_mean},
+                {"factorizations_per_step", r.factorizations_mean},
                 {"ms_per_step", r.ms_per_step},
                 {"halvings_per_step", r.halvings_mean},
                 {"projected_steps", r.projected_steps},

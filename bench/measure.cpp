@@ -91,7 +91,7 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
   RolloutFigures f;
   f.seconds = seconds_since(t0);
   f.steps = tr.steps();
-  long iterations = 0, halvings = 0;
+  long iterations = 0, halvings = 0, factorizations = 0;
   double step_seconds = 0;
   for (int k = 0; k < f.steps; ++k) {
     const StepReport& r = tr.reports[k];
@@ -100,6 +100,7 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
       f.first_failure = "step " + std::to_string(k + 1) + ": " + to_string(r.status) + " (residual " +
                         std::to_string(r.residual) + ")";
     iterations += r.iterations;
+    factorizations += r.factorizations;
     halvings += r.line_search_halvings;
     step_seconds += r.seconds;
     f.assembly_factor_seconds += r.factorization_seconds;
@@ -109,6 +110,7 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
   }
   if (f.steps > 0) {
     f.newton_mean = static_cast<double>(iterations) / f.steps;
+    f.factorizations_mean = static_cast<double>(factorizations) / f.steps;
     f.halvings_mean = static_cast<double>(halvings) / f.steps;
     f.ms_per_step = 1e3 * step_seconds / f.steps;
   }
@@ -131,9 +133,10 @@ Eigen::MatrixXd cyclic_controls(const Model& model, int steps, int period) {
 TimeBreakdown estimate_breakdown(const KernelTimes& k, const RolloutFigures& r) {
   TimeBreakdown b;
   const double its = r.newton_mean * r.steps;
+  const double facts = r.factorizations_mean * r.steps;
   const double halvings = r.halvings_mean * r.steps;
-  b.assembly = 1e-3 * its * k.hessian_ms;
-  b.factorization = 1e-3 * its * k.factor_ms;
+  b.assembly = 1e-3 * facts * k.hessian_ms;
+  b.factorization = 1e-3 * facts * k.factor_ms;
   b.solves = 1e-3 * its * k.solve1_ms;
   // per step: 3 energies for the initial guess + 1 gradient; per iteration one trial
   // gradient; per halving one energy

@@ -48,6 +48,7 @@ struct RolloutFigures {
   int converged = 0;             // of which converged
   double seconds = 0;            // wall time of the whole rollout
   double newton_mean = 0;        // Newton iterations per step
+  double factorizations_mean = 0;  // numeric factorizations per step (iterations reusing one need none)
   double ms_per_step = 0;        // mean wall time of a step
   double halvings_mean = 0;      // line-search halvings per step
   int projected_steps = 0;       // steps that needed the PSD projection

@@ -99,7 +99,8 @@ bool Simulator::factorize_exact(const StepProblem& problem, const Eigen::VectorX
   hessian_.set_zero();
   Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
   problem.evaluate(x, &g, &hessian_, false);
-  return cholesky_->factorize(hessian_, model_->pinned);
+  factor_valid_ = cholesky_->factorize(hessian_, model_->pinned);
+  return factor_valid_;
 }
 
 StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
@@ -121,8 +122,39 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   rep.energy = energy;
   rep.residual = residual(g);
 
+  Eigen::VectorXd dx(x.size());
   for (int it = 0; it < options_.max_iterations; ++it) {
     if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
+
+    // a cheap step first: the factorization kept from the previous iteration or
+    // time step (the Hessian at a nearby state) as a preconditioner. It is taken
+    // only if it decreases the energy and at least halves the residual; otherwise
+    // the exact Hessian is factorized here.
+    if (options_.reuse_factorization && factor_valid_) {
+      dx = -cholesky_->solve(g);
+      zero_pinned(m, dx);
+      const double slope = g.dot(dx);
+      if (dx.allFinite() && slope < 0) {
+        x_trial = x + dx;
+        g_trial.setZero();
+        const double e_trial = p.evaluate(x_trial, &g_trial, nullptr);
+        if (std::isfinite(e_trial) && g_trial.allFinite()) {
+          zero_pinned(m, g_trial);
+          const double r_trial = residual(g_trial);
+          const bool decrease = e_trial <= energy + options_.armijo * slope ||
+                                std::abs(e_trial - energy) <= 1e-11 * std::abs(energy);
+          if (decrease && r_trial <= 0.5 * rep.residual) {
+            ++rep.iterations;
+            x.swap(x_trial);
+            g.swap(g_trial);
+            energy = e_trial;
+            rep.energy = energy;
+            rep.residual = r_trial;
+            continue;
+          }
+        }
+      }
+    }
 
     // Newton direction: exact Hessian first; if it is indefinite, project each
     // element's tangent to PSD; as a last resort add a growing diagonal shift
@@ -142,10 +174,12 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
         ok = cholesky_->factorize(shifted, m.pinned);
       }
     }
+    factor_valid_ = ok;
     rep.factorization_seconds += seconds_since(tf);
     ++rep.iterations;
+    ++rep.factorizations;
     if (!ok) return finish(StepStatus::kNotPositiveDefinite);
-    Eigen::VectorXd dx = -cholesky_->solve(g);
+    dx = -cholesky_->solve(g);
     zero_pinned(m, dx);
     if (!dx.allFinite()) return finish(StepStatus::kNonFinite);
     const double slope = g.dot(dx);

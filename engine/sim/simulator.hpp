@@ -28,7 +28,8 @@ inline bool succeeded(StepStatus s) { return s == StepStatus::kConverged; }
 
 struct StepReport {
   StepStatus status = StepStatus::kConverged;
-  int iterations = 0;        // Newton iterations (= numeric factorizations)
+  int iterations = 0;        // Newton iterations
+  int factorizations = 0;    // numeric factorizations (iterations that reused an earlier one need none)
   int line_search_halvings = 0;
   bool projected = false;    // the exact Hessian was indefinite somewhere and a PSD projection was used
   double residual = 0;       // max node residual force / robot weight at the returned x
@@ -42,6 +43,8 @@ struct NewtonOptions {
   double tolerance = 1e-6;      // max_i |grad_i| / (total mass * |g|), pinned DOFs excluded
   double armijo = 1e-4;
   int max_halvings = 40;
+  // try the last factorization (previous iteration or time step) before factorizing anew
+  bool reuse_factorization = true;
 };
 
 class Simulator {
@@ -81,6 +84,7 @@ class Simulator {
   BlockMatrix hessian_;
   std::unique_ptr<SparseCholesky> cholesky_;
   double weight_scale_ = 1;
+  bool factor_valid_ = false;  // cholesky_ holds a successful factorization (of some nearby Hessian)
 };
 
 }  // namespace sinew
