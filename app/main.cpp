@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "common/blas_threads.hpp"
 
 #ifndef SINEW_VERSION
 #define SINEW_VERSION "unknown"
@@ -24,6 +25,7 @@ const Command kCommands[] = {
     {"mesh", "import a surface mesh, tetrahedralize it and write a tet mesh or a robot file skeleton", attach_mesh},
     {"check-derivatives", "check every energy derivative of a robot against finite differences",
      attach_check_derivatives},
+    {"optimize", "optimize a gait (Gauss-Newton on trajectory sensitivities) and write the result", attach_optimize},
 };
 
 std::string command_list() {
@@ -42,6 +44,7 @@ std::string usage_examples() {
          "  sinew --headless mesh INPUT [--out OUT.vtu|OUT.mesh|OUT.json] [--scale S] [--up y|z|x] [--quality Q] "
          "[--max-volume V] [--keep-surface]\n"
          "  sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]\n"
+         "  sinew --headless optimize ROBOT.json --gait NAME --out RESULT.json [--iterations N] [--warm-start R.json]\n"
          "Run 'sinew --headless <command> --help' for the options of a command.";
 }
 
@@ -125,4 +128,7 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace sinew::cli
 
-int main(int argc, char** argv) { return sinew::cli::run(argc, argv); }
+int main(int argc, char** argv) {
+  sinew::set_blas_threads(1);  // Sinew parallelizes above the BLAS (see blas_threads.hpp)
+  return sinew::cli::run(argc, argv);
+}

@@ -1,9 +1,9 @@
 # The engine: one static library per module so each can be built and tested on
 # its own. Nothing here links GL, GLFW or ImGui.
 
-add_library(sinew_common STATIC common/atomic_file.cpp)
+add_library(sinew_common STATIC common/atomic_file.cpp common/blas_threads.cpp)
 target_include_directories(sinew_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sinew_common PUBLIC Eigen3::Eigen)
+target_link_libraries(sinew_common PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS})
 
 file(GLOB SINEW_MESH_SOURCES CONFIGURE_DEPENDS mesh/*.cpp)
 add_library(sinew_mesh STATIC ${SINEW_MESH_SOURCES})

@@ -153,6 +153,7 @@ void write_robot(const fs::path& root, const Design& d, const Built& b, RobotSpe
   spec.material = foam(d.body_mass, b.volume);
   spec.motor_mass.mass = d.motor_mass;
   spec.motor_mass.top_band = 0.5e-3;
+  spec.ground.friction = 2000;  // [1/m]: see README "Robots and material"
   const fs::path out = root / "robots" / (mesh_name + ".json");
   if (auto st = save_robot(out.string(), spec); !st) {
     std::fprintf(stderr, "%s\n", st.error().message.c_str());
@@ -194,6 +195,11 @@ void make_tripod(const fs::path& root) {
   s.cables.push_back(make_cable("centre_back", b.mesh, b.boundary, leg_cable_path(6, -1, legh, W / 2, false), 2000));
   s.motors.push_back(motor("front", {0}));
   s.motors.push_back(motor("back", {1}));
+  // the paper's Tripod walks at 6.1 body lengths per minute in simulation (14.2 mm/s)
+  s.gaits_json = R"({
+    "walk": {"description": "straight walk", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": false,
+             "target": {"type": "line", "speed": 0.017, "heading_deg": 0}, "iterations": 12}
+  })";
   write_robot(root, d, b, s, "tripod");
 }
 
@@ -271,6 +277,17 @@ void make_puppy(const fs::path& root, bool fine) {
       s.motors[a].mirror = bb;
       s.motors[bb].mirror = a;
     }
+  // the paper's Puppy walks at 8.6 body lengths per minute in simulation (18.6 mm/s)
+  s.gaits_json = R"({
+    "walk": {"description": "straight walk, bilateral symmetry", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4,
+             "symmetric": true, "target": {"type": "line", "speed": 0.022, "heading_deg": 0}, "iterations": 12},
+    "incline": {"description": "walking up a 12 degree incline", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4,
+                "symmetric": true, "incline_deg": 12, "target": {"type": "line", "speed": 0.015, "heading_deg": 0},
+                "iterations": 12, "warm_start": "walk"},
+    "turn": {"description": "turning right on a quarter circle, symmetry off", "prep_steps": 24, "cycle_steps": 72,
+             "keyframes": 4, "symmetric": false, "target": {"type": "arc", "radius": 0.12, "turn": "right", "speed": 0.02},
+             "iterations": 12, "warm_start": "walk"}
+  })";
   write_robot(root, d, b, s, d.name);
   if (!fine) write_demo_controls(root / "robots" / "puppy_demo_controls.csv", s);
 }

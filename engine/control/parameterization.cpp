@@ -79,6 +79,11 @@ Eigen::VectorXd ControlParameterization::spline_weights(int k, double shift) con
   return cycle_weights(static_cast<double>(k - timing_.prep_steps) + shift);
 }
 
+void ControlParameterization::set_uniform_bounds(double lower, double upper) {
+  lower_.setConstant(num_parameters(), lower);
+  upper_.setConstant(num_parameters(), upper);
+}
+
 Eigen::MatrixXd ControlParameterization::controls(const Eigen::VectorXd& z) const {
   assert(z.size() == num_parameters());
   Eigen::MatrixXd U(steps(), motors_);

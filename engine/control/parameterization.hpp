@@ -44,6 +44,8 @@ class ControlParameterization {
   // bounds on z from the motors' contraction bounds (or [0, tau_max] in tension mode)
   Eigen::VectorXd lower_bounds() const { return lower_; }
   Eigen::VectorXd upper_bounds() const { return upper_; }
+  // replaces the bounds of every parameter (tension control: [0, tau_max])
+  void set_uniform_bounds(double lower, double upper);
 
   // which motor and keyframe parameter p sets
   int parameter_motor(int p) const { return owner_[p]; }

@@ -123,14 +123,16 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   rep.residual = residual(g);
 
   Eigen::VectorXd dx(x.size());
-  for (int it = 0; it < options_.max_iterations; ++it) {
+  // max_iterations caps the (expensive) factorizations; cheap iterations that reuse
+  // one are capped at four times that
+  for (int it = 0; rep.factorizations < options_.max_iterations && it < 5 * options_.max_iterations; ++it) {
     if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
 
     // a cheap step first: the factorization kept from the previous iteration or
     // time step (the Hessian at a nearby state) as a preconditioner. It is taken
     // only if it decreases the energy and at least halves the residual; otherwise
     // the exact Hessian is factorized here.
-    if (options_.reuse_factorization && factor_valid_) {
+    if (options_.reuse_factorization && factor_valid_ && it - rep.factorizations < 4 * options_.max_iterations) {
       dx = -cholesky_->solve(g);
       zero_pinned(m, dx);
       const double slope = g.dot(dx);

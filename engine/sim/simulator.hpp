@@ -39,7 +39,7 @@ struct StepReport {
 };
 
 struct NewtonOptions {
-  int max_iterations = 30;
+  int max_iterations = 30;      // numeric factorizations per step (cheap reuse iterations: 4x more)
   double tolerance = 1e-6;      // max_i |grad_i| / (total mass * |g|), pinned DOFs excluded
   double armijo = 1e-4;
   int max_halvings = 40;

@@ -1,0 +1,152 @@
+// sinew --headless optimize ROBOT.json --gait NAME [--iterations N] [--warm-start RESULT.json] --out RESULT.json
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "common/atomic_file.hpp"
+#include "io/result_io.hpp"
+#include "model/compile.hpp"
+#include "opt/gait.hpp"
+#include "opt/optimizer.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew::cli {
+namespace {
+
+constexpr const char* kName = "optimize";
+
+struct OptimizeOptions {
+  std::string robot, gait, out, warm_start;
+  int iterations = -1;
+  int threads = 2;
+};
+
+int run_optimize(const OptimizeOptions& o) {
+  auto text = read_file(o.robot);
+  if (!text) return report_error(kName, text.error());
+  Result<RobotSpec> spec = load_robot(o.robot);
+  if (!spec) return report_error(kName, spec.error());
+  auto gaits = parse_gaits(spec->gaits_json);
+  if (!gaits) return report_error(kName, Error::invalid(o.robot + ": " + gaits.error().message));
+  if (!gaits->count(o.gait)) {
+    std::string names;
+    for (const auto& [n, g] : *gaits) names += (names.empty() ? "" : ", ") + n;
+    return report_error(kName, Error::invalid(o.robot + " has no gait named '" + o.gait + "' (it has: " +
+                                              (names.empty() ? "none" : names) + ")"));
+  }
+  GaitSettings gait = gaits->at(o.gait);
+  if (o.iterations >= 0) gait.iterations = o.iterations;
+  if (auto st = check_output_file(o.out, "--out"); !st) return report_error(kName, st.error());
+
+  // the gait's incline is gravity rotated: compile the robot with it
+  RobotSpec s = *spec;
+  s.ground.incline_deg = gait.incline_deg;
+  auto model = compile_model(s);
+  if (!model) return report_error(kName, Error{model.error().code, o.robot + ": " + model.error().message});
+  ControlParameterization param(**model, gait.timing, gait.symmetric);
+  if (gait.mode == ControlMode::kTension) param.set_uniform_bounds(0.0, gait.max_tension);
+
+  Eigen::VectorXd z0 = Eigen::VectorXd::Constant(param.num_parameters(), gait.initial_value);
+  if (!o.warm_start.empty()) {
+    auto prior = load_result(o.warm_start);
+    if (!prior) return report_error(kName, prior.error());
+    if (prior->keyframes.cols() != gait.timing.keyframes || prior->keyframes.rows() != (*model)->num_motors())
+      return report_error(kName, Error::invalid("--warm-start " + o.warm_start + ": its keyframes (" +
+                                                std::to_string(prior->keyframes.rows()) + " motors x " +
+                                                std::to_string(prior->keyframes.cols()) +
+                                                ") do not fit this gait's (" + std::to_string((*model)->num_motors()) +
+                                                " x " + std::to_string(gait.timing.keyframes) + ")"));
+    for (int m = 0; m < (*model)->num_motors(); ++m)
+      if (prior->motor_names[m] != (*model)->motors[m].name)
+        return report_error(kName, Error::invalid("--warm-start " + o.warm_start + ": motor " + std::to_string(m) +
+                                                  " is '" + prior->motor_names[m] + "' there, '" +
+                                                  (*model)->motors[m].name + "' here"));
+    z0 = param.parameters_from_keyframes(prior->keyframes);
+    std::printf("warm start from %s (%s, objective %.4g)\n", o.warm_start.c_str(), prior->gait_name.c_str(), prior->objective);
+  }
+
+  std::printf("robot '%s' (%d nodes), gait '%s': %d steps (%d prep + 2 x %d), %d keyframes, %s, %d parameters, "
+              "incline %.1f deg\n",
+              (*model)->name.c_str(), (*model)->num_nodes(), gait.name.c_str(), gait.timing.total_steps(),
+              gait.timing.prep_steps, gait.timing.cycle_steps, gait.timing.keyframes,
+              gait.symmetric ? "symmetric" : "asymmetric", param.num_parameters(), gait.incline_deg);
+  std::fflush(stdout);
+  auto problem = make_problem(*model, gait);
+  if (!problem) return report_error(kName, problem.error());
+
+  OptimizerOptions opt;
+  opt.max_iterations = gait.iterations;
+  opt.sensitivity_threads = o.threads;
+  opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
+    const double speed = speed_body_lengths_per_minute(**model, tr, gait.timing);
+    std::printf("iteration %2d: objective %.5e (COM %.4e, slack %.4e)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n",
+                r.iteration, r.objective, r.com, r.slack, speed, r.step_norm, r.line_search_trials,
+                r.line_search_trials == 1 ? "" : "s", r.seconds);
+    std::fflush(stdout);
+  };
+  auto res = optimize(*problem, param, z0, opt);
+  if (!res) return report_error(kName, res.error());
+
+  ResultRecord rec;
+  rec.robot_path = o.robot;
+  rec.robot_name = (*model)->name;
+  rec.robot_hash = fnv1a_hex(*text);
+  rec.gait_name = gait.name;
+  rec.gait_json = gait_to_json(gait);
+  rec.dt = (*model)->time_step;
+  rec.mode = gait.mode;
+  for (const auto& m : (*model)->motors) rec.motor_names.push_back(m.name);
+  rec.controls = res->controls;
+  rec.controls_post = res->controls_post;
+  rec.z = res->z;
+  rec.keyframes = param.keyframes(res->z);
+  rec.symmetric = gait.symmetric;
+  rec.iterations = res->iterations;
+  rec.stop_reason = res->stop_reason;
+  rec.rollout_seconds = res->mean_rollout_seconds;
+  rec.sensitivity_seconds = res->mean_sensitivity_seconds;
+  rec.iteration_seconds = res->mean_iteration_seconds;
+  rec.total_seconds = res->total_seconds;
+  for (const auto& x : res->trajectory.states) rec.com.push_back(center_of_mass(**model, x));
+  rec.target = problem->targets;
+  rec.body_length = (*model)->body_length;
+  rec.speed_body_lengths_per_min = speed_body_lengths_per_minute(**model, res->trajectory, gait.timing);
+  rec.heading_change_deg = heading_change_deg(**model, res->trajectory, gait.timing);
+  rec.objective = res->objective.total;
+  if (auto st = save_result(o.out, rec); !st) return report_error(kName, st.error());
+  std::string csv_path = std::filesystem::path(o.out).replace_extension(".csv").string();
+  if (auto st = write_file_atomic(csv_path, result_controls_csv(rec)); !st) return report_error(kName, st.error());
+
+  const int its = static_cast<int>(res->iterations.size()) - 1;
+  std::printf("\n%s after %d iteration%s (%s)\n", its > 0 ? "done" : "evaluated", its, its == 1 ? "" : "s",
+              res->stop_reason.c_str());
+  std::printf("  objective %.5e (COM %.4e, slack %.4e)\n", res->objective.total, res->objective.com, res->objective.slack);
+  std::printf("  speed over the cyclic phase: %.2f body lengths per minute (%.1f mm/s)\n", rec.speed_body_lengths_per_min,
+              rec.speed_body_lengths_per_min * rec.body_length / 60 * 1e3);
+  std::printf("  heading change: %.1f deg\n", rec.heading_change_deg);
+  std::printf("  seconds per iteration %.2f (rollout %.2f, sensitivity pass %.2f), total %.1f s\n",
+              res->mean_iteration_seconds, res->mean_rollout_seconds, res->mean_sensitivity_seconds, res->total_seconds);
+  std::printf("  wrote %s and %s\n", o.out.c_str(), csv_path.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> attach_optimize(CLI::App& app) {
+  auto o = std::make_shared<OptimizeOptions>();
+  app.add_option("robot", o->robot, "robot file (robots/*.json)")->required()->check(CLI::ExistingFile);
+  app.add_option("--gait", o->gait, "gait settings by name, from the robot file's \"gaits\"")->required();
+  app.add_option("--out", o->out, "result file (JSON; a CSV of the motor trajectories is written beside it)")->required();
+  app.add_option("--iterations", o->iterations, "Gauss-Newton iteration cap (default: the gait's; 0 only evaluates)")
+      ->check(CLI::Range(0, 10000));
+  app.add_option("--warm-start", o->warm_start, "start from the keyframes of an earlier result file")
+      ->check(CLI::ExistingFile);
+  app.add_option("--threads", o->threads, "sensitivity workers (default 2)")->check(CLI::Range(1, 8));
+  return [o] { return run_optimize(*o); };
+}
+
+}  // namespace sinew::cli

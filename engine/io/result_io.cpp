@@ -1,0 +1,176 @@
+#include "io/result_io.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_file.hpp"
+
+namespace sinew {
+namespace {
+
+using nlohmann::json;
+
+json vec3s(const std::vector<Eigen::Vector3d>& v) {
+  json a = json::array();
+  for (const auto& p : v) a.push_back({p.x(), p.y(), p.z()});
+  return a;
+}
+
+json column(const Eigen::MatrixXd& M, int c) {
+  json a = json::array();
+  for (int k = 0; k < M.rows(); ++k) a.push_back(M(k, c));
+  return a;
+}
+
+}  // namespace
+
+std::string fnv1a_hex(const std::string& bytes) {
+  unsigned long long h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", h);
+  return buf;
+}
+
+std::string result_to_json(const ResultRecord& r) {
+  json j;
+  j["format"] = "sinew-result";
+  j["version"] = kResultFileVersion;
+  j["robot"] = {{"path", r.robot_path}, {"name", r.robot_name}, {"hash_fnv1a64", r.robot_hash},
+                {"body_length", r.body_length}};
+  j["gait"] = {{"name", r.gait_name}, {"settings", json::parse(r.gait_json.empty() ? "{}" : r.gait_json)}};
+  json its = json::array();
+  for (const auto& it : r.iterations)
+    its.push_back({{"iteration", it.iteration}, {"objective", it.objective}, {"com", it.com}, {"slack", it.slack},
+                   {"step", it.step_norm}, {"gradient", it.gradient_norm}, {"line_search_trials", it.line_search_trials},
+                   {"accepted", it.accepted}, {"seconds", it.seconds}, {"sensitivity_seconds", it.sensitivity_seconds},
+                   {"rollout_seconds", it.rollout_seconds}});
+  j["iterations"] = its;
+  j["stop_reason"] = r.stop_reason;
+  j["objective"] = r.objective;
+  j["timing"] = {{"rollout", r.rollout_seconds}, {"sensitivity_pass", r.sensitivity_seconds},
+                 {"iteration", r.iteration_seconds}, {"total", r.total_seconds}};
+  j["com"] = vec3s(r.com);
+  j["target_com"] = vec3s(r.target);
+  j["speed_body_lengths_per_min"] = r.speed_body_lengths_per_min;
+  j["heading_change_deg"] = r.heading_change_deg;
+  j["parameters"] = {{"symmetric", r.symmetric}, {"z", std::vector<double>(r.z.data(), r.z.data() + r.z.size())}};
+  json kf = json::array();
+  for (int m = 0; m < r.keyframes.rows(); ++m) {
+    json row = json::array();
+    for (int c = 0; c < r.keyframes.cols(); ++c) row.push_back(r.keyframes(m, c));
+    kf.push_back(row);
+  }
+  j["parameters"]["keyframes"] = kf;
+  json motors = json::array();
+  for (size_t m = 0; m < r.motor_names.size(); ++m)
+    motors.push_back({{"name", r.motor_names[m]}, {"u", column(r.controls, static_cast<int>(m))},
+                      {"u_post", column(r.controls_post, static_cast<int>(m))}});
+  j["controls"] = {{"dt", r.dt}, {"mode", r.mode == ControlMode::kContraction ? "contraction" : "tension"},
+                   {"motors", motors}};
+  return j.dump(1) + "\n";
+}
+
+Result<ResultRecord> parse_result_json(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const std::exception& e) {
+    return Error::invalid(source + ": not valid JSON (" + e.what() + ")");
+  }
+  try {
+    if (j.value("format", "") != "sinew-result")
+      return Error::invalid(source + ": not a Sinew result file (\"format\" is not \"sinew-result\")");
+    if (j.value("version", 0) > kResultFileVersion)
+      return Error::invalid(source + ": written by a newer Sinew (version " + std::to_string(j.value("version", 0)) + ")");
+    ResultRecord r;
+    r.robot_path = j["robot"].value("path", "");
+    r.robot_name = j["robot"].value("name", "");
+    r.robot_hash = j["robot"].value("hash_fnv1a64", "");
+    r.body_length = j["robot"].value("body_length", 0.0);
+    r.gait_name = j["gait"].value("name", "");
+    r.gait_json = j["gait"]["settings"].dump();
+    r.stop_reason = j.value("stop_reason", "");
+    r.objective = j.value("objective", 0.0);
+    r.speed_body_lengths_per_min = j.value("speed_body_lengths_per_min", 0.0);
+    r.heading_change_deg = j.value("heading_change_deg", 0.0);
+    r.symmetric = j["parameters"].value("symmetric", false);
+    const auto z = j["parameters"]["z"].get<std::vector<double>>();
+    r.z = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
+    const json& kf = j["parameters"]["keyframes"];
+    if (kf.size() > 0) {
+      r.keyframes.resize(static_cast<Eigen::Index>(kf.size()), static_cast<Eigen::Index>(kf[0].size()));
+      for (size_t m = 0; m < kf.size(); ++m)
+        for (size_t c = 0; c < kf[m].size(); ++c) r.keyframes(m, c) = kf[m][c].get<double>();
+    }
+    const json& c = j["controls"];
+    r.dt = c.at("dt").get<double>();
+    r.mode = c.value("mode", "contraction") == "tension" ? ControlMode::kTension : ControlMode::kContraction;
+    const json& motors = c.at("motors");
+    const int M = static_cast<int>(motors.size());
+    const int K = M ? static_cast<int>(motors[0].at("u").size()) : 0;
+    r.controls.resize(K, M);
+    r.controls_post.resize(K, M);
+    for (int m = 0; m < M; ++m) {
+      r.motor_names.push_back(motors[m].at("name").get<std::string>());
+      const auto u = motors[m].at("u").get<std::vector<double>>();
+      const auto up = motors[m].value("u_post", u);
+      if (static_cast<int>(u.size()) != K || static_cast<int>(up.size()) != K)
+        return Error::invalid(source + ": controls.motors[" + std::to_string(m) + "]: every motor needs the same number of steps");
+      for (int k = 0; k < K; ++k) {
+        if (!std::isfinite(u[k]) || !std::isfinite(up[k]))
+          return Error::invalid(source + ": controls.motors[" + std::to_string(m) + "]: non-finite value at step " +
+                                std::to_string(k + 1));
+        r.controls(k, m) = u[k];
+        r.controls_post(k, m) = up[k];
+      }
+    }
+    for (const auto& it : j.value("iterations", json::array())) {
+      IterationReport ir;
+      ir.iteration = it.value("iteration", 0);
+      ir.objective = it.value("objective", 0.0);
+      ir.seconds = it.value("seconds", 0.0);
+      r.iterations.push_back(ir);
+    }
+    return r;
+  } catch (const std::exception& e) {
+    return Error::invalid(source + ": malformed result file (" + e.what() + ")");
+  }
+}
+
+Status save_result(const std::string& path, const ResultRecord& r) { return write_file_atomic(path, result_to_json(r)); }
+
+Result<ResultRecord> load_result(const std::string& path) {
+  auto text = read_file(path);
+  if (!text) return text.error();
+  return parse_result_json(*text, path);
+}
+
+std::string result_controls_csv(const ResultRecord& r) {
+  std::string s = "step,time";
+  for (const auto& n : r.motor_names) s += "," + n;
+  for (const auto& n : r.motor_names) s += "," + n + "_post";
+  s += "\n";
+  char buf[64];
+  for (int k = 0; k < r.controls.rows(); ++k) {
+    std::snprintf(buf, sizeof buf, "%d,%.4f", k + 1, (k + 1) * r.dt);
+    s += buf;
+    for (int m = 0; m < r.controls.cols(); ++m) {
+      std::snprintf(buf, sizeof buf, ",%.9g", r.controls(k, m));
+      s += buf;
+    }
+    for (int m = 0; m < r.controls_post.cols(); ++m) {
+      std::snprintf(buf, sizeof buf, ",%.9g", r.controls_post(k, m));
+      s += buf;
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace sinew

@@ -1,0 +1,274 @@
+#include "opt/optimizer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "energy/cable.hpp"
+#include "energy/penalty.hpp"
+
+namespace sinew {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+OneSidedQuadratic slack_penalty(const GaitSettings& g) {
+  // Q(eps - Gamma): fully engaged (stiffness 1/eps^2, scale-free) once the cable is eps slack
+  OneSidedQuadratic q;
+  q.stiffness = 1.0 / (g.slack_epsilon * g.slack_epsilon + 1e-30);
+  q.delta = g.slack_epsilon;
+  return q;
+}
+
+}  // namespace
+
+ObjectiveValue evaluate_objective(const Model& m, const Trajectory& tr, const std::vector<Eigen::Vector3d>& targets,
+                                  const GaitSettings& g) {
+  ObjectiveValue v;
+  if (!tr.ok()) {
+    v.total = v.com = std::numeric_limits<double>::infinity();
+    return v;
+  }
+  const double L2 = m.body_length * m.body_length;
+  const OneSidedQuadratic Q = slack_penalty(g);
+  for (int k = 1; k <= tr.steps(); ++k) {
+    v.com += g.com_weight * (center_of_mass(m, tr.states[k]) - targets[k - 1]).squaredNorm() / L2;
+    if (g.mode == ControlMode::kContraction && g.slack_weight > 0)
+      for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) {
+        const int motor = m.cables[c].motor;
+        const double u = motor >= 0 ? tr.controls(k - 1, motor) : 0.0;
+        v.slack += g.slack_weight * Q.value(g.slack_epsilon - cable_deformation(m, c, tr.states[k], u));
+      }
+  }
+  v.total = v.com + v.slack;
+  if (!std::isfinite(v.total)) v.total = std::numeric_limits<double>::infinity();
+  return v;
+}
+
+void objective_derivatives(const Model& m, const Trajectory& tr, const TrajectoryJacobians& jac,
+                           const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g, Eigen::VectorXd& grad,
+                           Eigen::MatrixXd& H) {
+  const int P = static_cast<int>(jac.com[0].cols());
+  grad.setZero(P);
+  H.setZero(P, P);
+  const double L2 = m.body_length * m.body_length;
+  const OneSidedQuadratic Q = slack_penalty(g);
+  for (int k = 1; k <= tr.steps(); ++k) {
+    // COM: r = COM - target, O = w |r|^2 / L^2: grad 2 w J^T r / L^2, GN 2 w J^T J / L^2
+    const Eigen::Vector3d r = center_of_mass(m, tr.states[k]) - targets[k - 1];
+    const Eigen::MatrixXd& J = jac.com[k - 1];
+    grad.noalias() += (2 * g.com_weight / L2) * J.transpose() * r;
+    H.noalias() += (2 * g.com_weight / L2) * J.transpose() * J;
+    // slack: O = w Q(eps - Gamma): grad -w Q' dGamma/dz, generalized GN w Q'' dG^T dG
+    if (g.mode == ControlMode::kContraction && g.slack_weight > 0)
+      for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) {
+        const int motor = m.cables[c].motor;
+        const double u = motor >= 0 ? tr.controls(k - 1, motor) : 0.0;
+        const double a = g.slack_epsilon - cable_deformation(m, c, tr.states[k], u);
+        const double q1 = Q.first(a), q2 = Q.second(a);
+        if (q1 == 0 && q2 == 0) continue;
+        const Eigen::RowVectorXd dG = jac.gamma[k - 1].row(c);
+        grad.noalias() -= g.slack_weight * q1 * dG.transpose();
+        H.noalias() += g.slack_weight * q2 * dG.transpose() * dG;
+      }
+  }
+}
+
+double yaw_angle(const Model& m, const Eigen::VectorXd& x) {
+  // best rotation about y mapping rest (x, z) to current (x, z), both about their mass centres
+  const Eigen::VectorXd X = m.rest_positions();
+  const Eigen::Vector3d c0 = center_of_mass(m, X), c1 = center_of_mass(m, x);
+  double s = 0, c = 0;
+  for (int i = 0; i < m.num_nodes(); ++i) {
+    const Eigen::Vector3d p = X.segment<3>(3 * i) - c0, q = x.segment<3>(3 * i) - c1;
+    // rotation by +angle about +y takes (x, z) to (x cos + z sin, -x sin + z cos)
+    c += m.node_mass[i] * (p.x() * q.x() + p.z() * q.z());
+    s += m.node_mass[i] * (p.z() * q.x() - p.x() * q.z());
+  }
+  return std::atan2(s, c);
+}
+
+double speed_body_lengths_per_minute(const Model& m, const Trajectory& tr, const GaitTiming& t) {
+  if (tr.steps() < t.total_steps()) return 0;
+  const Eigen::Vector3d a = center_of_mass(m, tr.states[t.prep_steps]), b = center_of_mass(m, tr.states[t.total_steps()]);
+  const double dist = std::hypot(b.x() - a.x(), b.z() - a.z());
+  const double seconds = 2.0 * t.cycle_steps * m.time_step;
+  return dist / m.body_length / seconds * 60.0;
+}
+
+double heading_change_deg(const Model& m, const Trajectory& tr, const GaitTiming& t) {
+  if (tr.steps() < t.total_steps()) return 0;
+  // heading is about +y; a left turn (towards +z) is a positive change
+  return -(yaw_angle(m, tr.states[t.total_steps()]) - yaw_angle(m, tr.states[0])) * 180.0 / M_PI;
+}
+
+Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait) {
+  OptimizationProblem p;
+  p.model = model;
+  p.gait = gait;
+  Simulator sim(model);
+  const SettleResult rest = settle(sim, model->rest_positions());
+  if (!succeeded(rest.status))
+    return Error::solver(std::string("the robot does not come to rest under gravity (") + to_string(rest.status) +
+                         " after " + std::to_string(rest.steps) + " steps); check its material and ground settings");
+  p.rest_state = rest.x;
+  p.targets = target_com(gait.target, center_of_mass(*model, rest.x), gait.timing, model->time_step);
+  return p;
+}
+
+Result<OptimizationResult> optimize(const OptimizationProblem& prob, const ControlParameterization& param,
+                                    const Eigen::VectorXd& z0, const OptimizerOptions& opt) {
+  const auto t_start = Clock::now();
+  const Model& m = *prob.model;
+  const GaitSettings& g = prob.gait;
+  const int P = param.num_parameters();
+  if (z0.size() != P) return Error::invalid("initial parameters: expected " + std::to_string(P) + " values");
+  if (!z0.allFinite()) return Error::invalid("initial parameters are not finite");
+  const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
+
+  Simulator sim(prob.model);
+  double rollout_time = 0;
+  int rollouts = 0;
+  auto simulate = [&](const Eigen::VectorXd& z) {
+    const auto t0 = Clock::now();
+    Trajectory tr = rollout(sim, prob.rest_state, prob.rest_state, param.controls(z), {}, g.mode);
+    rollout_time += since(t0);
+    ++rollouts;
+    return tr;
+  };
+  auto cancelled = [&] { return opt.cancel && opt.cancel->load(); };
+
+  OptimizationResult res;
+  res.z = z0.cwiseMax(lo).cwiseMin(hi);
+  res.trajectory = simulate(res.z);
+  if (!res.trajectory.ok())
+    return Error::solver("the initial controls do not simulate (" + std::string(to_string(res.trajectory.reports.back().status)) +
+                         " at step " + std::to_string(res.trajectory.steps()) + "); start from smaller contractions");
+  res.objective = evaluate_objective(m, res.trajectory, prob.targets, g);
+  {
+    IterationReport r0;
+    r0.objective = res.objective.total;
+    r0.com = res.objective.com;
+    r0.slack = res.objective.slack;
+    r0.rollout_seconds = rollout_time;
+    r0.seconds = since(t_start);
+    r0.accepted = true;
+    res.iterations.push_back(r0);
+    if (opt.on_iteration) opt.on_iteration(r0, res.z, res.trajectory);
+  }
+
+  double lambda = -1;  // Levenberg-Marquardt damping, set from the first Hessian
+  double sens_time = 0, iter_time = 0;
+  int iters_done = 0;
+  res.stop_reason = "iteration limit";
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    if (cancelled()) {
+      res.stop_reason = "cancelled";
+      break;
+    }
+    const auto t_it = Clock::now();
+    IterationReport rep;
+    rep.iteration = it;
+    // sensitivities and the Gauss-Newton model at the current best
+    SensitivityOptions so;
+    so.threads = opt.sensitivity_threads;
+    const auto ts = Clock::now();
+    auto jac = trajectory_sensitivities(prob.model, res.trajectory, param, so);
+    rep.sensitivity_seconds = since(ts);
+    if (!jac) {
+      res.stop_reason = "sensitivities failed: " + jac.error().message;
+      break;
+    }
+    Eigen::VectorXd grad;
+    Eigen::MatrixXd H;
+    objective_derivatives(m, res.trajectory, *jac, prob.targets, g, grad, H);
+    // bound-active parameters (at a bound with the gradient pushing outward) stay fixed
+    std::vector<int> free;
+    Eigen::VectorXd pg = grad;
+    for (int p = 0; p < P; ++p) {
+      const bool at_lo = res.z[p] <= lo[p] + 1e-12 && grad[p] > 0;
+      const bool at_hi = res.z[p] >= hi[p] - 1e-12 && grad[p] < 0;
+      if (at_lo || at_hi) pg[p] = 0;
+      else free.push_back(p);
+    }
+    rep.gradient_norm = pg.norm();
+    if (free.empty() || rep.gradient_norm == 0) {
+      res.stop_reason = "stationary (projected gradient is zero)";
+      break;
+    }
+    const int F = static_cast<int>(free.size());
+    Eigen::MatrixXd Hf(F, F);
+    Eigen::VectorXd gf(F);
+    for (int a = 0; a < F; ++a) {
+      gf[a] = grad[free[a]];
+      for (int b = 0; b < F; ++b) Hf(a, b) = H(free[a], free[b]);
+    }
+    if (lambda < 0) lambda = 1e-4 * std::max(Hf.diagonal().mean(), 1e-12);
+
+    // damped GN steps with a projected backtracking line search; on failure raise the damping
+    bool accepted = false;
+    for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial) {
+      Eigen::MatrixXd A = Hf;
+      A.diagonal().array() += lambda;
+      const Eigen::VectorXd df = -A.ldlt().solve(gf);
+      Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
+      for (int a = 0; a < F; ++a) step[free[a]] = df[a];
+      if (!step.allFinite()) {
+        lambda *= 10;
+        continue;
+      }
+      const Eigen::VectorXd z_try = (res.z + step).cwiseMax(lo).cwiseMin(hi);
+      ++rep.line_search_trials;
+      Trajectory tr = simulate(z_try);
+      const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
+      if (v.total < res.objective.total) {
+        rep.step_norm = (z_try - res.z).norm();
+        res.z = z_try;
+        res.trajectory = std::move(tr);
+        res.objective = v;
+        accepted = true;
+        lambda = std::max(lambda / 3, 1e-12);
+      } else {
+        lambda *= 8;  // shorter, more gradient-like step
+      }
+    }
+    rep.accepted = accepted;
+    rep.objective = res.objective.total;
+    rep.com = res.objective.com;
+    rep.slack = res.objective.slack;
+    rep.seconds = since(t_it);
+    rep.rollout_seconds = rollouts ? rollout_time / rollouts : 0;
+    sens_time += rep.sensitivity_seconds;
+    iter_time += rep.seconds;
+    ++iters_done;
+    const double previous = res.iterations.back().objective;
+    res.iterations.push_back(rep);
+    if (opt.on_iteration) opt.on_iteration(rep, res.z, res.trajectory);
+    if (cancelled()) {
+      res.stop_reason = "cancelled";
+      break;
+    }
+    if (!accepted) {
+      res.stop_reason = "no decrease found along the Gauss-Newton direction (converged or stuck)";
+      break;
+    }
+    if (previous - res.objective.total < opt.relative_tolerance * previous) {
+      res.stop_reason = "converged (relative decrease below tolerance)";
+      break;
+    }
+  }
+  res.controls = param.controls(res.z);
+  res.controls_post = g.mode == ControlMode::kContraction
+                          ? zero_slack_controls(m, res.controls, res.trajectory.states)
+                          : res.controls;
+  res.total_seconds = since(t_start);
+  res.mean_rollout_seconds = rollouts ? rollout_time / rollouts : 0;
+  res.mean_sensitivity_seconds = iters_done ? sens_time / iters_done : 0;
+  res.mean_iteration_seconds = iters_done ? iter_time / iters_done : 0;
+  return res;
+}
+
+}  // namespace sinew

@@ -1,0 +1,91 @@
+#pragma once
+// Gauss-Newton direct shooting (paper III): minimize over keyframes z
+//   O(z) = w_com sum_k |COM_k(x_k(z)) - target_k|^2 / L^2
+//        + w_slack sum_k sum_c Q(eps - Gamma_kc(x_k(z), u_k(z)))          (Eqs. 5, 13)
+// (L the body length, so w_com is scale-free) with the Jacobians from forward
+// sensitivities. Each iteration: sensitivities at the current rollout, a
+// Levenberg-Marquardt-damped Gauss-Newton step on the free (not bound-active)
+// parameters, and a projected line search that only accepts a decrease.
+// Runs on any thread: progress through a callback, cancellation through a flag.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/result.hpp"
+#include "control/parameterization.hpp"
+#include "diff/sensitivity.hpp"
+#include "model/model.hpp"
+#include "opt/gait.hpp"
+#include "sim/rollout.hpp"
+
+namespace sinew {
+
+struct ObjectiveValue {
+  double total = 0, com = 0, slack = 0;
+};
+
+// the objective of a complete trajectory (+inf if the rollout failed)
+ObjectiveValue evaluate_objective(const Model& model, const Trajectory& trajectory,
+                                  const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait);
+
+// its gradient dO/dz and Gauss-Newton Hessian from the trajectory Jacobians
+void objective_derivatives(const Model& model, const Trajectory& trajectory, const TrajectoryJacobians& jac,
+                           const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait,
+                           Eigen::VectorXd& gradient, Eigen::MatrixXd& gauss_newton_hessian);
+
+struct IterationReport {
+  int iteration = 0;              // 0 is the initial guess
+  double objective = 0, com = 0, slack = 0;
+  double step_norm = 0;           // |z_new - z_old|
+  double gradient_norm = 0;       // projected gradient
+  int line_search_trials = 0;
+  double seconds = 0;             // wall time of this iteration (sensitivities + line search)
+  double rollout_seconds = 0;     // mean rollout time of its trials
+  double sensitivity_seconds = 0;
+  bool accepted = false;
+};
+
+struct OptimizationProblem {
+  std::shared_ptr<const Model> model;  // the robot with this gait's incline
+  GaitSettings gait;
+  Eigen::VectorXd rest_state;          // settled initial state x_0 = x_{-1}
+  std::vector<Eigen::Vector3d> targets;
+};
+
+// builds the problem: settles the robot and computes the targets
+Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait);
+
+struct OptimizerOptions {
+  int max_iterations = 10;
+  int max_line_search = 6;
+  double relative_tolerance = 1e-4;    // stop when an iteration improves O by less than this fraction
+  int sensitivity_threads = 2;
+  std::function<void(const IterationReport&, const Eigen::VectorXd& z, const Trajectory& best)> on_iteration;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct OptimizationResult {
+  Eigen::VectorXd z;                      // best parameters found
+  Eigen::MatrixXd controls, controls_post;  // K by #motors: u(z) and zero-slack u_post
+  Trajectory trajectory;                  // the rollout of the best z
+  ObjectiveValue objective;
+  std::vector<IterationReport> iterations;
+  std::string stop_reason;
+  double total_seconds = 0;
+  double mean_rollout_seconds = 0, mean_sensitivity_seconds = 0, mean_iteration_seconds = 0;
+};
+
+Result<OptimizationResult> optimize(const OptimizationProblem& problem, const ControlParameterization& param,
+                                    const Eigen::VectorXd& z0, const OptimizerOptions& options = {});
+
+// reporting
+double speed_body_lengths_per_minute(const Model& model, const Trajectory& tr, const GaitTiming& timing);
+double heading_change_deg(const Model& model, const Trajectory& tr, const GaitTiming& timing);
+// yaw of a state relative to the rest shape (mass-weighted 2D rotation fit in the ground plane) [rad]
+double yaw_angle(const Model& model, const Eigen::VectorXd& x);
+
+}  // namespace sinew

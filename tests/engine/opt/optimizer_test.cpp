@@ -1,0 +1,117 @@
+// The objective's gradient (through the trajectory sensitivities) against finite
+// differences, and the optimizer's contract: never a worse accepted step, bounds
+// respected, cancellation honoured, progress reported.
+#include "opt/optimizer.hpp"
+
+#include <random>
+
+#include <Eigen/Dense>
+
+#include <gtest/gtest.h>
+
+#include "../test_robots.hpp"
+#include "diff/finite_difference.hpp"
+
+namespace sinew {
+namespace {
+
+std::shared_ptr<const Model> load(const std::string& name) {
+  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/" + name + ".json");
+  EXPECT_TRUE(spec.ok());
+  auto model = compile_model(*spec);
+  EXPECT_TRUE(model.ok());
+  return *model;
+}
+
+GaitSettings short_gait() {
+  GaitSettings g;
+  g.timing = {6, 12, 4};
+  g.symmetric = false;
+  g.target.speed = 0.02;
+  g.slack_weight = 0.1;
+  return g;
+}
+
+TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
+  auto model = load("tripod");
+  const GaitSettings g = short_gait();
+  auto problem = make_problem(model, g);
+  ASSERT_TRUE(problem.ok());
+  const ControlParameterization param(*model, g.timing, g.symmetric);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pick(0.0, 0.01);
+  Eigen::VectorXd z(param.num_parameters());
+  for (int p = 0; p < z.size(); ++p) z[p] = pick(rng);
+  Simulator sim(model);
+  sim.options().tolerance = 1e-11;
+  auto simulate = [&](const Eigen::VectorXd& q) {
+    return rollout(sim, problem->rest_state, problem->rest_state, param.controls(q));
+  };
+  const Trajectory tr = simulate(z);
+  ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+  auto jac = trajectory_sensitivities(model, tr, param);
+  ASSERT_TRUE(jac.ok()) << jac.error().message;
+  Eigen::VectorXd grad;
+  Eigen::MatrixXd H;
+  objective_derivatives(*model, tr, *jac, problem->targets, g, grad, H);
+  auto value = [&](const Eigen::VectorXd& q) {
+    return Eigen::VectorXd::Constant(1, evaluate_objective(*model, simulate(q), problem->targets, g).total);
+  };
+  const Eigen::VectorXd fd = fd_jacobian(value, z, 1e-7).transpose();
+  EXPECT_LT(relative_error(grad, fd), 1e-5) << "analytic " << grad.transpose() << "\nfd " << fd.transpose();
+  // the Gauss-Newton matrix is symmetric positive semi-definite
+  EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(), -1e-9 * H.norm());
+}
+
+TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
+  auto model = load("tripod");
+  GaitSettings g = short_gait();
+  auto problem = make_problem(model, g);
+  ASSERT_TRUE(problem.ok());
+  const ControlParameterization param(*model, g.timing, g.symmetric);
+  OptimizerOptions opt;
+  opt.max_iterations = 3;
+  int reports = 0;
+  opt.on_iteration = [&](const IterationReport&, const Eigen::VectorXd&, const Trajectory&) { ++reports; };
+  auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
+  ASSERT_TRUE(res.ok()) << res.error().message;
+  EXPECT_EQ(reports, static_cast<int>(res->iterations.size()));
+  for (size_t i = 1; i < res->iterations.size(); ++i)
+    EXPECT_LE(res->iterations[i].objective, res->iterations[i - 1].objective);
+  EXPECT_LT(res->objective.total, res->iterations[0].objective);
+  EXPECT_TRUE((res->z.array() >= param.lower_bounds().array()).all());
+  EXPECT_TRUE((res->z.array() <= param.upper_bounds().array()).all());
+  EXPECT_TRUE(res->controls.allFinite() && res->controls_post.allFinite());
+  // zero-slack controls only ever take in slack
+  EXPECT_TRUE((res->controls_post.array() >= res->controls.array() - 1e-15).all());
+}
+
+TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
+  auto model = load("tripod");
+  const GaitSettings g = short_gait();
+  auto problem = make_problem(model, g);
+  ASSERT_TRUE(problem.ok());
+  const ControlParameterization param(*model, g.timing, g.symmetric);
+  std::atomic<bool> cancel{true};
+  OptimizerOptions opt;
+  opt.cancel = &cancel;
+  auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
+  ASSERT_TRUE(res.ok());
+  EXPECT_EQ(res->stop_reason, "cancelled");
+  EXPECT_EQ(res->iterations.size(), 1u);
+}
+
+TEST(Optimizer, NonFiniteStartIsRefused) {
+  auto model = load("tripod");
+  const GaitSettings g = short_gait();
+  auto problem = make_problem(model, g);
+  ASSERT_TRUE(problem.ok());
+  const ControlParameterization param(*model, g.timing, g.symmetric);
+  Eigen::VectorXd z = Eigen::VectorXd::Constant(param.num_parameters(), 0.003);
+  z[1] = std::nan("");
+  EXPECT_FALSE(optimize(*problem, param, z).ok());
+}
+
+}  // namespace
+}  // namespace sinew
