@@ -208,19 +208,25 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     }
     if (lambda < 0) lambda = 1e-4 * std::max(Hf.diagonal().mean(), 1e-12);
 
-    // damped GN steps with a projected backtracking line search; on failure raise the damping
+    // damped GN steps with a projected line search: each damping is tried at full and
+    // half length, then the damping grows tenfold (towards a short gradient step)
     bool accepted = false;
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
     for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial) {
-      Eigen::MatrixXd A = Hf;
-      A.diagonal().array() += lambda;
-      const Eigen::VectorXd df = -A.ldlt().solve(gf);
-      Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
-      for (int a = 0; a < F; ++a) step[free[a]] = df[a];
-      if (!step.allFinite()) {
-        lambda *= 10;
-        continue;
+      const bool halve = trial % 2 == 1;
+      if (!halve) {
+        Eigen::MatrixXd A = Hf;
+        A.diagonal().array() += lambda;
+        const Eigen::VectorXd df = -A.ldlt().solve(gf);
+        step.setZero();
+        for (int a = 0; a < F; ++a) step[free[a]] = df[a];
+        if (!step.allFinite()) {
+          lambda *= 10;
+          continue;
+        }
       }
-      const Eigen::VectorXd z_try = (res.z + step).cwiseMax(lo).cwiseMin(hi);
+      const Eigen::VectorXd z_try = (res.z + (halve ? 0.5 : 1.0) * step).cwiseMax(lo).cwiseMin(hi);
+      if ((z_try - res.z).norm() == 0) break;
       ++rep.line_search_trials;
       Trajectory tr = simulate(z_try);
       const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
@@ -230,9 +236,9 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         res.trajectory = std::move(tr);
         res.objective = v;
         accepted = true;
-        lambda = std::max(lambda / 3, 1e-12);
-      } else {
-        lambda *= 8;  // shorter, more gradient-like step
+        lambda = std::max(halve ? lambda : lambda / 3, 1e-12);
+      } else if (halve) {
+        lambda *= 10;
       }
     }
     rep.accepted = accepted;

@@ -61,7 +61,7 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
 
 struct OptimizerOptions {
   int max_iterations = 10;
-  int max_line_search = 6;
+  int max_line_search = 8;   // rollouts per iteration at most
   double relative_tolerance = 1e-4;    // stop when an iteration improves O by less than this fraction
   int sensitivity_threads = 2;
   std::function<void(const IterationReport&, const Eigen::VectorXd& z, const Trajectory& best)> on_iteration;
