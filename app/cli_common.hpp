@@ -58,5 +58,6 @@ std::function<int()> attach_simulate(CLI::App& app);
 std::function<int()> attach_mesh(CLI::App& app);
 std::function<int()> attach_check_derivatives(CLI::App& app);
 std::function<int()> attach_optimize(CLI::App& app);
+std::function<int()> attach_plot(CLI::App& app);
 
 }  // namespace sinew::cli

@@ -26,6 +26,7 @@ const Command kCommands[] = {
     {"check-derivatives", "check every energy derivative of a robot against finite differences",
      attach_check_derivatives},
     {"optimize", "optimize a gait (Gauss-Newton on trajectory sensitivities) and write the result", attach_optimize},
+    {"plot", "draw a result: COM path against its target (top view), motor signals, objective", attach_plot},
 };
 
 std::string command_list() {
@@ -45,6 +46,7 @@ std::string usage_examples() {
          "[--max-volume V] [--keep-surface]\n"
          "  sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]\n"
          "  sinew --headless optimize ROBOT.json --gait NAME --out RESULT.json [--iterations N] [--warm-start R.json]\n"
+         "  sinew --headless plot RESULT.json --out DIR\n"
          "Run 'sinew --headless <command> --help' for the options of a command.";
 }
 

@@ -7,6 +7,7 @@
 // Coordinates: x forward (the walking direction), y up, z to the robot's left.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -22,6 +23,13 @@ namespace fs = std::filesystem;
 using namespace sinew;
 
 namespace {
+
+// design exploration: SINEW_<NAME> overrides a default (temporary)
+double param(const char* name, double def) {
+  const std::string key = std::string("SINEW_") + name;
+  const char* v = std::getenv(key.c_str());
+  return v ? std::atof(v) : def;
+}
 
 // an axis-aligned block of the design in centimetres: [x0,x1) x [y0,y1) x [z0,z1)
 struct Block {
@@ -80,11 +88,12 @@ CableSpec make_cable(const std::string& name, const TetMesh& mesh, const RowMatr
 // down to near the foot; `outward` is +1 for the front face and -1 for the back.
 // If the torso continues above the face (face flush with the torso's end) the
 // cable starts on that face, otherwise on the torso's underside beside the leg.
-std::vector<Eigen::Vector3d> leg_cable_path(double face_x, double outward, double h, double z, bool flush) {
+std::vector<Eigen::Vector3d> leg_cable_path(double face_x, double outward, double h, double z, bool flush,
+                                            double y0 = 0, double root_offset = 1.5, double low = 0.12) {
   std::vector<Eigen::Vector3d> p;
-  if (flush) p.emplace_back(face_x, h + 1.5, z);
-  else p.emplace_back(face_x + outward * 1.5, h, z);
-  for (double f : {0.8, 0.45, 0.12}) p.emplace_back(face_x, f * h, z);
+  if (flush) p.emplace_back(face_x, h + root_offset, z);
+  else p.emplace_back(face_x + outward * root_offset, h, z);
+  for (double f : {0.8, 0.45, low}) p.emplace_back(face_x, y0 + f * (h - y0), z);
   return p;
 }
 
@@ -95,6 +104,8 @@ struct Design {
   double cell_cm;
   TetrahedralizeOptions tet;
   double body_mass, motor_mass;  // [kg]
+  double youngs = 3.0e4;         // [Pa]
+  double friction = 2000;        // [1/m]
 };
 
 struct Built {
@@ -127,9 +138,9 @@ Built build(const Design& d) {
 }
 
 // the foam: see README "Robots and material" for how these were chosen
-MaterialSpec foam(double body_mass, double volume) {
+MaterialSpec foam(double body_mass, double volume, double youngs) {
   MaterialSpec m;
-  m.youngs_modulus = 3.0e4;  // [Pa]
+  m.youngs_modulus = youngs;  // [Pa]
   m.poisson_ratio = 0.35;
   m.density = body_mass / volume;  // so the body weighs what the paper's does
   return m;
@@ -150,10 +161,10 @@ void write_robot(const fs::path& root, const Design& d, const Built& b, RobotSpe
   spec.name = d.name;
   spec.description = d.description;
   spec.body.tet_mesh_path = "../assets/meshes/" + mesh_name + ".mesh";
-  spec.material = foam(d.body_mass, b.volume);
+  spec.material = foam(d.body_mass, b.volume, d.youngs);
   spec.motor_mass.mass = d.motor_mass;
   spec.motor_mass.top_band = 0.5e-3;
-  spec.ground.friction = 2000;  // [1/m]: see README "Robots and material"
+  spec.ground.friction = d.friction;  // [1/m]: see README "Robots and material"
   const fs::path out = root / "robots" / (mesh_name + ".json");
   if (auto st = save_robot(out.string(), spec); !st) {
     std::fprintf(stderr, "%s\n", st.error().message.c_str());
@@ -162,13 +173,13 @@ void write_robot(const fs::path& root, const Design& d, const Built& b, RobotSpe
   std::printf("  wrote %s (%zu cables, %zu motors)\n", out.string().c_str(), spec.cables.size(), spec.motors.size());
 }
 
-MotorSpec motor(const std::string& name, std::vector<int> cables, int mirror = -1) {
+MotorSpec motor(const std::string& name, std::vector<int> cables, int mirror = -1, double max_contraction = 0.02) {
   MotorSpec m;
   m.name = name;
   m.cables = std::move(cables);
   m.spool_radius = 0.005;
   m.min_contraction = -0.005;
-  m.max_contraction = 0.02;
+  m.max_contraction = max_contraction;
   m.mirror = mirror;
   return m;
 }
@@ -178,23 +189,28 @@ MotorSpec motor(const std::string& name, std::vector<int> cables, int mirror = -
 // motors (one cable on its front face, one on its back) and lifted off the
 // ground when both contract.
 void make_tripod(const fs::path& root) {
-  const double L = 14, W = 4, legh = 3, top = 5;
+  const double L = 14, W = param("T_W", 4), legh = param("T_LEGH", 3), top = legh + param("T_TORSO", 2);
+  const double cw = param("T_CW", 2), ow = param("T_OW", 3), lift = param("T_LIFT", 0);
+  const double c0 = L / 2 - cw / 2, c1 = L / 2 + cw / 2;
   Design d;
   d.name = "tripod";
   d.description = "The Tripod of Bern et al. 2019: passive outer legs, a centre leg bent by two motors.";
-  d.blocks = {{0, L, legh, top, 0, W}, {0, 3, 0, legh, 0, W}, {6, 8, 0, legh, 0, W}, {11, L, 0, legh, 0, W}};
+  d.blocks = {{0, L, legh, top, 0, W}, {0, ow, lift, legh, 0, W}, {c0, c1, 0, legh, 0, W}, {L - ow, L, lift, legh, 0, W}};
   d.lx = L; d.ly = top; d.lz = W;
-  d.cell_cm = 1.0;
+  d.cell_cm = param("T_CELL", 1.0);
   d.tet.max_radius_edge_ratio = 2.0;
-  d.tet.max_volume = 4.0e-6;
+  d.tet.max_volume = param("T_MAXVOL", 4.0e-6);
   d.body_mass = 0.024;
   d.motor_mass = 0.044;
+  d.youngs = param("T_E", 3.0e4);
+  d.friction = param("T_FRIC", 2000);
   const Built b = build(d);
   RobotSpec s;
-  s.cables.push_back(make_cable("centre_front", b.mesh, b.boundary, leg_cable_path(8, +1, legh, W / 2, false), 2000));
-  s.cables.push_back(make_cable("centre_back", b.mesh, b.boundary, leg_cable_path(6, -1, legh, W / 2, false), 2000));
-  s.motors.push_back(motor("front", {0}));
-  s.motors.push_back(motor("back", {1}));
+  const double ro = param("T_ROOT", 1.5), low = param("T_LOW", 0.12), maxc = param("T_MAXC", 0.02);
+  s.cables.push_back(make_cable("centre_front", b.mesh, b.boundary, leg_cable_path(c1, +1, legh, W / 2, false, 0, ro, low), 2000));
+  s.cables.push_back(make_cable("centre_back", b.mesh, b.boundary, leg_cable_path(c0, -1, legh, W / 2, false, 0, ro, low), 2000));
+  s.motors.push_back(motor("front", {0}, -1, maxc));
+  s.motors.push_back(motor("back", {1}, -1, maxc));
   // the paper's Tripod walks at 6.1 body lengths per minute in simulation (14.2 mm/s)
   s.gaits_json = R"({
     "walk": {"description": "straight walk", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": false,
@@ -300,8 +316,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path root = argv[1];
-  make_tripod(root);
-  make_puppy(root, false);
-  make_puppy(root, true);
+  const char* only = std::getenv("SINEW_ONLY");
+  const std::string o = only ? only : "";
+  if (o.empty() || o == "tripod") make_tripod(root);
+  if (o.empty() || o == "puppy") make_puppy(root, false);
+  if (o.empty() || o == "fine") make_puppy(root, true);
   return 0;
 }
