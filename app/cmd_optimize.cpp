@@ -5,6 +5,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
@@ -51,6 +52,28 @@ int run_optimize(const OptimizeOptions& o) {
   if (gait.mode == ControlMode::kTension) param.set_uniform_bounds(0.0, gait.max_tension);
 
   Eigen::VectorXd z0 = Eigen::VectorXd::Constant(param.num_parameters(), gait.initial_value);
+  // the gait's optional "initial_keyframes" ({"motor": [values per keyframe]}, checked by
+  // parse_gaits): motors not named keep initial_value; a mirrored motor in a symmetric
+  // gait follows its partner, so its own entry is not used
+  {
+    const nlohmann::json gj = nlohmann::json::parse(spec->gaits_json).at(o.gait);
+    if (gj.contains("initial_keyframes")) {
+      Eigen::MatrixXd kf = Eigen::MatrixXd::Constant((*model)->num_motors(), gait.timing.keyframes, gait.initial_value);
+      for (auto it = gj["initial_keyframes"].begin(); it != gj["initial_keyframes"].end(); ++it) {
+        int m = -1;
+        for (int i = 0; i < (*model)->num_motors(); ++i)
+          if ((*model)->motors[i].name == it.key()) m = i;
+        if (m < 0)
+          return report_error(kName, Error::invalid(o.robot + ": gaits." + o.gait + ".initial_keyframes: no motor named '" +
+                                                    it.key() + "'"));
+        for (int j = 0; j < gait.timing.keyframes; ++j) kf(m, j) = it.value()[j].get<double>();
+      }
+      z0 = param.parameters_from_keyframes(kf);
+      // keep the guess inside the motors' bounds
+      z0 = z0.cwiseMax(param.lower_bounds()).cwiseMin(param.upper_bounds());
+      std::printf("initial keyframes from the gait's \"initial_keyframes\"\n");
+    }
+  }
   if (!o.warm_start.empty()) {
     auto prior = load_result(o.warm_start);
     if (!prior) return report_error(kName, prior.error());

@@ -189,8 +189,8 @@ MotorSpec motor(const std::string& name, std::vector<int> cables, int mirror = -
 // motors (one cable on its front face, one on its back) and lifted off the
 // ground when both contract.
 void make_tripod(const fs::path& root) {
-  const double L = 14, W = param("T_W", 4), legh = param("T_LEGH", 3), top = legh + param("T_TORSO", 2);
-  const double cw = param("T_CW", 2), ow = param("T_OW", 3), lift = param("T_LIFT", 0);
+  const double L = 14, W = param("T_W", 4), legh = param("T_LEGH", 6), top = legh + param("T_TORSO", 3);
+  const double cw = param("T_CW", 2), ow = param("T_OW", 3), lift = param("T_LIFT", 1);
   const double c0 = L / 2 - cw / 2, c1 = L / 2 + cw / 2;
   Design d;
   d.name = "tripod";
@@ -206,7 +206,7 @@ void make_tripod(const fs::path& root) {
   d.friction = param("T_FRIC", 2000);
   const Built b = build(d);
   RobotSpec s;
-  const double ro = param("T_ROOT", 1.5), low = param("T_LOW", 0.12), maxc = param("T_MAXC", 0.02);
+  const double ro = param("T_ROOT", 1.5), low = param("T_LOW", 0.12), maxc = param("T_MAXC", 0.03);
   s.cables.push_back(make_cable("centre_front", b.mesh, b.boundary, leg_cable_path(c1, +1, legh, W / 2, false, 0, ro, low), 2000));
   s.cables.push_back(make_cable("centre_back", b.mesh, b.boundary, leg_cable_path(c0, -1, legh, W / 2, false, 0, ro, low), 2000));
   s.motors.push_back(motor("front", {0}, -1, maxc));
@@ -214,7 +214,8 @@ void make_tripod(const fs::path& root) {
   // the paper's Tripod walks at 6.1 body lengths per minute in simulation (14.2 mm/s)
   s.gaits_json = R"({
     "walk": {"description": "straight walk", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": false,
-             "target": {"type": "line", "speed": 0.017, "heading_deg": 0}, "iterations": 12}
+             "target": {"type": "line", "speed": 0.017, "heading_deg": 0}, "iterations": 12,
+             "initial_keyframes": {"front": [0.015, 0.030, 0.015, 0.0], "back": [0.0292, 0.0102, 0.0008, 0.0198]}}
   })";
   write_robot(root, d, b, s, "tripod");
 }
@@ -251,7 +252,8 @@ void write_demo_controls(const fs::path& path, const RobotSpec& s) {
 // same face of the leg, near its left and right edges): 8 motors, 16 cables.
 // Left and right legs are mirror partners.
 void make_puppy(const fs::path& root, bool fine) {
-  const double L = 13, W = 8, legh = 4, top = 7, leg = 3;
+  const double L = 13, W = param("P_W", 8), legh = param("P_LEGH", 4), top = legh + param("P_TORSO", 3),
+               leg = param("P_LEG", 3);
   Design d;
   d.name = fine ? "puppy_fine" : "puppy";
   d.description = fine ? "The Puppy on a fine mesh (about 3,000 nodes) for scaling studies."
@@ -265,7 +267,11 @@ void make_puppy(const fs::path& root, bool fine) {
   d.tet.max_volume = fine ? 0.13e-6 : 4.0e-6;
   d.body_mass = 0.090;
   d.motor_mass = 0.140;
+  d.youngs = param("P_E", 3.0e4);
+  d.friction = param("P_FRIC", 2000);
+  if (!fine) d.tet.max_volume = param("P_MAXVOL", d.tet.max_volume);
   const Built b = build(d);
+  const double ro = param("P_ROOT", 1.5), low = param("P_LOW", 0.12), maxc = param("P_MAXC", 0.02);
   RobotSpec s;
   struct LegDef { std::string name; double x0, z0; bool left; };
   const std::vector<LegDef> legs = {{"front_left", L - leg, W - leg, true}, {"front_right", L - leg, 0, false},
@@ -281,9 +287,9 @@ void make_puppy(const fs::path& root, bool fine) {
       for (double dz : {0.6, leg - 0.6}) {
         pair.push_back(static_cast<int>(s.cables.size()));
         s.cables.push_back(make_cable(mname + (dz < 1 ? "_a" : "_b"), b.mesh, b.boundary,
-                                      leg_cable_path(fx, front ? +1 : -1, legh, lg.z0 + dz, flush), 2000));
+                                      leg_cable_path(fx, front ? +1 : -1, legh, lg.z0 + dz, flush, 0, ro, low), 2000));
       }
-      s.motors.push_back(motor(mname, pair));
+      s.motors.push_back(motor(mname, pair, -1, maxc));
     }
   }
   // mirror partners: front_left <-> front_right, hind_left <-> hind_right, same face

@@ -35,7 +35,7 @@ Result<GaitSettings> parse_gait(const std::string& name, const json& j) {
   if (!j.is_object()) return Error::invalid(path + ": expected an object");
   static const char* known[] = {"prep_steps", "cycle_steps", "keyframes", "symmetric", "control", "target",
                                 "incline_deg", "com_weight", "slack_weight", "slack_epsilon", "initial_value",
-                                "max_tension", "iterations", "warm_start", "description"};
+                                "max_tension", "iterations", "warm_start", "description", "initial_keyframes"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
@@ -63,6 +63,23 @@ Result<GaitSettings> parse_gait(const std::string& name, const json& j) {
     if (c == "contraction") g.mode = ControlMode::kContraction;
     else if (c == "tension") g.mode = ControlMode::kTension;
     else return Error::invalid(path + ".control: expected \"contraction\" or \"tension\"");
+  }
+  // optional initial guess: {"motor name": [one value per keyframe], ...} [m] (or [N] in
+  // tension mode); motors not named start at initial_value. Checked here, read by the
+  // optimize command (app/cmd_optimize.cpp), which matches names and the keyframe count.
+  if (j.contains("initial_keyframes")) {
+    const json& ik = j["initial_keyframes"];
+    const std::string ip = path + ".initial_keyframes";
+    if (!ik.is_object()) return Error::invalid(ip + ": expected an object {\"motor\": [keyframe values], ...}");
+    for (auto it = ik.begin(); it != ik.end(); ++it) {
+      const json& v = it.value();
+      if (!v.is_array() || v.size() != static_cast<size_t>(g.timing.keyframes))
+        return Error::invalid(ip + "." + it.key() + ": expected an array of " + std::to_string(g.timing.keyframes) +
+                              " numbers (one per keyframe)");
+      for (const json& x : v)
+        if (!x.is_number() || !std::isfinite(x.get<double>()))
+          return Error::invalid(ip + "." + it.key() + ": expected finite numbers");
+    }
   }
   if (j.contains("warm_start")) {
     if (!j["warm_start"].is_string()) return Error::invalid(path + ".warm_start: expected a gait name");

@@ -124,9 +124,11 @@ TEST(Sensitivity, TwoWorkersGiveTheSameAnswer) {
   auto a = trajectory_sensitivities(model, tr, param, one);
   auto b = trajectory_sensitivities(model, tr, param, two);
   ASSERT_TRUE(a.ok() && b.ok());
+  // the workers precondition with different earlier factorizations, so the answers
+  // agree to the solver tolerance, not bit for bit
   for (int k = 0; k < param.steps(); ++k) {
-    EXPECT_EQ((a->com[k] - b->com[k]).norm(), 0.0);
-    EXPECT_EQ((a->gamma[k] - b->gamma[k]).norm(), 0.0);
+    EXPECT_LE((a->com[k] - b->com[k]).norm(), 1e-9 * (a->com[k].norm() + 1e-12));
+    EXPECT_LE((a->gamma[k] - b->gamma[k]).norm(), 1e-9 * (a->gamma[k].norm() + 1e-12));
   }
 }
 
