@@ -7,7 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "control/parameterization.hpp"
 #include "diff/finite_difference.hpp"
+#include "diff/trajectory_check.hpp"
 #include "model/compile.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -20,7 +22,35 @@ struct CheckOptions {
   std::string robot;
   int columns = DerivativeCheckOptions{}.max_columns;
   unsigned seed = DerivativeCheckOptions{}.seed;
+  bool trajectory = false;
+  int prep = 4, cycle = 12;
+  bool symmetric = false;
 };
+
+// dx/dz of whole rollouts against fourth-order finite differences (every parameter)
+int check_trajectory(const std::shared_ptr<const Model>& model, const CheckOptions& o) {
+  TrajectoryCheckOptions t;
+  t.timing = {o.prep, o.cycle, 4};
+  t.symmetric = o.symmetric;
+  t.seed = o.seed;
+  std::printf("\ntrajectory sensitivities dx/dz: %d steps (%d prep + 2 x %d), %s, fourth-order central differences\n",
+              t.timing.total_steps(), o.prep, o.cycle, o.symmetric ? "symmetric" : "asymmetric");
+  std::fflush(stdout);
+  const Stopwatch sw;
+  auto checks = check_trajectory_sensitivities(model, t);
+  if (!checks) return report_error(kName, checks.error());
+  const ControlParameterization param(*model, t.timing, t.symmetric);
+  double worst = 0;
+  std::printf("%-28s  %12s  %12s\n", "parameter", "dx/dz error", "dCOM/dz error");
+  for (const auto& c : *checks) {
+    std::printf("%-28s  %12.3e  %12.3e\n", param.parameter_name(c.parameter).c_str(), c.state_error, c.com_error);
+    worst = std::max({worst, c.state_error, c.com_error});
+  }
+  const double tol = 1e-5;
+  std::printf("worst relative error %.3e (tolerance %.0e): %s (%.1f s)\n", worst, tol, worst <= tol ? "PASS" : "FAIL",
+              sw.seconds());
+  return worst <= tol ? kExitOk : report_error(kName, "trajectory sensitivities disagree with finite differences", kExitFailed);
+}
 
 int run_check(const CheckOptions& o) {
   Result<RobotSpec> spec = load_robot(o.robot);
@@ -58,6 +88,7 @@ int run_check(const CheckOptions& o) {
                                "differences (a bug in the engine, or a badly conditioned robot; try another --seed)",
                                failed, failed == 1 ? "" : "s"),
                         kExitFailed);
+  if (o.trajectory) return check_trajectory(*model, o);
   return kExitOk;
 }
 
@@ -70,6 +101,12 @@ std::function<int()> attach_check_derivatives(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   app.add_option("--seed", o->seed, "seed of the random test state and column sample")->capture_default_str();
+  app.add_flag("--trajectory", o->trajectory, "also check the trajectory sensitivities dx/dz of a whole rollout");
+  app.add_option("--prep", o->prep, "preparatory steps of that rollout")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--cycle", o->cycle, "cycle steps of that rollout (it runs two cycles)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  app.add_flag("--symmetric", o->symmetric, "use the bilateral-symmetry parameterization");
   return [o] { return run_check(*o); };
 }
 

@@ -252,7 +252,7 @@ void write_demo_controls(const fs::path& path, const RobotSpec& s) {
 // same face of the leg, near its left and right edges): 8 motors, 16 cables.
 // Left and right legs are mirror partners.
 void make_puppy(const fs::path& root, bool fine) {
-  const double L = 13, W = param("P_W", 8), legh = param("P_LEGH", 4), top = legh + param("P_TORSO", 3),
+  const double L = 13, W = param("P_W", 8), legh = param("P_LEGH", 5), top = legh + param("P_TORSO", 4),
                leg = param("P_LEG", 3);
   Design d;
   d.name = fine ? "puppy_fine" : "puppy";
@@ -271,7 +271,7 @@ void make_puppy(const fs::path& root, bool fine) {
   d.friction = param("P_FRIC", 2000);
   if (!fine) d.tet.max_volume = param("P_MAXVOL", d.tet.max_volume);
   const Built b = build(d);
-  const double ro = param("P_ROOT", 1.5), low = param("P_LOW", 0.12), maxc = param("P_MAXC", 0.02);
+  const double ro = param("P_ROOT", 1.5), low = param("P_LOW", 0.12), maxc = param("P_MAXC", 0.03);
   RobotSpec s;
   struct LegDef { std::string name; double x0, z0; bool left; };
   const std::vector<LegDef> legs = {{"front_left", L - leg, W - leg, true}, {"front_right", L - leg, 0, false},
@@ -299,10 +299,31 @@ void make_puppy(const fs::path& root, bool fine) {
       s.motors[a].mirror = bb;
       s.motors[bb].mirror = a;
     }
+  // initial guess for the walk: a trot, diagonal legs in phase, each leg's forward and
+  // backward tendons following u = A (1 + sin(phase)) with the backward one 1.9 rad later,
+  // sampled at the keyframes (keyframe j at cycle step 18 j, i.e. step 24 + 18 j)
+  std::string init = "{";
+  {
+    const double A = 0.015, lag = 1.9;
+    char buf[64];
+    for (size_t mi = 0; mi < s.motors.size(); ++mi) {
+      const int leg_i = static_cast<int>(mi) / 2, face = static_cast<int>(mi) % 2;
+      const double psi = (leg_i == 0 || leg_i == 3) ? 0.0 : M_PI;  // front_left with hind_right
+      init += (mi ? ", \"" : "\"") + s.motors[mi].name + "\": [";
+      for (int j = 0; j < 4; ++j) {
+        const double t = 2 * M_PI * (24 + 18 * j) / 72.0 + psi + (face ? lag : 0.0);
+        std::snprintf(buf, sizeof buf, "%s%.4f", j ? ", " : "", A * (1 + std::sin(t)));
+        init += buf;
+      }
+      init += "]";
+    }
+    init += "}";
+  }
   // the paper's Puppy walks at 8.6 body lengths per minute in simulation (18.6 mm/s)
   s.gaits_json = R"({
     "walk": {"description": "straight walk, bilateral symmetry", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4,
-             "symmetric": true, "target": {"type": "line", "speed": 0.022, "heading_deg": 0}, "iterations": 12},
+             "symmetric": true, "target": {"type": "line", "speed": 0.022, "heading_deg": 0}, "iterations": 12,
+             "initial_keyframes": )" + init + R"(},
     "incline": {"description": "walking up a 12 degree incline", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4,
                 "symmetric": true, "incline_deg": 12, "target": {"type": "line", "speed": 0.015, "heading_deg": 0},
                 "iterations": 12, "warm_start": "walk"},

@@ -9,77 +9,28 @@
 
 #include "../test_robots.hpp"
 #include "diff/finite_difference.hpp"
+#include "diff/trajectory_check.hpp"
 
 namespace sinew {
 namespace {
 
-struct Rollout {
-  Trajectory tr;
-};
-
-Trajectory run(const std::shared_ptr<const Model>& model, const ControlParameterization& param, const Eigen::VectorXd& z,
-               const Eigen::VectorXd& x0) {
-  Simulator sim(model);
-  sim.options().tolerance = 1e-11;
-  sim.options().max_iterations = 60;
-  return rollout(sim, x0, x0, param.controls(z));
-}
-
-// max over steps of the relative error (eps: small enough that contact-switch
-// nonlinearity does not dominate, large enough to stay above the noise of the
-// Newton tolerance, 1e-11 of the robot's weight) of dx_k/dz (all parameters) against FD
+// worst relative error over the checked parameters of dx/dz and dCOM/dz (whole
+// trajectories stacked) against fourth-order central differences
 double check_sensitivities(const std::shared_ptr<const Model>& model, const GaitTiming& timing, bool symmetric,
                            unsigned seed, int threads, int max_params = 1000, double eps = 1e-6) {
-  Simulator settle_sim(model);
-  const SettleResult rest = settle(settle_sim, model->rest_positions());
-  EXPECT_EQ(rest.status, StepStatus::kConverged);
-  const ControlParameterization param(*model, timing, symmetric);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pick(0.002, 0.008);
-  Eigen::VectorXd z(param.num_parameters());
-  for (int p = 0; p < z.size(); ++p) z[p] = pick(rng);
-
-  const Trajectory base = run(model, param, z, rest.x);
-  EXPECT_TRUE(base.ok()) << testing::describe(base);
-  std::vector<Eigen::MatrixXd> X(base.steps() + 1);
-  SensitivityOptions opt;
-  opt.threads = threads;
-  opt.on_state = [&](int k, const Eigen::MatrixXd& Xk) { X[k] = Xk; };
-  auto jac = trajectory_sensitivities(model, base, param, opt);
-  EXPECT_TRUE(jac.ok()) << (jac ? "" : jac.error().message);
-  if (!jac) return 1.0;
-
+  TrajectoryCheckOptions o;
+  o.timing = timing;
+  o.symmetric = symmetric;
+  o.seed = seed;
+  o.threads = threads;
+  o.max_parameters = max_params;
+  o.eps = eps;  // small enough that contact-switch nonlinearity does not dominate, above Newton noise
+  auto checks = check_trajectory_sensitivities(model, o);
+  EXPECT_TRUE(checks.ok()) << (checks ? "" : checks.error().message);
+  if (!checks) return 1.0;
   double worst = 0;
-  Eigen::MatrixXd dx_all, fd_all;
-  // fourth-order central differences: the rollout is strongly nonlinear in z
-  // (contact switches), so the second-order stencil's truncation error dominates
-  const int P = param.num_parameters(), stride = std::max(1, P / std::min(P, max_params));
-  for (int p = 0; p < P; p += stride) {
-    std::vector<Trajectory> t;
-    for (double f : {1.0, -1.0, 2.0, -2.0}) {
-      Eigen::VectorXd zq = z;
-      zq[p] += f * eps;
-      t.push_back(run(model, param, zq, rest.x));
-      EXPECT_TRUE(t.back().ok()) << testing::describe(t.back());
-    }
-    auto d4 = [&](auto&& f) -> Eigen::VectorXd {
-      const Eigen::VectorXd a = f(t[0]), b = f(t[1]), c = f(t[2]), d = f(t[3]);
-      return (8.0 * (a - b) - (c - d)) / (12 * eps);
-    };
-    // relative error of the whole trajectory's column dx/dz_p (all steps stacked), and of its COM part
-    double diff2 = 0, ref2 = 0, cdiff2 = 0, cref2 = 0;
-    for (int k = 1; k <= base.steps(); ++k) {
-      const Eigen::VectorXd fd = d4([&](const Trajectory& q) -> Eigen::VectorXd { return q.states[k]; });
-      diff2 += (X[k].col(p) - fd).squaredNorm();
-      ref2 += fd.squaredNorm();
-      const Eigen::VectorXd fdc = d4([&](const Trajectory& q) -> Eigen::VectorXd { return center_of_mass(*model, q.states[k]); });
-      cdiff2 += (jac->com[k - 1].col(p) - fdc).squaredNorm();
-      cref2 += fdc.squaredNorm();
-    }
-    const double err = std::sqrt(diff2 / std::max(ref2, 1e-300)), cerr = std::sqrt(cdiff2 / std::max(cref2, 1e-300));
-    if (std::getenv("SENS_DEBUG")) std::printf("parameter %d: dx/dz error %.3g, dCOM/dz error %.3g\n", p, err, cerr);
-    worst = std::max({worst, err, cerr});
-  }
+  for (const auto& c : *checks) worst = std::max({worst, c.state_error, c.com_error});
+  EXPECT_FALSE(checks->empty());
   return worst;
 }
 
