@@ -41,15 +41,15 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true;
+  bool robots = true, beams = true, optimization = true;
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
-  int blas_threads = 0;          // > 0: openblas_set_num_threads(n) before measuring
+  int blas_threads = 1;          // openblas_set_num_threads(n) before measuring (sinew itself uses 1)
 };
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table or only the SOFA beams\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
@@ -73,10 +73,11 @@ std::optional<Options> parse_args(int argc, char** argv) {
     else if (a == "--only") {
       const char* v = value();
       if (!v) return std::nullopt;
-      if (std::strcmp(v, "robots") == 0) o.beams = false;
-      else if (std::strcmp(v, "beams") == 0) o.robots = false;
+      if (std::strcmp(v, "robots") == 0) o.beams = o.optimization = false;
+      else if (std::strcmp(v, "beams") == 0) o.robots = o.optimization = false;
+      else if (std::strcmp(v, "optimization") == 0) o.robots = o.beams = false;
       else {
-        std::fprintf(stderr, "--only takes 'robots' or 'beams', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams' or 'optimization', not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--robots") {
@@ -490,6 +491,10 @@ Json to_json(const CaseFigures& c) {
 }  // namespace
 }  // namespace sinew::bench
 
+namespace sinew::bench {
+bool run_optimization_bench(const std::string& robots_dir, bool quick);
+}
+
 int main(int argc, char** argv) {
   using namespace sinew;
   using namespace sinew::bench;
@@ -535,6 +540,7 @@ int main(int argc, char** argv) {
       if (!b.note.empty() && b.note.rfind("skipped", 0) != 0) failed = true;
   }
 
+  if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;

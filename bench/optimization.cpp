@@ -1,0 +1,91 @@
+// E) Gauss-Newton on the reference Puppy walk: seconds per iteration (line
+// search included), sensitivity pass / rollout, and the analytic Jacobian
+// against a finite-difference one at the same number of parameters, all in one run.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "diff/sensitivity.hpp"
+#include "model/compile.hpp"
+#include "opt/gait.hpp"
+#include "opt/optimizer.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew::bench {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+bool run_optimization_bench(const std::string& robots_dir, bool quick) {
+  std::printf("\nE) Gauss-Newton on the Puppy walk (robots/puppy.json, gait 'walk')\n");
+  auto spec = load_robot(robots_dir + "/puppy.json");
+  if (!spec) {
+    std::printf("  %s\n", spec.error().message.c_str());
+    return false;
+  }
+  auto gaits = parse_gaits(spec->gaits_json);
+  if (!gaits || !gaits->count("walk")) {
+    std::printf("  no 'walk' gait in puppy.json\n");
+    return false;
+  }
+  const GaitSettings gait = gaits->at("walk");
+  auto model = compile_model(*spec);
+  if (!model) {
+    std::printf("  %s\n", model.error().message.c_str());
+    return false;
+  }
+  auto problem = make_problem(*model, gait);
+  if (!problem) {
+    std::printf("  %s\n", problem.error().message.c_str());
+    return false;
+  }
+  const ControlParameterization param(**model, gait.timing, gait.symmetric);
+  const int P = param.num_parameters();
+  Eigen::VectorXd z0 = Eigen::VectorXd::Constant(P, gait.initial_value);
+
+  // a few Gauss-Newton iterations
+  OptimizerOptions opt;
+  opt.max_iterations = quick ? 1 : 3;
+  opt.relative_tolerance = 0;
+  auto res = optimize(*problem, param, z0, opt);
+  if (!res) {
+    std::printf("  %s\n", res.error().message.c_str());
+    return false;
+  }
+  // one sensitivity pass and a forward-difference Jacobian at the same z, back to back
+  Simulator sim(*model);
+  const auto tr0 = Clock::now();
+  const Trajectory base = rollout(sim, problem->rest_state, problem->rest_state, param.controls(res->z));
+  const double rollout_s = since(tr0);
+  const auto ts = Clock::now();
+  auto jac = trajectory_sensitivities(*model, base, param);
+  const double sens_s = since(ts);
+  const int fd_columns = quick ? 2 : P;
+  const auto tf = Clock::now();
+  for (int p = 0; p < fd_columns; ++p) {
+    Eigen::VectorXd z = res->z;
+    z[p] += 1e-6;
+    const Trajectory t = rollout(sim, problem->rest_state, problem->rest_state, param.controls(z));
+    (void)t;
+  }
+  const double fd_s = since(tf) * P / fd_columns;  // forward differences: one rollout per parameter
+  const int its = static_cast<int>(res->iterations.size()) - 1;
+  std::printf("  %d nodes, %d parameters (%s), %d steps\n", (*model)->num_nodes(), P,
+              gait.symmetric ? "symmetric" : "asymmetric", gait.timing.total_steps());
+  std::printf("  %-46s %8.2f s   (target <= 6 s; the paper: about 120 s)\n", "seconds per Gauss-Newton iteration",
+              res->mean_iteration_seconds);
+  std::printf("  %-46s %8.3f s\n", "rollout", rollout_s);
+  std::printf("  %-46s %8.3f s   (%d of %d steps factorized, the rest by preconditioned CG)\n", "sensitivity pass",
+              sens_s, jac ? jac->factorizations : -1, gait.timing.total_steps());
+  std::printf("  %-46s %8.2f     (target <= 0.5)\n", "sensitivity pass / rollout", sens_s / rollout_s);
+  std::printf("  %-46s %8.3f s   (%s)\n", "finite-difference Jacobian (P forward rollouts)", fd_s,
+              fd_columns == P ? "measured" : "extrapolated from 2 columns (--quick)");
+  std::printf("  %-46s %8.1fx    (target >= 20x)\n", "analytic speed-up over finite differences", fd_s / sens_s);
+  std::printf("  after %d iterations: objective %.4g -> %.4g, speed %.2f body lengths per minute\n", its,
+              res->iterations.front().objective, res->objective.total,
+              speed_body_lengths_per_minute(**model, res->trajectory, gait.timing));
+  return jac.ok();
+}
+
+}  // namespace sinew::bench
