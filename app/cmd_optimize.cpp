@@ -24,6 +24,7 @@ struct OptimizeOptions {
   std::string robot, gait, out, warm_start;
   int iterations = -1;
   int threads = 2;
+  std::string method = "gauss-newton";
 };
 
 int run_optimize(const OptimizeOptions& o) {
@@ -51,29 +52,9 @@ int run_optimize(const OptimizeOptions& o) {
   ControlParameterization param(**model, gait.timing, gait.symmetric);
   if (gait.mode == ControlMode::kTension) param.set_uniform_bounds(0.0, gait.max_tension);
 
-  Eigen::VectorXd z0 = Eigen::VectorXd::Constant(param.num_parameters(), gait.initial_value);
-  // the gait's optional "initial_keyframes" ({"motor": [values per keyframe]}, checked by
-  // parse_gaits): motors not named keep initial_value; a mirrored motor in a symmetric
-  // gait follows its partner, so its own entry is not used
-  {
-    const nlohmann::json gj = nlohmann::json::parse(spec->gaits_json).at(o.gait);
-    if (gj.contains("initial_keyframes")) {
-      Eigen::MatrixXd kf = Eigen::MatrixXd::Constant((*model)->num_motors(), gait.timing.keyframes, gait.initial_value);
-      for (auto it = gj["initial_keyframes"].begin(); it != gj["initial_keyframes"].end(); ++it) {
-        int m = -1;
-        for (int i = 0; i < (*model)->num_motors(); ++i)
-          if ((*model)->motors[i].name == it.key()) m = i;
-        if (m < 0)
-          return report_error(kName, Error::invalid(o.robot + ": gaits." + o.gait + ".initial_keyframes: no motor named '" +
-                                                    it.key() + "'"));
-        for (int j = 0; j < gait.timing.keyframes; ++j) kf(m, j) = it.value()[j].get<double>();
-      }
-      z0 = param.parameters_from_keyframes(kf);
-      // keep the guess inside the motors' bounds
-      z0 = z0.cwiseMax(param.lower_bounds()).cwiseMin(param.upper_bounds());
-      std::printf("initial keyframes from the gait's \"initial_keyframes\"\n");
-    }
-  }
+  auto initial = initial_parameters(**model, param, gait);
+  if (!initial) return report_error(kName, Error::invalid(o.robot + ": " + initial.error().message));
+  Eigen::VectorXd z0 = *initial;
   if (!o.warm_start.empty()) {
     auto prior = load_result(o.warm_start);
     if (!prior) return report_error(kName, prior.error());
@@ -104,6 +85,7 @@ int run_optimize(const OptimizeOptions& o) {
   OptimizerOptions opt;
   opt.max_iterations = gait.iterations;
   opt.sensitivity_threads = o.threads;
+  opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
     const double speed = speed_body_lengths_per_minute(**model, tr, gait.timing);
     std::printf("iteration %2d: objective %.5e (COM %.4e, slack %.4e)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n",
@@ -169,6 +151,10 @@ std::function<int()> attach_optimize(CLI::App& app) {
   app.add_option("--warm-start", o->warm_start, "start from the keyframes of an earlier result file")
       ->check(CLI::ExistingFile);
   app.add_option("--threads", o->threads, "sensitivity workers (default 2)")->check(CLI::Range(1, 8));
+  app.add_option("--method", o->method,
+                 "gauss-newton (forward sensitivities, the paper's method) or lbfgs (adjoint gradients)")
+      ->check(CLI::IsMember({"gauss-newton", "lbfgs"}))
+      ->capture_default_str();
   return [o] { return run_optimize(*o); };
 }
 

@@ -42,7 +42,12 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   }
   const ControlParameterization param(**model, gait.timing, gait.symmetric);
   const int P = param.num_parameters();
-  Eigen::VectorXd z0 = Eigen::VectorXd::Constant(P, gait.initial_value);
+  auto initial = initial_parameters(**model, param, gait);
+  if (!initial) {
+    std::printf("  %s\n", initial.error().message.c_str());
+    return false;
+  }
+  const Eigen::VectorXd z0 = *initial;
 
   // a few Gauss-Newton iterations
   OptimizerOptions opt;

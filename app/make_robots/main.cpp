@@ -24,13 +24,6 @@ using namespace sinew;
 
 namespace {
 
-// design exploration: SINEW_<NAME> overrides a default (temporary)
-double param(const char* name, double def) {
-  const std::string key = std::string("SINEW_") + name;
-  const char* v = std::getenv(key.c_str());
-  return v ? std::atof(v) : def;
-}
-
 // an axis-aligned block of the design in centimetres: [x0,x1) x [y0,y1) x [z0,z1)
 struct Block {
   double x0, x1, y0, y1, z0, z1;
@@ -189,24 +182,24 @@ MotorSpec motor(const std::string& name, std::vector<int> cables, int mirror = -
 // motors (one cable on its front face, one on its back) and lifted off the
 // ground when both contract.
 void make_tripod(const fs::path& root) {
-  const double L = 14, W = param("T_W", 4), legh = param("T_LEGH", 6), top = legh + param("T_TORSO", 3);
-  const double cw = param("T_CW", 2), ow = param("T_OW", 3), lift = param("T_LIFT", 1);
+  const double L = 14, W = 4, legh = 6, top = legh + 3;
+  const double cw = 2, ow = 3, lift = 1;
   const double c0 = L / 2 - cw / 2, c1 = L / 2 + cw / 2;
   Design d;
   d.name = "tripod";
   d.description = "The Tripod of Bern et al. 2019: passive outer legs, a centre leg bent by two motors.";
   d.blocks = {{0, L, legh, top, 0, W}, {0, ow, lift, legh, 0, W}, {c0, c1, 0, legh, 0, W}, {L - ow, L, lift, legh, 0, W}};
   d.lx = L; d.ly = top; d.lz = W;
-  d.cell_cm = param("T_CELL", 1.0);
+  d.cell_cm = 1.0;
   d.tet.max_radius_edge_ratio = 2.0;
-  d.tet.max_volume = param("T_MAXVOL", 4.0e-6);
+  d.tet.max_volume = 4.0e-6;
   d.body_mass = 0.024;
   d.motor_mass = 0.044;
-  d.youngs = param("T_E", 3.0e4);
-  d.friction = param("T_FRIC", 2000);
+  d.youngs = 3.0e4;
+  d.friction = 2000;
   const Built b = build(d);
   RobotSpec s;
-  const double ro = param("T_ROOT", 1.5), low = param("T_LOW", 0.12), maxc = param("T_MAXC", 0.03);
+  const double ro = 1.5, low = 0.12, maxc = 0.03;
   s.cables.push_back(make_cable("centre_front", b.mesh, b.boundary, leg_cable_path(c1, +1, legh, W / 2, false, 0, ro, low), 2000));
   s.cables.push_back(make_cable("centre_back", b.mesh, b.boundary, leg_cable_path(c0, -1, legh, W / 2, false, 0, ro, low), 2000));
   s.motors.push_back(motor("front", {0}, -1, maxc));
@@ -252,8 +245,8 @@ void write_demo_controls(const fs::path& path, const RobotSpec& s) {
 // same face of the leg, near its left and right edges): 8 motors, 16 cables.
 // Left and right legs are mirror partners.
 void make_puppy(const fs::path& root, bool fine) {
-  const double L = 13, W = param("P_W", 8), legh = param("P_LEGH", 5), top = legh + param("P_TORSO", 4),
-               leg = param("P_LEG", 3);
+  const double L = 13, W = 8, legh = 5, top = legh + 4,
+               leg = 3;
   Design d;
   d.name = fine ? "puppy_fine" : "puppy";
   d.description = fine ? "The Puppy on a fine mesh (about 3,000 nodes) for scaling studies."
@@ -267,11 +260,10 @@ void make_puppy(const fs::path& root, bool fine) {
   d.tet.max_volume = fine ? 0.13e-6 : 4.0e-6;
   d.body_mass = 0.090;
   d.motor_mass = 0.140;
-  d.youngs = param("P_E", 3.0e4);
-  d.friction = param("P_FRIC", 2000);
-  if (!fine) d.tet.max_volume = param("P_MAXVOL", d.tet.max_volume);
-  const Built b = build(d);
-  const double ro = param("P_ROOT", 1.5), low = param("P_LOW", 0.12), maxc = param("P_MAXC", 0.03);
+  d.youngs = 3.0e4;
+  d.friction = 2000;
+    const Built b = build(d);
+  const double ro = 1.5, low = 0.12, maxc = 0.03;
   RobotSpec s;
   struct LegDef { std::string name; double x0, z0; bool left; };
   const std::vector<LegDef> legs = {{"front_left", L - leg, W - leg, true}, {"front_right", L - leg, 0, false},
@@ -343,10 +335,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path root = argv[1];
-  const char* only = std::getenv("SINEW_ONLY");
-  const std::string o = only ? only : "";
-  if (o.empty() || o == "tripod") make_tripod(root);
-  if (o.empty() || o == "puppy") make_puppy(root, false);
-  if (o.empty() || o == "fine") make_puppy(root, true);
+  make_tripod(root);
+  make_puppy(root, false);
+  make_puppy(root, true);
   return 0;
 }

@@ -76,9 +76,13 @@ Result<GaitSettings> parse_gait(const std::string& name, const json& j) {
       if (!v.is_array() || v.size() != static_cast<size_t>(g.timing.keyframes))
         return Error::invalid(ip + "." + it.key() + ": expected an array of " + std::to_string(g.timing.keyframes) +
                               " numbers (one per keyframe)");
-      for (const json& x : v)
+      std::vector<double> values;
+      for (const json& x : v) {
         if (!x.is_number() || !std::isfinite(x.get<double>()))
           return Error::invalid(ip + "." + it.key() + ": expected finite numbers");
+        values.push_back(x.get<double>());
+      }
+      g.initial_keyframes[it.key()] = values;
     }
   }
   if (j.contains("warm_start")) {
@@ -177,10 +181,27 @@ std::string gait_to_json(const GaitSettings& g) {
   j["slack_weight"] = g.slack_weight;
   j["slack_epsilon"] = g.slack_epsilon;
   j["initial_value"] = g.initial_value;
+  if (!g.initial_keyframes.empty()) j["initial_keyframes"] = g.initial_keyframes;
   j["max_tension"] = g.max_tension;
   j["iterations"] = g.iterations;
   if (!g.warm_start.empty()) j["warm_start"] = g.warm_start;
   return j.dump();
+}
+
+Result<Eigen::VectorXd> initial_parameters(const Model& model, const ControlParameterization& param,
+                                           const GaitSettings& gait) {
+  Eigen::MatrixXd kf = Eigen::MatrixXd::Constant(model.num_motors(), gait.timing.keyframes, gait.initial_value);
+  for (const auto& [name, values] : gait.initial_keyframes) {
+    int m = -1;
+    for (int i = 0; i < model.num_motors(); ++i)
+      if (model.motors[i].name == name) m = i;
+    if (m < 0) return Error::invalid("gaits." + gait.name + ".initial_keyframes: no motor named '" + name + "'");
+    if (static_cast<int>(values.size()) != gait.timing.keyframes)
+      return Error::invalid("gaits." + gait.name + ".initial_keyframes." + name + ": expected " +
+                            std::to_string(gait.timing.keyframes) + " values");
+    for (int j = 0; j < gait.timing.keyframes; ++j) kf(m, j) = values[j];
+  }
+  return Eigen::VectorXd(param.parameters_from_keyframes(kf).cwiseMax(param.lower_bounds()).cwiseMin(param.upper_bounds()));
 }
 
 std::vector<Eigen::Vector3d> target_com(const TargetPath& path, const Eigen::Vector3d& rest, const GaitTiming& timing,

@@ -10,6 +10,7 @@
 
 #include "common/result.hpp"
 #include "control/parameterization.hpp"
+#include "model/model.hpp"
 #include "sim/step_problem.hpp"
 
 namespace sinew {
@@ -35,6 +36,8 @@ struct GaitSettings {
   double slack_weight = 1e-2;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13)
   double slack_epsilon = 1e-3;    // eps [m]
   double initial_value = 0.002;   // initial keyframe value [m] (or [N] in tension mode)
+  // optional initial guess per motor name: one value per keyframe (others start at initial_value)
+  std::map<std::string, std::vector<double>> initial_keyframes;
   double max_tension = 2.0;       // [N] upper bound on tension controls
   int iterations = 10;            // Gauss-Newton iteration cap
   std::string warm_start;         // optional: name of another gait whose result starts this one
@@ -43,6 +46,12 @@ struct GaitSettings {
 // all gaits of a robot from its gaits JSON (the robot file's "gaits" object)
 Result<std::map<std::string, GaitSettings>> parse_gaits(const std::string& gaits_json);
 std::string gait_to_json(const GaitSettings& gait);  // one gait as a JSON object
+
+// the starting parameters of a gait: initial_keyframes by motor name (initial_value for
+// motors not named), clamped to the parameterization's bounds; a mirrored motor in a
+// symmetric gait follows its partner, so its own entry is not used
+Result<Eigen::VectorXd> initial_parameters(const Model& model, const ControlParameterization& param,
+                                           const GaitSettings& gait);
 
 // per-step COM targets for steps 1..K (index k-1), from the rest COM; the target stays
 // at rest during the preparatory phase and moves along the path during the cycles

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "energy/cable.hpp"
+#include "diff/adjoint.hpp"
 #include "energy/penalty.hpp"
 
 namespace sinew {
@@ -75,6 +76,35 @@ void objective_derivatives(const Model& m, const Trajectory& tr, const Trajector
         H.noalias() += g.slack_weight * q2 * dG.transpose() * dG;
       }
   }
+}
+
+Result<Eigen::VectorXd> objective_adjoint_gradient(const std::shared_ptr<const Model>& model, const Trajectory& tr,
+                                                   const ControlParameterization& param,
+                                                   const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g) {
+  const Model& m = *model;
+  const double L2 = m.body_length * m.body_length;
+  const OneSidedQuadratic Q = slack_penalty(g);
+  const Eigen::VectorXd w = m.node_mass / m.node_mass.sum();
+  Eigen::MatrixXd length_grads;
+  ObjectivePartials partials;
+  partials.at_step = [&](int k, Eigen::VectorXd& dx, Eigen::VectorXd& du) {
+    const Eigen::VectorXd& x = tr.states[k];
+    // COM: (2 w_com / L^2) (dCOM/dx)^T r, dCOM/dx_i = w_i I
+    const Eigen::Vector3d r = (2 * g.com_weight / L2) * (center_of_mass(m, x) - targets[k - 1]);
+    for (int i = 0; i < m.num_nodes(); ++i) dx.segment<3>(3 * i) += w[i] * r;
+    if (g.mode != ControlMode::kContraction || g.slack_weight <= 0) return;
+    cable_gradient_tension_derivative(m, x, length_grads);  // dL_c/dx
+    for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) {
+      const int motor = m.cables[c].motor;
+      const double u = motor >= 0 ? tr.controls(k - 1, motor) : 0.0;
+      const double q1 = Q.first(g.slack_epsilon - cable_deformation(m, c, x, u));
+      if (q1 == 0) continue;
+      // O = w Q(eps - Gamma), Gamma = L(x) - alpha0 + u
+      dx.noalias() -= g.slack_weight * q1 * length_grads.col(c);
+      if (motor >= 0) du[motor] -= g.slack_weight * q1;
+    }
+  };
+  return adjoint_gradient(model, tr, param, partials);
 }
 
 double yaw_angle(const Model& m, const Eigen::VectorXd& x) {
@@ -161,6 +191,10 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   }
 
   double lambda = -1;  // Levenberg-Marquardt damping, set from the first Hessian
+  // L-BFGS memory
+  std::vector<Eigen::VectorXd> mem_s, mem_y;
+  Eigen::VectorXd z_prev, grad_prev;
+  bool have_prev = false;
   double sens_time = 0, iter_time = 0;
   int iters_done = 0;
   res.stop_reason = "iteration limit";
@@ -172,73 +206,140 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     const auto t_it = Clock::now();
     IterationReport rep;
     rep.iteration = it;
-    // sensitivities and the Gauss-Newton model at the current best
-    SensitivityOptions so;
-    so.threads = opt.sensitivity_threads;
-    const auto ts = Clock::now();
-    auto jac = trajectory_sensitivities(prob.model, res.trajectory, param, so);
-    rep.sensitivity_seconds = since(ts);
-    if (!jac) {
-      res.stop_reason = "sensitivities failed: " + jac.error().message;
-      break;
-    }
-    Eigen::VectorXd grad;
-    Eigen::MatrixXd H;
-    objective_derivatives(m, res.trajectory, *jac, prob.targets, g, grad, H);
-    // bound-active parameters (at a bound with the gradient pushing outward) stay fixed
-    std::vector<int> free;
-    Eigen::VectorXd pg = grad;
-    for (int p = 0; p < P; ++p) {
-      const bool at_lo = res.z[p] <= lo[p] + 1e-12 && grad[p] > 0;
-      const bool at_hi = res.z[p] >= hi[p] - 1e-12 && grad[p] < 0;
-      if (at_lo || at_hi) pg[p] = 0;
-      else free.push_back(p);
-    }
-    rep.gradient_norm = pg.norm();
-    if (free.empty() || rep.gradient_norm == 0) {
-      res.stop_reason = "stationary (projected gradient is zero)";
-      break;
-    }
-    const int F = static_cast<int>(free.size());
-    Eigen::MatrixXd Hf(F, F);
-    Eigen::VectorXd gf(F);
-    for (int a = 0; a < F; ++a) {
-      gf[a] = grad[free[a]];
-      for (int b = 0; b < F; ++b) Hf(a, b) = H(free[a], free[b]);
-    }
-    if (lambda < 0) lambda = 1e-4 * std::max(Hf.diagonal().mean(), 1e-12);
-
-    // damped GN steps with a projected line search: each damping is tried at full and
-    // half length, then the damping grows tenfold (towards a short gradient step)
     bool accepted = false;
-    Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
-    for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial) {
-      const bool halve = trial % 2 == 1;
-      if (!halve) {
-        Eigen::MatrixXd A = Hf;
-        A.diagonal().array() += lambda;
-        const Eigen::VectorXd df = -A.ldlt().solve(gf);
-        step.setZero();
-        for (int a = 0; a < F; ++a) step[free[a]] = df[a];
-        if (!step.allFinite()) {
-          lambda *= 10;
-          continue;
+    if (opt.method == OptimizerMethod::kLbfgs) {
+      // adjoint gradient; L-BFGS direction on the free parameters; projected Armijo backtracking
+      const auto ts = Clock::now();
+      auto g_adj = objective_adjoint_gradient(prob.model, res.trajectory, param, prob.targets, g);
+      rep.sensitivity_seconds = since(ts);
+      if (!g_adj) {
+        res.stop_reason = "adjoint gradient failed: " + g_adj.error().message;
+        break;
+      }
+      const Eigen::VectorXd grad = *g_adj;
+      if (have_prev) {  // curvature pair from the last accepted step
+        const Eigen::VectorXd sv = res.z - z_prev, yv = grad - grad_prev;
+        if (sv.dot(yv) > 1e-12 * sv.norm() * yv.norm()) {
+          mem_s.push_back(sv);
+          mem_y.push_back(yv);
+          if (mem_s.size() > 8) {
+            mem_s.erase(mem_s.begin());
+            mem_y.erase(mem_y.begin());
+          }
         }
       }
-      const Eigen::VectorXd z_try = (res.z + (halve ? 0.5 : 1.0) * step).cwiseMax(lo).cwiseMin(hi);
-      if ((z_try - res.z).norm() == 0) break;
-      ++rep.line_search_trials;
-      Trajectory tr = simulate(z_try);
-      const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
-      if (v.total < res.objective.total) {
-        rep.step_norm = (z_try - res.z).norm();
-        res.z = z_try;
-        res.trajectory = std::move(tr);
-        res.objective = v;
-        accepted = true;
-        lambda = std::max(halve ? lambda : lambda / 3, 1e-12);
-      } else if (halve) {
-        lambda *= 10;
+      Eigen::VectorXd pg = grad;
+      for (int p = 0; p < P; ++p)
+        if ((res.z[p] <= lo[p] + 1e-12 && grad[p] > 0) || (res.z[p] >= hi[p] - 1e-12 && grad[p] < 0)) pg[p] = 0;
+      rep.gradient_norm = pg.norm();
+      if (rep.gradient_norm == 0) {
+        res.stop_reason = "stationary (projected gradient is zero)";
+        break;
+      }
+      // two-loop recursion on the projected gradient
+      Eigen::VectorXd q = pg;
+      std::vector<double> alphas(mem_s.size());
+      for (int i = static_cast<int>(mem_s.size()) - 1; i >= 0; --i) {
+        alphas[i] = mem_s[i].dot(q) / mem_y[i].dot(mem_s[i]);
+        q -= alphas[i] * mem_y[i];
+      }
+      double gamma = mem_s.empty() ? 1e-3 / std::max(pg.cwiseAbs().maxCoeff(), 1e-300)  // first step: 1 mm at most
+                                   : mem_s.back().dot(mem_y.back()) / mem_y.back().squaredNorm();
+      q *= gamma;
+      for (size_t i = 0; i < mem_s.size(); ++i) {
+        const double beta = mem_y[i].dot(q) / mem_y[i].dot(mem_s[i]);
+        q += (alphas[i] - beta) * mem_s[i];
+      }
+      Eigen::VectorXd dir = -q;
+      for (int p = 0; p < P; ++p)
+        if (pg[p] == 0) dir[p] = 0;
+      if (dir.dot(pg) >= 0) dir = -gamma * pg;  // not a descent direction: fall back to the gradient
+      double alpha = 1.0;
+      for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial, alpha *= 0.5) {
+        const Eigen::VectorXd z_try = (res.z + alpha * dir).cwiseMax(lo).cwiseMin(hi);
+        if ((z_try - res.z).norm() == 0) break;
+        ++rep.line_search_trials;
+        Trajectory tr = simulate(z_try);
+        const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
+        if (v.total <= res.objective.total + 1e-4 * grad.dot(z_try - res.z) && v.total < res.objective.total) {
+          z_prev = res.z;
+          grad_prev = grad;
+          have_prev = true;
+          rep.step_norm = (z_try - res.z).norm();
+          res.z = z_try;
+          res.trajectory = std::move(tr);
+          res.objective = v;
+          accepted = true;
+        }
+      }
+    } else {
+      // sensitivities and the Gauss-Newton model at the current best
+      SensitivityOptions so;
+      so.threads = opt.sensitivity_threads;
+      const auto ts = Clock::now();
+      auto jac = trajectory_sensitivities(prob.model, res.trajectory, param, so);
+      rep.sensitivity_seconds = since(ts);
+      if (!jac) {
+        res.stop_reason = "sensitivities failed: " + jac.error().message;
+        break;
+      }
+      Eigen::VectorXd grad;
+      Eigen::MatrixXd H;
+      objective_derivatives(m, res.trajectory, *jac, prob.targets, g, grad, H);
+      // bound-active parameters (at a bound with the gradient pushing outward) stay fixed
+      std::vector<int> free;
+      Eigen::VectorXd pg = grad;
+      for (int p = 0; p < P; ++p) {
+        const bool at_lo = res.z[p] <= lo[p] + 1e-12 && grad[p] > 0;
+        const bool at_hi = res.z[p] >= hi[p] - 1e-12 && grad[p] < 0;
+        if (at_lo || at_hi) pg[p] = 0;
+        else free.push_back(p);
+      }
+      rep.gradient_norm = pg.norm();
+      if (free.empty() || rep.gradient_norm == 0) {
+        res.stop_reason = "stationary (projected gradient is zero)";
+        break;
+      }
+      const int F = static_cast<int>(free.size());
+      Eigen::MatrixXd Hf(F, F);
+      Eigen::VectorXd gf(F);
+      for (int a = 0; a < F; ++a) {
+        gf[a] = grad[free[a]];
+        for (int b = 0; b < F; ++b) Hf(a, b) = H(free[a], free[b]);
+      }
+      if (lambda < 0) lambda = 1e-4 * std::max(Hf.diagonal().mean(), 1e-12);
+
+      // damped GN steps with a projected line search: each damping is tried at full and
+      // half length, then the damping grows tenfold (towards a short gradient step)
+      Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
+      for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial) {
+        const bool halve = trial % 2 == 1;
+        if (!halve) {
+          Eigen::MatrixXd A = Hf;
+          A.diagonal().array() += lambda;
+          const Eigen::VectorXd df = -A.ldlt().solve(gf);
+          step.setZero();
+          for (int a = 0; a < F; ++a) step[free[a]] = df[a];
+          if (!step.allFinite()) {
+            lambda *= 10;
+            continue;
+          }
+        }
+        const Eigen::VectorXd z_try = (res.z + (halve ? 0.5 : 1.0) * step).cwiseMax(lo).cwiseMin(hi);
+        if ((z_try - res.z).norm() == 0) break;
+        ++rep.line_search_trials;
+        Trajectory tr = simulate(z_try);
+        const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
+        if (v.total < res.objective.total) {
+          rep.step_norm = (z_try - res.z).norm();
+          res.z = z_try;
+          res.trajectory = std::move(tr);
+          res.objective = v;
+          accepted = true;
+          lambda = std::max(halve ? lambda : lambda / 3, 1e-12);
+        } else if (halve) {
+          lambda *= 10;
+        }
       }
     }
     rep.accepted = accepted;

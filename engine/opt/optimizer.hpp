@@ -37,6 +37,11 @@ void objective_derivatives(const Model& model, const Trajectory& trajectory, con
                            const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait,
                            Eigen::VectorXd& gradient, Eigen::MatrixXd& gauss_newton_hessian);
 
+// the same gradient by the adjoint method (one backward pass, any number of parameters)
+Result<Eigen::VectorXd> objective_adjoint_gradient(const std::shared_ptr<const Model>& model, const Trajectory& trajectory,
+                                                   const ControlParameterization& param,
+                                                   const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait);
+
 struct IterationReport {
   int iteration = 0;              // 0 is the initial guess
   double objective = 0, com = 0, slack = 0;
@@ -59,7 +64,13 @@ struct OptimizationProblem {
 // builds the problem: settles the robot and computes the targets
 Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait);
 
+enum class OptimizerMethod {
+  kGaussNewton,  // forward sensitivities (the full Jacobian) and Gauss-Newton steps (the paper's method)
+  kLbfgs,        // adjoint gradients and limited-memory BFGS steps
+};
+
 struct OptimizerOptions {
+  OptimizerMethod method = OptimizerMethod::kGaussNewton;
   int max_iterations = 10;
   int max_line_search = 8;   // rollouts per iteration at most
   double relative_tolerance = 1e-4;    // stop when an iteration improves O by less than this fraction

@@ -59,6 +59,11 @@ TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
   };
   const Eigen::VectorXd fd = fd_jacobian(value, z, 1e-7).transpose();
   EXPECT_LT(relative_error(grad, fd), 1e-5) << "analytic " << grad.transpose() << "\nfd " << fd.transpose();
+  // the adjoint method gives the same gradient
+  auto adj = objective_adjoint_gradient(model, tr, param, problem->targets, g);
+  ASSERT_TRUE(adj.ok()) << adj.error().message;
+  EXPECT_LT(relative_error(*adj, fd), 1e-5) << "adjoint " << adj->transpose() << "\nfd " << fd.transpose();
+  EXPECT_LT(relative_error(*adj, grad), 1e-8);
   // the Gauss-Newton matrix is symmetric positive semi-definite
   EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
   EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(), -1e-9 * H.norm());
@@ -85,6 +90,24 @@ TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
   EXPECT_TRUE(res->controls.allFinite() && res->controls_post.allFinite());
   // zero-slack controls only ever take in slack
   EXPECT_TRUE((res->controls_post.array() >= res->controls.array() - 1e-15).all());
+}
+
+TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
+  auto model = load("tripod");
+  GaitSettings g = short_gait();
+  auto problem = make_problem(model, g);
+  ASSERT_TRUE(problem.ok());
+  const ControlParameterization param(*model, g.timing, g.symmetric);
+  OptimizerOptions opt;
+  opt.method = OptimizerMethod::kLbfgs;
+  opt.max_iterations = 4;
+  auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
+  ASSERT_TRUE(res.ok()) << res.error().message;
+  for (size_t i = 1; i < res->iterations.size(); ++i)
+    EXPECT_LE(res->iterations[i].objective, res->iterations[i - 1].objective);
+  EXPECT_LT(res->objective.total, res->iterations[0].objective);
+  EXPECT_TRUE((res->z.array() >= param.lower_bounds().array()).all());
+  EXPECT_TRUE((res->z.array() <= param.upper_bounds().array()).all());
 }
 
 TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {

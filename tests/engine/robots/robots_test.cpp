@@ -98,26 +98,55 @@ Eigen::VectorXd actuate(Simulator& sim, const Eigen::VectorXd& rest, const Eigen
   return tr.states.back();
 }
 
-TEST(Robots, TripodCentreLegBendsTowardsItsCableAndLiftsWhenCoContracted) {
+// contracting one motor bends the centre leg towards its cable (body held, quasi-static)
+TEST(Robots, TripodCentreLegBendsTowardsItsCable) {
+  auto compiled = load("tripod");
+  ASSERT_TRUE(compiled);
+  auto model = std::make_shared<Model>(*compiled);
+  model->ground = false;
+  const double torso_bottom = 0.06;  // the torso (y >= 6 cm) is held in place
+  model->pinned.assign(model->num_dofs(), 0);
+  for (int i = 0; i < model->num_nodes(); ++i)
+    if (model->mesh.nodes(i, 1) >= torso_bottom - 1e-9)
+      for (int d = 0; d < 3; ++d) model->pinned[3 * i + d] = 1;
+  Simulator sim(model);
+  const Eigen::VectorXd rest = model->rest_positions();
+  auto foot_after = [&](double front, double back) {
+    Eigen::VectorXd x = rest;
+    const StepReport r = sim.solve_static(Eigen::Vector2d(front, back), x);
+    EXPECT_EQ(r.status, StepStatus::kConverged);
+    return tripod_foot(*model, x);
+  };
+  const Eigen::Vector3d foot0 = foot_after(0, 0);
+  const double pull = 0.008;
+  const Eigen::Vector3d front = foot_after(pull, 0), back = foot_after(0, pull), both = foot_after(pull, pull);
+  std::printf("tripod foot, body held [mm]: front (%.2f, %.2f), back (%.2f, %.2f), both (%.2f, %.2f)\n",
+              1e3 * (front - foot0).x(), 1e3 * (front - foot0).y(), 1e3 * (back - foot0).x(), 1e3 * (back - foot0).y(),
+              1e3 * (both - foot0).x(), 1e3 * (both - foot0).y());
+  EXPECT_GT(front.x() - foot0.x(), 2e-3);   // towards the front cable
+  EXPECT_LT(back.x() - foot0.x(), -2e-3);   // towards the back cable
+  EXPECT_GT(both.y() - foot0.y(), 2e-3);    // co-contraction shortens the leg
+  EXPECT_LT(std::abs(both.x() - foot0.x()), 0.5 * std::abs(front.x() - foot0.x()));
+}
+
+// on the ground, co-contracting both motors lifts the centre foot off the ground
+TEST(Robots, TripodCoContractionLiftsCentreFootOffTheGround) {
   auto model = load("tripod");
   ASSERT_TRUE(model);
   Simulator sim(model);
   const SettleResult rest = settle(sim, model->rest_positions());
   ASSERT_EQ(rest.status, StepStatus::kConverged);
-  const Eigen::Vector3d foot0 = tripod_foot(*model, rest.x);
-  const double pull = 0.008;  // 8 mm of cable
-  // motor 0 pulls the front cable: the foot moves forward (+x); motor 1 the back: backward
-  const Eigen::Vector3d front = tripod_foot(*model, actuate(sim, rest.x, Eigen::Vector2d(pull, 0)));
-  const Eigen::Vector3d back = tripod_foot(*model, actuate(sim, rest.x, Eigen::Vector2d(0, pull)));
-  const Eigen::Vector3d both = tripod_foot(*model, actuate(sim, rest.x, Eigen::Vector2d(pull, pull)));
-  std::printf("tripod foot displacement [mm]: front (%.2f, %.2f), back (%.2f, %.2f), both (%.2f, %.2f)\n",
-              1e3 * (front - foot0).x(), 1e3 * (front - foot0).y(), 1e3 * (back - foot0).x(), 1e3 * (back - foot0).y(),
-              1e3 * (both - foot0).x(), 1e3 * (both - foot0).y());
-  EXPECT_GT(front.x() - foot0.x(), 1e-3);
-  EXPECT_LT(back.x() - foot0.x(), -1e-3);
-  // co-contraction lifts the foot off the ground, and roughly in place
-  EXPECT_GT(both.y() - foot0.y(), 1e-3);
-  EXPECT_LT(std::abs(both.x() - foot0.x()), std::abs(front.x() - foot0.x()));
+  auto lowest_foot_node = [&](const Eigen::VectorXd& x) {
+    double y = 1e9;
+    for (int i = 0; i < model->num_nodes(); ++i) {
+      const auto X = model->mesh.nodes.row(i);
+      if (X(0) > 0.06 - 1e-9 && X(0) < 0.08 + 1e-9 && X(1) < 0.005) y = std::min(y, x[3 * i + 1]);
+    }
+    return y;
+  };
+  EXPECT_LT(lowest_foot_node(rest.x), 0.0) << "the relaxed centre leg stands on the ground";
+  const Eigen::VectorXd lifted = actuate(sim, rest.x, Eigen::Vector2d(0.028, 0.028));
+  EXPECT_GT(lowest_foot_node(lifted), 1e-3) << "co-contracted, the centre foot clears the ground";
 }
 
 }  // namespace
