@@ -17,10 +17,12 @@ Result<std::vector<ParameterCheck>> check_trajectory_sensitivities(const std::sh
   if (!succeeded(rest.status)) return Error::solver("the robot does not settle under gravity");
   const ControlParameterization param(*model, o.timing, o.symmetric);
   std::mt19937 rng(o.seed);
-  std::uniform_real_distribution<double> pick(0.002, 0.008);
+  const bool tension = o.mode == ControlMode::kTension;
+  std::uniform_real_distribution<double> pick(tension ? 0.05 : 0.002, tension ? 0.4 : 0.008);
   Eigen::VectorXd z(param.num_parameters());
-  for (int p = 0; p < z.size(); ++p) z[p] = std::clamp(pick(rng), param.lower_bounds()[p], param.upper_bounds()[p]);
-  auto run = [&](const Eigen::VectorXd& q) { return rollout(sim, rest.x, rest.x, param.controls(q)); };
+  for (int p = 0; p < z.size(); ++p)
+    z[p] = tension ? pick(rng) : std::clamp(pick(rng), param.lower_bounds()[p], param.upper_bounds()[p]);
+  auto run = [&](const Eigen::VectorXd& q) { return rollout(sim, rest.x, rest.x, param.controls(q), {}, o.mode); };
 
   const Trajectory base = run(z);
   if (!base.ok()) return Error::solver("the base rollout did not converge at step " + std::to_string(base.failed_step));

@@ -8,6 +8,7 @@
 #include "common/result.hpp"
 #include "control/parameterization.hpp"
 #include "model/model.hpp"
+#include "sim/step_problem.hpp"
 
 namespace sinew {
 
@@ -19,6 +20,7 @@ struct TrajectoryCheckOptions {
   int max_parameters = 1000;     // check every (P / max_parameters)-th parameter
   int threads = 2;
   double newton_tolerance = 1e-11;
+  ControlMode mode = ControlMode::kContraction;  // kTension: z are cable tensions [N], eps in N
 };
 
 struct ParameterCheck {

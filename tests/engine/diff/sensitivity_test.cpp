@@ -61,6 +61,20 @@ TEST(Sensitivity, SymmetricPuppyMatchesFiniteDifferences) {
   EXPECT_LT(check_sensitivities(load("puppy"), GaitTiming{4, 12, 4}, true, 7, 2, 4), 1e-5);
 }
 
+// tension control (paper appendix A): the controls are cable tensions
+TEST(Sensitivity, TensionControlMatchesFiniteDifferences) {
+  TrajectoryCheckOptions o;
+  o.mode = ControlMode::kTension;
+  o.eps = 1e-5;  // [N]
+  o.max_parameters = 4;
+  auto checks = check_trajectory_sensitivities(load("tripod"), o);
+  ASSERT_TRUE(checks.ok()) << checks.error().message;
+  for (const auto& c : *checks) {
+    EXPECT_LT(c.state_error, 1e-5) << "parameter " << c.parameter;
+    EXPECT_LT(c.com_error, 1e-5) << "parameter " << c.parameter;
+  }
+}
+
 TEST(Sensitivity, TwoWorkersGiveTheSameAnswer) {
   auto robot = testing::make_box_robot();
   auto model = testing::compile_or_die(robot.spec, robot.mesh);
