@@ -20,12 +20,7 @@ Result<Eigen::VectorXd> adjoint_gradient(const std::shared_ptr<const Model>& mod
   NodeBlocks c2_next(N, Eigen::Matrix3d::Zero());
   Eigen::VectorXd d_state, d_controls;
   for (int k = K; k >= 1; --k) {
-    StepProblem p;
-    p.model = &m;
-    p.x_prev = &tr.states[k - 1];
-    p.x_prev2 = &tr.prev_of(k - 1);
-    p.motor_controls = tr.controls.row(k - 1).transpose();
-    p.mode = tr.mode;
+    const StepProblem p = step_problem(m, tr, k);
     const Eigen::VectorXd& xk = tr.states[k];
     H.set_zero();
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);

@@ -117,12 +117,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
         std::lock_guard<std::mutex> lock(mu);
         if (!failure.empty()) return;
       }
-      StepProblem p;
-      p.model = &m;
-      p.x_prev = &tr.states[k - 1];
-      p.x_prev2 = &tr.prev_of(k - 1);
-      p.motor_controls = tr.controls.row(k - 1).transpose();
-      p.mode = tr.mode;
+      const StepProblem p = step_problem(m, tr, k);
       const Eigen::VectorXd& xk = tr.states[k];
       // the exact Hessian and couplings do not depend on the recurrence: overlap them
       const auto tf = Clock::now();

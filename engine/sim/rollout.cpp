@@ -2,6 +2,16 @@
 
 namespace sinew {
 
+StepProblem step_problem(const Model& model, const Trajectory& tr, int k) {
+  StepProblem p;
+  p.model = &model;
+  p.x_prev = &tr.states[k - 1];
+  p.x_prev2 = &tr.prev_of(k - 1);
+  p.motor_controls = tr.controls.row(k - 1).transpose();
+  p.mode = tr.mode;
+  return p;
+}
+
 Trajectory rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::VectorXd& x_prev,
                    const Eigen::MatrixXd& controls, const RolloutOptions& options, ControlMode mode) {
   Trajectory tr;

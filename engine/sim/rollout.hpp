@@ -24,6 +24,9 @@ struct Trajectory {
   const Eigen::VectorXd& prev_of(int k) const { return k == 0 ? initial_prev : states[k - 1]; }
 };
 
+// the problem step k (1-based) of a trajectory solved: its previous states and controls
+StepProblem step_problem(const Model& model, const Trajectory& trajectory, int step);
+
 struct RolloutOptions {
   // called after every step; return false to cancel
   std::function<bool(int step, const StepReport& report)> on_step;

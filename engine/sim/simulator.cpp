@@ -122,6 +122,14 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   rep.energy = energy;
   rep.residual = residual(g);
 
+  // moves to the trial point whose energy, gradient and residual were evaluated
+  auto take_trial = [&](double e_trial, double r_trial) {
+    x.swap(x_trial);
+    g.swap(g_trial);
+    energy = e_trial;
+    rep.energy = energy;
+    rep.residual = r_trial;
+  };
   Eigen::VectorXd dx(x.size());
   // max_iterations caps the (expensive) factorizations; cheap iterations that reuse
   // one are capped at four times that
@@ -147,11 +155,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
                                 std::abs(e_trial - energy) <= 1e-11 * std::abs(energy);
           if (decrease && r_trial <= 0.5 * rep.residual) {
             ++rep.iterations;
-            x.swap(x_trial);
-            g.swap(g_trial);
-            energy = e_trial;
-            rep.energy = energy;
-            rep.residual = r_trial;
+            take_trial(e_trial, r_trial);
             continue;
           }
         }
@@ -199,11 +203,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
       // (its change is roundoff); Newton's step is then judged by the residual
       else if (std::abs(e_trial - energy) <= 1e-11 * std::abs(energy) && r_trial < rep.residual) accepted = true;
       if (accepted) {
-        x.swap(x_trial);
-        g.swap(g_trial);
-        energy = e_trial;
-        rep.energy = energy;
-        rep.residual = r_trial;
+        take_trial(e_trial, r_trial);
         continue;
       }
     }

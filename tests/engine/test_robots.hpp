@@ -59,6 +59,21 @@ inline std::shared_ptr<const Model> compile_or_die(const RobotSpec& spec, const 
   return *m;
 }
 
+// a shipped robot from robots/NAME.json, compiled
+inline std::shared_ptr<const Model> load_shipped(const std::string& name) {
+  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/" + name + ".json");
+  if (!spec) {
+    ADD_FAILURE() << spec.error().message;
+    return nullptr;
+  }
+  auto model = compile_model(*spec);
+  if (!model) {
+    ADD_FAILURE() << model.error().message;
+    return nullptr;
+  }
+  return *model;
+}
+
 inline std::string describe(const Trajectory& tr) {
   if (tr.reports.empty()) return "no steps";
   const StepReport& r = tr.reports.back();

@@ -43,22 +43,14 @@ TEST(Sensitivity, BoxRobotMatchesFiniteDifferences) {
   EXPECT_LT(err, 1e-5);
 }
 
-std::shared_ptr<const Model> load(const std::string& name) {
-  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/" + name + ".json");
-  EXPECT_TRUE(spec.ok());
-  auto model = compile_model(*spec);
-  EXPECT_TRUE(model.ok());
-  return *model;
-}
-
 // whole rollouts of the shipped robots (a shortened gait: 4 prep + 2 x 12 cycle steps; every
 // fourth parameter, to keep the suite fast: `check-derivatives` does all of them)
 TEST(Sensitivity, TripodMatchesFiniteDifferences) {
-  EXPECT_LT(check_sensitivities(load("tripod"), GaitTiming{4, 12, 4}, false, 5, 2, 4), 1e-5);
+  EXPECT_LT(check_sensitivities(testing::load_shipped("tripod"), GaitTiming{4, 12, 4}, false, 5, 2, 4), 1e-5);
 }
 
 TEST(Sensitivity, SymmetricPuppyMatchesFiniteDifferences) {
-  EXPECT_LT(check_sensitivities(load("puppy"), GaitTiming{4, 12, 4}, true, 7, 2, 4), 1e-5);
+  EXPECT_LT(check_sensitivities(testing::load_shipped("puppy"), GaitTiming{4, 12, 4}, true, 7, 2, 4), 1e-5);
 }
 
 // tension control (paper appendix A): the controls are cable tensions
@@ -67,7 +59,7 @@ TEST(Sensitivity, TensionControlMatchesFiniteDifferences) {
   o.mode = ControlMode::kTension;
   o.eps = 1e-5;  // [N]
   o.max_parameters = 4;
-  auto checks = check_trajectory_sensitivities(load("tripod"), o);
+  auto checks = check_trajectory_sensitivities(testing::load_shipped("tripod"), o);
   ASSERT_TRUE(checks.ok()) << checks.error().message;
   for (const auto& c : *checks) {
     EXPECT_LT(c.state_error, 1e-5) << "parameter " << c.parameter;

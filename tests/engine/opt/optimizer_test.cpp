@@ -15,14 +15,6 @@
 namespace sinew {
 namespace {
 
-std::shared_ptr<const Model> load(const std::string& name) {
-  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/" + name + ".json");
-  EXPECT_TRUE(spec.ok());
-  auto model = compile_model(*spec);
-  EXPECT_TRUE(model.ok());
-  return *model;
-}
-
 GaitSettings short_gait() {
   GaitSettings g;
   g.timing = {6, 12, 4};
@@ -33,7 +25,7 @@ GaitSettings short_gait() {
 }
 
 TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
-  auto model = load("tripod");
+  auto model = testing::load_shipped("tripod");
   const GaitSettings g = short_gait();
   auto problem = make_problem(model, g);
   ASSERT_TRUE(problem.ok());
@@ -70,7 +62,7 @@ TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
 }
 
 TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
-  auto model = load("tripod");
+  auto model = testing::load_shipped("tripod");
   GaitSettings g = short_gait();
   auto problem = make_problem(model, g);
   ASSERT_TRUE(problem.ok());
@@ -93,7 +85,7 @@ TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
 }
 
 TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
-  auto model = load("tripod");
+  auto model = testing::load_shipped("tripod");
   GaitSettings g = short_gait();
   auto problem = make_problem(model, g);
   ASSERT_TRUE(problem.ok());
@@ -111,7 +103,7 @@ TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
 }
 
 TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
-  auto model = load("tripod");
+  auto model = testing::load_shipped("tripod");
   const GaitSettings g = short_gait();
   auto problem = make_problem(model, g);
   ASSERT_TRUE(problem.ok());
@@ -126,7 +118,7 @@ TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
 }
 
 TEST(Optimizer, NonFiniteStartIsRefused) {
-  auto model = load("tripod");
+  auto model = testing::load_shipped("tripod");
   const GaitSettings g = short_gait();
   auto problem = make_problem(model, g);
   ASSERT_TRUE(problem.ok());

@@ -11,22 +11,8 @@
 namespace sinew {
 namespace {
 
-std::shared_ptr<const Model> load(const std::string& name) {
-  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/" + name + ".json");
-  if (!spec) {
-    ADD_FAILURE() << spec.error().message;
-    return nullptr;
-  }
-  auto model = compile_model(*spec);
-  if (!model) {
-    ADD_FAILURE() << model.error().message;
-    return nullptr;
-  }
-  return *model;
-}
-
 TEST(Robots, ShippedRobotsMatchThePaper) {
-  auto tripod = load("tripod"), puppy = load("puppy"), fine = load("puppy_fine");
+  auto tripod = testing::load_shipped("tripod"), puppy = testing::load_shipped("puppy"), fine = testing::load_shipped("puppy_fine");
   ASSERT_TRUE(tripod && puppy && fine);
   EXPECT_NEAR(tripod->body_mass, 0.024, 1e-6);
   EXPECT_NEAR(tripod->motor_mass, 0.044, 1e-9);
@@ -46,7 +32,7 @@ TEST(Robots, ShippedRobotsMatchThePaper) {
 
 TEST(Robots, DerivativesOnTripodAndPuppy) {
   for (const char* name : {"tripod", "puppy"}) {
-    auto model = load(name);
+    auto model = testing::load_shipped(name);
     ASSERT_TRUE(model);
     DerivativeCheckOptions opt;
     opt.max_columns = 36;
@@ -56,7 +42,7 @@ TEST(Robots, DerivativesOnTripodAndPuppy) {
 }
 
 TEST(Robots, RestingPuppySettlesAndStaysOnTheGround) {
-  auto model = load("puppy");
+  auto model = testing::load_shipped("puppy");
   ASSERT_TRUE(model);
   Simulator sim(model);
   const SettleResult rest = settle(sim, model->rest_positions());
@@ -100,7 +86,7 @@ Eigen::VectorXd actuate(Simulator& sim, const Eigen::VectorXd& rest, const Eigen
 
 // contracting one motor bends the centre leg towards its cable (body held, quasi-static)
 TEST(Robots, TripodCentreLegBendsTowardsItsCable) {
-  auto compiled = load("tripod");
+  auto compiled = testing::load_shipped("tripod");
   ASSERT_TRUE(compiled);
   auto model = std::make_shared<Model>(*compiled);
   model->ground = false;
@@ -131,7 +117,7 @@ TEST(Robots, TripodCentreLegBendsTowardsItsCable) {
 
 // on the ground, co-contracting both motors lifts the centre foot off the ground
 TEST(Robots, TripodCoContractionLiftsCentreFootOffTheGround) {
-  auto model = load("tripod");
+  auto model = testing::load_shipped("tripod");
   ASSERT_TRUE(model);
   Simulator sim(model);
   const SettleResult rest = settle(sim, model->rest_positions());
