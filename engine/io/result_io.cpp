@@ -27,7 +27,7 @@ json column(const Eigen::MatrixXd& M, int c) {
 }  // namespace
 
 std::string fnv1a_hex(const std::string& bytes) {
-  unsigned long long h = 1469598103934665603ull;
+  unsigned long long h = 14695981039346656037ull;  // FNV-1a 64 offset basis
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ull;
@@ -130,6 +130,11 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
         r.controls_post(k, m) = up[k];
       }
     }
+    auto read_points = [&](const char* key, std::vector<Eigen::Vector3d>& out) {
+      for (const auto& p : j.value(key, json::array())) out.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
+    };
+    read_points("com", r.com);
+    read_points("target_com", r.target);
     for (const auto& it : j.value("iterations", json::array())) {
       IterationReport ir;
       ir.iteration = it.value("iteration", 0);

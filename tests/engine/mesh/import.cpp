@@ -162,7 +162,8 @@ TEST(ImportSurface, MissingFileIsIoError) {
 
 TEST(ImportSurface, UnreadableFileIsError) {
   TempDir dir;
-  auto s = import_surface(dir.write("garbage.xyzzy", std::string("\x01\x02\x03 this is not a mesh \xff\xfe", 28)));
+  const char garbage[] = "\x01\x02\x03 this is not a mesh \xff\xfe";
+  auto s = import_surface(dir.write("garbage.xyzzy", std::string(garbage, sizeof garbage - 1)));
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kInvalidInput);
   EXPECT_NE(s.error().message.find("garbage.xyzzy"), std::string::npos);

@@ -1,0 +1,67 @@
+// Result files round-trip and refuse what is not a result.
+#include "io/result_io.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sinew {
+namespace {
+
+ResultRecord sample() {
+  ResultRecord r;
+  r.robot_path = "robots/x.json";
+  r.robot_name = "x";
+  r.robot_hash = fnv1a_hex("abc");
+  r.gait_name = "walk";
+  r.gait_json = R"({"prep_steps":2})";
+  r.dt = 0.033;
+  r.motor_names = {"a", "b"};
+  r.controls = Eigen::MatrixXd::Random(3, 2);
+  r.controls_post = r.controls.array() + 0.001;
+  r.z = Eigen::VectorXd::Random(4);
+  r.keyframes = Eigen::MatrixXd::Random(2, 2);
+  r.com = {{0, 1, 2}, {3, 4, 5}};
+  r.target = {{0.5, 1, 2}};
+  r.speed_body_lengths_per_min = 6.5;
+  r.objective = 0.25;
+  IterationReport it;
+  it.iteration = 1;
+  it.objective = 0.25;
+  it.seconds = 1.5;
+  r.iterations = {it};
+  return r;
+}
+
+TEST(ResultIo, RoundTrip) {
+  const ResultRecord r = sample();
+  auto back = parse_result_json(result_to_json(r));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->robot_hash, r.robot_hash);
+  EXPECT_EQ(back->motor_names, r.motor_names);
+  EXPECT_EQ((back->controls - r.controls).norm(), 0.0);
+  EXPECT_EQ((back->controls_post - r.controls_post).norm(), 0.0);
+  EXPECT_EQ((back->keyframes - r.keyframes).norm(), 0.0);
+  ASSERT_EQ(back->com.size(), 2u);
+  EXPECT_EQ(back->com[1], r.com[1]);
+  ASSERT_EQ(back->target.size(), 1u);
+  EXPECT_DOUBLE_EQ(back->speed_body_lengths_per_min, 6.5);
+  ASSERT_EQ(back->iterations.size(), 1u);
+  EXPECT_DOUBLE_EQ(back->iterations[0].seconds, 1.5);
+}
+
+TEST(ResultIo, RefusesOtherFilesAndBadNumbers) {
+  EXPECT_FALSE(parse_result_json("{}").ok());
+  EXPECT_FALSE(parse_result_json("not json").ok());
+  std::string text = result_to_json(sample());
+  const auto pos = text.find("\"u\"");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(text.find('[', pos), 1, "[null,");
+  EXPECT_FALSE(parse_result_json(text).ok());
+}
+
+TEST(ResultIo, HashIsStable) {
+  EXPECT_EQ(fnv1a_hex(""), "cbf29ce484222325");  // FNV-1a 64 offset basis
+  EXPECT_NE(fnv1a_hex("a"), fnv1a_hex("b"));
+}
+
+}  // namespace
+}  // namespace sinew
