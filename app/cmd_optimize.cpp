@@ -87,7 +87,7 @@ int run_optimize(const OptimizeOptions& o) {
   opt.sensitivity_threads = o.threads;
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
-    const double speed = speed_body_lengths_per_minute(**model, tr, gait.timing);
+    const double speed = speed_body_lengths_per_minute(**model, tr, gait.timing, &gait.target);
     std::printf("iteration %2d: objective %.5e (COM %.4e, slack %.4e)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n",
                 r.iteration, r.objective, r.com, r.slack, speed, r.step_norm, r.line_search_trials,
                 r.line_search_trials == 1 ? "" : "s", r.seconds);
@@ -119,7 +119,7 @@ int run_optimize(const OptimizeOptions& o) {
   for (const auto& x : res->trajectory.states) rec.com.push_back(center_of_mass(**model, x));
   rec.target = problem->targets;
   rec.body_length = (*model)->body_length;
-  rec.speed_body_lengths_per_min = speed_body_lengths_per_minute(**model, res->trajectory, gait.timing);
+  rec.speed_body_lengths_per_min = speed_body_lengths_per_minute(**model, res->trajectory, gait.timing, &gait.target);
   rec.heading_change_deg = heading_change_deg(**model, res->trajectory, gait.timing);
   rec.objective = res->objective.total;
   if (auto st = save_result(o.out, rec); !st) return report_error(kName, st.error());

@@ -81,15 +81,15 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   std::printf("  %-46s %8.2f s   (target <= 6 s; the paper: about 120 s)\n", "seconds per Gauss-Newton iteration",
               res->mean_iteration_seconds);
   std::printf("  %-46s %8.3f s\n", "rollout", rollout_s);
-  std::printf("  %-46s %8.3f s   (%d of %d steps factorized, the rest by preconditioned CG)\n", "sensitivity pass",
-              sens_s, jac ? jac->factorizations : -1, gait.timing.total_steps());
+  std::printf("  %-46s %8.3f s   (%d exact factorizations on %d workers)\n", "sensitivity pass", sens_s,
+              jac ? jac->factorizations : -1, SensitivityOptions{}.threads);
   std::printf("  %-46s %8.2f     (target <= 0.5)\n", "sensitivity pass / rollout", sens_s / rollout_s);
   std::printf("  %-46s %8.3f s   (%s)\n", "finite-difference Jacobian (P forward rollouts)", fd_s,
               fd_columns == P ? "measured" : "extrapolated from 2 columns (--quick)");
   std::printf("  %-46s %8.1fx    (target >= 20x)\n", "analytic speed-up over finite differences", fd_s / sens_s);
   std::printf("  after %d iterations: objective %.4g -> %.4g, speed %.2f body lengths per minute\n", its,
               res->iterations.front().objective, res->objective.total,
-              speed_body_lengths_per_minute(**model, res->trajectory, gait.timing));
+              speed_body_lengths_per_minute(**model, res->trajectory, gait.timing, &gait.target));
   return jac.ok();
 }
 

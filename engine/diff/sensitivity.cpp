@@ -22,52 +22,6 @@ struct StepWork {
   Eigen::MatrixXd length_gradients;  // dL_c/dx at x_k, 3N by #cables
 };
 
-// A with pinned rows and columns replaced by identity, applied to X
-Eigen::MatrixXd apply_pinned(const BlockMatrix& A, const std::vector<char>& pinned, const Eigen::MatrixXd& X) {
-  if (pinned.empty()) return A.multiply(X);
-  Eigen::MatrixXd Xf = X;
-  for (size_t d = 0; d < pinned.size(); ++d)
-    if (pinned[d]) Xf.row(d).setZero();
-  Eigen::MatrixXd Y = A.multiply(Xf);
-  for (size_t d = 0; d < pinned.size(); ++d)
-    if (pinned[d]) Y.row(d) = X.row(d);
-  return Y;
-}
-
-// column-wise preconditioned conjugate gradients for SPD A; true if every column
-// reached |r| <= tol |b| within max_iterations
-bool preconditioned_cg(const BlockMatrix& A, const std::vector<char>& pinned, const SparseCholesky& M,
-                       const Eigen::MatrixXd& B, Eigen::MatrixXd& X, double tol, int max_iterations) {
-  const Eigen::Index k = B.cols();
-  const Eigen::ArrayXd bnorm = B.colwise().norm().transpose().array();
-  X = M.solve(B);
-  Eigen::MatrixXd R = B - apply_pinned(A, pinned, X);
-  auto converged = [&] {
-    const Eigen::ArrayXd rn = R.colwise().norm().transpose().array();
-    return (rn <= tol * bnorm.max(1e-300)).all();
-  };
-  if (converged()) return true;
-  Eigen::MatrixXd Z = M.solve(R), P = Z;
-  Eigen::ArrayXd rz = (R.array() * Z.array()).colwise().sum().transpose();
-  for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::MatrixXd AP = apply_pinned(A, pinned, P);
-    const Eigen::ArrayXd pap = (P.array() * AP.array()).colwise().sum().transpose();
-    if ((pap <= 0).any() || !pap.allFinite()) return false;  // not SPD along P: let the caller factorize
-    const Eigen::ArrayXd alpha = rz / pap;
-    for (Eigen::Index c = 0; c < k; ++c) {
-      X.col(c) += alpha[c] * P.col(c);
-      R.col(c) -= alpha[c] * AP.col(c);
-    }
-    if (converged()) return X.allFinite();
-    Z = M.solve(R);
-    const Eigen::ArrayXd rz_new = (R.array() * Z.array()).colwise().sum().transpose();
-    const Eigen::ArrayXd beta = rz_new / rz.max(1e-300);
-    for (Eigen::Index c = 0; c < k; ++c) P.col(c) = Z.col(c) + beta[c] * P.col(c);
-    rz = rz_new;
-  }
-  return false;
-}
-
 }  // namespace
 
 Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const Model>& model_ptr,
@@ -93,12 +47,10 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
     explicit Worker(const Model& m) : hessian(m.pattern.get()), cholesky(*m.pattern) {}
     BlockMatrix hessian;
     SparseCholesky cholesky;
-    bool has_factor = false;  // cholesky holds the exact Hessian of an earlier step
   };
   std::vector<std::unique_ptr<Worker>> workers;
   for (int w = 0; w < T; ++w) workers.push_back(std::make_unique<Worker>(m));
   std::vector<int> worker_factorizations(T, 0);
-  std::vector<double> cg_seconds(T, 0.0), wait_seconds(T, 0.0);
 
   std::vector<Eigen::MatrixXd> X(K + 1);  // X[k] = dx_k/dz; X[0] = 0
   X[0] = Eigen::MatrixXd::Zero(n, P);
@@ -132,10 +84,8 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
 
       // wait for X_{k-1} (and so X_{k-2})
       {
-        const auto tw = Clock::now();
         std::unique_lock<std::mutex> lock(mu);
         cv.wait(lock, [&] { return done >= k - 1 || !failure.empty(); });
-        wait_seconds[w] += std::chrono::duration<double>(Clock::now() - tw).count();
         if (!failure.empty()) return;
       }
       // rhs = -(B_k S_k + C1_k X_{k-1} + C2_k X_{k-2})
@@ -149,32 +99,21 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       if (!m.pinned.empty())
         for (int d = 0; d < n; ++d)
           if (m.pinned[d]) rhs.row(d).setZero();
-      // A_k X_k = rhs: conjugate gradients preconditioned by this worker's factorization
-      // of an earlier step's exact Hessian (consecutive steps' Hessians are close), to a
-      // relative residual of 1e-12 per column; where that does not converge quickly,
-      // A_k itself is factorized and solved directly. Either way the solve is exact to
-      // rounding: no derivative term is dropped or approximated.
-      Eigen::MatrixXd Xk;
-      bool solved = false;
-      const auto tcg = Clock::now();
-      if (wk.has_factor) solved = preconditioned_cg(wk.hessian, m.pinned, wk.cholesky, rhs, Xk, 1e-12, 12);
-      cg_seconds[w] += std::chrono::duration<double>(Clock::now() - tcg).count();
-      if (!solved) {
-        const auto tf2 = Clock::now();
-        const bool ok = wk.cholesky.factorize(wk.hessian, m.pinned);
-        fact_seconds[w] += std::chrono::duration<double>(Clock::now() - tf2).count();
-        ++worker_factorizations[w];
-        wk.has_factor = ok;
-        if (!ok) {
-          std::lock_guard<std::mutex> lock(mu);
-          failure = "the exact Hessian of step " + std::to_string(k) +
-                    " is not positive definite, so its sensitivities are not defined (the state is not a stable "
-                    "equilibrium of the step); try a smaller time step or a tighter Newton tolerance";
-          cv.notify_all();
-          return;
-        }
-        Xk = wk.cholesky.solve(rhs);
+      // A_k X_k = rhs with the exact Hessian of this step, factorized here (the
+      // rollout's last factorization was of a nearby iterate, not of x_k)
+      const auto tf2 = Clock::now();
+      const bool ok = wk.cholesky.factorize(wk.hessian, m.pinned);
+      fact_seconds[w] += std::chrono::duration<double>(Clock::now() - tf2).count();
+      ++worker_factorizations[w];
+      if (!ok) {
+        std::lock_guard<std::mutex> lock(mu);
+        failure = "the exact Hessian of step " + std::to_string(k) +
+                  " is not positive definite, so its sensitivities are not defined (the state is not a stable "
+                  "equilibrium of the step); try a smaller time step or a tighter Newton tolerance";
+        cv.notify_all();
+        return;
       }
+      Eigen::MatrixXd Xk = wk.cholesky.solve(rhs);
 
       // projections the objective needs: COM and cable deformations
       Eigen::MatrixXd dcom = Eigen::MatrixXd::Zero(3, P);
@@ -207,7 +146,6 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
   for (double s : fact_seconds) out.factorization_seconds += s;
   for (int f : worker_factorizations) out.factorizations += f;
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (std::getenv("SINEW_DEBUG_SENS")) std::fprintf(stderr, "sens: %d factorizations of %d steps, %.3f s; assembly+fact %.3f, cg %.3f, wait %.3f (worker 0)\n", out.factorizations, K, out.seconds, fact_seconds[0], cg_seconds[0], wait_seconds[0]);
   return out;
 }
 

@@ -25,8 +25,7 @@ struct TrajectoryJacobians {
   std::vector<Eigen::MatrixXd> gamma;  // per step: d Gamma_k / dz, #cables by #parameters
   double seconds = 0;                  // wall time of the whole pass
   double factorization_seconds = 0;    // Hessian assembly and factorization, summed over workers
-  int factorizations = 0;              // steps whose exact Hessian was factorized (the others were solved by
-                                       // conjugate gradients preconditioned with an earlier step's factor)
+  int factorizations = 0;              // exact Hessians factorized (one per step)
 };
 
 struct SensitivityOptions {

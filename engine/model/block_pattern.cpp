@@ -86,21 +86,6 @@ Eigen::VectorXd BlockMatrix::multiply(const Eigen::VectorXd& x) const {
   return y;
 }
 
-Eigen::MatrixXd BlockMatrix::multiply(const Eigen::MatrixXd& X) const {
-  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(X.rows(), X.cols());
-  const auto& cs = pattern_->col_start();
-  const auto& br = pattern_->block_row();
-  for (int j = 0; j < pattern_->num_nodes(); ++j) {
-    for (int s = cs[j]; s < cs[j + 1]; ++s) {
-      const int i = br[s];
-      const Eigen::Matrix3d B = block(s);
-      Y.middleRows<3>(3 * i).noalias() += B * X.middleRows<3>(3 * j);
-      if (i != j) Y.middleRows<3>(3 * j).noalias() += B.transpose() * X.middleRows<3>(3 * i);
-    }
-  }
-  return Y;
-}
-
 Eigen::MatrixXd BlockMatrix::to_dense() const {
   const int n = 3 * pattern_->num_nodes();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);

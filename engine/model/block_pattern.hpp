@@ -61,8 +61,6 @@ class BlockMatrix {
 
   // y = A x for the full symmetric matrix
   Eigen::VectorXd multiply(const Eigen::VectorXd& x) const;
-  // Y = A X for many columns at once (3N by k)
-  Eigen::MatrixXd multiply(const Eigen::MatrixXd& X) const;
   // dense copy of the full symmetric matrix (tests, small problems only)
   Eigen::MatrixXd to_dense() const;
 

@@ -94,7 +94,11 @@ Result<OptimizationResult> optimize(const OptimizationProblem& problem, const Co
                                     const Eigen::VectorXd& z0, const OptimizerOptions& options = {});
 
 // reporting
-double speed_body_lengths_per_minute(const Model& model, const Trajectory& tr, const GaitTiming& timing);
+// COM speed over the two cyclic phases, in body lengths per minute: for a line target the
+// progress along its heading (negative when the robot goes backwards or slides downhill),
+// otherwise the straight-line distance covered in the ground plane
+double speed_body_lengths_per_minute(const Model& model, const Trajectory& tr, const GaitTiming& timing,
+                                     const TargetPath* target = nullptr);
 double heading_change_deg(const Model& model, const Trajectory& tr, const GaitTiming& timing);
 // yaw of a state relative to the rest shape (mass-weighted 2D rotation fit in the ground plane) [rad]
 double yaw_angle(const Model& model, const Eigen::VectorXd& x);

@@ -23,7 +23,10 @@ SparseCholesky::SparseCholesky(const BlockPattern& pattern) : impl_(std::make_un
   c.quick_return_if_not_posdef = 1;
   // always LL' (supernodal): CHOLMOD's simplicial LDL' "succeeds" on indefinite
   // matrices with negative pivots, which would hand Newton an ascent direction
-  c.supernodal = CHOLMOD_SUPERNODAL;  // a failed factorization is a signal, not work to finish
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  // the analysis runs once per mesh, so let it try AMD, METIS and nested dissection
+  // and keep the ordering with the least fill
+  c.nmethods = 3;  // a failed factorization is a signal, not work to finish
   impl_->pattern = &pattern;
   n_ = 3 * pattern.num_nodes();
   const auto& colp = pattern.csc_col_ptr();

@@ -9,7 +9,7 @@ namespace {
 ResultRecord sample() {
   ResultRecord r;
   r.robot_path = "robots/x.json";
-  r.robot_name = "x";
+  r.robot_name = std::string("robot-x");
   r.robot_hash = fnv1a_hex("abc");
   r.gait_name = "walk";
   r.gait_json = R"({"prep_steps":2})";
