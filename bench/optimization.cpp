@@ -66,6 +66,11 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   const auto ts = Clock::now();
   auto jac = trajectory_sensitivities(*model, base, param);
   const double sens_s = since(ts);
+  SensitivityOptions one;
+  one.threads = 1;
+  const auto t1 = Clock::now();
+  auto jac1 = trajectory_sensitivities(*model, base, param, one);
+  const double sens1_s = since(t1);
   const int fd_columns = quick ? 2 : P;
   const auto tf = Clock::now();
   for (int p = 0; p < fd_columns; ++p) {
@@ -83,6 +88,7 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   std::printf("  %-46s %8.3f s\n", "rollout", rollout_s);
   std::printf("  %-46s %8.3f s   (%d exact factorizations on %d workers)\n", "sensitivity pass", sens_s,
               jac ? jac->factorizations : -1, SensitivityOptions{}.threads);
+  std::printf("  %-46s %8.3f s   (parallel speed-up %.2fx)\n", "sensitivity pass on 1 worker", sens1_s, sens1_s / sens_s);
   std::printf("  %-46s %8.2f     (target <= 0.5)\n", "sensitivity pass / rollout", sens_s / rollout_s);
   std::printf("  %-46s %8.3f s   (%s)\n", "finite-difference Jacobian (P forward rollouts)", fd_s,
               fd_columns == P ? "measured" : "extrapolated from 2 columns (--quick)");
@@ -90,7 +96,7 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   std::printf("  after %d iterations: objective %.4g -> %.4g, speed %.2f body lengths per minute\n", its,
               res->iterations.front().objective, res->objective.total,
               speed_body_lengths_per_minute(**model, res->trajectory, gait.timing, &gait.target));
-  return jac.ok();
+  return jac.ok() && jac1.ok();
 }
 
 }  // namespace sinew::bench

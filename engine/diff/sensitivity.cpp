@@ -75,8 +75,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       const auto tf = Clock::now();
       StepWork work;
       wk.hessian.set_zero();
-      Eigen::VectorXd grad = Eigen::VectorXd::Zero(n);
-      p.evaluate(xk, &grad, &wk.hessian);
+      p.evaluate(xk, nullptr, &wk.hessian);
       fact_seconds[w] += std::chrono::duration<double>(Clock::now() - tf).count();
       work.couplings = step_couplings(p, xk);
       cable_gradient_tension_derivative(m, xk, work.length_gradients);
