@@ -72,11 +72,22 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       const StepProblem p = step_problem(m, tr, k);
       const Eigen::VectorXd& xk = tr.states[k];
       // the exact Hessian and couplings do not depend on the recurrence: overlap them
+      // (the rollout's last factorization was of a nearby iterate, not of x_k)
       const auto tf = Clock::now();
       StepWork work;
       wk.hessian.set_zero();
       p.evaluate(xk, nullptr, &wk.hessian);
+      const bool ok = wk.cholesky.factorize(wk.hessian, m.pinned);
       fact_seconds[w] += std::chrono::duration<double>(Clock::now() - tf).count();
+      ++worker_factorizations[w];
+      if (!ok) {
+        std::lock_guard<std::mutex> lock(mu);
+        failure = "the exact Hessian of step " + std::to_string(k) +
+                  " is not positive definite, so its sensitivities are not defined (the state is not a stable "
+                  "equilibrium of the step); try a smaller time step or a tighter Newton tolerance";
+        cv.notify_all();
+        return;
+      }
       work.couplings = step_couplings(p, xk);
       cable_gradient_tension_derivative(m, xk, work.length_gradients);
       const Eigen::MatrixXd& Sk = param.jacobian(k);
@@ -98,20 +109,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       if (!m.pinned.empty())
         for (int d = 0; d < n; ++d)
           if (m.pinned[d]) rhs.row(d).setZero();
-      // A_k X_k = rhs with the exact Hessian of this step, factorized here (the
-      // rollout's last factorization was of a nearby iterate, not of x_k)
-      const auto tf2 = Clock::now();
-      const bool ok = wk.cholesky.factorize(wk.hessian, m.pinned);
-      fact_seconds[w] += std::chrono::duration<double>(Clock::now() - tf2).count();
-      ++worker_factorizations[w];
-      if (!ok) {
-        std::lock_guard<std::mutex> lock(mu);
-        failure = "the exact Hessian of step " + std::to_string(k) +
-                  " is not positive definite, so its sensitivities are not defined (the state is not a stable "
-                  "equilibrium of the step); try a smaller time step or a tighter Newton tolerance";
-        cv.notify_all();
-        return;
-      }
+      // A_k X_k = rhs
       Eigen::MatrixXd Xk = wk.cholesky.solve(rhs);
 
       // projections the objective needs: COM and cable deformations

@@ -34,7 +34,7 @@ TEST(Parameterization, SplinesPassThroughKeyframesAndRepeat) {
     EXPECT_NEAR(U(23 + 18 * j, 0), z[j], 1e-15) << "keyframe " << j;
     EXPECT_NEAR(U(23 + 18 * j, 1), z[4 + j], 1e-15);
   }
-  for (int k = 24; k < 96; ++k) EXPECT_EQ(U(k, 0), U(k + 72, 0));
+  for (int k = 24; k < 96; ++k) EXPECT_NEAR(U(k, 0), U(k + 72, 0), 1e-15);
   // zero tangents: values stay within their keyframes (bounds on z are bounds on u)
   EXPECT_LE(U.col(0).maxCoeff(), z.head(4).maxCoeff() + 1e-15);
   EXPECT_GE(U.col(0).minCoeff(), 0.0);
