@@ -23,5 +23,10 @@ file(GLOB SINEW_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(sinew_io STATIC ${SINEW_IO_SOURCES})
 target_link_libraries(sinew_io PUBLIC sinew_physics PRIVATE nlohmann_json::nlohmann_json)
 
+# motors: RoboClaw packet serial and the contraction -> encoder mapping (no physics)
+file(GLOB SINEW_MOTORS_SOURCES CONFIGURE_DEPENDS motors/*.cpp)
+add_library(sinew_motors STATIC ${SINEW_MOTORS_SOURCES})
+target_link_libraries(sinew_motors PUBLIC sinew_common)
+
 add_library(sinew_engine INTERFACE)
-target_link_libraries(sinew_engine INTERFACE sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)
+target_link_libraries(sinew_engine INTERFACE sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)

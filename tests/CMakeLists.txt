@@ -34,3 +34,8 @@ if(CLI_TESTS AND TARGET sinew)
   add_dependencies(test_cli sinew)
   target_compile_definitions(test_cli PRIVATE SINEW_BINARY="$<TARGET_FILE:sinew>")
 endif()
+
+file(GLOB MOTOR_TESTS CONFIGURE_DEPENDS engine/motors/*.cpp)
+if(MOTOR_TESTS)
+  sinew_test(test_motors SOURCES ${MOTOR_TESTS} LIBS sinew_motors)
+endif()
