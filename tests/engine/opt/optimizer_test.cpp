@@ -24,12 +24,29 @@ GaitSettings short_gait() {
   return g;
 }
 
+// the Tripod on the short gait, settled, with its parameterization
+struct TripodSetup {
+  std::shared_ptr<const Model> model = testing::load_shipped("tripod");
+  GaitSettings gait = short_gait();
+  Result<OptimizationProblem> problem = make_problem(model, gait);
+  ControlParameterization param{*model, gait.timing, gait.symmetric};
+};
+
+// every reported iteration keeps or lowers the objective, the result beats the start, z stays in bounds
+void expect_descent_within_bounds(const OptimizationResult& res, const ControlParameterization& param) {
+  for (size_t i = 1; i < res.iterations.size(); ++i) EXPECT_LE(res.iterations[i].objective, res.iterations[i - 1].objective);
+  EXPECT_LT(res.objective.total, res.iterations[0].objective);
+  EXPECT_TRUE((res.z.array() >= param.lower_bounds().array()).all());
+  EXPECT_TRUE((res.z.array() <= param.upper_bounds().array()).all());
+}
+
 TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
-  auto model = testing::load_shipped("tripod");
-  const GaitSettings g = short_gait();
-  auto problem = make_problem(model, g);
-  ASSERT_TRUE(problem.ok());
-  const ControlParameterization param(*model, g.timing, g.symmetric);
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  [[maybe_unused]] const auto& model = t.model;
+  [[maybe_unused]] const GaitSettings& g = t.gait;
+  const auto& problem = t.problem;
+  const ControlParameterization& param = t.param;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> pick(0.0, 0.01);
   Eigen::VectorXd z(param.num_parameters());
@@ -62,11 +79,12 @@ TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
 }
 
 TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
-  auto model = testing::load_shipped("tripod");
-  GaitSettings g = short_gait();
-  auto problem = make_problem(model, g);
-  ASSERT_TRUE(problem.ok());
-  const ControlParameterization param(*model, g.timing, g.symmetric);
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  [[maybe_unused]] const auto& model = t.model;
+  [[maybe_unused]] const GaitSettings& g = t.gait;
+  const auto& problem = t.problem;
+  const ControlParameterization& param = t.param;
   OptimizerOptions opt;
   opt.max_iterations = 3;
   int reports = 0;
@@ -74,40 +92,34 @@ TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
   auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
   ASSERT_TRUE(res.ok()) << res.error().message;
   EXPECT_EQ(reports, static_cast<int>(res->iterations.size()));
-  for (size_t i = 1; i < res->iterations.size(); ++i)
-    EXPECT_LE(res->iterations[i].objective, res->iterations[i - 1].objective);
-  EXPECT_LT(res->objective.total, res->iterations[0].objective);
-  EXPECT_TRUE((res->z.array() >= param.lower_bounds().array()).all());
-  EXPECT_TRUE((res->z.array() <= param.upper_bounds().array()).all());
+  expect_descent_within_bounds(*res, param);
   EXPECT_TRUE(res->controls.allFinite() && res->controls_post.allFinite());
   // zero-slack controls only ever take in slack
   EXPECT_TRUE((res->controls_post.array() >= res->controls.array() - 1e-15).all());
 }
 
 TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
-  auto model = testing::load_shipped("tripod");
-  GaitSettings g = short_gait();
-  auto problem = make_problem(model, g);
-  ASSERT_TRUE(problem.ok());
-  const ControlParameterization param(*model, g.timing, g.symmetric);
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  [[maybe_unused]] const auto& model = t.model;
+  [[maybe_unused]] const GaitSettings& g = t.gait;
+  const auto& problem = t.problem;
+  const ControlParameterization& param = t.param;
   OptimizerOptions opt;
   opt.method = OptimizerMethod::kLbfgs;
   opt.max_iterations = 4;
   auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
   ASSERT_TRUE(res.ok()) << res.error().message;
-  for (size_t i = 1; i < res->iterations.size(); ++i)
-    EXPECT_LE(res->iterations[i].objective, res->iterations[i - 1].objective);
-  EXPECT_LT(res->objective.total, res->iterations[0].objective);
-  EXPECT_TRUE((res->z.array() >= param.lower_bounds().array()).all());
-  EXPECT_TRUE((res->z.array() <= param.upper_bounds().array()).all());
+  expect_descent_within_bounds(*res, param);
 }
 
 TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
-  auto model = testing::load_shipped("tripod");
-  const GaitSettings g = short_gait();
-  auto problem = make_problem(model, g);
-  ASSERT_TRUE(problem.ok());
-  const ControlParameterization param(*model, g.timing, g.symmetric);
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  [[maybe_unused]] const auto& model = t.model;
+  [[maybe_unused]] const GaitSettings& g = t.gait;
+  const auto& problem = t.problem;
+  const ControlParameterization& param = t.param;
   std::atomic<bool> cancel{true};
   OptimizerOptions opt;
   opt.cancel = &cancel;
@@ -118,11 +130,12 @@ TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
 }
 
 TEST(Optimizer, NonFiniteStartIsRefused) {
-  auto model = testing::load_shipped("tripod");
-  const GaitSettings g = short_gait();
-  auto problem = make_problem(model, g);
-  ASSERT_TRUE(problem.ok());
-  const ControlParameterization param(*model, g.timing, g.symmetric);
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  [[maybe_unused]] const auto& model = t.model;
+  [[maybe_unused]] const GaitSettings& g = t.gait;
+  const auto& problem = t.problem;
+  const ControlParameterization& param = t.param;
   Eigen::VectorXd z = Eigen::VectorXd::Constant(param.num_parameters(), 0.003);
   z[1] = std::nan("");
   EXPECT_FALSE(optimize(*problem, param, z).ok());
