@@ -95,14 +95,6 @@ StepReport Simulator::solve_static(const Eigen::VectorXd& controls, Eigen::Vecto
   return minimize(p, x);
 }
 
-bool Simulator::factorize_exact(const StepProblem& problem, const Eigen::VectorXd& x) {
-  hessian_.set_zero();
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
-  problem.evaluate(x, &g, &hessian_, false);
-  factor_valid_ = cholesky_->factorize(hessian_, model_->pinned);
-  return factor_valid_;
-}
-
 StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   const auto t0 = Clock::now();
   const Model& m = *model_;

@@ -70,10 +70,6 @@ class Simulator {
   // Newton on an arbitrary step problem; x: initial guess in, solution out
   StepReport minimize(const StepProblem& problem, Eigen::VectorXd& x);
 
-  // assembles and factorizes the exact Hessian of the problem at x (for sensitivity
-  // analysis); false if it is not positive definite
-  bool factorize_exact(const StepProblem& problem, const Eigen::VectorXd& x);
-  const SparseCholesky& factor() const { return *cholesky_; }
 
   // the residual measure used for convergence
   double residual(const Eigen::VectorXd& grad) const;
