@@ -10,6 +10,7 @@
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
 #include "io/result_io.hpp"
+#include "job/result_record.hpp"
 #include "model/compile.hpp"
 #include "opt/gait.hpp"
 #include "opt/optimizer.hpp"
@@ -96,32 +97,7 @@ int run_optimize(const OptimizeOptions& o) {
   auto res = optimize(*problem, param, z0, opt);
   if (!res) return report_error(kName, res.error());
 
-  ResultRecord rec;
-  rec.robot_path = o.robot;
-  rec.robot_name = (*model)->name;
-  rec.robot_hash = fnv1a_hex(*text);
-  rec.gait_name = gait.name;
-  rec.gait_json = gait_to_json(gait);
-  rec.dt = (*model)->time_step;
-  rec.mode = gait.mode;
-  for (const auto& m : (*model)->motors) rec.motor_names.push_back(m.name);
-  rec.controls = res->controls;
-  rec.controls_post = res->controls_post;
-  rec.z = res->z;
-  rec.keyframes = param.keyframes(res->z);
-  rec.symmetric = gait.symmetric;
-  rec.iterations = res->iterations;
-  rec.stop_reason = res->stop_reason;
-  rec.rollout_seconds = res->mean_rollout_seconds;
-  rec.sensitivity_seconds = res->mean_sensitivity_seconds;
-  rec.iteration_seconds = res->mean_iteration_seconds;
-  rec.total_seconds = res->total_seconds;
-  for (const auto& x : res->trajectory.states) rec.com.push_back(center_of_mass(**model, x));
-  rec.target = problem->targets;
-  rec.body_length = (*model)->body_length;
-  rec.speed_body_lengths_per_min = speed_body_lengths_per_minute(**model, res->trajectory, gait.timing, &gait.target);
-  rec.heading_change_deg = heading_change_deg(**model, res->trajectory, gait.timing);
-  rec.objective = res->objective.total;
+  const ResultRecord rec = make_result_record(**model, gait, param, *problem, *res, ResultSource{o.robot, *text});
   if (auto st = save_result(o.out, rec); !st) return report_error(kName, st.error());
   std::string csv_path = std::filesystem::path(o.out).replace_extension(".csv").string();
   if (auto st = write_file_atomic(csv_path, result_controls_csv(rec)); !st) return report_error(kName, st.error());

@@ -28,5 +28,10 @@ file(GLOB SINEW_MOTORS_SOURCES CONFIGURE_DEPENDS motors/*.cpp)
 add_library(sinew_motors STATIC ${SINEW_MOTORS_SOURCES})
 target_link_libraries(sinew_motors PUBLIC sinew_common)
 
+# background jobs the editor runs (optimization): requests in, immutable snapshots out
+file(GLOB SINEW_JOB_SOURCES CONFIGURE_DEPENDS job/*.cpp)
+add_library(sinew_job STATIC ${SINEW_JOB_SOURCES})
+target_link_libraries(sinew_job PUBLIC sinew_io sinew_physics)
+
 add_library(sinew_engine INTERFACE)
-target_link_libraries(sinew_engine INTERFACE sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)
+target_link_libraries(sinew_engine INTERFACE sinew_job sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)

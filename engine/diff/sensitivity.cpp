@@ -14,6 +14,8 @@
 namespace sinew {
 namespace {
 
+constexpr const char* kCancelledMessage = "sensitivity pass cancelled";
+
 using Clock = std::chrono::steady_clock;
 
 // per-step data a worker prepares: couplings at x_k
@@ -68,6 +70,11 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       {
         std::lock_guard<std::mutex> lock(mu);
         if (!failure.empty()) return;
+        if (options.cancel && options.cancel->load()) {
+          failure = kCancelledMessage;
+          cv.notify_all();
+          return;
+        }
       }
       const StepProblem p = step_problem(m, tr, k);
       const Eigen::VectorXd& xk = tr.states[k];
@@ -139,6 +146,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
     for (int w = 0; w < T; ++w) threads.emplace_back(worker, w);
     for (auto& th : threads) th.join();
   }
+  if (failure == kCancelledMessage) return Error{ErrorCode::kCancelled, failure};
   if (!failure.empty()) return Error::solver(failure);
   for (double s : fact_seconds) out.factorization_seconds += s;
   for (int f : worker_factorizations) out.factorizations += f;

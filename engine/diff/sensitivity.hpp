@@ -7,6 +7,7 @@
 // S_k = du_k/dz from the control parameterization. X_0 = X_{-1} = 0: the
 // initial state does not depend on z. All parameter columns are solved at once
 // against one factorization of A_k per step.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ struct SensitivityOptions {
   int threads = 2;  // workers factorizing steps concurrently (the recurrence itself is sequential)
   // called with each X_k = dx_k/dz (3N by #parameters) in step order, if set
   std::function<void(int step, const Eigen::MatrixXd& X)> on_state;
+  // checked before every step: when it becomes true the pass returns a kCancelled error
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // requires a complete trajectory (every step converged) produced with the same

@@ -169,7 +169,10 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   int rollouts = 0;
   auto simulate = [&](const Eigen::VectorXd& z) {
     const auto t0 = Clock::now();
-    Trajectory tr = rollout(sim, prob.rest_state, prob.rest_state, param.controls(z), {}, g.mode);
+    // a cancel request ends the rollout within one time step (it then counts as failed)
+    RolloutOptions ro;
+    if (opt.cancel) ro.on_step = [&](int, const StepReport&) { return !opt.cancel->load(); };
+    Trajectory tr = rollout(sim, prob.rest_state, prob.rest_state, param.controls(z), ro, g.mode);
     rollout_time += since(t0);
     ++rollouts;
     return tr;
@@ -179,6 +182,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   OptimizationResult res;
   res.z = z0.cwiseMax(lo).cwiseMin(hi);
   res.trajectory = simulate(res.z);
+  if (res.trajectory.cancelled) return Error{ErrorCode::kCancelled, "optimization cancelled before its first rollout finished"};
   if (!res.trajectory.ok())
     return Error::solver("the initial controls do not simulate (" + std::string(to_string(res.trajectory.reports.back().status)) +
                          " at step " + std::to_string(res.trajectory.steps()) + "); start from smaller contractions");
@@ -281,11 +285,13 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       // sensitivities and the Gauss-Newton model at the current best
       SensitivityOptions so;
       so.threads = opt.sensitivity_threads;
+      so.cancel = opt.cancel;
       const auto ts = Clock::now();
       auto jac = trajectory_sensitivities(prob.model, res.trajectory, param, so);
       rep.sensitivity_seconds = since(ts);
       if (!jac) {
-        res.stop_reason = "sensitivities failed: " + jac.error().message;
+        res.stop_reason = jac.error().code == ErrorCode::kCancelled ? std::string("cancelled")
+                                                                      : "sensitivities failed: " + jac.error().message;
         break;
       }
       Eigen::VectorXd grad;

@@ -1,0 +1,143 @@
+#include "job/optimization_job.hpp"
+
+#include "model/compile.hpp"
+
+namespace sinew {
+
+const char* to_string(JobState state) {
+  switch (state) {
+    case JobState::kIdle: return "idle";
+    case JobState::kPreparing: return "preparing";
+    case JobState::kRunning: return "running";
+    case JobState::kFinished: return "finished";
+    case JobState::kFailed: return "failed";
+    case JobState::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
+                                                  const std::optional<Eigen::MatrixXd>& warm_keyframes) {
+  // the gait's incline is gravity rotated: compile the robot with it
+  RobotSpec s = spec;
+  s.ground.incline_deg = gait.incline_deg;
+  auto model = mesh ? compile_model(s, *mesh) : compile_model(s);
+  if (!model) return model.error();
+  PreparedOptimization out;
+  out.model = *model;
+  auto param = std::make_shared<ControlParameterization>(**model, gait.timing, gait.symmetric);
+  if (gait.mode == ControlMode::kTension) param->set_uniform_bounds(0.0, gait.max_tension);
+  out.param = param;
+  if (warm_keyframes) {
+    if (warm_keyframes->rows() != (*model)->num_motors() || warm_keyframes->cols() != gait.timing.keyframes)
+      return Error::invalid("the warm start's keyframes (" + std::to_string(warm_keyframes->rows()) + " motors x " +
+                            std::to_string(warm_keyframes->cols()) + ") do not fit this gait (" +
+                            std::to_string((*model)->num_motors()) + " x " + std::to_string(gait.timing.keyframes) +
+                            "); start without it");
+    out.z0 = param->parameters_from_keyframes(*warm_keyframes);
+  } else {
+    auto z0 = initial_parameters(**model, *param, gait);
+    if (!z0) return z0.error();
+    out.z0 = *z0;
+  }
+  auto problem = make_problem(*model, gait);
+  if (!problem) return problem.error();
+  out.problem = std::move(*problem);
+  return out;
+}
+
+OptimizationJob::OptimizationJob() : snapshot_(std::make_shared<OptimizationSnapshot>()) {}
+
+OptimizationJob::~OptimizationJob() { cancel_and_wait(); }
+
+Status OptimizationJob::start(OptimizationRequest request) {
+  if (busy_.load()) return Error::invalid("an optimization is already running: cancel it first");
+  if (worker_.joinable()) worker_.join();
+  cancel_.store(false);
+  busy_.store(true);
+  auto s = std::make_shared<OptimizationSnapshot>();
+  s->state = JobState::kPreparing;
+  s->message = "compiling and settling the robot";
+  s->design_revision = request.design_revision;
+  publish(s);
+  worker_ = std::thread([this, r = std::move(request)]() mutable { run(std::move(r)); });
+  return Ok{};
+}
+
+void OptimizationJob::cancel() { cancel_.store(true); }
+
+void OptimizationJob::cancel_and_wait() {
+  cancel_.store(true);
+  if (worker_.joinable()) worker_.join();
+}
+
+bool OptimizationJob::busy() const { return busy_.load(); }
+
+std::shared_ptr<const OptimizationSnapshot> OptimizationJob::snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return snapshot_;
+}
+
+void OptimizationJob::publish(std::shared_ptr<OptimizationSnapshot> s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  s->sequence = ++sequence_;
+  snapshot_ = std::move(s);
+}
+
+void OptimizationJob::run(OptimizationRequest request) {
+  // the worker's own working snapshot; every publish hands out an immutable copy
+  OptimizationSnapshot work;
+  work.design_revision = request.design_revision;
+  auto publish_copy = [&](JobState state, std::string message) {
+    work.state = state;
+    work.message = std::move(message);
+    publish(std::make_shared<OptimizationSnapshot>(work));
+  };
+  auto prepared = prepare_optimization(request.spec, request.mesh.get(), request.gait, request.warm_keyframes);
+  if (!prepared) {
+    publish_copy(JobState::kFailed, prepared.error().message);
+    busy_.store(false);
+    return;
+  }
+  work.model = prepared->model;
+  work.targets = prepared->problem.targets;
+  if (cancel_.load()) {
+    publish_copy(JobState::kCancelled, "cancelled before the first rollout");
+    busy_.store(false);
+    return;
+  }
+  publish_copy(JobState::kRunning, "initial rollout");
+
+  const Model& model = *prepared->model;
+  const GaitSettings& gait = request.gait;
+  OptimizerOptions opt;
+  opt.method = request.method;
+  opt.max_iterations = gait.iterations;
+  opt.sensitivity_threads = request.sensitivity_threads;
+  opt.cancel = &cancel_;
+  opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd& z, const Trajectory& best) {
+    work.iterations.push_back(r);
+    work.speeds.push_back(speed_body_lengths_per_minute(model, best, gait.timing, &gait.target));
+    work.best = std::make_shared<const Trajectory>(best);
+    work.controls = prepared->param->controls(z);
+    publish_copy(JobState::kRunning, "iteration " + std::to_string(r.iteration) + " of at most " +
+                                         std::to_string(gait.iterations));
+  };
+  auto res = optimize(prepared->problem, *prepared->param, prepared->z0, opt);
+  if (!res) {
+    publish_copy(res.error().code == ErrorCode::kCancelled ? JobState::kCancelled : JobState::kFailed,
+                 res.error().message);
+    busy_.store(false);
+    return;
+  }
+  work.best = std::make_shared<const Trajectory>(res->trajectory);
+  work.controls = res->controls;
+  work.result = std::make_shared<const ResultRecord>(
+      make_result_record(model, gait, *prepared->param, prepared->problem, *res, request.source));
+  const bool cancelled = res->stop_reason == "cancelled";
+  publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished,
+               (cancelled ? std::string("cancelled; best result so far kept") : "done: " + res->stop_reason));
+  busy_.store(false);
+}
+
+}  // namespace sinew

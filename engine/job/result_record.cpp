@@ -1,0 +1,37 @@
+#include "job/result_record.hpp"
+
+namespace sinew {
+
+ResultRecord make_result_record(const Model& model, const GaitSettings& gait, const ControlParameterization& param,
+                                const OptimizationProblem& problem, const OptimizationResult& result,
+                                const ResultSource& source) {
+  ResultRecord rec;
+  rec.robot_path = source.robot_path;
+  rec.robot_name = model.name;
+  rec.robot_hash = fnv1a_hex(source.robot_bytes);
+  rec.gait_name = gait.name;
+  rec.gait_json = gait_to_json(gait);
+  rec.dt = model.time_step;
+  rec.mode = gait.mode;
+  for (const auto& m : model.motors) rec.motor_names.push_back(m.name);
+  rec.controls = result.controls;
+  rec.controls_post = result.controls_post;
+  rec.z = result.z;
+  rec.keyframes = param.keyframes(result.z);
+  rec.symmetric = gait.symmetric;
+  rec.iterations = result.iterations;
+  rec.stop_reason = result.stop_reason;
+  rec.rollout_seconds = result.mean_rollout_seconds;
+  rec.sensitivity_seconds = result.mean_sensitivity_seconds;
+  rec.iteration_seconds = result.mean_iteration_seconds;
+  rec.total_seconds = result.total_seconds;
+  for (const auto& x : result.trajectory.states) rec.com.push_back(center_of_mass(model, x));
+  rec.target = problem.targets;
+  rec.body_length = model.body_length;
+  rec.speed_body_lengths_per_min = speed_body_lengths_per_minute(model, result.trajectory, gait.timing, &gait.target);
+  rec.heading_change_deg = heading_change_deg(model, result.trajectory, gait.timing);
+  rec.objective = result.objective.total;
+  return rec;
+}
+
+}  // namespace sinew

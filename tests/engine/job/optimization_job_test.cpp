@@ -1,0 +1,130 @@
+// The background optimization job: snapshots published per iteration and tied
+// to the design revision they were computed for, cancellation that lands within
+// a time step, results equal to a direct run, and errors as a failed state.
+#include "job/optimization_job.hpp"
+
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "../test_robots.hpp"
+
+namespace sinew {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+GaitSettings short_gait(int iterations) {
+  GaitSettings g;
+  g.timing = {6, 12, 4};
+  g.symmetric = false;
+  g.target.speed = 0.02;
+  g.slack_weight = 0.1;
+  g.iterations = iterations;
+  return g;
+}
+
+OptimizationRequest tripod_request(int iterations, std::uint64_t revision) {
+  OptimizationRequest r;
+  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
+  EXPECT_TRUE(spec.ok()) << spec.error().message;
+  r.spec = *spec;
+  r.gait = short_gait(iterations);
+  r.design_revision = revision;
+  r.source = {"robots/tripod.json", "tripod bytes"};
+  return r;
+}
+
+std::shared_ptr<const OptimizationSnapshot> wait_until(const OptimizationJob& job, auto done, double seconds = 300) {
+  const auto t0 = Clock::now();
+  auto s = job.snapshot();
+  while (!done(*s) && std::chrono::duration<double>(Clock::now() - t0).count() < seconds) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    s = job.snapshot();
+  }
+  return s;
+}
+
+TEST(OptimizationJob, PublishesIterationsAndAResultForItsRevision) {
+  OptimizationJob job;
+  EXPECT_EQ(job.snapshot()->state, JobState::kIdle);
+  ASSERT_TRUE(job.start(tripod_request(2, 41)).ok());
+  EXPECT_FALSE(job.start(tripod_request(2, 42)).ok()) << "a second run while one is busy must be refused";
+  std::uint64_t last_sequence = 0;
+  size_t seen_iterations = 0;
+  auto s = wait_until(job, [&](const OptimizationSnapshot& s) {
+    EXPECT_GE(s.sequence, last_sequence);
+    last_sequence = s.sequence;
+    seen_iterations = std::max(seen_iterations, s.iterations.size());
+    return s.finished();
+  });
+  ASSERT_EQ(s->state, JobState::kFinished) << s->message;
+  EXPECT_EQ(s->design_revision, 41u);
+  ASSERT_TRUE(s->result);
+  EXPECT_EQ(s->result->robot_path, "robots/tripod.json");
+  EXPECT_EQ(s->result->robot_hash, fnv1a_hex("tripod bytes"));
+  EXPECT_GE(s->iterations.size(), 2u);
+  EXPECT_EQ(s->speeds.size(), s->iterations.size());
+  ASSERT_TRUE(s->best);
+  EXPECT_TRUE(s->best->ok());
+  EXPECT_EQ(s->controls.rows(), s->best->steps());
+  // the result is the same as a direct, synchronous run of the same problem
+  auto req = tripod_request(2, 0);
+  auto prepared = prepare_optimization(req.spec, nullptr, req.gait, std::nullopt);
+  ASSERT_TRUE(prepared.ok());
+  OptimizerOptions opt;
+  opt.max_iterations = 2;
+  auto direct = optimize(prepared->problem, *prepared->param, prepared->z0, opt);
+  ASSERT_TRUE(direct.ok());
+  EXPECT_NEAR(direct->objective.total, s->result->objective, 1e-9 * std::abs(direct->objective.total));
+  EXPECT_FALSE(job.busy());
+}
+
+TEST(OptimizationJob, CancelStopsMidIterationAndKeepsTheBest) {
+  OptimizationJob job;
+  ASSERT_TRUE(job.start(tripod_request(50, 7)).ok());
+  // wait for the initial rollout, then cancel in the middle of the next iteration
+  auto s = wait_until(job, [](const OptimizationSnapshot& s) { return !s.iterations.empty() || s.finished(); });
+  ASSERT_FALSE(s->iterations.empty()) << s->message;
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  const auto t0 = Clock::now();
+  job.cancel();
+  s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); }, 30);
+  const double latency = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(s->state, JobState::kCancelled) << s->message;
+  ASSERT_TRUE(s->result) << "a cancelled run keeps its best result";
+  EXPECT_LE(s->result->objective, s->iterations.front().objective);
+  // one rollout of this short gait takes far longer than the worker needs to notice:
+  // a cancel that waited for the iteration to end would take seconds
+  EXPECT_LT(latency, 1.0) << "cancel took " << latency << " s";
+  std::printf("cancel latency %.1f ms\n", latency * 1e3);
+  // and the job can run again
+  ASSERT_TRUE(job.start(tripod_request(0, 8)).ok());
+  s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  EXPECT_EQ(s->state, JobState::kFinished) << s->message;
+  EXPECT_EQ(s->design_revision, 8u);
+}
+
+TEST(OptimizationJob, InvalidDesignEndsInAFailedStateWithTheReason) {
+  OptimizationJob job;
+  auto req = tripod_request(2, 3);
+  req.spec.material.poisson_ratio = 0.7;  // not a material
+  ASSERT_TRUE(job.start(std::move(req)).ok());
+  auto s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  EXPECT_EQ(s->state, JobState::kFailed);
+  EXPECT_NE(s->message.find("oisson"), std::string::npos) << s->message;
+}
+
+TEST(OptimizationJob, DestroyingARunningJobCancelsIt) {
+  const auto t0 = Clock::now();
+  {
+    OptimizationJob job;
+    ASSERT_TRUE(job.start(tripod_request(50, 1)).ok());
+    wait_until(job, [](const OptimizationSnapshot& s) { return s.state == JobState::kRunning || s.finished(); });
+  }
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 60.0);
+}
+
+}  // namespace
+}  // namespace sinew
