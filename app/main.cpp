@@ -1,6 +1,6 @@
-// sinew: the command-line entry point. `sinew --headless <command> ...` runs one
-// of the commands in kCommands below; without --headless sinew would open the
-// graphical editor (not written yet). To add a command: write app/cmd_<name>.cpp
+// sinew: the entry point. `sinew --headless <command> ...` runs one of the
+// commands in kCommands below; without --headless sinew opens the graphical
+// editor (ui/), on the robot given or the last project. To add a command: write app/cmd_<name>.cpp
 // with an attach function (see cli_common.hpp) and add a row to kCommands.
 #include <cstdio>
 #include <memory>
@@ -12,6 +12,9 @@
 
 #include "cli_common.hpp"
 #include "common/blas_threads.hpp"
+#ifdef SINEW_HAVE_EDITOR
+#include "ui/app_window.hpp"
+#endif
 
 #ifndef SINEW_VERSION
 #define SINEW_VERSION "unknown"
@@ -59,9 +62,26 @@ class HelpFormatter : public CLI::Formatter {
   }
 };
 
-// the graphical editor's entry point; replaced when the editor exists
-int run_editor(const std::vector<std::string>& files) {
-  std::string what = "sinew: the graphical editor is not available in this version";
+struct EditorFlags {
+  std::string config_dir, frame_stats, screenshot_dir;
+  bool self_test = false;
+  std::vector<int> size;
+};
+
+// the graphical editor's entry point
+int run_editor(const std::vector<std::string>& files, const EditorFlags& flags) {
+#ifdef SINEW_HAVE_EDITOR
+  ui::EditorOptions o;
+  if (!files.empty()) o.robot_path = files.front();
+  o.config_dir = flags.config_dir;
+  o.frame_stats_path = flags.frame_stats;
+  o.screenshot_dir = flags.screenshot_dir;
+  o.self_test = flags.self_test;
+  if (flags.size.size() == 2) o.width = flags.size[0], o.height = flags.size[1];
+  return ui::run_editor(o);
+#else
+  (void)flags;
+  std::string what = "sinew: this build has no graphical editor (GLFW, OpenGL or imgui were missing: run scripts/setup.sh and rebuild)";
   if (!files.empty()) {
     what += ", so '";
     what += files.front();
@@ -69,6 +89,7 @@ int run_editor(const std::vector<std::string>& files) {
   }
   std::fprintf(stderr, "%s.\nUse the headless commands instead.\n%s\n", what.c_str(), usage_examples().c_str());
   return kExitBadInput;
+#endif
 }
 
 int run(int argc, char** argv) {
@@ -77,7 +98,13 @@ int run(int argc, char** argv) {
   bool headless = false;
   app.add_flag("--headless", headless, "run a command without the graphical editor");
   std::vector<std::string> files;
-  app.add_option("ROBOT", files, "robot file to open in the graphical editor (not available yet)");
+  app.add_option("ROBOT", files, "robot file to open in the graphical editor (default: the last project, or the Puppy)");
+  EditorFlags editor;
+  app.add_option("--config-dir", editor.config_dir, "editor settings, layout, recent files and autosave (default ~/.config/sinew)");
+  app.add_option("--frame-stats", editor.frame_stats, "editor: write frame-time statistics (JSON) here on exit");
+  app.add_option("--screenshot-dir", editor.screenshot_dir, "editor: where F12 screenshots go (default: the current folder)");
+  app.add_flag("--self-test", editor.self_test, "editor: open and close every panel, check for GL errors, and quit");
+  app.add_option("--size", editor.size, "editor: window width and height in pixels")->expected(2);
   app.formatter(std::make_shared<HelpFormatter>());
   app.footer(usage_examples());
   app.require_subcommand(0, 1);
@@ -124,7 +151,7 @@ int run(int argc, char** argv) {
   if (files.size() > 1)
     return report_error("", std::string("give at most one robot file to open, got ") + std::to_string(files.size()),
                         kExitBadInput);
-  return run_editor(files);
+  return run_editor(files, editor);
 }
 
 }  // namespace

@@ -39,3 +39,19 @@ file(GLOB MOTOR_TESTS CONFIGURE_DEPENDS engine/motors/*.cpp)
 if(MOTOR_TESTS)
   sinew_test(test_motors SOURCES ${MOTOR_TESTS} LIBS sinew_motors)
 endif()
+
+# the editor: a GUI test that drives the real editor under Xvfb with xdotool, and a
+# self-test that opens and closes every panel (both need a display, made by Xvfb)
+if(TARGET sinew_ui AND TARGET sinew)
+  add_executable(test_ui ui/editor_gui_test.cpp)
+  target_link_libraries(test_ui PRIVATE sinew_engine nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_ui PRIVATE SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SINEW_BINARY="$<TARGET_FILE:sinew>"
+                                             SINEW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(test_ui sinew)
+  add_test(NAME editor_gui COMMAND test_ui)
+  set_tests_properties(editor_gui PROPERTIES TIMEOUT 600 LABELS gui RUN_SERIAL TRUE)
+  add_test(NAME editor_self_test
+           COMMAND xvfb-run -a -s "-screen 0 1280x800x24" $<TARGET_FILE:sinew> --self-test
+                   --config-dir ${CMAKE_CURRENT_BINARY_DIR}/self_test_config ${PROJECT_SOURCE_DIR}/robots/puppy.json)
+  set_tests_properties(editor_self_test PROPERTIES TIMEOUT 120 LABELS gui PASS_REGULAR_EXPRESSION "self-test: passed")
+endif()

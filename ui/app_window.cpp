@@ -1,0 +1,116 @@
+#include "ui/app_window.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <GL/gl.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+namespace sinew::ui {
+namespace {
+
+Editor* g_editor = nullptr;  // for the GLFW callbacks (one window, one editor)
+
+void on_drop(GLFWwindow*, int count, const char** paths) {
+  if (!g_editor) return;
+  std::vector<std::string> v(paths, paths + count);
+  g_editor->on_drop(v);
+}
+
+void on_close(GLFWwindow* w) {
+  // closing the window asks about unsaved work first
+  glfwSetWindowShouldClose(w, GLFW_FALSE);
+  if (g_editor) g_editor->request_quit();
+}
+
+void on_key(GLFWwindow*, int key, int, int action, int mods) {
+  if (g_editor && action == GLFW_PRESS) g_editor->on_key(key, mods);
+}
+
+void on_glfw_error(int code, const char* what) { std::fprintf(stderr, "sinew: GLFW error %d: %s\n", code, what); }
+
+}  // namespace
+
+int run_editor(const EditorOptions& options) {
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) {
+    std::fprintf(stderr,
+                 "sinew: cannot open a window (no display?). Run the editor on a desktop, or under xvfb-run, or use the "
+                 "headless commands: sinew --help\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
+  glfwWindowHint(GLFW_SAMPLES, 4);
+  GLFWwindow* window = glfwCreateWindow(options.width, options.height, "Sinew", nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "sinew: cannot create an OpenGL 3.3 window; update the graphics driver (Mesa) or use the headless commands\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(options.self_test ? 0 : 1);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  int exit_code = 0;
+  {
+    Editor editor(options);
+    g_editor = &editor;
+    // the layout is kept between sessions in the config directory
+    static std::string ini;
+    ini = options.config_dir.empty() ? Settings("").layout_path() : Settings(options.config_dir).layout_path();
+    io.IniFilename = ini.c_str();
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().WindowRounding = 3;
+    glfwSetKeyCallback(window, on_key);  // installed first: the ImGui backend chains to it
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330");
+    glfwSetDropCallback(window, on_drop);
+    glfwSetWindowCloseCallback(window, on_close);
+    if (!editor.init_gl()) exit_code = 1;
+
+    auto last = std::chrono::steady_clock::now();
+    int frames = 0;
+    while (exit_code == 0 && !editor.wants_quit() && !(options.self_test && editor.self_test_done())) {
+      glfwPollEvents();
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      int w = 0, h = 0;
+      glfwGetFramebufferSize(window, &w, &h);
+      editor.frame(w, h);
+      ImGui::Render();
+      editor.render_viewport(w, h);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      editor.after_render(w, h);
+      glfwSwapBuffers(window);
+      // frame time: from one frame's start to the next (the first frames compile shaders)
+      const auto now = std::chrono::steady_clock::now();
+      if (++frames > 3) editor.record_frame_time(std::chrono::duration<double>(now - last).count());
+      last = now;
+    }
+    if (options.self_test) {
+      exit_code = editor.self_test_result() == 0 ? exit_code : 1;
+      std::printf("self-test: %s (%d GL errors)\n", exit_code == 0 ? "passed" : "FAILED", editor.self_test_result());
+    }
+    editor.on_exit();
+    g_editor = nullptr;
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+  }
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return exit_code;
+}
+
+}  // namespace sinew::ui

@@ -1,0 +1,151 @@
+#include "ui/document.hpp"
+
+#include <chrono>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "model/compile.hpp"
+
+namespace sinew::ui {
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+constexpr size_t kUndoDepth = 200;
+
+}  // namespace
+
+std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved) {
+  auto b = std::make_shared<BodyMesh>();
+  b->surface = boundary_triangles(tets);
+  b->quality = analyze_tets(tets);
+  if (imported) b->report = analyze_surface(*imported);
+  b->tets = std::move(tets);
+  b->imported = std::move(imported);
+  b->saved = saved;
+  return b;
+}
+
+Document::Document() { spec_.name = "untitled"; }
+
+Document Document::blank(const std::string& name) {
+  Document d;
+  d.spec_.name = name;
+  d.spec_.gaits_json = "{}";
+  return d;
+}
+
+std::string Document::title() const {
+  const std::string file = path_.empty() ? std::string("unsaved") : std::filesystem::path(path_).filename().string();
+  return spec_.name + " (" + file + ")" + (dirty_ ? " *" : "");
+}
+
+void Document::begin_edit(const std::string& label, double merge_seconds) {
+  const double t = now_seconds();
+  const bool merge = label == last_label_ && t - last_edit_time_ < merge_seconds && !undo_.empty();
+  if (!merge) {
+    undo_.push_back({spec_, mesh_, label});
+    if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
+  }
+  redo_.clear();
+  last_label_ = label;
+  last_edit_time_ = t;
+}
+
+void Document::end_edit() {
+  ++revision_;
+  dirty_ = true;
+}
+
+void Document::set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label) {
+  begin_edit(label, 0);
+  mesh_ = std::move(mesh);
+  // cables and explicit motor nodes refer to the old mesh's triangles and nodes
+  if (!spec_.cables.empty() || !spec_.motor_mass.nodes.empty()) {
+    for (auto& c : spec_.cables) c.points.clear();
+    spec_.motor_mass.nodes.clear();
+  }
+  end_edit();
+}
+
+void Document::undo() {
+  if (undo_.empty()) return;
+  redo_.push_back({spec_, mesh_, undo_.back().label});
+  spec_ = undo_.back().spec;
+  mesh_ = undo_.back().mesh;
+  undo_.pop_back();
+  last_label_.clear();
+  ++revision_;
+  dirty_ = true;
+}
+
+void Document::redo() {
+  if (redo_.empty()) return;
+  undo_.push_back({spec_, mesh_, redo_.back().label});
+  spec_ = redo_.back().spec;
+  mesh_ = redo_.back().mesh;
+  redo_.pop_back();
+  last_label_.clear();
+  ++revision_;
+  dirty_ = true;
+}
+
+Result<Document> Document::open(const std::string& path) {
+  auto spec = load_robot(path);
+  if (!spec) return spec.error();
+  auto tets = load_body_mesh(*spec);
+  if (!tets) return Error{tets.error().code, path + ": " + tets.error().message};
+  Document d;
+  d.spec_ = std::move(*spec);
+  d.mesh_ = make_body_mesh(std::move(*tets), std::nullopt, !d.spec_.body.tet_mesh_path.empty());
+  d.path_ = path;
+  return d;
+}
+
+Status Document::save(const std::string& path) {
+  namespace fs = std::filesystem;
+  RobotSpec out = spec_;
+  const fs::path target(path);
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const bool moved = fs::weakly_canonical(dir).string() != fs::weakly_canonical(spec_.base_dir.empty() ? "." : spec_.base_dir).string();
+  if (mesh_ && (!mesh_->saved || moved || out.body.tet_mesh_path.empty())) {
+    // the mesh lives beside the robot file
+    const std::string mesh_name = target.stem().string() + ".mesh";
+    if (auto st = write_medit((dir / mesh_name).string(), mesh_->tets); !st) return st;
+    out.body.tet_mesh_path = mesh_name;
+    out.body.surface_mesh_path.clear();
+  }
+  if (auto st = save_robot(path, out); !st) return st;
+  out.base_dir = dir.string();
+  spec_ = out;
+  if (mesh_ && !mesh_->saved) {
+    auto m = std::make_shared<BodyMesh>(*mesh_);
+    m->saved = true;
+    mesh_ = m;
+  }
+  path_ = path;
+  dirty_ = false;
+  return Ok{};
+}
+
+std::map<std::string, GaitSettings> Document::gaits() const {
+  auto g = parse_gaits(spec_.gaits_json);
+  return g ? *g : std::map<std::string, GaitSettings>{};
+}
+
+Status Document::set_gait(const GaitSettings& gait, const std::string& label) {
+  auto all = gaits();
+  all[gait.name] = gait;
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [name, g] : all) j[name] = nlohmann::ordered_json::parse(gait_to_json(g));
+  const std::string text = j.dump(2);
+  // a gait the robot file could not read back is refused, not stored
+  if (auto check = parse_gaits(text); !check) return check.error();
+  edit(label, [&](RobotSpec& s) { s.gaits_json = text; });
+  return Ok{};
+}
+
+}  // namespace sinew::ui

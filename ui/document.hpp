@@ -1,0 +1,91 @@
+#pragma once
+// The design the editor works on: a RobotSpec and its body mesh, with an edit
+// counter (the revision every derived thing is keyed on), undo/redo of every
+// design edit, and saving that writes the tet mesh beside the robot file when
+// the mesh was made in the editor. The editor edits the spec and recompiles; it
+// never patches a compiled model (STYLE.md 2).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/result.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/mesh_io.hpp"
+#include "opt/gait.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew::ui {
+
+// the mesh and what is derived from it once (boundary triangles for picking and cables)
+struct BodyMesh {
+  TetMesh tets;
+  RowMatrixX3i surface;           // boundary_triangles(tets): the order cables refer to
+  std::optional<SurfaceMesh> imported;  // the surface it was meshed from, if imported in this session
+  SurfaceReport report;           // of the imported surface
+  TetQuality quality;
+  bool saved = false;             // exists on disk at spec.body.tet_mesh_path
+};
+std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved);
+
+class Document {
+ public:
+  Document();
+
+  const RobotSpec& spec() const { return spec_; }
+  const std::shared_ptr<const BodyMesh>& mesh() const { return mesh_; }
+  std::uint64_t revision() const { return revision_; }
+  const std::string& path() const { return path_; }   // "" until saved
+  bool dirty() const { return dirty_; }
+  std::string title() const;
+
+  // every design edit goes through here: `label` names it in the undo menu;
+  // consecutive edits with the same label within `merge_seconds` are one undo step
+  // (dragging a slider is one edit)
+  template <class F>
+  void edit(const std::string& label, F&& change, double merge_seconds = 0.8) {
+    begin_edit(label, merge_seconds);
+    change(spec_);
+    end_edit();
+  }
+  void set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label);
+
+  bool can_undo() const { return !undo_.empty(); }
+  bool can_redo() const { return !redo_.empty(); }
+  std::string undo_label() const { return undo_.empty() ? "" : undo_.back().label; }
+  std::string redo_label() const { return redo_.empty() ? "" : redo_.back().label; }
+  void undo();
+  void redo();
+
+  // files
+  static Result<Document> open(const std::string& path);
+  Status save(const std::string& path);    // atomic; writes <stem>.mesh beside it if the mesh is not on disk
+  void mark_clean_as(const std::string& path) { path_ = path, dirty_ = false; }
+  // an empty design named `name` (no body yet)
+  static Document blank(const std::string& name);
+
+  // gaits (the spec keeps them as JSON text owned by opt/)
+  std::map<std::string, GaitSettings> gaits() const;
+  Status set_gait(const GaitSettings& gait, const std::string& label);  // refuses settings that do not read back
+
+ private:
+  struct Snapshot {
+    RobotSpec spec;
+    std::shared_ptr<const BodyMesh> mesh;
+    std::string label;
+  };
+  void begin_edit(const std::string& label, double merge_seconds);
+  void end_edit();
+
+  RobotSpec spec_;
+  std::shared_ptr<const BodyMesh> mesh_;
+  std::uint64_t revision_ = 1;
+  std::string path_;
+  bool dirty_ = false;
+  std::vector<Snapshot> undo_, redo_;
+  std::string last_label_;
+  double last_edit_time_ = -1e9;
+};
+
+}  // namespace sinew::ui

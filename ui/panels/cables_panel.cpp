@@ -1,0 +1,188 @@
+// Cables: create, select, route by clicking (tool C), reorder and delete their
+// points, stiffness. Motors: which cables each drives (one, or a tendon pair),
+// spool radius, bounds on the contracted length, mirror partner.
+#include <algorithm>
+#include <string>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "ui/editor.hpp"
+#include "ui/widgets.hpp"
+
+namespace sinew::ui {
+
+void Editor::draw_cables_panel() {
+  if (!begin_panel("Cables", &show_cables_, 0, 489, 330, 200)) return end_panel();
+  const RobotSpec& spec = doc_.spec();
+  const int n = static_cast<int>(spec.cables.size());
+  if (selected_cable_ >= n) selected_cable_ = -1;
+  ImGui::BeginDisabled(!doc_.mesh());
+  if (ImGui::Button("New cable")) {
+    const int c = n;
+    doc_.edit("New cable", [&](RobotSpec& s) {
+      CableSpec cable;
+      cable.name = std::string("cable") + std::to_string(c);
+      s.cables.push_back(cable);
+    }, 0);
+    selected_cable_ = c;
+    selected_point_ = -1;
+    tool_ = Tool::kRouteCable;
+  }
+  probe_.item("cables.new");
+  tip("adds a cable and starts routing it: click points on the body, in order");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("route (C)", tool_ == Tool::kRouteCable)) tool_ = tool_ == Tool::kRouteCable ? Tool::kNavigate : Tool::kRouteCable;
+  probe_.item("cables.route");
+  tip("click on the body to add a point after the selected one; drag a point to move it along the surface");
+  ImGui::EndDisabled();
+
+  for (int c = 0; c < n; ++c) {
+    const auto& cable = spec.cables[c];
+    std::string driven = "undriven";
+    for (const auto& m : spec.motors)
+      if (std::find(m.cables.begin(), m.cables.end(), c) != m.cables.end()) driven = m.name;
+    const std::string label = cable.name + std::string("  (") + std::to_string(cable.points.size()) + " points, " + driven + std::string(")##cable") + std::to_string(c);
+    if (ImGui::Selectable(label.c_str(), selected_cable_ == c)) {
+      selected_cable_ = c;
+      selected_point_ = -1;
+    }
+    probe_.item(std::string("cables.item") + std::to_string(c));
+  }
+  if (selected_cable_ >= 0) {
+    const int c = selected_cable_;
+    const auto& cable = spec.cables[c];
+    section("selected cable");
+    std::string name = cable.name;
+    if (ImGui::InputText("name", &name)) doc_.edit("Rename cable", [&](RobotSpec& s) { s.cables[c].name = name; });
+    double k = cable.stiffness;
+    if (edit_number("stiffness [N/m]", k, 1.0, 10.0, 1e5, "%.0f", "of the one-sided spring that models the cable (stiff: nearly inextensible)"))
+      doc_.edit("Cable stiffness", [&](RobotSpec& s) { s.cables[c].stiffness = k; });
+    if (cable.points.size() < 2) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "a cable needs at least 2 points");
+    for (int p = 0; p < static_cast<int>(cable.points.size()); ++p) {
+      ImGui::PushID(p);
+      const auto& pt = cable.points[p];
+      const std::string l = std::string("point ") + std::to_string(p) + std::string(": triangle ") + std::to_string(pt.triangle);
+      if (ImGui::Selectable(l.c_str(), selected_point_ == p, 0, ImVec2(170, 0))) selected_point_ = p;
+      ImGui::SameLine();
+      if (ImGui::SmallButton("up") && p > 0) {
+        doc_.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p - 1]); }, 0);
+        selected_point_ = p - 1;
+      }
+      ImGui::SameLine();
+      if (ImGui::SmallButton("down") && p + 1 < static_cast<int>(cable.points.size())) {
+        doc_.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p + 1]); }, 0);
+        selected_point_ = p + 1;
+      }
+      ImGui::SameLine();
+      if (ImGui::SmallButton("x")) {
+        doc_.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
+        selected_point_ = -1;
+        ImGui::PopID();
+        break;
+      }
+      ImGui::PopID();
+    }
+    if (ImGui::Button("Delete cable")) {
+      doc_.edit("Delete cable", [&](RobotSpec& s) {
+        s.cables.erase(s.cables.begin() + c);
+        // motors refer to cables by index
+        for (auto& m : s.motors) {
+          m.cables.erase(std::remove(m.cables.begin(), m.cables.end(), c), m.cables.end());
+          for (int& i : m.cables)
+            if (i > c) --i;
+        }
+      }, 0);
+      selected_cable_ = -1;
+    }
+  }
+  end_panel();
+}
+
+void Editor::draw_motors_panel() {
+  if (!begin_panel("Motors", &show_motors_, 0, 691, 330, 85)) return end_panel();
+  const RobotSpec& spec = doc_.spec();
+  const int n = static_cast<int>(spec.motors.size());
+  if (selected_motor_ >= n) selected_motor_ = -1;
+  if (ImGui::Button("New motor")) {
+    doc_.edit("New motor", [&](RobotSpec& s) {
+      MotorSpec m;
+      m.name = std::string("motor") + std::to_string(n);
+      if (selected_cable_ >= 0) m.cables = {selected_cable_};
+      s.motors.push_back(m);
+    }, 0);
+    selected_motor_ = n;
+  }
+  probe_.item("motors.new");
+  tip("adds a motor driving the selected cable");
+  for (int m = 0; m < n; ++m) {
+    std::string cables;
+    for (int c : spec.motors[m].cables)
+      if (c >= 0 && c < static_cast<int>(spec.cables.size())) cables.append(cables.empty() ? "" : " + ").append(spec.cables[c].name);
+    const std::string label = spec.motors[m].name + "  (" + (cables.empty() ? std::string("no cable") : cables) + std::string(")##motor") + std::to_string(m);
+    if (ImGui::Selectable(label.c_str(), selected_motor_ == m)) selected_motor_ = m;
+    probe_.item(std::string("motors.item") + std::to_string(m));
+  }
+  if (selected_motor_ >= 0) {
+    const int m = selected_motor_;
+    const MotorSpec& motor = spec.motors[m];
+    section("selected motor");
+    std::string name = motor.name;
+    if (ImGui::InputText("name##motor", &name)) doc_.edit("Rename motor", [&](RobotSpec& s) { s.motors[m].name = name; });
+    // one cable, or a tendon pair (two cables pulled by one spool)
+    for (int slot = 0; slot < 2; ++slot) {
+      const int current = slot < static_cast<int>(motor.cables.size()) ? motor.cables[slot] : -1;
+      const std::string preview = current >= 0 && current < static_cast<int>(spec.cables.size()) ? spec.cables[current].name : std::string("none");
+      const char* label = slot == 0 ? "cable" : "tendon pair";
+      if (ImGui::BeginCombo(label, preview.c_str())) {
+        if (slot == 1 && ImGui::Selectable("none", current < 0))
+          doc_.edit("Motor cables", [&](RobotSpec& s) { s.motors[m].cables.resize(std::min<size_t>(1, s.motors[m].cables.size())); }, 0);
+        for (int c = 0; c < static_cast<int>(spec.cables.size()); ++c)
+          if (ImGui::Selectable(spec.cables[c].name.c_str(), current == c))
+            doc_.edit("Motor cables", [&](RobotSpec& s) {
+              auto& cs = s.motors[m].cables;
+              if (static_cast<int>(cs.size()) <= slot) cs.resize(slot + 1, c);
+              cs[slot] = c;
+            }, 0);
+        ImGui::EndCombo();
+      }
+      probe_.item(std::string("motors.") + (slot == 0 ? "cable" : "pair"));
+      tip(slot == 0 ? "the cable this motor's spool winds in" : "a second cable on the same spool (a tendon pair: both contract together)");
+    }
+    MotorSpec e = motor;
+    if (edit_number("spool radius [mm]", e.spool_radius, 1e3, 0.5, 50.0, "%.2f", "u = r * theta: contraction per radian of the spool"))
+      doc_.edit("Spool radius", [&](RobotSpec& s) { s.motors[m].spool_radius = e.spool_radius; });
+    if (edit_number("min contraction [mm]", e.min_contraction, 1e3, -100.0, 0.0, "%.1f", "lower bound on u (negative lets the cable out beyond its assembly length)"))
+      doc_.edit("Contraction bounds", [&](RobotSpec& s) { s.motors[m].min_contraction = e.min_contraction; });
+    if (edit_number("max contraction [mm]", e.max_contraction, 1e3, 0.0, 200.0, "%.1f", "upper bound on u, the most cable the spool pulls in"))
+      doc_.edit("Contraction bounds", [&](RobotSpec& s) { s.motors[m].max_contraction = e.max_contraction; });
+    const std::string mirror = motor.mirror >= 0 && motor.mirror < n ? spec.motors[motor.mirror].name : std::string("none");
+    if (ImGui::BeginCombo("mirror partner", mirror.c_str())) {
+      if (ImGui::Selectable("none", motor.mirror < 0)) doc_.edit("Mirror partner", [&](RobotSpec& s) {
+          if (s.motors[m].mirror >= 0 && s.motors[m].mirror < n) s.motors[s.motors[m].mirror].mirror = -1;
+          s.motors[m].mirror = -1;
+        }, 0);
+      for (int o = 0; o < n; ++o)
+        if (o != m && ImGui::Selectable(spec.motors[o].name.c_str(), motor.mirror == o))
+          doc_.edit("Mirror partner", [&](RobotSpec& s) {
+            s.motors[m].mirror = o;
+            s.motors[o].mirror = m;  // symmetry is mutual
+          }, 0);
+      ImGui::EndCombo();
+    }
+    tip("bilateral symmetry: in a symmetric gait this motor plays its partner's signal half a period later");
+    if (ImGui::Button("Delete motor")) {
+      doc_.edit("Delete motor", [&](RobotSpec& s) {
+        s.motors.erase(s.motors.begin() + m);
+        for (auto& o : s.motors) {
+          if (o.mirror == m) o.mirror = -1;
+          else if (o.mirror > m) --o.mirror;
+        }
+      }, 0);
+      selected_motor_ = -1;
+    }
+  }
+  end_panel();
+}
+
+}  // namespace sinew::ui

@@ -1,0 +1,109 @@
+// Target path (what the centre of mass should follow: a line, a turn, or points
+// clicked on the ground) with the incline; gait settings (phases, keyframes,
+// symmetry, regularizer, iterations).
+#include <cmath>
+#include <string>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "ui/editor.hpp"
+#include "ui/widgets.hpp"
+
+namespace sinew::ui {
+
+void Editor::draw_path_panel() {
+  if (!begin_panel("Target path", &show_path_, 0, 20, 350, 215, true)) return end_panel();
+  const auto gaits = doc_.gaits();
+  const std::string current = selected_gait_name();
+  if (ImGui::BeginCombo("gait", current.c_str())) {
+    for (const auto& [name, g] : gaits)
+      if (ImGui::Selectable(name.c_str(), name == current)) gait_name_ = name;
+    ImGui::EndCombo();
+  }
+  probe_.item("path.gait");
+  tip("the gait the target path, the gait settings and the optimizer work on");
+  ImGui::SameLine();
+  if (ImGui::SmallButton("new")) {
+    GaitSettings g = selected_gait();
+    int i = 1;
+    while (gaits.count(std::string("gait") + std::to_string(i))) ++i;
+    g.name = std::string("gait") + std::to_string(i);
+    g.initial_keyframes.clear();
+    g.warm_start.clear();
+    if (auto st = doc_.set_gait(g, "New gait"); !st) log(st.error().message, true);
+    gait_name_ = g.name;
+  }
+  tip("a copy of this gait under a new name");
+  GaitSettings g = selected_gait();
+  bool changed = false;
+  int kind = static_cast<int>(g.target.kind);
+  static const char* kinds[] = {"straight line", "quarter-circle turn", "clicked points"};
+  if (ImGui::Combo("path", &kind, kinds, 3)) {
+    g.target.kind = static_cast<TargetPath::Kind>(kind);
+    if (g.target.kind == TargetPath::Kind::kPolyline && g.target.polyline.size() < 2)
+      g.target.polyline = {Eigen::Vector2d::Zero(), Eigen::Vector2d(0.05, 0.0)};
+    changed = true;
+  }
+  probe_.item("path.kind");
+  changed |= edit_number("speed [mm/s]", g.target.speed, 1e3, 0.0, 200.0, "%.1f", "how fast the target moves along the path during the cycles");
+  if (g.target.kind == TargetPath::Kind::kLine) {
+    changed |= edit_number("heading [deg]", g.target.heading_deg, 1.0, -180.0, 180.0, "%.0f", "direction on the ground: 0 is +x (forward), 90 is +z (left)");
+  } else if (g.target.kind == TargetPath::Kind::kArc) {
+    changed |= edit_number("radius [cm]", g.target.radius, 100.0, 1.0, 200.0, "%.1f", "of the turn, starting along +x");
+    changed |= ImGui::Checkbox("turn left", &g.target.turn_left);
+  } else {
+    ImGui::Text("%d points after the start", std::max(0, static_cast<int>(g.target.polyline.size()) - 1));
+    ImGui::SameLine();
+    if (ImGui::SmallButton("restart")) {
+      g.target.polyline = {Eigen::Vector2d::Zero(), Eigen::Vector2d(0.05, 0.0)};
+      changed = true;
+    }
+    tip("back to a 5 cm straight path; then click points on the ground (P)");
+  }
+  if (ImGui::RadioButton("draw on the ground (P)", tool_ == Tool::kDrawPath)) tool_ = tool_ == Tool::kDrawPath ? Tool::kNavigate : Tool::kDrawPath;
+  probe_.item("path.draw");
+  tip("click points on the ground: the COM should walk through them in order at the speed above");
+  changed |= edit_number("incline [deg]", g.incline_deg, 1.0, -45.0, 45.0, "%.1f", "ground slope rising along +x (gravity is rotated; the ground is drawn tilted)");
+  if (changed)
+    if (auto st = doc_.set_gait(g, "Target path"); !st) log(st.error().message, true);
+  end_panel();
+}
+
+void Editor::draw_gait_panel() {
+  if (!begin_panel("Gait", &show_gait_, 355, 240, 350, 330, true)) return end_panel();
+  GaitSettings g = selected_gait();
+  ImGui::Text("gait '%s'", g.name.c_str());
+  bool changed = false;
+  changed |= edit_int("preparatory steps", g.timing.prep_steps, 0, 1000, "steps before the cycles start (the robot gets into its gait)");
+  changed |= edit_int("cycle steps", g.timing.cycle_steps, 2, 1000, "steps in one cycle; the motion is the preparatory phase and two cycles");
+  changed |= edit_int("keyframes per cycle", g.timing.keyframes, 2, 64, "spline keyframes per motor and cycle: the optimizer's parameters");
+  const double dt = doc_.spec().simulation.time_step;
+  ImGui::TextDisabled("%d steps of %.0f ms = %.2f s", g.timing.total_steps(), dt * 1e3, g.timing.total_steps() * dt);
+  changed |= ImGui::Checkbox("bilateral symmetry", &g.symmetric);
+  tip("mirror partners play the same signal half a period apart (fewer parameters, straighter gaits)");
+  int mode = g.mode == ControlMode::kContraction ? 0 : 1;
+  static const char* modes[] = {"contraction (motor position)", "tension (force)"};
+  if (ImGui::Combo("control", &mode, modes, 2)) {
+    g.mode = mode == 0 ? ControlMode::kContraction : ControlMode::kTension;
+    changed = true;
+  }
+  changed |= edit_number("COM weight", g.com_weight, 1.0, 0.0, 100.0, "%.3f", "weight of tracking the target path");
+  changed |= edit_number("slack weight", g.slack_weight, 1.0, 0.0, 10.0, "%.4f", "weight of the slack-eating regularizer (keeps cables taut)");
+  changed |= edit_number("slack epsilon [mm]", g.slack_epsilon, 1e3, 0.0, 10.0, "%.2f", "the regularizer pulls cables to at least this much stretch");
+  changed |= edit_number("initial value [mm]", g.initial_value, 1e3, -10.0, 50.0, "%.2f", "starting keyframe value for motors without an initial guess");
+  changed |= edit_int("iterations", g.iterations, 0, 500, "Gauss-Newton iteration cap");
+  if (!g.initial_keyframes.empty()) {
+    ImGui::TextDisabled("initial guess for %d motors", static_cast<int>(g.initial_keyframes.size()));
+    ImGui::SameLine();
+    if (ImGui::SmallButton("clear guess")) {
+      g.initial_keyframes.clear();
+      changed = true;
+    }
+  }
+  if (changed)
+    if (auto st = doc_.set_gait(g, "Gait settings"); !st) log(st.error().message, true);
+  end_panel();
+}
+
+}  // namespace sinew::ui

@@ -1,0 +1,139 @@
+// Optimize: start, cancel, continue (warm start); the objective per iteration,
+// the speed, and each motor's control signal, live while the worker runs.
+// Playback: scrub and play the shown motion, colour it, export it.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <imgui.h>
+
+#include "ui/editor.hpp"
+#include "ui/widgets.hpp"
+
+namespace sinew::ui {
+
+void Editor::draw_optimize_panel() {
+  if (!begin_panel("Optimize", &show_optimize_, 0, 237, 350, 330, true)) return end_panel();
+  const OptimizationSnapshot& s = *snapshot_;
+  const bool busy = job_.busy();
+  ImGui::Text("gait '%s'", selected_gait_name().c_str());
+  ImGui::SameLine();
+  if (ImGui::SmallButton("settings...")) show_gait_ = true;
+  probe_.item("optimize.settings");
+  ImGui::BeginDisabled(busy || !doc_.mesh());
+  if (ImGui::Button("Start")) start_optimization(false);
+  probe_.item("optimize.start");
+  tip("optimize the motor signals so the COM follows the target path (F5); runs in the background");
+  ImGui::SameLine();
+  const bool can_continue = s.result && s.design_revision == doc_.revision();
+  ImGui::BeginDisabled(!can_continue);
+  if (ImGui::Button("Continue")) start_optimization(true);
+  probe_.item("optimize.continue");
+  tip("start again from the current result (warm start)");
+  ImGui::EndDisabled();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!busy);
+  if (ImGui::Button("Cancel")) job_.cancel();
+  probe_.item("optimize.cancel");
+  tip("stop after the current time step; the best motion so far is kept (Shift+F5)");
+  ImGui::EndDisabled();
+
+  if (s.state != JobState::kIdle) {
+    const ImVec4 col = s.state == JobState::kFailed ? ImVec4(1, 0.4f, 0.35f, 1)
+                       : busy                       ? ImVec4(0.5f, 0.9f, 1, 1)
+                                                    : ImVec4(0.6f, 1, 0.6f, 1);
+    ImGui::TextColored(col, "%s: %s", to_string(s.state), s.message.c_str());
+    if (s.design_revision != doc_.revision())
+      ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1),
+                         "stale: the design changed since this run started;\nit keeps working on its own copy");
+  }
+  if (s.iterations.size() > 0) {
+    std::vector<float> obj, speed;
+    for (const auto& r : s.iterations) obj.push_back(static_cast<float>(std::log10(std::max(r.objective, 1e-300))));
+    for (double v : s.speeds) speed.push_back(static_cast<float>(v));
+    const auto& last = s.iterations.back();
+    ImGui::Text("iteration %d: objective %.4g (COM %.3g, slack %.3g)", last.iteration, last.objective, last.com, last.slack);
+    ImGui::PlotLines("log10 objective", obj.data(), static_cast<int>(obj.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 60));
+    probe_.item("optimize.objective_plot");
+    if (!speed.empty()) {
+      ImGui::PlotLines("speed [BL/min]", speed.data(), static_cast<int>(speed.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 40));
+      ImGui::Text("speed %.2f body lengths per minute", s.speeds.back());
+    }
+    ImGui::TextDisabled("%.2f s per iteration (rollout %.2f s, sensitivities %.2f s)", last.seconds, last.rollout_seconds,
+                        last.sensitivity_seconds);
+  }
+  if (s.controls.size() > 0 && s.model) {
+    section("control signals u(t) [mm]");
+    for (int m = 0; m < static_cast<int>(s.controls.cols()); ++m) {
+      std::vector<float> u(s.controls.rows());
+      for (Eigen::Index k = 0; k < s.controls.rows(); ++k) u[k] = static_cast<float>(s.controls(k, m) * 1e3);
+      const std::string name = m < s.model->num_motors() ? s.model->motors[m].name : std::to_string(m);
+      ImGui::PlotLines(name.c_str(), u.data(), static_cast<int>(u.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 28));
+    }
+  }
+  end_panel();
+}
+
+void Editor::draw_playback_panel() {
+  if (!begin_panel("Playback", &show_playback_, 0, 569, 350, 207, true)) return end_panel();
+  const OptimizationSnapshot* s = shown_result();
+  if (!s) {
+    ImGui::TextWrapped("No motion yet: start an optimization, or File > Open result.");
+    end_panel();
+    return;
+  }
+  const int frames = static_cast<int>(s->best->states.size());
+  const double dt = s->model->time_step;
+  if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
+  probe_.item("playback.play");
+  tip("Space");
+  ImGui::SameLine();
+  ImGui::Checkbox("loop", &loop_);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  float sp = static_cast<float>(play_speed_);
+  if (ImGui::SliderFloat("speed", &sp, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) play_speed_ = sp;
+  tip("playback speed relative to real time");
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::SliderInt("##frame", &frame_, 0, frames - 1, "step %d")) playing_ = false;
+  probe_.item("playback.timeline");
+  ImGui::Text("t = %.2f s of %.2f s", frame_ * dt, (frames - 1) * dt);
+  if (!s->speeds.empty()) ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
+  int c = static_cast<int>(coloring_);
+  static const char* colorings[] = {"plain", "strain"};
+  ImGui::SetNextItemWidth(100);
+  if (ImGui::Combo("body", &c, colorings, 2)) coloring_ = static_cast<BodyColoring>(c);
+  tip("colour the body by Green strain |E| (white: none, red: 15% and more)");
+  ImGui::SameLine();
+  ImGui::Checkbox("cable tension", &color_cables_by_tension_);
+  tip("taut cables glow brighter with tension; slack cables are pale blue");
+  if (s->design_revision != doc_.revision()) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "computed for an earlier version of the design");
+  if (s->result) {
+    if (ImGui::Button("Save result...")) dialog_.open(FileDialog::Mode::kSave, "save-result", "Save result", {".json"}, "", selected_gait_name() + "_result.json");
+    probe_.item("playback.save_result");
+    ImGui::SameLine();
+    if (ImGui::Button("CSV...")) dialog_.open(FileDialog::Mode::kSave, "export-csv", "Export motor trajectories", {".csv"}, "", selected_gait_name() + ".csv");
+    tip("motor trajectories u and zero-slack u_post per step");
+    ImGui::SameLine();
+  }
+  if (ImGui::Button("VTU...")) dialog_.open(FileDialog::Mode::kFolder, "export-vtu", "Export motion to folder", {}, "");
+  tip("the motion as a ParaView animation (motion.pvd)");
+  if (s->result && s->design_revision == doc_.revision() && s->state == JobState::kFinished) {
+    if (ImGui::Button("Use as the gait's initial guess")) {
+      GaitSettings g = selected_gait();
+      g.initial_keyframes.clear();
+      for (int m = 0; m < static_cast<int>(s->result->motor_names.size()); ++m) {
+        std::vector<double> kf(s->result->keyframes.cols());
+        for (Eigen::Index j = 0; j < s->result->keyframes.cols(); ++j) kf[j] = s->result->keyframes(m, j);
+        g.initial_keyframes[s->result->motor_names[m]] = kf;
+      }
+      if (auto st = doc_.set_gait(g, "Initial guess from result"); !st) log(st.error().message, true);
+    }
+    tip("store this result's keyframes in the gait, so the next optimization (and the robot file) starts from it");
+  }
+  end_panel();
+}
+
+}  // namespace sinew::ui
