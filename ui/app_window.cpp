@@ -48,7 +48,6 @@ int run_editor(const EditorOptions& options) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, 4);
   GLFWwindow* window = glfwCreateWindow(options.width, options.height, "Sinew", nullptr, nullptr);
   if (!window) {
     std::fprintf(stderr, "sinew: cannot create an OpenGL 3.3 window; update the graphics driver (Mesa) or use the headless commands\n");

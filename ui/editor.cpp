@@ -200,6 +200,12 @@ void Editor::frame(int fb_w, int fb_h) {
       if (e.first == key && (e.second & GLFW_MOD_SHIFT)) return true;
     return false;
   };
+  if (pressed(GLFW_KEY_F12, false)) {  // screenshots work in dialogs too
+    const std::string dir = options_.screenshot_dir.empty() ? "." : options_.screenshot_dir;
+    char name[64];
+    std::snprintf(name, sizeof name, "/sinew_%03d.png", ++screenshots_);
+    request_screenshot(dir + name);
+  }
   if (!typing && !dialog_.is_open()) {
     if (pressed(GLFW_KEY_Z, true)) shift_pressed(GLFW_KEY_Z) ? doc_.redo() : doc_.undo();
     if (pressed(GLFW_KEY_Y, true)) doc_.redo();
@@ -220,12 +226,6 @@ void Editor::frame(int fb_w, int fb_h) {
       if (pressed(GLFW_KEY_P, false)) tool_ = Tool::kDrawPath;
       if (pressed(GLFW_KEY_B, false)) tool_ = Tool::kSelectNodes;
       if (pressed(GLFW_KEY_F5, false)) shift_pressed(GLFW_KEY_F5) ? job_.cancel() : start_optimization(false);
-      if (pressed(GLFW_KEY_F12, false)) {
-        const std::string dir = options_.screenshot_dir.empty() ? "." : options_.screenshot_dir;
-        char name[64];
-        std::snprintf(name, sizeof name, "/sinew_%03d.png", ++screenshots_);
-        request_screenshot(dir + name);
-      }
       if ((pressed(GLFW_KEY_DELETE, false) || pressed(GLFW_KEY_BACKSPACE, false)) &&
           selected_cable_ >= 0 && selected_cable_ < static_cast<int>(doc_.spec().cables.size()) && selected_point_ >= 0 &&
           selected_point_ < static_cast<int>(doc_.spec().cables[selected_cable_].points.size())) {
@@ -570,6 +570,7 @@ void Editor::start_optimization(bool warm_start) {
   req.gait = selected_gait();
   req.design_revision = doc_.revision();
   req.source = {doc_.path(), robot_to_json(doc_.spec())};
+  req.nice_increment = 5;  // the editor's frames come first
   if (warm_start) {
     const OptimizationSnapshot* s = shown_result();
     if (!s || !s->result) {

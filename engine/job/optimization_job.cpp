@@ -2,6 +2,12 @@
 
 #include "model/compile.hpp"
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace sinew {
 
 const char* to_string(JobState state) {
@@ -85,6 +91,13 @@ void OptimizationJob::publish(std::shared_ptr<OptimizationSnapshot> s) {
 }
 
 void OptimizationJob::run(OptimizationRequest request) {
+#ifdef __linux__
+  // nice is per thread on Linux, and the sensitivity workers started from here inherit it
+  if (request.nice_increment > 0) {
+    const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+    (void)setpriority(PRIO_PROCESS, tid, getpriority(PRIO_PROCESS, tid) + request.nice_increment);
+  }
+#endif
   // the worker's own working snapshot; every publish hands out an immutable copy
   OptimizationSnapshot work;
   work.design_revision = request.design_revision;

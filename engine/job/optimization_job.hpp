@@ -38,6 +38,7 @@ struct OptimizationRequest {
   std::optional<Eigen::MatrixXd> warm_keyframes;  // #motors by keyframes: start from an earlier result
   std::uint64_t design_revision = 0;     // the editor's edit counter when the request was made
   ResultSource source;                   // robot path and bytes for the result's hash
+  int nice_increment = 0;                // lower the worker's CPU priority (Linux nice) so a UI stays smooth
 };
 
 enum class JobState { kIdle, kPreparing, kRunning, kFinished, kFailed, kCancelled };

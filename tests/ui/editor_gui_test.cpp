@@ -155,6 +155,7 @@ class EditorSession {
     click("dialog.name");
     hold("ctrl+a");  // replaces the suggested name
     type(path);
+    screenshot("dialog_" + fs::path(path).stem().string());
     hold("Return");
     wait_for("the dialog to close", [](const Json& p) { return !p["state"]["dialog_open"].get<bool>(); });
   }
