@@ -42,6 +42,10 @@ endif()
 
 # the editor: a GUI test that drives the real editor under Xvfb with xdotool, and a
 # self-test that opens and closes every panel (both need a display, made by Xvfb)
+if(TARGET sinew_ui)
+  # the document model of the editor needs no display
+  sinew_test(test_ui_document SOURCES ui/document_test.cpp LIBS sinew_ui)
+endif()
 if(TARGET sinew_ui AND TARGET sinew)
   add_executable(test_ui ui/editor_gui_test.cpp)
   target_link_libraries(test_ui PRIVATE sinew_engine nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.hpp"
 #include "model/compile.hpp"
 
 namespace sinew::ui {
@@ -101,6 +102,22 @@ Result<Document> Document::open(const std::string& path) {
   Document d;
   d.spec_ = std::move(*spec);
   d.mesh_ = make_body_mesh(std::move(*tets), std::nullopt, !d.spec_.body.tet_mesh_path.empty());
+  d.path_ = path;
+  return d;
+}
+
+Result<Document> Document::open_draft(const std::string& path) {
+  auto text = read_file(path);
+  if (!text) return text.error();
+  auto spec = parse_robot_json_draft(*text);
+  if (!spec) return Error{spec.error().code, path + ": " + spec.error().message};
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  spec->base_dir = dir.empty() ? "." : dir;
+  auto tets = load_body_mesh(*spec);
+  if (!tets) return Error{tets.error().code, path + ": " + tets.error().message};
+  Document d;
+  d.spec_ = std::move(*spec);
+  d.mesh_ = make_body_mesh(std::move(*tets), std::nullopt, true);
   d.path_ = path;
   return d;
 }

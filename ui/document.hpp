@@ -60,6 +60,8 @@ class Document {
 
   // files
   static Result<Document> open(const std::string& path);
+  // an autosave: the design may be incomplete (not yet valid)
+  static Result<Document> open_draft(const std::string& path);
   Status save(const std::string& path);    // atomic; writes <stem>.mesh beside it if the mesh is not on disk
   void mark_clean_as(const std::string& path) { path_ = path, dirty_ = false; }
   // an empty design named `name` (no body yet)

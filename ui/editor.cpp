@@ -367,7 +367,7 @@ void Editor::draw_recovery_modal() {
     ImGui::Text("Sinew did not close cleanly last time, and a design had unsaved changes.");
     ImGui::Text("Design: %s", original.empty() ? "(never saved)" : original.c_str());
     if (ImGui::Button("Recover it", ImVec2(140, 0))) {
-      auto d = Document::open(dir + "/robot.json");
+      auto d = Document::open_draft(dir + "/robot.json");
       if (!d) {
         log("the autosave could not be read (" + d.error().message + "); it is kept in " + dir, true);
       } else {

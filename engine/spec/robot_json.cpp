@@ -389,7 +389,15 @@ bool blank(const std::string& s) { return s.find_first_not_of(" \t\r\n") == std:
 
 }  // namespace
 
-Result<RobotSpec> parse_robot_json(const std::string& json_text) {
+namespace {
+Result<RobotSpec> parse_robot(const std::string& json_text, bool validate);
+}  // namespace
+
+Result<RobotSpec> parse_robot_json(const std::string& json_text) { return parse_robot(json_text, true); }
+Result<RobotSpec> parse_robot_json_draft(const std::string& json_text) { return parse_robot(json_text, false); }
+
+namespace {
+Result<RobotSpec> parse_robot(const std::string& json_text, bool validate) {
   if (blank(json_text)) return Error::invalid("the robot file is empty (expected a JSON object)");
   Scanner scanner(json_text);
   Json::sax_parse(json_text, &scanner);
@@ -409,9 +417,11 @@ Result<RobotSpec> parse_robot_json(const std::string& json_text) {
   } catch (const Json::exception& e) {  // should not happen: every access is checked first
     return Error{ErrorCode::kInternal, std::string("reading the robot file: ") + e.what()};
   }
+  if (!validate) return spec;
   if (Status v = validate_robot(spec); !v.ok()) return v.error();
   return spec;
 }
+}  // namespace
 
 std::string robot_to_json(const RobotSpec& spec) {
   Json j;

@@ -95,6 +95,9 @@ struct RobotSpec {
 
 // JSON <-> spec. Paths inside the spec are kept as written; `base_dir` resolves them.
 Result<RobotSpec> parse_robot_json(const std::string& json_text);
+// the same without validate_robot: for autosaves of work in progress (a cable with one
+// point so far); every value is still type- and range-checked as it is read
+Result<RobotSpec> parse_robot_json_draft(const std::string& json_text);
 std::string robot_to_json(const RobotSpec& spec);
 Result<RobotSpec> load_robot(const std::string& path);                  // read + parse + validate
 Status save_robot(const std::string& path, const RobotSpec& spec);      // atomic

@@ -351,5 +351,39 @@ TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   std::printf("frame times: %s\n", ss.str().c_str());
 }
 
+// unsaved work survives a crash: an edit is autosaved, the editor is killed
+// (SIGKILL, no chance to clean up), and the next start offers the design back
+TEST(EditorGui, AutosavedWorkIsOfferedBackAfterACrash) {
+  ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
+  const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_recovery";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Xvfb x(1280, 800);
+  ASSERT_FALSE(x.display.empty()) << "Xvfb did not start";
+  const std::string robot = std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json";
+  auto spec = load_robot(robot);
+  ASSERT_TRUE(spec.ok());
+  const int cables_before = static_cast<int>(spec->cables.size());
+  {
+    EditorSession ed(x.display, dir);
+    ed.start(robot);
+    ed.wait_for("the Tripod to open", [](const Json& p) { return p["state"]["has_mesh"].get<bool>(); });
+    ed.click("cables.new");
+    ed.wait_for("the new cable", [&](const Json& p) { return p["state"]["cables"].get<int>() == cables_before + 1; });
+    const fs::path autosave = dir / "config" / "autosave" / "robot.json";
+    for (int i = 0; i < 200 && !fs::exists(autosave); ++i) EditorSession::pause(0.1);
+    ASSERT_TRUE(fs::exists(autosave)) << "no autosave after 20 s";
+  }  // the session's destructor kills the editor with SIGKILL
+  EditorSession ed(x.display, dir);
+  ed.start(robot);
+  ed.wait_for("the recovery offer", [](const Json& p) { return p["state"]["recovery_offered"].get<bool>() && p["items"].contains("recovery.recover"); });
+  ed.screenshot("recovery");
+  ed.click("recovery.recover");
+  Json j = ed.wait_for("the recovered design", [](const Json& p) { return !p["state"]["recovery_offered"].get<bool>(); });
+  EXPECT_EQ(j["state"]["cables"].get<int>(), cables_before + 1);
+  EXPECT_TRUE(j["state"]["dirty"].get<bool>()) << "recovered work is unsaved until the user saves it";
+  EXPECT_EQ(j["state"]["path"], robot) << "it belongs to the file it came from";
+}
+
 }  // namespace
 }  // namespace sinew
