@@ -23,10 +23,11 @@ file(GLOB SINEW_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(sinew_io STATIC ${SINEW_IO_SOURCES})
 target_link_libraries(sinew_io PUBLIC sinew_physics PRIVATE nlohmann_json::nlohmann_json)
 
-# motors: RoboClaw packet serial and the contraction -> encoder mapping (no physics)
+# motors: serial port, RoboClaw packet serial, contraction -> encoder mapping,
+# playback and the session the editor drives (reads result files through io)
 file(GLOB SINEW_MOTORS_SOURCES CONFIGURE_DEPENDS motors/*.cpp)
 add_library(sinew_motors STATIC ${SINEW_MOTORS_SOURCES})
-target_link_libraries(sinew_motors PUBLIC sinew_common)
+target_link_libraries(sinew_motors PUBLIC sinew_common sinew_spec sinew_io Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(sinew_engine INTERFACE)
 target_link_libraries(sinew_engine INTERFACE sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)

@@ -5,12 +5,17 @@
 // per output revolution.
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/result.hpp"
 
 namespace sinew {
 
+struct RobotSpec;
+
 struct MotorHardware {
+  std::string name;                      // the robot's motor name, for messages
   std::uint8_t address = 0x80;           // RoboClaw packet-serial address, 0x80 .. 0x87
   int channel = 1;                       // M1 or M2
   double counts_per_revolution = 3576;   // encoder counts per output-shaft revolution
@@ -21,6 +26,14 @@ struct MotorHardware {
   double max_contraction = 0.03;         // [m]
   double max_speed = 0.05;               // [m/s] limit on |du/dt|
 };
+
+// every motor of a robot file with its wiring, spool and limits (MotorSpec + its hardware);
+// max_speed is the output shaft's max_speed_rpm as cable speed at the spool
+std::vector<MotorHardware> motors_from_robot(const RobotSpec& spec);
+
+// the encoder range [lo, hi] the contraction limits allow, and the speed limit in counts per second
+std::pair<std::int32_t, std::int32_t> count_limits(const MotorHardware& motor);
+double max_counts_per_second(const MotorHardware& motor);
 
 // encoder counts for contracted length u; an error (never a value) for NaN, infinity
 // or a u outside the motor's limits

@@ -14,9 +14,10 @@ Bytes with_crc(Bytes b) {
   return b;
 }
 
+// manual, commands 65-67: accel, speed, deccel, position
 void put_position(Bytes& b, const PositionCommand& c) {
-  put_u32(b, c.speed);
   put_u32(b, c.acceleration);
+  put_u32(b, c.speed);
   put_u32(b, c.deceleration);
   put_u32(b, static_cast<std::uint32_t>(c.position));
 }
@@ -51,7 +52,9 @@ Bytes set_serial_timeout(std::uint8_t address, double seconds) {
   return with_crc({address, kSetSerialTimeout, static_cast<std::uint8_t>(tenths)});
 }
 
-Bytes read_command(std::uint8_t address, Command command) { return with_crc({address, command}); }
+Bytes read_command(std::uint8_t address, Command command) { return {address, command}; }
+
+Bytes stop_both(std::uint8_t address) { return with_crc({address, kDutyBoth, 0, 0, 0, 0}); }
 
 Bytes reset_encoders(std::uint8_t address) { return with_crc({address, kResetEncoders}); }
 
@@ -69,7 +72,7 @@ Bytes drive_to_position(std::uint8_t address, int channel, const PositionCommand
 }
 
 Bytes drive_both_to_position(std::uint8_t address, const PositionCommand& m1, const PositionCommand& m2, bool replace) {
-  // command 67: M1 speed, accel, decel, position, then M2's, then the buffer flag
+  // command 67: M1 accel, speed, decel, position, then M2's, then the buffer flag
   Bytes b{address, kBufferedPositionBoth};
   put_position(b, m1);
   put_position(b, m2);
@@ -109,6 +112,118 @@ Result<std::pair<std::int32_t, std::int32_t>> parse_both_encoders_reply(std::uin
                      " data bytes, expected 8");
   return std::make_pair(static_cast<std::int32_t>(get_u32(data->data())),
                         static_cast<std::int32_t>(get_u32(data->data() + 4)));
+}
+
+Result<std::string> parse_firmware_reply(std::uint8_t address, const Bytes& reply) {
+  auto data = check_read_reply(address, kReadFirmwareVersion, reply);
+  if (!data) return data.error();
+  if (data->empty() || data->back() != 0)
+    return Error::io("controller " + hex(address) + ": firmware reply does not end in NUL");
+  std::string text(data->begin(), data->end() - 1);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  return text;
+}
+
+bool is_read_command(std::uint8_t c) {
+  return c == kReadEncoderM1 || c == kReadEncoderM2 || c == kReadFirmwareVersion || c == kReadBothEncoders;
+}
+
+std::optional<std::size_t> write_data_size(std::uint8_t c) {
+  switch (c) {
+    case kSetSerialTimeout: return 1;
+    case kResetEncoders: return 0;
+    case kSetEncoderM1:
+    case kSetEncoderM2: return 4;
+    case kDutyBoth: return 4;
+    case kBufferedPositionM1:
+    case kBufferedPositionM2: return 17;
+    case kBufferedPositionBoth: return 33;
+    default: return std::nullopt;
+  }
+}
+
+std::string to_hex(const Bytes& b) {
+  std::string s;
+  char t[4];
+  for (std::uint8_t v : b) {
+    std::snprintf(t, sizeof t, "%02X", v);
+    if (!s.empty()) s += ' ';
+    s += t;
+  }
+  return s;
+}
+
+namespace {
+
+std::string position_text(const std::uint8_t* p) {
+  char b[128];
+  std::snprintf(b, sizeof b, "position %d speed %u accel %u deccel %u", static_cast<std::int32_t>(get_u32(p + 12)),
+                get_u32(p + 4), get_u32(p), get_u32(p + 8));
+  return b;
+}
+
+}  // namespace
+
+std::string describe_packet(const Bytes& p) {
+  if (p.size() < 2) return "incomplete packet";
+  const std::uint8_t c = p[1];
+  const std::string to = "controller " + hex(p[0]) + ": ";
+  const std::size_t n = p.size() - 2;  // bytes after address and command
+  switch (c) {
+    case kReadEncoderM1: return to + "read encoder M1";
+    case kReadEncoderM2: return to + "read encoder M2";
+    case kReadFirmwareVersion: return to + "read firmware version";
+    case kReadBothEncoders: return to + "read both encoders";
+    case kResetEncoders: return to + "reset both encoders to 0";
+    case kSetSerialTimeout:
+      if (n >= 1) return to + "set serial timeout " + std::to_string(p[2] / 10.0).substr(0, 4) + " s";
+      break;
+    case kSetEncoderM1:
+    case kSetEncoderM2:
+      if (n >= 4)
+        return to + "set encoder M" + (c == kSetEncoderM1 ? "1" : "2") + " to " +
+               std::to_string(static_cast<std::int32_t>(get_u32(&p[2])));
+      break;
+    case kDutyBoth:
+      if (n >= 4) {
+        const auto d1 = static_cast<std::int16_t>((p[2] << 8) | p[3]), d2 = static_cast<std::int16_t>((p[4] << 8) | p[5]);
+        if (d1 == 0 && d2 == 0) return to + "STOP both motors (duty 0)";
+        return to + "duty M1 " + std::to_string(d1) + " M2 " + std::to_string(d2);
+      }
+      break;
+    case kBufferedPositionM1:
+    case kBufferedPositionM2:
+      if (n >= 17)
+        return to + "drive M" + (c == kBufferedPositionM1 ? "1" : "2") + " to " + position_text(&p[2]) +
+               (p[18] ? " (replace)" : " (queue)");
+      break;
+    case kBufferedPositionBoth:
+      if (n >= 33)
+        return to + "drive M1 to " + position_text(&p[2]) + "; M2 to " + position_text(&p[18]) +
+               (p[34] ? " (replace)" : " (queue)");
+      break;
+    default: break;
+  }
+  return to + "command " + std::to_string(c);
+}
+
+std::string describe_reply(std::uint8_t address, std::uint8_t command, const Bytes& r) {
+  if (r.empty()) return "no reply";
+  if (!is_read_command(command)) return r.size() == 1 && r[0] == 0xFF ? "ack" : "unexpected reply to a write";
+  switch (command) {
+    case kReadFirmwareVersion: {
+      auto f = parse_firmware_reply(address, r);
+      return f ? "firmware \"" + *f + "\"" : f.error().message;
+    }
+    case kReadBothEncoders: {
+      auto e = parse_both_encoders_reply(address, r);
+      return e ? "encoders M1 " + std::to_string(e->first) + " M2 " + std::to_string(e->second) : e.error().message;
+    }
+    default: {
+      auto e = parse_encoder_reply(address, static_cast<Command>(command), r);
+      return e ? "encoder " + std::to_string(e->count) : e.error().message;
+    }
+  }
 }
 
 }  // namespace sinew::roboclaw

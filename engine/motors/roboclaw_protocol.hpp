@@ -6,6 +6,11 @@
 // CRC over the address and command sent plus the data received; an invalid
 // packet gets no answer at all. This file only builds and checks bytes: the
 // serial line and the playback loop are separate.
+//
+// Reads (16, 17, 21, 78) are sent as just [address, command], without a CRC;
+// their reply's CRC covers those two bytes and the data. Writes carry a CRC and
+// are acknowledged by 0xFF. Buffered position commands (65/66/67) carry accel,
+// speed, deccel, position in that order (manual, commands 65-67).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,6 +31,7 @@ enum Command : std::uint8_t {
   kReadEncoderM1 = 16,
   kReadEncoderM2 = 17,
   kResetEncoders = 20,
+  kDutyBoth = 34,             // data: duty M1, duty M2 (2 bytes each, signed, +-32767 = +-100%)
   kReadFirmwareVersion = 21,
   kSetEncoderM1 = 22,
   kSetEncoderM2 = 23,
@@ -47,7 +53,9 @@ struct PositionCommand {
 
 // whole packets (CRC appended)
 Bytes set_serial_timeout(std::uint8_t address, double seconds);
-Bytes read_command(std::uint8_t address, Command command);  // 16, 17, 21, 78: no data
+Bytes read_command(std::uint8_t address, Command command);  // 16, 17, 21, 78: [address, command], no CRC
+// command 34 with zero duty on both channels: the stop packet (it also ends any buffered position command)
+Bytes stop_both(std::uint8_t address);
 Bytes reset_encoders(std::uint8_t address);
 Bytes set_encoder(std::uint8_t address, int channel, std::int32_t count);  // channel 1 or 2
 // buffered drive to position: replace = true drops queued commands (buffer flag 1)
@@ -63,6 +71,19 @@ struct EncoderReading {
 };
 Result<EncoderReading> parse_encoder_reply(std::uint8_t address, Command command, const Bytes& reply);
 Result<std::pair<std::int32_t, std::int32_t>> parse_both_encoders_reply(std::uint8_t address, const Bytes& reply);
+
+// the firmware string of a command 21 reply: text, line feed, NUL, CRC; `reply` ends at the CRC
+Result<std::string> parse_firmware_reply(std::uint8_t address, const Bytes& reply);
+
+// is this a read command (no CRC from the host) and how many data bytes does a
+// packet of this command carry after [address, command]; nullopt: not a command we use
+bool is_read_command(std::uint8_t command);
+std::optional<std::size_t> write_data_size(std::uint8_t command);
+
+// one line of human-readable meaning for a packet sent and for a reply to it
+std::string describe_packet(const Bytes& packet);
+std::string describe_reply(std::uint8_t address, std::uint8_t command, const Bytes& reply);
+std::string to_hex(const Bytes& b);
 
 // big-endian helpers
 void put_u32(Bytes& b, std::uint32_t v);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <initializer_list>
 #include <set>
@@ -305,8 +306,31 @@ CableSpec parse_cable(const Json& j, const std::string& path) {
   return c;
 }
 
+// a controller address: an integer (128) or a hex string ("0x80")
+int parse_address(const Json& v, const std::string& path) {
+  if (v.is_string()) {
+    const std::string t = v.get<std::string>();
+    char* end = nullptr;
+    const long a = std::strtol(t.c_str(), &end, 0);
+    if (t.empty() || *end != '\0' || a < 0 || a > 255)
+      fail(path, "expected an address like 128 or \"0x80\", got " + describe(v));
+    return static_cast<int>(a);
+  }
+  return as_int(v, path);
+}
+
+void parse_motor_hardware(const Json& j, const std::string& path, MotorHardwareSpec& h) {
+  const Section s(j, path, {"address", "channel", "counts_per_revolution", "direction", "max_speed_rpm"});
+  if (s.has_value("address")) h.address = parse_address(s.at("address"), s.sub("address"));
+  if (s.has_value("channel")) h.channel = as_int(s.at("channel"), s.sub("channel"));
+  s.read("counts_per_revolution", h.counts_per_revolution);
+  s.read("direction", h.direction);
+  s.read("max_speed_rpm", h.max_speed_rpm);
+}
+
 MotorSpec parse_motor(const Json& j, const std::string& path) {
-  const Section s(j, path, {"name", "cables", "spool_radius", "min_contraction", "max_contraction", "mirror"});
+  const Section s(j, path,
+                  {"name", "cables", "spool_radius", "min_contraction", "max_contraction", "mirror", "hardware"});
   MotorSpec m;
   s.read("name", m.name, true);
   const Json& cables = as_array(s.required("cables"), s.sub("cables"));
@@ -318,6 +342,7 @@ MotorSpec parse_motor(const Json& j, const std::string& path) {
     m.mirror = as_int(s.at("mirror"), s.sub("mirror"));
     if (m.mirror < 0) fail(s.sub("mirror"), "expected a motor index >= 0 or null, got " + std::to_string(m.mirror));
   }
+  if (s.has("hardware")) parse_motor_hardware(s.at("hardware"), s.sub("hardware"), m.hardware);
   return m;
 }
 
@@ -336,7 +361,7 @@ RobotSpec parse_root(const Json& j) {
   if (version < 1) fail("version", "must be >= 1, got " + std::to_string(version));
 
   const Section root(j, "", {"format", "version", "name", "description", "body", "material", "motor_mass", "cables",
-                             "motors", "ground", "simulation", "gaits"});
+                             "motors", "ground", "simulation", "serial", "gaits"});
   RobotSpec spec;
   spec.version = version;
   root.read("name", spec.name, true);
@@ -380,6 +405,12 @@ RobotSpec parse_root(const Json& j) {
     s.read("gravity", spec.simulation.gravity);
     s.read("max_newton_iterations", spec.simulation.max_newton_iterations);
     s.read("newton_tolerance", spec.simulation.newton_tolerance);
+  }
+  if (root.has("serial")) {
+    const Section s(root.at("serial"), "serial", {"port", "baud", "timeout"});
+    s.read("port", spec.serial.port);
+    s.read("baud", spec.serial.baud);
+    s.read("timeout", spec.serial.timeout);
   }
   if (root.has("gaits")) spec.gaits_json = as_object(root.at("gaits"), "gaits").dump();
   return spec;
@@ -463,6 +494,15 @@ std::string robot_to_json(const RobotSpec& spec) {
     jm["min_contraction"] = m.min_contraction;
     jm["max_contraction"] = m.max_contraction;
     jm["mirror"] = m.mirror >= 0 ? Json(m.mirror) : Json(nullptr);
+    // the paper's hardware is the default: written only when it differs, so files stay short
+    if (!(m.hardware == MotorHardwareSpec{})) {
+      const size_t i = motors.size();
+      jm["hardware"] = {{"address", motor_address(spec, i)},
+                        {"channel", motor_channel(spec, i)},
+                        {"counts_per_revolution", m.hardware.counts_per_revolution},
+                        {"direction", m.hardware.direction},
+                        {"max_speed_rpm", m.hardware.max_speed_rpm}};
+    }
     motors.push_back(std::move(jm));
   }
   j["motors"] = std::move(motors);
@@ -476,6 +516,9 @@ std::string robot_to_json(const RobotSpec& spec) {
                      {"gravity", spec.simulation.gravity},
                      {"max_newton_iterations", spec.simulation.max_newton_iterations},
                      {"newton_tolerance", spec.simulation.newton_tolerance}};
+
+  if (!(spec.serial == SerialSpec{}))
+    j["serial"] = {{"port", spec.serial.port}, {"baud", spec.serial.baud}, {"timeout", spec.serial.timeout}};
 
   // gaits are kept verbatim; an unparsable text (only possible for a spec built in
   // memory, which validate_robot rejects) is written as an empty object

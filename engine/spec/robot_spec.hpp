@@ -52,6 +52,19 @@ struct CableSpec {
   std::optional<double> assembly_length;  // alpha0 [m]; default: the rest-shape length
 };
 
+// how a motor is wired to its RoboClaw controller; the defaults are the paper's
+// hardware: Pololu 298:1 micro metal gearmotors with 12 CPR motor encoders on
+// RoboClaw 2x7A controllers, two motors per controller
+struct MotorHardwareSpec {
+  std::optional<int> address;           // packet-serial address 0x80..0x87; unset: 0x80 + motor index / 2
+  std::optional<int> channel;           // 1 (M1) or 2 (M2); unset: 1 + motor index % 2
+  double counts_per_revolution = 3576;  // encoder counts per output-shaft revolution (12 CPR x 298)
+  int direction = 1;                    // +1 or -1: the sign of the counts that wind cable in (u grows)
+  double max_speed_rpm = 150;           // [rev/min] of the output shaft; set-points needing more are refused
+                                        // (the 298:1 runs 100-110 rpm free, so above that it lags)
+  bool operator==(const MotorHardwareSpec&) const = default;
+};
+
 struct MotorSpec {
   std::string name;
   std::vector<int> cables;         // one cable, or a tendon pair driven together
@@ -59,6 +72,16 @@ struct MotorSpec {
   double min_contraction = -0.01;  // [m] bounds on the contracted length u
   double max_contraction = 0.03;   // [m]
   int mirror = -1;                 // index of the mirror-partner motor for bilateral symmetry, -1 for none
+  MotorHardwareSpec hardware;      // controller wiring and encoder, for playing results on the robot
+};
+
+// the serial line to the motor controllers (robot file "serial"; optional)
+struct SerialSpec {
+  std::string port = "/dev/ttyACM0";  // default device; the command line's --port overrides it
+  int baud = 115200;                  // packet-serial baud rate (USB ports ignore it)
+  double timeout = 0.3;               // [s] controller serial timeout (command 14): motors stop when the
+                                      // host is silent this long; 0 disables it, at most 25.5
+  bool operator==(const SerialSpec&) const = default;
 };
 
 struct GroundSpec {
@@ -87,11 +110,20 @@ struct RobotSpec {
   std::vector<MotorSpec> motors;
   GroundSpec ground;
   SimulationSpec simulation;
+  SerialSpec serial;
   // gait settings are free-form JSON text owned by the optimizer (opt/); kept verbatim
   std::string gaits_json = "{}";
   // directory that relative paths resolve against; set by load_robot, never saved
   std::string base_dir;
 };
+
+// a motor's controller address and channel, defaults resolved (motor i: 0x80 + i / 2, channel 1 + i % 2)
+inline int motor_address(const RobotSpec& spec, size_t i) {
+  return spec.motors[i].hardware.address.value_or(0x80 + static_cast<int>(i / 2));
+}
+inline int motor_channel(const RobotSpec& spec, size_t i) {
+  return spec.motors[i].hardware.channel.value_or(1 + static_cast<int>(i % 2));
+}
 
 // JSON <-> spec. Paths inside the spec are kept as written; `base_dir` resolves them.
 Result<RobotSpec> parse_robot_json(const std::string& json_text);

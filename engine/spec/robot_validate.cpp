@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -197,6 +198,38 @@ Status validate_robot(const RobotSpec& spec) {
       }
     }
   }
+
+  // motor hardware: addresses, channels, and one motor per (address, channel)
+  std::map<std::pair<int, int>, size_t> wiring;
+  for (size_t i = 0; i < n_motors; ++i) {
+    const MotorHardwareSpec& h = spec.motors[i].hardware;
+    const std::string p = at("motors", i) + ".hardware";
+    const int address = motor_address(spec, i), channel = motor_channel(spec, i);
+    if (address < 0x80 || address > 0x87) {
+      c.fail(p + ".address", "RoboClaw packet-serial addresses are 128..135 (0x80..0x87), got " + std::to_string(address) +
+                                 (h.address ? "" : " (the default for this motor index: give an address explicitly)"));
+    }
+    if (channel != 1 && channel != 2) c.fail(p + ".channel", "expected 1 (M1) or 2 (M2), got " + std::to_string(channel));
+    if (!c.failed()) {
+      auto [it, inserted] = wiring.emplace(std::make_pair(address, channel), i);
+      if (!inserted)
+        c.fail(p, "controller " + std::to_string(address) + " channel " + std::to_string(channel) + " already drives " +
+                      at("motors", it->second) + " (" + quoted(spec.motors[it->second].name) +
+                      "); give each motor its own address and channel");
+    }
+    c.positive(p + ".counts_per_revolution", h.counts_per_revolution);
+    if (h.direction != 1 && h.direction != -1)
+      c.fail(p + ".direction", "expected 1 or -1, got " + std::to_string(h.direction));
+    c.positive(p + ".max_speed_rpm", h.max_speed_rpm);
+  }
+
+  // serial line
+  if (spec.serial.port.empty()) c.fail("serial.port", "must not be empty");
+  if (spec.serial.baud < 1200 || spec.serial.baud > 4000000)
+    c.fail("serial.baud", "expected a baud rate such as 38400 or 115200, got " + std::to_string(spec.serial.baud));
+  if (c.finite("serial.timeout", spec.serial.timeout) && !(spec.serial.timeout >= 0 && spec.serial.timeout <= 25.5))
+    c.fail("serial.timeout", "must be in [0, 25.5] seconds (RoboClaw command 14 counts tenths up to 255), got " +
+                                 num(spec.serial.timeout));
 
   // ground
   c.non_negative("ground.friction", spec.ground.friction);

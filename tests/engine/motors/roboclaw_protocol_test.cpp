@@ -26,8 +26,8 @@ TEST(RoboclawProtocol, PacketsCarryBigEndianDataAndTheirCrc) {
   const Bytes p = drive_to_position(0x81, 2, m1, true);
   ASSERT_EQ(p.size(), 2u + 16 + 1 + 2);
   EXPECT_EQ(p[1], 66);
-  EXPECT_EQ(get_u32(&p[2]), 1000u);
-  EXPECT_EQ(get_u32(&p[6]), 2000u);
+  EXPECT_EQ(get_u32(&p[2]), 2000u);  // accel first (manual, command 65-67), then speed
+  EXPECT_EQ(get_u32(&p[6]), 1000u);
   EXPECT_EQ(get_u32(&p[10]), 3000u);
   EXPECT_EQ(static_cast<std::int32_t>(get_u32(&p[14])), -5);
   EXPECT_EQ(p[18], 1);  // replace the buffer
