@@ -27,15 +27,20 @@ if(IO_TESTS)
   sinew_test(test_io SOURCES ${IO_TESTS} LIBS sinew_engine nlohmann_json::nlohmann_json)
 endif()
 
+# a RoboClaw emulated on a pseudo-terminal (test_motors, test_cli and sinew_bench --only motors)
+add_library(sinew_roboclaw_emulator STATIC engine/motors/emulator/roboclaw_emulator.cpp)
+target_include_directories(sinew_roboclaw_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/motors/emulator)
+target_link_libraries(sinew_roboclaw_emulator PUBLIC sinew_motors Threads::Threads util)
+
 # the command line: runs the built sinew binary
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS app/*.cpp)
 if(CLI_TESTS AND TARGET sinew)
-  sinew_test(test_cli SOURCES ${CLI_TESTS} LIBS sinew_engine nlohmann_json::nlohmann_json)
+  sinew_test(test_cli SOURCES ${CLI_TESTS} LIBS sinew_engine sinew_roboclaw_emulator nlohmann_json::nlohmann_json)
   add_dependencies(test_cli sinew)
   target_compile_definitions(test_cli PRIVATE SINEW_BINARY="$<TARGET_FILE:sinew>")
 endif()
 
 file(GLOB MOTOR_TESTS CONFIGURE_DEPENDS engine/motors/*.cpp)
 if(MOTOR_TESTS)
-  sinew_test(test_motors SOURCES ${MOTOR_TESTS} LIBS sinew_motors)
+  sinew_test(test_motors SOURCES ${MOTOR_TESTS} LIBS sinew_motors sinew_roboclaw_emulator)
 endif()

@@ -55,7 +55,7 @@ std::vector<ControllerSlots> controllers_of(const std::vector<MotorHardware>& mo
   return out;
 }
 
-double max_counts_per_second2(const MotorHardware& m) { return max_counts_per_second(m) / 0.02; }
+double max_counts_per_second2(const MotorHardware& m) { return max_counts_per_second(m) / 0.005; }
 
 Status check_command(const MotorHardware& m, const PositionCommand& c) {
   const auto [lo, hi] = count_limits(m);
@@ -289,6 +289,8 @@ PlaybackReport play(RoboclawClient& client, const PlaybackPlan& plan, const std:
     }
     const auto start = Clock::now();
     if (o.real_time) jitter.push_back(std::chrono::duration<double>(start - scheduled).count());
+    // where the motors are at the start of the step: at the previous set-point, if they kept up
+    if (read_back && !read_all(/*record=*/true)) break;
     // set-points: both channels in one command 67, a lone channel with 65/66
     for (const ControllerSlots& c : plan.controllers) {
       Status st = ok_status();
@@ -306,7 +308,6 @@ PlaybackReport play(RoboclawClient& client, const PlaybackPlan& plan, const std:
     }
     if (!running) break;
     report.steps_sent = s + 1;
-    if (read_back && !read_all(/*record=*/true)) break;
     for (size_t m = 0; m < M; ++m) previous[m] = plan.commands[s][m].position;
     work.push_back(std::chrono::duration<double>(Clock::now() - start).count());
     if (progress) progress(s, encoders);

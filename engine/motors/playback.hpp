@@ -62,7 +62,7 @@ Result<PlaybackPlan> make_playback_plan(const MotorTrajectory& trajectory, const
 // a set-point the plan (or a jog) is about to send: within the motor's count,
 // speed and acceleration limits; the last check before bytes are built
 Status check_command(const MotorHardware& motor, const roboclaw::PositionCommand& c);
-// the acceleration limit [counts/s^2]: full speed within 20 ms
+// the acceleration limit [counts/s^2]: full speed within 5 ms
 double max_counts_per_second2(const MotorHardware& motor);
 
 struct ControllerInfo {
