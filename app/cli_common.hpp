@@ -59,5 +59,7 @@ std::function<int()> attach_mesh(CLI::App& app);
 std::function<int()> attach_check_derivatives(CLI::App& app);
 std::function<int()> attach_optimize(CLI::App& app);
 std::function<int()> attach_plot(CLI::App& app);
+std::function<int()> attach_play(CLI::App& app);
+std::function<int()> attach_motors(CLI::App& app);
 
 }  // namespace sinew::cli

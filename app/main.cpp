@@ -27,6 +27,8 @@ const Command kCommands[] = {
      attach_check_derivatives},
     {"optimize", "optimize a gait (Gauss-Newton on trajectory sensitivities) and write the result", attach_optimize},
     {"plot", "draw a result: COM path against its target (top view), motor signals, objective", attach_plot},
+    {"play", "play a result on the robot's RoboClaw motor controllers (or a dry run)", attach_play},
+    {"motors", "list the motor controllers on a serial port: firmware and encoders", attach_motors},
 };
 
 std::string command_list() {
@@ -47,6 +49,8 @@ std::string usage_examples() {
          "  sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]\n"
          "  sinew --headless optimize ROBOT.json --gait NAME --out RESULT.json [--iterations N] [--warm-start R.json]\n"
          "  sinew --headless plot RESULT.json --out DIR\n"
+         "  sinew --headless play RESULT.json --port DEVICE [--baud N] [--cycles N] [--dry-run] [--log PACKETS.csv]\n"
+         "  sinew --headless motors --port DEVICE [--robot ROBOT.json]\n"
          "Run 'sinew --headless <command> --help' for the options of a command.";
 }
 

@@ -29,7 +29,7 @@ endif()
 
 # a RoboClaw emulated on a pseudo-terminal (test_motors, test_cli and sinew_bench --only motors)
 add_library(sinew_roboclaw_emulator STATIC engine/motors/emulator/roboclaw_emulator.cpp)
-target_include_directories(sinew_roboclaw_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/motors/emulator)
+target_include_directories(sinew_roboclaw_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/motors)
 target_link_libraries(sinew_roboclaw_emulator PUBLIC sinew_motors Threads::Threads util)
 
 # the command line: runs the built sinew binary

@@ -15,6 +15,26 @@ std::string hex(std::uint8_t v) {
 
 }  // namespace
 
+std::string packet_log_csv(const std::vector<PacketLogEntry>& entries) {
+  std::string s = "time_s,direction,address,command,hex,meaning\n";
+  char b[64];
+  for (const PacketLogEntry& e : entries) {
+    std::snprintf(b, sizeof b, "%.6f,%s,0x%02X,%d,", e.time, e.sent ? "sent" : "received", e.address, e.command);
+    s += b;
+    s += roboclaw::to_hex(e.bytes);
+    s += ",\"";
+    for (char c : e.meaning) s += c == '"' ? std::string("\"\"") : std::string(1, c);
+    s += "\"\n";
+  }
+  return s;
+}
+
+std::string packet_log_line(const PacketLogEntry& e) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%9.4f s  %s  ", e.time, e.sent ? "->" : "<-");
+  return std::string(b) + roboclaw::to_hex(e.bytes) + "  " + e.meaning;
+}
+
 RoboclawClient::RoboclawClient(SerialLine& line, RoboclawClientOptions options)
     : line_(line), options_(options), start_(std::chrono::steady_clock::now()) {}
 

@@ -32,6 +32,11 @@ struct PacketLogEntry {
   std::string meaning;
 };
 
+// the packets as CSV: time_s,direction,address,command,hex,meaning
+std::string packet_log_csv(const std::vector<PacketLogEntry>& entries);
+// one line for a terminal: "  0.0331 s  tx  0x80  67  80 43 ...  controller 0x80: drive ..."
+std::string packet_log_line(const PacketLogEntry& e);
+
 class RoboclawClient {
  public:
   RoboclawClient(SerialLine& line, RoboclawClientOptions options = {});
