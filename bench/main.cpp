@@ -3,7 +3,8 @@
 //      Newton iterations, step time and a 168-step rollout under a cyclic gait
 //   B) the cantilever beams SOFA was timed on (PLATFORM.md, "Peer figure: SOFA")
 //   C) CHOLMOD factorization and solve times per case, and where a rollout's time goes
-// Usage: sinew_bench [--quick] [--only robots|beams] [--robots DIR] [--json FILE] [--blas-threads N]
+//   D) motors: stop latency on a lost line, a silent controller and a user stop; the real-time loop
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -41,7 +42,7 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true;
+  bool robots = true, beams = true, optimization = true, motors = true;
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
   int blas_threads = 1;          // openblas_set_num_threads(n) before measuring (sinew itself uses 1)
@@ -49,9 +50,9 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
-      "  --only WHAT     run only the robot table or only the SOFA beams\n"
+      "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
       "  --json FILE     also write the figures as JSON\n"
       "  --blas-threads N  set OpenBLAS's thread count (openblas_set_num_threads) before measuring\n",
@@ -73,11 +74,12 @@ std::optional<Options> parse_args(int argc, char** argv) {
     else if (a == "--only") {
       const char* v = value();
       if (!v) return std::nullopt;
-      if (std::strcmp(v, "robots") == 0) o.beams = o.optimization = false;
-      else if (std::strcmp(v, "beams") == 0) o.robots = o.optimization = false;
-      else if (std::strcmp(v, "optimization") == 0) o.robots = o.beams = false;
+      if (std::strcmp(v, "robots") == 0) o.beams = o.optimization = o.motors = false;
+      else if (std::strcmp(v, "beams") == 0) o.robots = o.optimization = o.motors = false;
+      else if (std::strcmp(v, "optimization") == 0) o.robots = o.beams = o.motors = false;
+      else if (std::strcmp(v, "motors") == 0) o.robots = o.beams = o.optimization = false;
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams' or 'optimization', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization' or 'motors', not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--robots") {
@@ -493,6 +495,7 @@ Json to_json(const CaseFigures& c) {
 
 namespace sinew::bench {
 bool run_optimization_bench(const std::string& robots_dir, bool quick);
+bool run_motors_bench(const std::string& robots_dir, bool quick);
 }
 
 int main(int argc, char** argv) {
@@ -541,6 +544,7 @@ int main(int argc, char** argv) {
   }
 
   if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
+  if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;

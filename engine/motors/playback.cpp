@@ -293,6 +293,14 @@ PlaybackReport play(RoboclawClient& client, const PlaybackPlan& plan, const std:
     if (read_back && !read_all(/*record=*/true)) break;
     // set-points: both channels in one command 67, a lone channel with 65/66
     for (const ControllerSlots& c : plan.controllers) {
+      // a stop asked for mid-step does not wait for the step to finish
+      if (stop.load()) {
+        report.reason = StopReason::kUserStop;
+        report.message = "stopped on request";
+        guard.stop();
+        running = false;
+        break;
+      }
       Status st = ok_status();
       if (c.motor[0] >= 0 && c.motor[1] >= 0) {
         st = client.drive_both_to_position(c.address, plan.commands[s][c.motor[0]], plan.commands[s][c.motor[1]]);
