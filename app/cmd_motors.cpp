@@ -21,6 +21,7 @@ constexpr const char* kName = "motors";
 struct MotorsOptions {
   std::string port, robot;
   int baud = 0;
+  int reply_timeout_ms = 20;
 };
 
 int run_motors(const MotorsOptions& o) {
@@ -41,7 +42,9 @@ int run_motors(const MotorsOptions& o) {
   if (port.empty()) return report_error(kName, "give the controllers' serial port with --port DEVICE", kExitBadInput);
   auto line = SerialPort::open(port, SerialOptions{baud});
   if (!line) return report_error(kName, line.error().message, kExitFailed);
-  RoboclawClient client(**line);
+  RoboclawClientOptions co;
+  co.reply_timeout = std::chrono::milliseconds(o.reply_timeout_ms);
+  RoboclawClient client(**line, co);
   std::printf("%s at %d baud: %s\n", port.c_str(), baud,
               o.robot.empty() ? "probing addresses 0x80-0x87" : ("the controllers of " + o.robot).c_str());
   int found = 0;
@@ -77,6 +80,9 @@ std::function<int()> attach_motors(CLI::App& app) {
   app.add_option("--robot", o->robot, "robot file: probe its controllers and show its motors")->check(CLI::ExistingFile);
   app.add_option("--baud", o->baud, "baud rate (default 115200 or the robot file's; USB ignores it)")
       ->check(CLI::Range(1200, 4000000));
+  app.add_option("--reply-timeout", o->reply_timeout_ms,
+                 "milliseconds to wait for a controller's reply before a retry (default 20; 2 retries)")
+      ->check(CLI::Range(1, 5000));
   return [o] { return run_motors(*o); };
 }
 

@@ -31,7 +31,8 @@ constexpr const char* kName = "play";
 
 struct PlayOptions {
   std::string result, port, log, robot;
-  int baud = 0;  // 0: the robot file's
+  int baud = 0;
+  int reply_timeout_ms = 20;  // 0: the robot file's
   int cycles = 2;
   bool dry_run = false, use_u = false;
 };
@@ -98,6 +99,7 @@ int run_play(const PlayOptions& o) {
   }
   RoboclawClientOptions co;
   co.dry_run = o.dry_run;
+  co.reply_timeout = std::chrono::milliseconds(o.reply_timeout_ms);
   RoboclawClient client(*line, co);
   std::vector<PacketLogEntry> log;
   const bool print_packets = o.dry_run && o.log.empty();
@@ -144,6 +146,9 @@ std::function<int()> attach_play(CLI::App& app) {
   app.add_option("--port", o->port, "serial device of the controllers, e.g. /dev/ttyACM0");
   app.add_option("--baud", o->baud, "baud rate (default: the robot file's serial.baud, 115200; USB ignores it)")
       ->check(CLI::Range(1200, 4000000));
+  app.add_option("--reply-timeout", o->reply_timeout_ms,
+                 "milliseconds to wait for a controller's reply before a retry (default 20; 2 retries)")
+      ->check(CLI::Range(1, 5000));
   app.add_option("--cycles", o->cycles, "how many times to play the cyclic phase after the prep phase (default 2)")
       ->check(CLI::Range(1, 1000000));
   app.add_flag("--dry-run", o->dry_run, "send nothing: print every packet that would be sent (or write it with --log)");

@@ -170,6 +170,10 @@ void MotorSession::apply(const Request& r) {
       s.last_error = message;
     });
   };
+  // a request refused before anything was sent: the state stays, the message is shown
+  auto refused = [&](const std::string& message) {
+    publish([&](MotorSnapshot& s) { s.last_error = message; });
+  };
   switch (r.kind) {
     case Request::Kind::kStop: {
       if (client_) client_->stop_all(addresses);
@@ -225,7 +229,7 @@ void MotorSession::apply(const Request& r) {
     }
     case Request::Kind::kJog: {
       if (!client_) return failed("not connected: connect to the controllers before jogging a motor");
-      if (r.motor < 0 || r.motor >= static_cast<int>(motors_.size())) return failed("jog: no motor " + std::to_string(r.motor));
+      if (r.motor < 0 || r.motor >= static_cast<int>(motors_.size())) return refused("jog: no motor " + std::to_string(r.motor));
       const MotorHardware& m = motors_[r.motor];
       std::int32_t now = 0;
       if (!client_->options().dry_run) {
@@ -240,12 +244,12 @@ void MotorSession::apply(const Request& r) {
       }
       // the target is checked like a playback set-point: a jog cannot leave the motor's limits
       auto target = contraction_to_counts(m, counts_to_contraction(m, now) + r.delta, m.name);
-      if (!target) return failed("jog refused: " + target.error().message);
+      if (!target) return refused("jog refused: " + target.error().message);
       roboclaw::PositionCommand c;
       c.speed = static_cast<std::uint32_t>(0.25 * max_counts_per_second(m));
       c.acceleration = c.deceleration = static_cast<std::uint32_t>(0.25 * max_counts_per_second2(m));
       c.position = *target;
-      if (Status ck = check_command(m, c); !ck) return failed("jog refused: " + ck.error().message);
+      if (Status ck = check_command(m, c); !ck) return refused("jog refused: " + ck.error().message);
       publish([&](MotorSnapshot& s) { s.state = MotorSnapshot::State::kJogging; });
       if (Status st = client_->drive_to_position(m.address, m.channel, c); !st) {
         client_->stop_all(addresses);
@@ -259,16 +263,16 @@ void MotorSession::apply(const Request& r) {
     }
     case Request::Kind::kPlay: {
       if (!client_) return failed("not connected: connect to the controllers before playing");
+      // the plan's motors must be this session's, in order
+      for (size_t i = 0; i < motors_.size(); ++i)
+        if (r.plan.motors.size() != motors_.size() || r.plan.motors[i].name != motors_[i].name ||
+            r.plan.motors[i].address != motors_[i].address || r.plan.motors[i].channel != motors_[i].channel)
+          return refused("play: the plan was made for other motors; make it from this session's motors()");
       publish([&](MotorSnapshot& s) {
         s.state = MotorSnapshot::State::kPlaying;
         s.step = 0;
         s.steps = r.plan.steps();
       });
-      // the plan's motors must be this session's, in order
-      for (size_t i = 0; i < motors_.size(); ++i)
-        if (r.plan.motors.size() != motors_.size() || r.plan.motors[i].name != motors_[i].name ||
-            r.plan.motors[i].address != motors_[i].address || r.plan.motors[i].channel != motors_[i].channel)
-          return failed("play: the plan was made for other motors; make it from this session's motors()");
       PlaybackReport rep = sinew::play(*client_, r.plan, stop_, options_.playback,
                                        [&](int step, const std::vector<std::int32_t>& enc) {
                                          publish([&](MotorSnapshot& s) {

@@ -18,6 +18,7 @@
 
 #include "common/atomic_file.hpp"
 #include "emulator/roboclaw_emulator.hpp"
+#include "motor_test_util.hpp"
 #include "io/result_io.hpp"
 #include "motors/motor_map.hpp"
 #include "motors/roboclaw_protocol.hpp"
@@ -168,13 +169,13 @@ TEST_F(MotorsCli, AMissingPortAndBadValuesAreReportedAndNothingIsSent) {
 
 TEST_F(MotorsCli, PlaysOnTheEmulatorAndListsTheControllers) {
   RoboclawEmulator emu(RoboclawEmulator::Options{{0x80, 0x81, 0x82, 0x83}, "USB Roboclaw 2x7a v4.1.34", 20000});
-  CommandRun r = sinew("--headless motors --port '" + emu.device() + "' --robot '" + kPuppy + "'");
+  CommandRun r = sinew("--headless motors --port '" + emu.device() + "' --robot '" + kPuppy + "' --reply-timeout 200");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_TRUE(has(r.out, "0x83  USB Roboclaw 2x7a v4.1.34")) << r.out;
   EXPECT_TRUE(has(r.out, "M2 hind_right_backward")) << r.out;
   EXPECT_TRUE(has(r.out, "4 of 4 controllers found")) << r.out;
 
-  r = sinew("--headless play '" + short_result() + "' --cycles 1 --port '" + emu.device() + "' --log '" +
+  r = sinew("--headless play '" + short_result() + "' --cycles 1 --reply-timeout 200 --port '" + emu.device() + "' --log '" +
             file("packets.csv") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_TRUE(has(r.out, "steps sent: 6 of 6")) << r.out;
@@ -182,7 +183,7 @@ TEST_F(MotorsCli, PlaysOnTheEmulatorAndListsTheControllers) {
   EXPECT_DOUBLE_EQ(emu.serial_timeout(0x82), 0.3);
   // the last set-point (the first cycle ends at 3.5 mm), reached
   EXPECT_NEAR(emu.encoder(0x80, 1), 0.0035 / 0.005 / (2 * M_PI) * 3576, 1.5);
-  EXPECT_FALSE(emu.moving(0x80));
+  EXPECT_TRUE(testing::eventually([&] { return !emu.moving(0x80); }));
   const std::string log = slurp(file("packets.csv"));
   EXPECT_TRUE(has(log, "received")) << log.substr(0, 400);
   EXPECT_TRUE(has(log, "STOP both motors")) << log.substr(0, 400);
@@ -203,7 +204,7 @@ TEST_F(MotorsCli, CtrlCStopsEveryMotor) {
     freopen(out.c_str(), "w", stdout);
     freopen(out.c_str(), "a", stderr);
     execl(SINEW_BINARY, SINEW_BINARY, "--headless", "play", kPuppyWalk.c_str(), "--port", emu.device().c_str(),
-          static_cast<char*>(nullptr));
+          "--reply-timeout", "200", static_cast<char*>(nullptr));
     _exit(127);
   }
   // wait for playback to be under way (set-points arriving), then Ctrl-C
@@ -222,10 +223,13 @@ TEST_F(MotorsCli, CtrlCStopsEveryMotor) {
   EXPECT_EQ(WEXITSTATUS(status), 1);
   const std::string out = slurp(file("ctrlc.txt"));
   EXPECT_TRUE(has(out, "stopped by the user")) << out;
-  int stops = 0;
-  for (const auto& p : emu.packets()) stops += p.command == roboclaw::kDutyBoth;
-  EXPECT_EQ(stops, 4);
-  for (std::uint8_t a = 0x80; a <= 0x83; ++a) EXPECT_FALSE(emu.moving(a));
+  auto stops = [&] {
+    int n = 0;
+    for (const auto& p : emu.packets()) n += p.command == roboclaw::kDutyBoth;
+    return n;
+  };
+  EXPECT_TRUE(testing::eventually([&] { return stops() == 4; })) << stops();
+  for (std::uint8_t a = 0x80; a <= 0x83; ++a) EXPECT_TRUE(testing::eventually([&] { return !emu.moving(a); }));
 }
 
 }  // namespace

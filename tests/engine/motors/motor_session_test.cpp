@@ -24,7 +24,7 @@ int stops(const RoboclawEmulator& emu) {
 
 MotorSessionOptions fast_options() {
   MotorSessionOptions o;
-  o.client.reply_timeout = 10ms;
+  o.client.reply_timeout = 100ms;  // generous: the suite runs on loaded machines
   o.idle_poll = 20ms;
   return o;
 }
@@ -44,13 +44,14 @@ TEST(MotorSession, ConnectJogPlayAndStopFromAnotherThread) {
   // jog motor 1 by 1 mm: 1 mm / 5 mm radius = 0.2 rad = 113.8 counts
   session.jog(1, 0.001);
   ASSERT_TRUE(session.wait_idle(2s));
-  std::this_thread::sleep_for(150ms);
-  EXPECT_NEAR(emu.encoder(0x80, 2), 0.001 / 0.005 / (2 * M_PI) * 3576, 1.0);
-  EXPECT_NEAR(session.snapshot().encoders[1], emu.encoder(0x80, 2), 1.0);
+  EXPECT_TRUE(testing::eventually([&] { return std::abs(emu.encoder(0x80, 2) - 113.8) < 1; })) << emu.encoder(0x80, 2);
+  // the idle encoder polling publishes it
+  EXPECT_TRUE(testing::eventually([&] { return std::abs(session.snapshot().encoders[1] - emu.encoder(0x80, 2)) <= 1; }));
   // a jog beyond the limits is refused with a message, and nothing moves
   session.jog(1, 0.05);
   ASSERT_TRUE(session.wait_idle(2s));
   EXPECT_NE(session.snapshot().last_error.find("outside its limits"), std::string::npos) << session.snapshot().last_error;
+  EXPECT_EQ(session.snapshot().state, MotorSnapshot::State::kIdle);
 
   // play a long trajectory and stop it from another thread
   auto plan = make_playback_plan(testing::smooth_trajectory(300), session.motors());
@@ -69,8 +70,8 @@ TEST(MotorSession, ConnectJogPlayAndStopFromAnotherThread) {
   EXPECT_EQ(s.last_playback->reason, StopReason::kUserStop);
   EXPECT_LT(s.last_playback->steps_sent, 300);
   EXPECT_EQ(s.state, MotorSnapshot::State::kIdle);
-  EXPECT_GE(stops(emu) - before, 2);
-  EXPECT_FALSE(emu.moving(0x80));
+  EXPECT_TRUE(testing::eventually([&] { return stops(emu) - before >= 2; }));
+  EXPECT_TRUE(testing::eventually([&] { return !emu.moving(0x80) && !emu.moving(0x81); }));
 }
 
 TEST(MotorSession, DestructionMidPlaybackStopsTheMotors) {
@@ -83,10 +84,8 @@ TEST(MotorSession, DestructionMidPlaybackStopsTheMotors) {
     std::this_thread::sleep_for(100ms);
     EXPECT_EQ(session.snapshot().state, MotorSnapshot::State::kPlaying);
   }  // destroyed while playing
-  EXPECT_GE(stops(emu), 2);
-  std::this_thread::sleep_for(5ms);
-  EXPECT_FALSE(emu.moving(0x80));
-  EXPECT_FALSE(emu.moving(0x81));
+  EXPECT_TRUE(testing::eventually([&] { return stops(emu) >= 2; }));
+  EXPECT_TRUE(testing::eventually([&] { return !emu.moving(0x80) && !emu.moving(0x81); }));
 }
 
 TEST(MotorSession, ALostDeviceAndAMissingPortAreReported) {

@@ -1,8 +1,10 @@
 #pragma once
 // Small motor set-ups for the motor tests: four motors on two controllers
 // (0x80 M1/M2, 0x81 M1/M2), the paper's hardware, and short trajectories.
+#include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <Eigen/Core>
@@ -62,6 +64,18 @@ inline std::vector<SentPoint> decode_position_packet(const std::vector<std::uint
 
 inline bool is_stop_packet(const std::vector<std::uint8_t>& p) {
   return p.size() == 8 && p[1] == roboclaw::kDutyBoth && p[2] == 0 && p[3] == 0 && p[4] == 0 && p[5] == 0;
+}
+
+// the emulator runs on its own thread: what no acknowledgement confirms (a write
+// to a silent controller, a stop that is not waited for) is checked by polling
+template <class Predicate>
+bool eventually(Predicate p, std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!p()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
 }
 
 }  // namespace sinew::testing

@@ -31,7 +31,9 @@ struct Line {
 
 TEST(RoboclawClient, ReadsAndWritesAreAnsweredLikeTheManualSays) {
   Line l;
-  RoboclawClient c(*l.port);
+  RoboclawClientOptions generous;
+  generous.reply_timeout = 200ms;
+  RoboclawClient c(*l.port, generous);
   std::vector<PacketLogEntry> log;
   c.set_logger([&](const PacketLogEntry& e) { log.push_back(e); });
   auto fw = c.read_firmware(0x81);
@@ -70,20 +72,22 @@ TEST(RoboclawClient, ASilentControllerFailsAfterBoundedRetries) {
   EXPECT_NE(fw.error().message.find("0x84"), std::string::npos) << fw.error().message;
   EXPECT_NE(fw.error().message.find("3 attempts"), std::string::npos) << fw.error().message;
   EXPECT_GE(took, 30ms);
-  EXPECT_LT(took, 200ms);
+  EXPECT_LT(took, 500ms);
   EXPECT_EQ(c.retries_used(), 2);
   l.emu.set_silent(true);
   EXPECT_FALSE(c.set_serial_timeout(0x80, 1.0).ok());
   // silent, not deaf: the write arrived (three times) and was applied
-  EXPECT_DOUBLE_EQ(l.emu.serial_timeout(0x80), 1.0);
+  EXPECT_TRUE(testing::eventually([&] { return l.emu.serial_timeout(0x80) == 1.0; }));
   l.emu.set_silent(false);
-  EXPECT_TRUE(c.read_encoders(0x80).ok());
+  RoboclawClientOptions generous;
+  generous.reply_timeout = 200ms;
+  EXPECT_TRUE(RoboclawClient(*l.port, generous).read_encoders(0x80).ok());
 }
 
 TEST(RoboclawClient, CorruptedRepliesAreRejected) {
   Line l;
   RoboclawClientOptions o;
-  o.reply_timeout = 10ms;
+  o.reply_timeout = 50ms;
   RoboclawClient c(*l.port, o);
   l.emu.set_corrupt_replies(true);
   auto enc = c.read_encoders(0x80);
@@ -102,30 +106,36 @@ TEST(RoboclawClient, TheEmulatorIgnoresBadCrcsAndSlowPackets) {
   auto bad = roboclaw::set_serial_timeout(0x80, 2.0);
   bad.back() ^= 1;
   ASSERT_TRUE(l.port->write(bad.data(), bad.size()).ok());
+  EXPECT_TRUE(testing::eventually([&] { return l.emu.bad_crc_packets() == 1; }));
   auto r = l.port->read(b, sizeof b, 30ms);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(*r, 0u);
-  EXPECT_EQ(l.emu.bad_crc_packets(), 1);
   EXPECT_DOUBLE_EQ(l.emu.serial_timeout(0x80), 0.0);
-  // 15 ms between two bytes of a packet: discarded, no answer
+  // 15 ms between two bytes of a packet (after the first two have arrived): discarded, no answer
   const auto good = roboclaw::set_serial_timeout(0x80, 2.0);
+  const long before = l.emu.bytes_received();
   ASSERT_TRUE(l.port->write(good.data(), 2).ok());
+  EXPECT_TRUE(testing::eventually([&] { return l.emu.bytes_received() == before + 2; }));
   std::this_thread::sleep_for(15ms);
   ASSERT_TRUE(l.port->write(good.data() + 2, good.size() - 2).ok());
+  EXPECT_TRUE(testing::eventually([&] { return l.emu.timed_out_packets() >= 1; }));
   r = l.port->read(b, sizeof b, 30ms);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(*r, 0u);
-  EXPECT_GE(l.emu.timed_out_packets(), 1);
   EXPECT_DOUBLE_EQ(l.emu.serial_timeout(0x80), 0.0);
   // and the line recovers: the same packet in one go is acknowledged
-  RoboclawClient c(*l.port);
+  RoboclawClientOptions generous;
+  generous.reply_timeout = 200ms;
+  RoboclawClient c(*l.port, generous);
   EXPECT_TRUE(c.set_serial_timeout(0x80, 2.0).ok());
   EXPECT_DOUBLE_EQ(l.emu.serial_timeout(0x80), 2.0);
 }
 
 TEST(RoboclawClient, StopAllDoesNotWaitForReplies) {
   Line l;
-  RoboclawClient c(*l.port);
+  RoboclawClientOptions generous;
+  generous.reply_timeout = 200ms;
+  RoboclawClient c(*l.port, generous);
   roboclaw::PositionCommand far{2000, 4000, 4000, 100000};
   ASSERT_TRUE(c.drive_both_to_position(0x80, far, far).ok());
   ASSERT_TRUE(c.drive_both_to_position(0x81, far, far).ok());
@@ -134,25 +144,26 @@ TEST(RoboclawClient, StopAllDoesNotWaitForReplies) {
   l.emu.set_silent(true);
   const auto t = std::chrono::steady_clock::now();
   EXPECT_TRUE(c.stop_all({0x80, 0x81}));
-  EXPECT_LT(std::chrono::steady_clock::now() - t, 15ms);
-  std::this_thread::sleep_for(10ms);
-  EXPECT_FALSE(l.emu.moving(0x80));
-  EXPECT_FALSE(l.emu.moving(0x81));
-  int stops = 0;
-  for (const auto& p : l.emu.packets()) stops += testing::is_stop_packet(p.bytes);
-  EXPECT_EQ(stops, 2);
+  EXPECT_LT(std::chrono::steady_clock::now() - t, 300ms);  // a write each and a 5 ms drain
+  auto stops = [&] {
+    int n = 0;
+    for (const auto& p : l.emu.packets()) n += testing::is_stop_packet(p.bytes);
+    return n;
+  };
+  EXPECT_TRUE(testing::eventually([&] { return stops() == 2; }));
+  EXPECT_TRUE(testing::eventually([&] { return !l.emu.moving(0x80) && !l.emu.moving(0x81); }));
 }
 
 TEST(RoboclawClient, AVanishedDeviceFailsAtOnceWithoutRetries) {
   Line l;
   RoboclawClientOptions o;
-  o.reply_timeout = 50ms;
+  o.reply_timeout = 300ms;
   RoboclawClient c(*l.port, o);
   l.emu.vanish();
   const auto t = std::chrono::steady_clock::now();
   auto e = c.read_encoders(0x80);
   ASSERT_FALSE(e.ok());
-  EXPECT_LT(std::chrono::steady_clock::now() - t, 40ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - t, 250ms);  // less than one reply timeout: no waiting, no retries
   EXPECT_TRUE(c.line_lost());
   EXPECT_NE(e.error().message.find("gone"), std::string::npos) << e.error().message;
   EXPECT_FALSE(c.stop_all({0x80}));

@@ -66,6 +66,10 @@ int RoboclawEmulator::timed_out_packets() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return timed_out_;
 }
+long RoboclawEmulator::bytes_received() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bytes_;
+}
 std::int32_t RoboclawEmulator::encoder(std::uint8_t address, int channel) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<std::int32_t>(std::lround(controllers_.at(address).ch[channel - 1].position));
@@ -122,6 +126,7 @@ void RoboclawEmulator::run() {
         ++timed_out_;
       }
       last_byte_ = t;
+      ++bytes_;
       buffer_.push_back(buf[i]);
       while (parse(t)) {
       }

@@ -51,7 +51,8 @@ class RoboclawEmulator {
 
   std::vector<Packet> packets() const;
   int bad_crc_packets() const;
-  int timed_out_packets() const;  // dropped for a gap of more than 10 ms between bytes
+  int timed_out_packets() const;
+  long bytes_received() const;  // every byte read from the line  // dropped for a gap of more than 10 ms between bytes
   std::int32_t encoder(std::uint8_t address, int channel) const;
   bool moving(std::uint8_t address) const;  // a channel has speed or a target it has not reached
   double serial_timeout(std::uint8_t address) const;  // [s], 0 = off
@@ -90,6 +91,7 @@ class RoboclawEmulator {
   std::map<std::uint8_t, Controller> controllers_;
   std::vector<Packet> packets_;
   int bad_crc_ = 0, timed_out_ = 0;
+  long bytes_ = 0;
   std::vector<std::uint8_t> buffer_;
   Clock::time_point last_byte_, last_advance_;
   std::thread thread_;
