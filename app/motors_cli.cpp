@@ -54,7 +54,7 @@ void print_playback_summary(const PlaybackReport& r, const PlaybackPlan& plan) {
                   t.max_mm, t.rms_mm);
     }
   }
-  if (r.jitter_max > 0 || r.work_max > 0)
+  if (r.jitter_max > 0)  // real-time runs only (not dry runs)
     std::printf("timing: step work mean %.2f ms, max %.2f ms; start jitter median %.3f ms, p99 %.3f ms, max %.3f ms\n",
                 r.work_mean * 1e3, r.work_max * 1e3, r.jitter_median * 1e3, r.jitter_p99 * 1e3, r.jitter_max * 1e3);
 }

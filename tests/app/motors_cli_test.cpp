@@ -195,27 +195,29 @@ TEST_F(MotorsCli, PlaysOnTheEmulatorAndListsTheControllers) {
   EXPECT_TRUE(has(r.out, "0x83  not found")) << r.out;
 }
 
-TEST_F(MotorsCli, CtrlCStopsEveryMotor) {
-  RoboclawEmulator emu(RoboclawEmulator::Options{{0x80, 0x81, 0x82, 0x83}, "emu", 20000});
+// starts `sinew --headless play` on the Puppy walk in a child process and
+// returns once set-points are arriving at the emulator
+pid_t start_playing(const RoboclawEmulator& emu, const std::string& output) {
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
-    const std::string out = file("ctrlc.txt");
-    freopen(out.c_str(), "w", stdout);
-    freopen(out.c_str(), "a", stderr);
+    if (!freopen(output.c_str(), "w", stdout) || !freopen(output.c_str(), "a", stderr)) _exit(126);
     execl(SINEW_BINARY, SINEW_BINARY, "--headless", "play", kPuppyWalk.c_str(), "--port", emu.device().c_str(),
           "--reply-timeout", "200", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // wait for playback to be under way (set-points arriving), then Ctrl-C
-  const auto t0 = std::chrono::steady_clock::now();
   auto drives = [&] {
     int n = 0;
     for (const auto& p : emu.packets()) n += p.command == roboclaw::kBufferedPositionBoth;
     return n;
   };
-  while (drives() < 20 && std::chrono::steady_clock::now() - t0 < 5s) std::this_thread::sleep_for(5ms);
-  ASSERT_GE(drives(), 20);
+  EXPECT_TRUE(testing::eventually([&] { return drives() >= 20; }, 10s));
+  return pid;
+}
+
+TEST_F(MotorsCli, CtrlCStopsEveryMotor) {
+  RoboclawEmulator emu(RoboclawEmulator::Options{{0x80, 0x81, 0x82, 0x83}, "emu", 20000});
+  const pid_t pid = start_playing(emu, file("ctrlc.txt"));
+  ASSERT_GT(pid, 0);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -230,6 +232,22 @@ TEST_F(MotorsCli, CtrlCStopsEveryMotor) {
   };
   EXPECT_TRUE(testing::eventually([&] { return stops() == 4; })) << stops();
   for (std::uint8_t a = 0x80; a <= 0x83; ++a) EXPECT_TRUE(testing::eventually([&] { return !emu.moving(a); }));
+}
+
+TEST_F(MotorsCli, WhenTheHostIsKilledTheControllersSerialTimeoutStopsTheMotors) {
+  RoboclawEmulator emu(RoboclawEmulator::Options{{0x80, 0x81, 0x82, 0x83}, "emu", 20000});
+  const pid_t pid = start_playing(emu, file("killed.txt"));
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGKILL);  // no handler, no destructor: nothing more is sent
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const auto killed = std::chrono::steady_clock::now();
+  EXPECT_TRUE(WIFSIGNALED(status));
+  // the serial timeout set on connect (0.3 s) stops every controller's motors
+  for (std::uint8_t a = 0x80; a <= 0x83; ++a)
+    EXPECT_TRUE(testing::eventually([&] { return emu.serial_timeouts_fired(a) == 1 && !emu.moving(a); }));
+  EXPECT_LT(std::chrono::steady_clock::now() - killed, 1s);
+  for (const auto& p : emu.packets()) EXPECT_NE(p.command, roboclaw::kDutyBoth);  // no stop was ever sent
 }
 
 }  // namespace
