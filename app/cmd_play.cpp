@@ -75,6 +75,9 @@ int run_play(const PlayOptions& o) {
   to.zero_slack = !o.use_u;
   auto trajectory = trajectory_from_result(*result, to);
   if (!trajectory) return report_error(kName, trajectory.error());
+  if (trajectory->cycle_steps == 0 && o.cycles != 2)
+    std::fprintf(stderr, "sinew play: warning: the result's gait settings have no prep_steps / cycle_steps, so it "
+                         "plays once from start to end and --cycles is ignored\n");
   const std::vector<MotorHardware> motors = motors_from_robot(*spec);
   PlaybackPlanOptions po;
   po.cycles = o.cycles;
