@@ -100,11 +100,12 @@ void RoboclawEmulator::run() {
   std::uint8_t buf[256];
   while (!quit_) {
     if (vanish_ && !vanished_) {
-      // an unplugged device: both ends of our side go away
+      // an unplugged device: both ends of our side go away (the time is taken first: the
+      // host may notice before close() returns here)
+      vanished_at_ = Clock::now();
       close(master_);
       close(slave_);
       master_ = slave_ = -1;
-      vanished_at_ = Clock::now();
       vanished_ = true;
     }
     if (vanished_) {

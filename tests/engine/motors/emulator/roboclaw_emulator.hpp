@@ -46,7 +46,7 @@ class RoboclawEmulator {
 
   void set_silent(bool silent) { silent_ = silent; }
   void set_corrupt_replies(bool corrupt) { corrupt_ = corrupt; }
-  // closes the emulator's end of the line; returns when it is closed
+  // closes the emulator's end of the line; returns when it is closed, with the time just before
   Clock::time_point vanish();
 
   std::vector<Packet> packets() const;
