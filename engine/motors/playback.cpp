@@ -162,18 +162,28 @@ Result<std::vector<ControllerInfo>> connect_controllers(RoboclawClient& client, 
     auto info = probe_controller(client, a);
     if (!info) return info.error();
     if (Status s = client.set_serial_timeout(a, o.serial_timeout); !s) return s.error();
-    if (o.zero_encoders) {
-      if (Status s = client.reset_encoders(a); !s) return s.error();
+    const auto preset = o.set_encoders.find(a);
+    if (preset != o.set_encoders.end() || o.zero_encoders) {
+      const std::int32_t want[2] = {preset != o.set_encoders.end() ? preset->second[0] : 0,
+                                    preset != o.set_encoders.end() ? preset->second[1] : 0};
+      if (preset != o.set_encoders.end()) {
+        for (int ch = 1; ch <= 2; ++ch)
+          if (Status s = client.set_encoder(a, ch, want[ch - 1]); !s) return s.error();
+      } else if (Status s = client.reset_encoders(a); !s) {
+        return s.error();
+      }
       if (!client.options().dry_run) {
         auto enc = client.read_encoders(a);
         if (!enc) return enc.error();
         info->encoder[0] = enc->first;
         info->encoder[1] = enc->second;
-        if (enc->first != 0 || enc->second != 0)
+        if (enc->first != want[0] || enc->second != want[1])
           return Error::io("controller " + hex(a) + ": encoders read " + std::to_string(enc->first) + ", " +
-                           std::to_string(enc->second) + " after a reset to 0");
+                           std::to_string(enc->second) + " after setting them to " + std::to_string(want[0]) + ", " +
+                           std::to_string(want[1]));
       } else {
-        info->encoder[0] = info->encoder[1] = 0;
+        info->encoder[0] = want[0];
+        info->encoder[1] = want[1];
       }
     }
     out.push_back(*info);

@@ -7,10 +7,12 @@
 //   3. play: a real-time loop at the trajectory's time step that sends the
 //      set-points (both channels of a controller in one command 67), reads the
 //      encoders back, and commands stop-all on every way out
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -74,6 +76,9 @@ struct ControllerInfo {
 struct ConnectOptions {
   double serial_timeout = 0.3;  // [s] command 14: the controller stops its motors when the host is silent this long
   bool zero_encoders = true;    // command 20: the robot is at its assembly pose (u = 0) now; false: keep the counts
+  // per address: counts to set with commands 22/23 instead (the motors are at a known pose
+  // other than the assembly pose, e.g. counts for a measured contracted length)
+  std::map<std::uint8_t, std::array<std::int32_t, 2>> set_encoders;
 };
 
 // firmware and encoders of one controller, nothing written

@@ -219,6 +219,14 @@ TEST(Playback, ConnectReadsFirmwareSetsTheTimeoutAndZeroes) {
   EXPECT_DOUBLE_EQ(r.emu.serial_timeout(0x80), 0.5);
   EXPECT_DOUBLE_EQ(r.emu.serial_timeout(0x81), 0.5);
   EXPECT_EQ(r.emu.encoder(0x81, 1), 0);
+  // or set to a known pose with commands 22/23
+  o.set_encoders[0x81] = {-42, 4242};
+  info = connect_controllers(*r.client, {0x80, 0x81}, o);
+  ASSERT_TRUE(info.ok()) << info.error().message;
+  EXPECT_EQ(r.emu.encoder(0x81, 1), -42);
+  EXPECT_EQ(r.emu.encoder(0x81, 2), 4242);
+  EXPECT_EQ((*info)[1].encoder[1], 4242);
+  EXPECT_EQ(r.emu.encoder(0x80, 2), 0);
   // a missing controller is named
   auto missing = connect_controllers(*r.client, {0x80, 0x82});
   ASSERT_FALSE(missing.ok());
