@@ -8,7 +8,7 @@
 
 namespace sinew::cli {
 
-// while alive, SIGINT and SIGTERM set flag() instead of killing the process
+// while alive, SIGINT, SIGTERM and SIGHUP set flag() instead of killing the process
 class StopSignals {
  public:
   StopSignals();
@@ -18,7 +18,7 @@ class StopSignals {
   const std::atomic<bool>& flag() const;
 
  private:
-  struct sigaction old_int_ {}, old_term_{};
+  struct sigaction old_int_ {}, old_term_{}, old_hup_{};
 };
 
 // how much of a step the packets need at this baud rate (a warning when it is too much)
