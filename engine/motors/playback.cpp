@@ -290,6 +290,7 @@ PlaybackReport play(RoboclawClient& client, const PlaybackPlan& plan, const std:
   };
 
   const auto t0 = Clock::now();
+  auto last_sent = t0;
   bool running = true;
   for (int s = 0; s < plan.steps() && running; ++s) {
     const auto scheduled = t0 + s * period;
@@ -326,13 +327,15 @@ PlaybackReport play(RoboclawClient& client, const PlaybackPlan& plan, const std:
     }
     if (!running) break;
     report.steps_sent = s + 1;
+    last_sent = Clock::now();
     for (size_t m = 0; m < M; ++m) previous[m] = plan.commands[s][m].position;
     work.push_back(std::chrono::duration<double>(Clock::now() - start).count());
     if (progress) progress(s, encoders);
   }
   if (running && report.steps_sent == plan.steps()) {
-    // the last set-point is reached one step later: read it, then stop
-    if (wait_until(t0 + plan.steps() * period) && (!read_back || read_all(true))) {
+    // the last set-point is reached one step after it was sent (not after it was due: a late
+    // loop still gives the motors their step): read it, then stop
+    if (wait_until(std::max(t0 + plan.steps() * period, last_sent + period)) && (!read_back || read_all(true))) {
       report.reason = StopReason::kFinished;
       report.message = "played all " + std::to_string(plan.steps()) + " steps";
       guard.stop();
