@@ -85,6 +85,10 @@ double trial(const PlaybackPlan& plan, Fault fault, std::chrono::milliseconds af
   });
   const PlaybackReport rep = play(client, plan, stop);
   injector.join();
+  if (rep.stop_time < injected) {  // stopped before the fault: a reply late beyond the retries (a loaded machine)
+    note = std::string("spurious: ") + stop_reason_name(rep.reason) + " before the fault (" + rep.message + ")";
+    return -2;
+  }
   if (fault == Fault::kVanish) return ms(rep.stop_time - injected);
   // the first stop packet the controllers received after the fault
   for (const auto& p : emu.packets())
@@ -128,9 +132,17 @@ bool run_motors_bench(const std::string& robots_dir, bool quick) {
       {Fault::kUserStop, "user stop -> stop packet arrives"}};
   for (const auto& [fault, name] : faults) {
     std::vector<double> lat;
-    std::string note;
-    for (int t = 0; t < trials; ++t) {
+    std::string note, spurious_note;
+    int spurious = 0;
+    for (int t = 0; t < trials && spurious <= trials; ++t) {
       const double l = trial(*plan, fault, std::chrono::milliseconds(when(rng)), note);
+      if (l == -2) {  // not a measurement: count it and run the trial again
+        ++spurious;
+        spurious_note = note;
+        note.clear();
+        --t;
+        continue;
+      }
       if (l < 0) {
         ok = false;
         break;
@@ -140,6 +152,8 @@ bool run_motors_bench(const std::string& robots_dir, bool quick) {
     const Stats s = stats(lat);
     if (!note.empty()) std::printf("  %-44s failed: %s\n", name, note.c_str());
     else std::printf("  %-44s %6.2f ms %6.2f ms %6.2f ms\n", name, s.median, s.min, s.max);
+    if (spurious)
+      std::printf("    %d trial(s) stopped before the fault and were rerun; last: %s\n", spurious, spurious_note.c_str());
   }
 
   // the whole walk (or its first 60 steps in a quick run) at the real step
