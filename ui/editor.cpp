@@ -19,6 +19,7 @@
 #include "common/atomic_file.hpp"
 #include "io/trajectory_io.hpp"
 #include "model/compile.hpp"
+#include "motors/motor_session.hpp"
 
 namespace sinew::ui {
 namespace fs = std::filesystem;
@@ -110,6 +111,7 @@ void Editor::request_quit() {
 }
 
 void Editor::on_exit() {
+  motors_.reset();  // stops every motor and closes the line
   job_.cancel_and_wait();
   // a clean exit leaves no autosave behind (the user chose to keep or discard)
   std::error_code ec;
@@ -200,6 +202,7 @@ void Editor::frame(int fb_w, int fb_h) {
       if (e.first == key && (e.second & GLFW_MOD_SHIFT)) return true;
     return false;
   };
+  if (pressed(GLFW_KEY_ESCAPE, false)) stop_motors();  // always, whatever has the focus
   if (pressed(GLFW_KEY_F12, false)) {  // screenshots work in dialogs too
     const std::string dir = options_.screenshot_dir.empty() ? "." : options_.screenshot_dir;
     char name[64];

@@ -24,6 +24,10 @@
 #include "ui/renderer.hpp"
 #include "ui/settings.hpp"
 
+namespace sinew {
+class MotorSession;
+}
+
 namespace sinew::ui {
 
 struct EditorOptions {
@@ -81,6 +85,7 @@ class Editor {
   void draw_optimize_panel();
   void draw_playback_panel();
   void draw_hardware_panel();
+  void stop_motors();
   void draw_log_panel();
   void draw_status_bar();
   void draw_recovery_modal();
@@ -150,6 +155,13 @@ class Editor {
   double cut_height_ = 0.5;  // fraction of the body's z extent shown in cut-away
   BodyColoring coloring_ = BodyColoring::kStrain;
   bool color_cables_by_tension_ = true;
+
+  // the motors (ui/panels/hardware_panel.cpp): a session made for the design's wiring on Connect
+  std::unique_ptr<MotorSession> motors_;
+  std::uint64_t motors_revision_ = 0;
+  std::string motor_port_;
+  int motor_baud_ = 115200, motor_cycles_ = 2;
+  bool motor_dry_run_ = false;
 
   // playback
   int frame_ = 0;

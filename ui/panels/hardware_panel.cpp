@@ -1,56 +1,163 @@
-// Motor hardware: the set-points the motors would be sent for the shown motion
-// (zero-slack u_post -> spool angle -> encoder counts, checked against limits).
+// Motor hardware: connect to the RoboClaw controllers (or a dry run), see what
+// they report, jog a motor, play the shown result on the robot, and stop: the
+// Stop button and the Escape key always stop every motor. Before connecting, the
+// set-points the motors would be sent (zero-slack u_post -> encoder counts,
+// checked against the limits) are shown for the current step.
 #include <string>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
 #include "motors/motor_map.hpp"
+#include "motors/motor_session.hpp"
+#include "motors/result_trajectory.hpp"
 #include "ui/editor.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
+namespace {
+
+const char* state_name(MotorSnapshot::State s) {
+  switch (s) {
+    case MotorSnapshot::State::kDisconnected: return "disconnected";
+    case MotorSnapshot::State::kConnecting: return "connecting";
+    case MotorSnapshot::State::kIdle: return "connected";
+    case MotorSnapshot::State::kJogging: return "jogging";
+    case MotorSnapshot::State::kPlaying: return "playing";
+    case MotorSnapshot::State::kFailed: return "failed";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void Editor::stop_motors() {
+  if (motors_) motors_->request_stop();
+}
 
 void Editor::draw_hardware_panel() {
-  if (!begin_panel("Motor hardware", &show_hardware_, 340, 420, 560, 300)) return end_panel();
-  const OptimizationSnapshot* s = shown_result();
+  if (!begin_panel("Motor hardware", &show_hardware_, 340, 380, 580, 390)) return end_panel();
   const RobotSpec& spec = doc_.spec();
-  if (!s || !s->result) {
-    ImGui::TextWrapped("No finished result: optimize a gait (or open a result) to see what the motors would be sent.");
-    end_panel();
-    return;
+  const OptimizationSnapshot* shown = shown_result();
+  if (motor_port_.empty()) motor_port_ = spec.serial.port, motor_baud_ = spec.serial.baud;
+
+  // the stop is first and never disabled
+  ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.12f, 0.1f, 1));
+  if (ImGui::Button("STOP ALL MOTORS (Esc)", ImVec2(-1, 30))) stop_motors();
+  ImGui::PopStyleColor();
+  probe_.item("hardware.stop");
+
+  const MotorSnapshot snap = motors_ ? motors_->snapshot() : MotorSnapshot{};
+  const bool connected = snap.state == MotorSnapshot::State::kIdle || snap.state == MotorSnapshot::State::kJogging ||
+                         snap.state == MotorSnapshot::State::kPlaying;
+  ImGui::BeginDisabled(connected || snap.state == MotorSnapshot::State::kConnecting);
+  ImGui::SetNextItemWidth(200);
+  ImGui::InputText("port", &motor_port_);
+  tip("the serial device of the controllers, e.g. /dev/ttyACM0 (USB) or /dev/ttyS0");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90);
+  ImGui::InputInt("baud", &motor_baud_, 0);
+  tip("packet-serial baud rate set on the controllers (USB ports ignore it)");
+  ImGui::SameLine();
+  ImGui::Checkbox("dry run", &motor_dry_run_);
+  tip("no device: every packet that would be sent is recorded instead");
+  ImGui::EndDisabled();
+  if (!connected) {
+    if (ImGui::Button("Connect") && !spec.motors.empty()) {
+      // the session is made for the design's motors as they are now
+      motors_ = std::make_unique<MotorSession>(motors_from_robot(spec));
+      motors_revision_ = doc_.revision();
+      motors_->connect(motor_port_, motor_baud_, motor_dry_run_);
+    }
+    probe_.item("hardware.connect");
+    tip("reads each controller's firmware, sets its serial timeout (the motors stop by themselves if Sinew goes "
+        "silent) and zeroes the encoders: put the robot in its assembly pose first");
+  } else {
+    if (ImGui::Button("Disconnect")) motors_->disconnect();
   }
-  const auto& rec = *s->result;
-  const int k = std::clamp(frame_ - 1, 0, static_cast<int>(rec.controls_post.rows()) - 1);
-  ImGui::Text("set-points at step %d (zero-slack u_post)", k + 1);
-  if (ImGui::BeginTable("setpoints", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
-    for (const char* h : {"motor", "address", "channel", "u_post [mm]", "encoder counts"}) ImGui::TableSetupColumn(h);
+  ImGui::SameLine();
+  ImGui::Text("%s %s", state_name(snap.state), snap.port.c_str());
+  if (!snap.last_error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", snap.last_error.c_str());
+  if (connected && motors_revision_ != doc_.revision())
+    ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "the design changed since connecting: reconnect to use its wiring");
+  for (const auto& c : snap.controllers) ImGui::TextDisabled("0x%02X: %s", c.address, c.firmware.c_str());
+
+  // per motor: wiring, encoder, jog; the set-point of the shown step
+  const auto hw = motors_ ? motors_->motors() : motors_from_robot(spec);
+  const ResultRecord* rec = shown && shown->result ? shown->result.get() : nullptr;
+  const int k = rec ? std::clamp(frame_ - 1, 0, static_cast<int>(rec->controls_post.rows()) - 1) : 0;
+  if (ImGui::BeginTable("motors", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
+    for (const char* h : {"motor", "controller", "encoder", "jog", "u_post [mm]", "set-point"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
-    for (int m = 0; m < static_cast<int>(rec.motor_names.size()); ++m) {
-      MotorHardware hw;
-      hw.address = static_cast<std::uint8_t>(0x80 + m / 2);
-      hw.channel = 1 + m % 2;
-      if (m < static_cast<int>(spec.motors.size())) {
-        hw.spool_radius = spec.motors[m].spool_radius;
-        hw.min_contraction = spec.motors[m].min_contraction;
-        hw.max_contraction = spec.motors[m].max_contraction;
-      }
-      const double u = rec.controls_post(k, m);
-      const auto counts = contraction_to_counts(hw, u, rec.motor_names[m]);
+    for (int m = 0; m < static_cast<int>(hw.size()); ++m) {
+      ImGui::PushID(m);
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(rec.motor_names[m].c_str());
+      ImGui::TextUnformatted(m < static_cast<int>(spec.motors.size()) ? spec.motors[m].name.c_str() : "?");
       ImGui::TableNextColumn();
-      ImGui::Text("0x%02X", hw.address);
+      ImGui::Text("0x%02X M%d", hw[m].address, hw[m].channel);
       ImGui::TableNextColumn();
-      ImGui::Text("M%d", hw.channel);
+      if (m < static_cast<int>(snap.encoders.size())) ImGui::Text("%d", snap.encoders[m]);
+      else ImGui::TextDisabled("-");
       ImGui::TableNextColumn();
-      ImGui::Text("%.2f", u * 1e3);
+      ImGui::BeginDisabled(snap.state != MotorSnapshot::State::kIdle);
+      if (ImGui::SmallButton("-1 mm")) motors_->jog(m, -0.001);
+      ImGui::SameLine();
+      if (ImGui::SmallButton("+1 mm")) motors_->jog(m, 0.001);
+      ImGui::EndDisabled();
       ImGui::TableNextColumn();
-      if (counts) ImGui::Text("%d", *counts);
-      else ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "refused: %s", counts.error().message.c_str());
+      if (rec && m < rec->controls_post.cols()) {
+        ImGui::Text("%.2f", rec->controls_post(k, m) * 1e3);
+        ImGui::TableNextColumn();
+        const auto counts = contraction_to_counts(hw[m], rec->controls_post(k, m), rec->motor_names[m]);
+        if (counts) ImGui::Text("%d", *counts);
+        else ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "refused");
+        if (!counts && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", counts.error().message.c_str());
+      } else {
+        ImGui::TextDisabled("-");
+        ImGui::TableNextColumn();
+        ImGui::TextDisabled("-");
+      }
+      ImGui::PopID();
     }
     ImGui::EndTable();
+  }
+
+  // play the shown result on the robot
+  section("play");
+  ImGui::SetNextItemWidth(100);
+  ImGui::InputInt("cycles", &motor_cycles_);
+  motor_cycles_ = std::clamp(motor_cycles_, 1, 1000);
+  tip("the preparatory phase once, then the cyclic phase this many times");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!rec || snap.state != MotorSnapshot::State::kIdle);
+  if (ImGui::Button("Play on the robot")) {
+    auto traj = trajectory_from_result(*rec);
+    if (!traj) {
+      log("cannot play: " + traj.error().message, true);
+    } else {
+      PlaybackPlanOptions po;
+      po.cycles = motor_cycles_;
+      auto plan = make_playback_plan(*traj, motors_->motors(), po);
+      if (!plan) log("not played (nothing was sent): " + plan.error().message, true);
+      else {
+        motors_->play(std::move(*plan));
+        log("playing '" + rec->gait_name + "' on the motors");
+      }
+    }
+  }
+  probe_.item("hardware.play");
+  ImGui::EndDisabled();
+  if (!rec) ImGui::TextDisabled("no finished result to play: optimize a gait or open a result");
+  if (snap.state == MotorSnapshot::State::kPlaying && snap.steps > 0)
+    ImGui::ProgressBar(float(snap.step) / float(snap.steps), ImVec2(-1, 0),
+                       (std::to_string(snap.step) + " / " + std::to_string(snap.steps)).c_str());
+  if (snap.last_playback) {
+    const auto& r = *snap.last_playback;
+    ImGui::Text("last run: %d of %d steps, %s", r.steps_sent, r.steps_planned, r.message.c_str());
+    double worst = 0;
+    for (const auto& t : r.tracking) worst = std::max(worst, t.max_mm);
+    if (!r.tracking.empty()) ImGui::Text("worst tracking error %.2f mm", worst);
   }
   end_panel();
 }
