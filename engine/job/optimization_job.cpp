@@ -23,7 +23,8 @@ const char* to_string(JobState state) {
 }
 
 Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
-                                                  const std::optional<Eigen::MatrixXd>& warm_keyframes) {
+                                                  const std::optional<Eigen::MatrixXd>& warm_keyframes,
+                                                  const std::atomic<bool>* cancel) {
   // the gait's incline is gravity rotated: compile the robot with it
   RobotSpec s = spec;
   s.ground.incline_deg = gait.incline_deg;
@@ -46,7 +47,7 @@ Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const T
     if (!z0) return z0.error();
     out.z0 = *z0;
   }
-  auto problem = make_problem(*model, gait);
+  auto problem = make_problem(*model, gait, cancel);
   if (!problem) return problem.error();
   out.problem = std::move(*problem);
   return out;
@@ -106,9 +107,10 @@ void OptimizationJob::run(OptimizationRequest request) {
     work.message = std::move(message);
     publish(std::make_shared<OptimizationSnapshot>(work));
   };
-  auto prepared = prepare_optimization(request.spec, request.mesh.get(), request.gait, request.warm_keyframes);
+  auto prepared = prepare_optimization(request.spec, request.mesh.get(), request.gait, request.warm_keyframes, &cancel_);
   if (!prepared) {
-    publish_copy(JobState::kFailed, prepared.error().message);
+    publish_copy(prepared.error().code == ErrorCode::kCancelled ? JobState::kCancelled : JobState::kFailed,
+                 prepared.error().message);
     busy_.store(false);
     return;
   }

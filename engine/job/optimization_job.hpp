@@ -68,7 +68,8 @@ struct PreparedOptimization {
   OptimizationProblem problem;
 };
 Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
-                                                  const std::optional<Eigen::MatrixXd>& warm_keyframes);
+                                                  const std::optional<Eigen::MatrixXd>& warm_keyframes,
+                                                  const std::atomic<bool>* cancel = nullptr);
 
 class OptimizationJob {
  public:

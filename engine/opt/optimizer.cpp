@@ -140,12 +140,14 @@ double heading_change_deg(const Model& m, const Trajectory& tr, const GaitTiming
   return -(yaw_angle(m, tr.states[t.total_steps()]) - yaw_angle(m, tr.states[0])) * 180.0 / M_PI;
 }
 
-Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait) {
+Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait,
+                                         const std::atomic<bool>* cancel) {
   OptimizationProblem p;
   p.model = model;
   p.gait = gait;
   Simulator sim(model);
-  const SettleResult rest = settle(sim, model->rest_positions());
+  const SettleResult rest = settle(sim, model->rest_positions(), 400, 1e-4, cancel);
+  if (rest.cancelled) return Error{ErrorCode::kCancelled, "cancelled while the robot settled"};
   if (!succeeded(rest.status))
     return Error::solver(std::string("the robot does not come to rest under gravity (") + to_string(rest.status) +
                          " after " + std::to_string(rest.steps) + " steps); check its material and ground settings");

@@ -62,7 +62,9 @@ struct OptimizationProblem {
 };
 
 // builds the problem: settles the robot and computes the targets
-Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait);
+// (a kCancelled error if `cancel` becomes true while it settles)
+Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait,
+                                         const std::atomic<bool>* cancel = nullptr);
 
 enum class OptimizerMethod {
   kGaussNewton,  // forward sensitivities (the full Jacobian) and Gauss-Newton steps (the paper's method)

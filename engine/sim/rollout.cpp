@@ -37,12 +37,17 @@ Trajectory rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::Vecto
   return tr;
 }
 
-SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_steps, double velocity_tolerance) {
+SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_steps, double velocity_tolerance,
+                    const std::atomic<bool>* cancel) {
   const Model& m = sim.model();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.num_motors());
   SettleResult out;
   Eigen::VectorXd prev = x_start, cur = x_start, next;
   for (int k = 0; k < max_steps; ++k) {
+    if (cancel && cancel->load()) {
+      out.cancelled = true;
+      break;
+    }
     StepReport r = sim.step(cur, prev, zero, next);
     out.steps = k + 1;
     out.status = r.status;

@@ -1,5 +1,6 @@
 #pragma once
 // Rollouts: a sequence of implicit Euler steps under a control trajectory.
+#include <atomic>
 #include <functional>
 #include <vector>
 
@@ -45,7 +46,10 @@ struct SettleResult {
   int steps = 0;
   double max_speed = 0;  // [m/s] at the end
   StepStatus status = StepStatus::kConverged;
+  bool cancelled = false;
 };
-SettleResult settle(Simulator& sim, const Eigen::VectorXd& x, int max_steps = 400, double velocity_tolerance = 1e-4);
+// `cancel`, if given, is checked before every step
+SettleResult settle(Simulator& sim, const Eigen::VectorXd& x, int max_steps = 400, double velocity_tolerance = 1e-4,
+                    const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace sinew
