@@ -2,6 +2,7 @@
 // Surface import (assimp), mesh validation reports, tetrahedralization
 // (TetGen, guarded), boundary extraction, tet quality, and mesh files
 // (Medit .mesh for stored tet meshes, VTU for ParaView).
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -28,22 +29,68 @@ struct SurfaceReport {
   int open_edges = 0;             // edges used by one triangle
   int non_manifold_edges = 0;     // edges used by three or more triangles
   int inconsistent_edges = 0;     // edges whose two triangles disagree on orientation
+  int duplicate_vertices = 0;     // vertices at exactly the position of another vertex
+  int duplicate_triangles = 0;    // triangles over the same three vertices as an earlier one
+  int components = 0;             // edge-connected parts
   bool closed = false;            // no open and no non-manifold edges
   bool outward = false;           // closed and signed volume > 0
+  bool inside_out = false;        // closed and signed volume < 0 (normals point inward)
+  bool zero_volume = false;       // closed but encloses (almost) nothing: flat or folded
   double signed_volume = 0.0;     // [m^3]; negative for an inside-out surface
+  // pairs of triangles that share no vertex and cross each other (spatial grid, bounded cost)
+  bool self_intersections_checked = false;  // false: not asked for, or the test budget ran out
+  int self_intersections = 0;
+  bool self_intersections_capped = false;   // counting stopped at SurfaceCheckOptions::max_intersections
+  int first_intersection[2] = {-1, -1};     // the first crossing pair found (triangle indices)
   Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero(), bbox_max = Eigen::Vector3d::Zero();
   std::string summary() const;    // human readable, one line per finding
 };
-SurfaceReport analyze_surface(const SurfaceMesh& surface);
+
+struct SurfaceCheckOptions {
+  bool self_intersections = true;       // run the triangle-triangle test
+  long long max_pair_tests = 20000000;  // budget of exact pair tests; beyond it the check is left incomplete
+  int max_intersections = 1000;         // stop counting crossings here
+};
+SurfaceReport analyze_surface(const SurfaceMesh& surface, const SurfaceCheckOptions& options = {});
+
+// the safe repairs: none of them moves a vertex or changes the enclosed shape
+struct RepairOptions {
+  bool weld_vertices = true;          // merge vertices closer than weld_tolerance
+  double weld_tolerance = 0.0;        // relative to the bounding box diagonal; 0: exact duplicates only
+  bool remove_degenerate = true;      // drop triangles that use a vertex twice (after welding)
+  bool remove_duplicates = true;      // drop repeated triangles over the same three vertices
+  bool fix_orientation = true;        // make each part consistently oriented, then outward if closed
+};
+struct RepairReport {
+  int welded_vertices = 0;
+  int removed_degenerate = 0;
+  int removed_duplicates = 0;
+  int flipped_triangles = 0;          // to agree with their neighbours, or whole parts turned outward
+  int removed_unused_vertices = 0;
+  int unresolved_orientation = 0;     // edges still inconsistent (a Moebius-like part cannot be oriented)
+  bool changed() const {
+    return welded_vertices + removed_degenerate + removed_duplicates + flipped_triangles + removed_unused_vertices > 0;
+  }
+  std::string summary() const;
+};
+SurfaceMesh repair_surface(const SurfaceMesh& surface, const RepairOptions& options = {},
+                           RepairReport* report = nullptr);
 
 struct TetrahedralizeOptions {
   double max_radius_edge_ratio = 1.414;  // TetGen -q quality bound (>= 1.0; smaller is better shaped)
   double max_volume = 0.0;               // TetGen -a bound per tet [m^3]; 0 means no bound
   bool keep_surface = false;             // TetGen -Y: do not split boundary faces
+  // guard: TetGen runs in a child process, so its crashes, aborts and endless loops
+  // come back as errors; the time cap and the cancel flag stop it
+  bool isolate = true;                        // false: run TetGen in this process (its asserts can abort it)
+  double time_limit_s = 60.0;                 // wall-clock cap [s]; 0 means none
+  const std::atomic<bool>* cancel = nullptr;  // set to true from another thread to stop meshing (kCancelled)
+  int max_faces = 200000;                     // larger surfaces are refused before any work; decimate them first
 };
 
 // meshes the interior of a closed, outward surface. Never crashes the process on bad
-// input: TetGen's errors are caught and returned with a readable reason.
+// input: TetGen's errors are caught and returned with a readable reason, and with
+// isolate (the default) a crash, abort or hang inside TetGen is an error too.
 Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options = {});
 
 // the boundary faces of a tet mesh, oriented outward, in a deterministic order

@@ -1,7 +1,9 @@
 // Surface validation: topology (open, non-manifold, inconsistently oriented
-// edges), degenerate faces, and the enclosed signed volume.
+// edges), degenerate and duplicate faces, duplicate vertices, parts, the enclosed
+// signed volume, and self-intersections (self_intersection.cpp).
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -9,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/self_intersection.hpp"
 
 namespace sinew {
 namespace {
@@ -21,7 +24,7 @@ std::string fmt(const char* format, double v) {
 
 }  // namespace
 
-SurfaceReport analyze_surface(const SurfaceMesh& surface) {
+SurfaceReport analyze_surface(const SurfaceMesh& surface, const SurfaceCheckOptions& options) {
   SurfaceReport r;
   const auto& V = surface.vertices;
   const auto& F = surface.triangles;
@@ -78,6 +81,49 @@ SurfaceReport analyze_surface(const SurfaceMesh& surface) {
   r.signed_volume = volume6 / 6.0;
   r.closed = r.triangles > 0 && r.open_edges == 0 && r.non_manifold_edges == 0;
   r.outward = r.closed && r.signed_volume > 0.0;
+  r.inside_out = r.closed && r.signed_volume < 0.0;
+  const double diagonal = (r.bbox_max - r.bbox_min).norm();
+  r.zero_volume = r.closed && !(std::abs(r.signed_volume) > 1e-12 * diagonal * diagonal * diagonal);
+
+  // vertices at the same position (sorted by coordinates)
+  std::vector<int> order(static_cast<size_t>(V.rows()));
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  auto position_less = [&V](int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (V(a, k) != V(b, k)) return V(a, k) < V(b, k);
+    return false;
+  };
+  std::sort(order.begin(), order.end(), position_less);
+  for (size_t i = 1; i < order.size(); ++i)
+    if (!position_less(order[i - 1], order[i])) ++r.duplicate_vertices;
+
+  // repeated triangles (same vertex set, either orientation), and edge-connected parts
+  std::vector<std::array<int, 3>> sorted;
+  sorted.reserve(static_cast<size_t>(F.rows()));
+  std::vector<int> parent(static_cast<size_t>(V.rows()));
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto root = [&parent](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  std::vector<bool> touched(static_cast<size_t>(V.rows()), false);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    std::array<int, 3> t{F(f, 0), F(f, 1), F(f, 2)};
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= V.rows() || t[1] >= V.rows() || t[2] >= V.rows()) continue;
+    for (int k = 0; k < 3; ++k) {
+      touched[t[k]] = true;
+      parent[root(t[k])] = root(t[(k + 1) % 3]);
+    }
+    std::sort(t.begin(), t.end());
+    sorted.push_back(t);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i] == sorted[i - 1]) ++r.duplicate_triangles;
+  for (size_t v = 0; v < parent.size(); ++v)
+    if (touched[v] && root(static_cast<int>(v)) == static_cast<int>(v)) ++r.components;
+
+  if (options.self_intersections) detail::find_self_intersections(surface, options, r);
   return r;
 }
 
@@ -100,10 +146,22 @@ std::string SurfaceReport::summary() const {
   if (inconsistent_edges > 0)
     s += std::to_string(inconsistent_edges) +
          " edges between triangles of opposite orientation: recompute consistent normals\n";
+  if (duplicate_vertices > 0)
+    s += std::to_string(duplicate_vertices) + " duplicate vertices (same position): weld them (repair_surface does)\n";
+  if (duplicate_triangles > 0)
+    s += std::to_string(duplicate_triangles) + " duplicate triangles: remove them (repair_surface does)\n";
+  if (components > 1) s += std::to_string(components) + " separate parts\n";
+  if (self_intersections > 0)
+    s += std::to_string(self_intersections) + (self_intersections_capped ? "+" : "") +
+         " pairs of crossing triangles (first: " + std::to_string(first_intersection[0]) + " and " +
+         std::to_string(first_intersection[1]) +
+         "): the surface intersects itself; union the overlapping parts or repair it in your mesh tool\n";
+  else if (!self_intersections_checked && triangles > 1)
+    s += "self-intersections not checked (too many candidate pairs)\n";
   if (closed) {
     s += "closed surface, enclosed volume " + fmt("%.6g", signed_volume) + " m^3\n";
-    if (signed_volume < 0) s += "the surface is inside out (normals point inward)\n";
-    else if (signed_volume == 0) s += "the surface encloses no volume\n";
+    if (inside_out) s += "the surface is inside out (normals point inward): repair_surface turns it outward\n";
+    if (zero_volume) s += "the surface encloses no volume (flat or folded onto itself)\n";
   } else if (triangles > 0) {
     s += "not closed: the volume " + fmt("%.6g", signed_volume) + " m^3 is meaningless\n";
   }

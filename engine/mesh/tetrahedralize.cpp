@@ -1,6 +1,8 @@
 // Tetrahedralization with the TetGen 1.5 library, guarded: the input surface is
-// validated first, TetGen's errors become values, and the output is cleaned up
-// (positive orientation, no unused nodes).
+// validated first, TetGen runs in a child process (isolate.hpp) so that its crashes,
+// aborts and endless loops become errors, its error codes become readable reasons,
+// and the output is checked and cleaned up (positive orientation, no unused nodes).
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -11,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/tetrahedralize_detail.hpp"
 
 // The header defines terminatetetgen() inline; that version frees the mesh and then
 // throws, and the tetgenmesh destructor frees it again while unwinding (SIGSEGV).
@@ -55,46 +58,16 @@ std::mutex& tetgen_mutex() {
   return m;
 }
 
-}  // namespace
+// what TetGen produced, compacted to the used nodes (orientation is fixed by the parent)
+struct TetgenOutcome {
+  TetMesh mesh;
+  int code = 0;          // TetGen error code; 0: none, -1: another failure
+  std::string message;   // set with code != 0
+};
 
-Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options) {
-  if (!(std::isfinite(options.max_radius_edge_ratio) && options.max_radius_edge_ratio >= 1.0)) {
-    return Error::invalid("tetrahedralize: max_radius_edge_ratio " + number(options.max_radius_edge_ratio) +
-                          " must be at least 1.0 (1.414 is a good default; smaller values may never finish)");
-  }
-  if (!(std::isfinite(options.max_volume) && options.max_volume >= 0.0)) {
-    return Error::invalid("tetrahedralize: max_volume " + number(options.max_volume) +
-                          " must be 0 (no bound) or a positive volume in m^3");
-  }
-
-  const SurfaceReport report = analyze_surface(surface);
-  if (report.triangles == 0) return Error::meshing("tetrahedralize: the surface has no triangles");
-  if (!surface.vertices.allFinite()) return Error::meshing("tetrahedralize: the surface has NaN or infinite vertices");
-  if (report.degenerate_triangles > 0 || report.open_edges > 0 || report.non_manifold_edges > 0 ||
-      report.inconsistent_edges > 0) {
-    std::string m = "tetrahedralize: the surface is not a clean closed solid (" +
-                    std::to_string(report.triangles) + " triangles):";
-    auto add = [&m](int count, const char* what) {
-      if (count <= 0) return;
-      m += ' ';
-      m += std::to_string(count);
-      m += what;
-    };
-    add(report.degenerate_triangles, " degenerate triangles;");
-    add(report.open_edges, " open edges (holes);");
-    add(report.non_manifold_edges, " non-manifold edges;");
-    add(report.inconsistent_edges, " inconsistently oriented edges;");
-    m += " repair it (close holes, remove zero-area faces, separate touching parts, unify normals) and import again";
-    return Error::meshing(m);
-  }
-  const double diagonal = (report.bbox_max - report.bbox_min).norm();
-  if (!(std::abs(report.signed_volume) > 1e-12 * diagonal * diagonal * diagonal)) {
-    return Error::meshing("tetrahedralize: the closed surface encloses no volume (" + number(report.signed_volume) +
-                          " m^3 for a " + number(diagonal) + " m bounding box diagonal); it is flat or folded onto "
-                          "itself, check the export");
-  }
-  const bool flip = report.signed_volume < 0.0;  // inside out: mesh the reversed surface
-
+// runs the TetGen library in this process; the body of the guarded child
+TetgenOutcome run_tetgen(const SurfaceMesh& surface, bool flip, const std::string& switches) {
+  TetgenOutcome result;
   tetgenio in, out;
   in.firstnumber = 0;
   in.numberofpoints = static_cast<int>(surface.vertices.rows());
@@ -117,27 +90,27 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
     facet.polygonlist[0].vertexlist[2] = surface.triangles(f, flip ? 1 : 2);
   }
 
-  std::string switches = "pzq" + number(options.max_radius_edge_ratio);
-  if (options.max_volume > 0.0) switches += "a" + number(options.max_volume);
-  if (options.keep_surface) switches += "Y";
-  switches += "Q";
-
-  {
-    std::lock_guard<std::mutex> lock(tetgen_mutex());
-    try {
-      ::tetrahedralize(switches.data(), &in, &out);
-    } catch (int code) {
-      return Error::meshing("tetrahedralize (TetGen -" + switches + ", " + std::to_string(report.triangles) +
-                            " triangles) failed: " + tetgen_reason(code));
-    } catch (const std::bad_alloc&) {
-      return Error::meshing("tetrahedralize (TetGen -" + switches + ") ran out of memory: " + tetgen_reason(1));
-    } catch (...) {
-      return Error::meshing("tetrahedralize (TetGen -" + switches + ") failed with an unexpected exception");
-    }
+  std::string sw = switches;
+  try {
+    ::tetrahedralize(sw.data(), &in, &out);
+  } catch (int code) {
+    result.code = code;
+    result.message = tetgen_reason(code);
+    return result;
+  } catch (const std::bad_alloc&) {
+    result.code = 1;
+    result.message = tetgen_reason(1);
+    return result;
+  } catch (...) {
+    result.code = -1;
+    result.message = "TetGen failed with an unexpected exception";
+    return result;
   }
   if (out.numberoftetrahedra <= 0 || out.tetrahedronlist == nullptr || out.pointlist == nullptr) {
-    return Error::meshing("tetrahedralize: TetGen produced no tetrahedra from " + std::to_string(report.triangles) +
-                          " triangles; the surface probably does not enclose a solid (check it for holes)");
+    result.code = -1;
+    result.message = "TetGen produced no tetrahedra from " + std::to_string(surface.triangles.rows()) +
+                     " triangles; the surface probably does not enclose a solid (check it for holes)";
+    return result;
   }
   const int corners = out.numberofcorners;
   const int first = out.firstnumber;
@@ -148,8 +121,10 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
     for (int k = 0; k < 4; ++k) {
       const int v = out.tetrahedronlist[corners * t + k] - first;
       if (v < 0 || v >= out.numberofpoints) {
-        return Error::meshing("tetrahedralize: TetGen returned tet " + std::to_string(t) + " with node index " +
-                              std::to_string(v) + " out of range; this is a bug, please report it with the surface");
+        result.code = -1;
+        result.message = "TetGen returned tet " + std::to_string(t) + " with node index " + std::to_string(v) +
+                         " out of range; this is a bug, please report it with the surface";
+        return result;
       }
       new_index[v] = 0;
     }
@@ -158,21 +133,209 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
   for (int& n : new_index)
     if (n == 0) n = used++;
 
-  TetMesh mesh;
+  TetMesh& mesh = result.mesh;
   mesh.nodes.resize(used, 3);
   for (int v = 0; v < out.numberofpoints; ++v)
     if (new_index[v] >= 0)
       for (int k = 0; k < 3; ++k) mesh.nodes(new_index[v], k) = out.pointlist[3 * v + k];
   mesh.tets.resize(out.numberoftetrahedra, 4);
-  for (int t = 0; t < out.numberoftetrahedra; ++t) {
+  for (int t = 0; t < out.numberoftetrahedra; ++t)
     for (int k = 0; k < 4; ++k) mesh.tets(t, k) = new_index[out.tetrahedronlist[corners * t + k] - first];
+  return result;
+}
+
+constexpr uint8_t kReplyMesh = 1, kReplyError = 2;
+
+// reads the child's reply; every count and size is checked against the bytes that arrived
+Result<TetgenOutcome> decode_tet_reply(const std::string& payload) {
+  const auto bad = [](const std::string& why) {
+    return Error::meshing("tetrahedralize: the TetGen process sent an unreadable reply (" + why +
+                          "); retry, and report it if it happens again");
+  };
+  ReplyReader r(payload);
+  uint8_t kind = 0;
+  if (!r.u8(kind)) return bad("empty");
+  TetgenOutcome o;
+  if (kind == kReplyError) {
+    int64_t code = 0;
+    if (!r.i64(code) || code < INT_MIN || code > INT_MAX || !r.str(o.message, 1 << 20) || !r.at_end())
+      return bad("truncated error");
+    o.code = code == 0 ? -1 : static_cast<int>(code);
+    return o;
+  }
+  if (kind != kReplyMesh) return bad("unknown kind " + std::to_string(kind));
+  int64_t nodes = 0, tets = 0;
+  if (!r.i64(nodes) || !r.i64(tets)) return bad("truncated header");
+  if (nodes < 0 || tets < 0 || nodes > INT_MAX || tets > INT_MAX) return bad("negative or huge counts");
+  const uint64_t need = static_cast<uint64_t>(nodes) * 3 * sizeof(double) + static_cast<uint64_t>(tets) * 4 * sizeof(int);
+  if (need != r.remaining()) {
+    return bad(std::to_string(nodes) + " nodes and " + std::to_string(tets) + " tets need " + std::to_string(need) +
+               " bytes, " + std::to_string(r.remaining()) + " arrived");
+  }
+  o.mesh.nodes.resize(nodes, 3);
+  o.mesh.tets.resize(tets, 4);
+  if (!r.raw(o.mesh.nodes.data(), static_cast<size_t>(nodes) * 3 * sizeof(double)) ||
+      !r.raw(o.mesh.tets.data(), static_cast<size_t>(tets) * 4 * sizeof(int)))
+    return bad("truncated arrays");
+  return o;
+}
+
+// the refusals that need no TetGen: options, size, topology, volume, self-intersections
+Status check_input(const SurfaceMesh& surface, const TetrahedralizeOptions& options, const SurfaceReport& report) {
+  if (report.triangles == 0) return Error::meshing("tetrahedralize: the surface has no triangles");
+  if (!surface.vertices.allFinite()) return Error::meshing("tetrahedralize: the surface has NaN or infinite vertices");
+  if (report.degenerate_triangles > 0 || report.open_edges > 0 || report.non_manifold_edges > 0 ||
+      report.inconsistent_edges > 0) {
+    std::string m = "tetrahedralize: the surface is not a clean closed solid (" +
+                    std::to_string(report.triangles) + " triangles):";
+    auto add = [&m](int count, const char* what) {
+      if (count <= 0) return;
+      m += ' ';
+      m += std::to_string(count);
+      m += what;
+    };
+    add(report.degenerate_triangles, " degenerate triangles;");
+    add(report.open_edges, " open edges (holes);");
+    add(report.non_manifold_edges, " non-manifold edges;");
+    add(report.inconsistent_edges, " inconsistently oriented edges;");
+    m += " repair it (close holes, remove zero-area faces, separate touching parts, unify normals) and import again";
+    if (report.degenerate_triangles > 0 || report.inconsistent_edges > 0)
+      m += "; repair_surface (sinew mesh --repair) fixes degenerate faces and orientation";
+    return Error::meshing(m);
+  }
+  const double diagonal = (report.bbox_max - report.bbox_min).norm();
+  if (!(std::abs(report.signed_volume) > 1e-12 * diagonal * diagonal * diagonal)) {
+    return Error::meshing("tetrahedralize: the closed surface encloses no volume (" + number(report.signed_volume) +
+                          " m^3 for a " + number(diagonal) + " m bounding box diagonal); it is flat or folded onto "
+                          "itself, check the export");
+  }
+  if (report.self_intersections > 0) {
+    return Error::meshing("tetrahedralize: the surface intersects itself (" +
+                          std::to_string(report.self_intersections) + (report.self_intersections_capped ? "+" : "") +
+                          " pairs of crossing triangles, first between triangles " +
+                          std::to_string(report.first_intersection[0]) + " and " +
+                          std::to_string(report.first_intersection[1]) +
+                          "); union the overlapping parts into one solid or repair the self-intersections in your "
+                          "mesh tool");
+  }
+  (void)options;
+  return ok_status();
+}
+
+Result<TetMesh> tetrahedralize_impl(const SurfaceMesh& surface, const TetrahedralizeOptions& options,
+                                    const ChildBody* child_override) {
+  if (!(std::isfinite(options.max_radius_edge_ratio) && options.max_radius_edge_ratio >= 1.0)) {
+    return Error::invalid("tetrahedralize: max_radius_edge_ratio " + number(options.max_radius_edge_ratio) +
+                          " must be at least 1.0 (1.414 is a good default; smaller values may never finish)");
+  }
+  if (!(std::isfinite(options.max_volume) && options.max_volume >= 0.0)) {
+    return Error::invalid("tetrahedralize: max_volume " + number(options.max_volume) +
+                          " must be 0 (no bound) or a positive volume in m^3");
+  }
+  if (!(std::isfinite(options.time_limit_s) && options.time_limit_s >= 0.0)) {
+    return Error::invalid("tetrahedralize: time_limit_s " + number(options.time_limit_s) +
+                          " must be 0 (no cap) or a positive number of seconds");
+  }
+  // the size cap comes before any work on the surface
+  if (options.max_faces > 0 && surface.triangles.rows() > options.max_faces) {
+    return Error::invalid("tetrahedralize: the surface has " + std::to_string(surface.triangles.rows()) +
+                          " triangles, more than the limit of " + std::to_string(options.max_faces) +
+                          "; decimate it in a mesh tool (MeshLab, Blender: Decimate) to a few thousand "
+                          "triangles, which is plenty for a soft robot body, or raise max_faces");
+  }
+
+  const SurfaceReport report = analyze_surface(surface);
+  if (Status s = check_input(surface, options, report); !s) return s.error();
+  const bool flip = report.signed_volume < 0.0;  // inside out: mesh the reversed surface
+
+  std::string switches = "pzq" + number(options.max_radius_edge_ratio);
+  if (options.max_volume > 0.0) switches += "a" + number(options.max_volume);
+  if (options.keep_surface) switches += "Y";
+  switches += "Q";
+  const std::string where = "tetrahedralize (TetGen -" + switches + ", " + std::to_string(report.triangles) +
+                            " triangles)";
+
+  TetgenOutcome outcome;
+  if (!options.isolate) {
+    std::lock_guard<std::mutex> lock(tetgen_mutex());
+    outcome = run_tetgen(surface, flip, switches);
+  } else {
+    // the child runs TetGen and sends the mesh or its error code back
+    const ChildBody tetgen_child = [&](int fd) {
+      TetgenOutcome o = run_tetgen(surface, flip, switches);
+      const std::string reply = o.code != 0 ? detail::encode_tet_error(o.code, o.message)
+                                            : detail::encode_tet_reply(o.mesh);
+      write_reply(fd, reply);
+    };
+    IsolateOptions iso;
+    iso.time_limit_s = options.time_limit_s;
+    iso.cancel = options.cancel;
+    iso.what = "TetGen";
+    Result<std::string> payload = run_isolated(child_override ? *child_override : tetgen_child, iso);
+    if (!payload) return Error{payload.error().code, where + ": " + payload.error().message};
+    Result<TetgenOutcome> decoded = decode_tet_reply(*payload);
+    if (!decoded) return decoded.error();
+    outcome = std::move(decoded.value());
+  }
+  if (outcome.code != 0) return Error::meshing(where + " failed: " + outcome.message);
+
+  // check what came back (from another process it is untrusted) and orient every tet positively
+  TetMesh& mesh = outcome.mesh;
+  if (mesh.tets.rows() == 0) return Error::meshing(where + ": TetGen produced no tetrahedra");
+  if (!mesh.nodes.allFinite()) return Error::meshing(where + ": TetGen returned NaN or infinite node positions");
+  const int n = static_cast<int>(mesh.nodes.rows());
+  for (Eigen::Index t = 0; t < mesh.tets.rows(); ++t) {
+    for (int k = 0; k < 4; ++k) {
+      if (mesh.tets(t, k) < 0 || mesh.tets(t, k) >= n) {
+        return Error::meshing(where + ": tet " + std::to_string(t) + " refers to node " +
+                              std::to_string(mesh.tets(t, k)) + " of " + std::to_string(n) +
+                              "; this is a bug, please report it with the surface");
+      }
+    }
     const Eigen::Vector3d p0 = mesh.nodes.row(mesh.tets(t, 0)).transpose();
     const double det = (mesh.nodes.row(mesh.tets(t, 1)).transpose() - p0)
                            .dot((mesh.nodes.row(mesh.tets(t, 2)).transpose() - p0)
                                     .cross(mesh.nodes.row(mesh.tets(t, 3)).transpose() - p0));
     if (det < 0) std::swap(mesh.tets(t, 2), mesh.tets(t, 3));
+    if (det == 0) {
+      return Error::meshing(where + ": TetGen returned a flat tet (" + std::to_string(t) +
+                            "); try a different max_radius_edge_ratio or remesh the surface");
+    }
   }
-  return mesh;
+  return std::move(mesh);
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string encode_tet_reply(const TetMesh& mesh) {
+  ReplyWriter w;
+  w.u8(kReplyMesh);
+  w.i64(mesh.nodes.rows());
+  w.i64(mesh.tets.rows());
+  w.raw(mesh.nodes.data(), static_cast<size_t>(mesh.nodes.size()) * sizeof(double));
+  w.raw(mesh.tets.data(), static_cast<size_t>(mesh.tets.size()) * sizeof(int));
+  return w.bytes();
+}
+
+std::string encode_tet_error(int tetgen_code, const std::string& message) {
+  ReplyWriter w;
+  w.u8(kReplyError);
+  w.i64(tetgen_code);
+  w.str(message);
+  return w.bytes();
+}
+
+Result<TetMesh> tetrahedralize_with_child(const SurfaceMesh& surface, const TetrahedralizeOptions& options,
+                                          const ChildBody& child_body) {
+  return tetrahedralize_impl(surface, options, &child_body);
+}
+
+}  // namespace detail
+
+Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options) {
+  return tetrahedralize_impl(surface, options, nullptr);
 }
 
 }  // namespace sinew
