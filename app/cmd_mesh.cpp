@@ -1,4 +1,5 @@
 // sinew --headless mesh INPUT [--out OUT] [--scale S] [--up y|z|x] [--quality Q] [--max-volume V] [--keep-surface]
+//                       [--repair]
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -23,6 +24,7 @@ struct MeshOptions {
   double quality = TetrahedralizeOptions{}.max_radius_edge_ratio;
   double max_volume = 0.0;
   bool keep_surface = false;
+  bool repair = false;
 };
 
 enum class OutKind { kNone, kVtu, kMedit, kRobot };
@@ -78,6 +80,12 @@ int run_mesh(const MeshOptions& o) {
   import.up_axis = o.up == "z" ? UpAxis::kZ : o.up == "x" ? UpAxis::kX : UpAxis::kY;
   Result<SurfaceMesh> surface = import_surface(o.input, import);
   if (!surface) return report_error(kName, surface.error());
+  if (o.repair) {
+    // the safe repairs: weld, drop collapsed and repeated faces, orient outward
+    RepairReport rep;
+    *surface = repair_surface(*surface, {}, &rep);
+    std::printf("%s", rep.summary().c_str());
+  }
   const SurfaceReport report = analyze_surface(*surface);
   std::printf("surface %s:\n%s\n", o.input.c_str(), trimmed(report.summary()).c_str());
   std::fflush(stdout);
@@ -128,6 +136,9 @@ std::function<int()> attach_mesh(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--keep-surface", o->keep_surface, "do not split the surface triangles (TetGen -Y)");
+  app.add_flag("--repair", o->repair,
+               "apply the safe repairs first: weld duplicate vertices, remove degenerate and repeated triangles, "
+               "orient every part consistently and outward");
   return [o] { return run_mesh(*o); };
 }
 
