@@ -1,6 +1,8 @@
 // Surface import through assimp: triangulate, weld, merge every mesh of the
-// file into one surface, then convert units and the up axis.
+// file into one surface, then convert units and the up axis. By default assimp
+// runs in a child process (isolate.hpp): a crash or hang inside it is an error.
 #include <array>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -13,6 +15,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "mesh/isolate.hpp"
 #include "mesh/mesh_io.hpp"
 
 namespace sinew {
@@ -50,21 +53,16 @@ void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node.mNumChildren; ++c) append_node(scene, *node.mChildren[c], transform, out, used);
 }
 
-}  // namespace
+Error too_many_faces(const std::string& path, long long faces, int limit) {
+  return Error::invalid("importing '" + path + "': the mesh has " + std::to_string(faces) +
+                        " faces, more than the limit of " + std::to_string(limit) +
+                        "; decimate it in a mesh tool (MeshLab: Quadric Edge Collapse, Blender: Decimate) to a few "
+                        "thousand faces, which is plenty for a soft robot body, or raise max_faces");
+}
 
-Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions& options) {
-  if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0.0)) {
-    return Error::invalid("importing '" + path + "': unit scale " + std::to_string(options.unit_scale) +
-                          " is not a positive number (use 1 for metres, 0.001 for millimetres)");
-  }
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    return Error::io("importing '" + path + "': the file does not exist (check the path and the working folder)");
-  }
-  if (std::filesystem::is_directory(path, ec)) {
-    return Error::io("importing '" + path + "': this is a folder, not a mesh file (choose an OBJ, STL, PLY or OFF file)");
-  }
-
+// the whole import in this process, from a file (memory == nullptr) or from bytes
+Result<SurfaceMesh> import_scene(const std::string& path, const void* memory, size_t memory_size,
+                                 const std::string& hint, const ImportOptions& options) {
   Assimp::Importer importer;
   // drop everything but positions so that JoinIdenticalVertices welds on position alone
   // (STL facets carry their own normals, OBJ corners their own texture coordinates)
@@ -75,7 +73,9 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
                                                           aiComponent_CAMERAS | aiComponent_MATERIALS);
   // triangulate first and check the coordinates: JoinIdenticalVertices can silently merge a
   // NaN vertex into a finite one, which would hide a broken file
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_RemoveComponent);
+  const unsigned steps = aiProcess_Triangulate | aiProcess_RemoveComponent;
+  const aiScene* scene = memory != nullptr ? importer.ReadFileFromMemory(memory, memory_size, steps, hint.c_str())
+                                           : importer.ReadFile(path, steps);
   auto import_failed = [&]() {
     std::string reason = importer.GetErrorString();
     if (reason.empty()) reason = "unknown reason";
@@ -83,6 +83,10 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
                           " (is it a valid OBJ, STL, PLY or OFF file? try re-exporting it from your CAD tool)");
   };
   if (scene == nullptr) return import_failed();
+  // the face cap, before welding and copying
+  long long faces = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) faces += scene->mMeshes[m]->mNumFaces;
+  if (options.max_faces > 0 && faces > options.max_faces) return too_many_faces(path, faces, options.max_faces);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& mesh = *scene->mMeshes[m];
     for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
@@ -118,6 +122,10 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
   for (const auto& t : raw.triangles) {
     for (int k = 0; k < 3; ++k) {
       const int v = t[k];
+      if (v < 0 || static_cast<size_t>(v) >= raw.positions.size()) {
+        return Error::invalid("importing '" + path + "': a face refers to vertex " + std::to_string(v) +
+                              " of " + std::to_string(raw.positions.size()) + "; the file is corrupt, re-export it");
+      }
       if (remap[v] >= 0) continue;
       const auto& p = raw.positions[v];
       if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
@@ -149,6 +157,98 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
     for (int k = 0; k < 3; ++k) surface.triangles(static_cast<Eigen::Index>(f), k) = remap[raw.triangles[f][k]];
   }
   return surface;
+}
+
+constexpr uint8_t kReplySurface = 1, kReplyError = 2;
+
+std::string encode_surface(const Result<SurfaceMesh>& r) {
+  ReplyWriter w;
+  if (!r) {
+    w.u8(kReplyError);
+    w.i64(static_cast<int64_t>(r.error().code));
+    w.str(r.error().message);
+    return w.bytes();
+  }
+  w.u8(kReplySurface);
+  w.i64(r->vertices.rows());
+  w.i64(r->triangles.rows());
+  w.raw(r->vertices.data(), static_cast<size_t>(r->vertices.size()) * sizeof(double));
+  w.raw(r->triangles.data(), static_cast<size_t>(r->triangles.size()) * sizeof(int));
+  return w.bytes();
+}
+
+// the child's reply, every size checked against the bytes that arrived
+Result<SurfaceMesh> decode_surface(const std::string& payload, const std::string& path) {
+  const Error bad = Error::invalid("importing '" + path + "': the import process sent an unreadable reply; retry");
+  ReplyReader r(payload);
+  uint8_t kind = 0;
+  if (!r.u8(kind)) return bad;
+  if (kind == kReplyError) {
+    int64_t code = 0;
+    std::string message;
+    if (!r.i64(code) || code < 0 || code > static_cast<int64_t>(ErrorCode::kInternal) || !r.str(message, 1 << 20) ||
+        !r.at_end())
+      return bad;
+    return Error{static_cast<ErrorCode>(code), message};
+  }
+  int64_t nv = 0, nf = 0;
+  if (kind != kReplySurface || !r.i64(nv) || !r.i64(nf) || nv < 0 || nf < 0 || nv > INT_MAX || nf > INT_MAX) return bad;
+  if (static_cast<uint64_t>(nv) * 3 * sizeof(double) + static_cast<uint64_t>(nf) * 3 * sizeof(int) != r.remaining())
+    return bad;
+  SurfaceMesh s;
+  s.vertices.resize(nv, 3);
+  s.triangles.resize(nf, 3);
+  if (!r.raw(s.vertices.data(), static_cast<size_t>(nv) * 3 * sizeof(double)) ||
+      !r.raw(s.triangles.data(), static_cast<size_t>(nf) * 3 * sizeof(int)))
+    return bad;
+  if (!s.vertices.allFinite() || (nf > 0 && (s.triangles.minCoeff() < 0 || s.triangles.maxCoeff() >= nv))) return bad;
+  return s;
+}
+
+}  // namespace
+
+Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions& options) {
+  if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0.0)) {
+    return Error::invalid("importing '" + path + "': unit scale " + std::to_string(options.unit_scale) +
+                          " is not a positive number (use 1 for metres, 0.001 for millimetres)");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    return Error::io("importing '" + path + "': the file does not exist (check the path and the working folder)");
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    return Error::io("importing '" + path + "': this is a folder, not a mesh file (choose an OBJ, STL, PLY or OFF file)");
+  }
+  // the size cap, before anything reads the file
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && options.max_file_bytes > 0 && static_cast<long long>(bytes) > options.max_file_bytes) {
+    return Error::invalid("importing '" + path + "': the file is " + std::to_string(bytes >> 20) +
+                          " MB, more than the limit of " + std::to_string(options.max_file_bytes >> 20) +
+                          " MB; decimate the mesh in a mesh tool (MeshLab, Blender: Decimate) or raise max_file_bytes");
+  }
+
+  if (!options.isolate) return import_scene(path, nullptr, 0, "", options);
+  IsolateOptions iso;
+  iso.time_limit_s = options.time_limit_s;
+  iso.cancel = options.cancel;
+  iso.what = "the assimp importer";
+  iso.failure_code = ErrorCode::kInvalidInput;
+  Result<std::string> payload = run_isolated(
+      [&](int fd) { write_reply(fd, encode_surface(import_scene(path, nullptr, 0, "", options))); }, iso);
+  if (!payload) return Error{payload.error().code, "importing '" + path + "': " + payload.error().message};
+  return decode_surface(*payload, path);
+}
+
+Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, const std::string& format_hint,
+                                               const ImportOptions& options) {
+  const std::string name = "<memory>." + format_hint;
+  if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0.0)) {
+    return Error::invalid("importing '" + name + "': unit scale is not a positive number");
+  }
+  if (size == 0) return Error::invalid("importing '" + name + "': the data is empty");
+  if (options.max_file_bytes > 0 && static_cast<long long>(size) > options.max_file_bytes)
+    return Error::invalid("importing '" + name + "': " + std::to_string(size) + " bytes is over the size limit");
+  return import_scene(name, data, size, format_hint, options);
 }
 
 }  // namespace sinew

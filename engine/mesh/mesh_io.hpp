@@ -16,11 +16,23 @@ enum class UpAxis { kY, kZ, kX };
 struct ImportOptions {
   double unit_scale = 1.0;   // multiply file coordinates by this to get metres (0.001 for mm files)
   UpAxis up_axis = UpAxis::kY;  // which file axis points up; the engine's up is +y
+  // limits, checked before the heavy work: file size before parsing, faces before welding
+  int max_faces = 200000;                    // more faces are refused: decimate the mesh first
+  long long max_file_bytes = 256ll << 20;    // larger files are refused before they are read
+  // guard: assimp runs in a child process, so a crash or hang inside it is an error
+  bool isolate = true;
+  double time_limit_s = 60.0;                // wall-clock cap with isolate [s]; 0 means none
+  const std::atomic<bool>* cancel = nullptr;  // with isolate: set to true to stop the import (kCancelled)
 };
 
 // reads OBJ, STL, PLY, OFF (anything assimp reads); welds duplicate vertices
 // (STL included); merges all meshes of the file into one surface
 Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions& options = {});
+
+// the same from bytes in memory, in this process (isolate is ignored); format_hint is
+// the file extension without the dot ("obj", "stl", "ply", "off")
+Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, const std::string& format_hint,
+                                               const ImportOptions& options = {});
 
 struct SurfaceReport {
   int vertices = 0;
