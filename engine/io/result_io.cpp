@@ -104,14 +104,24 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
     r.z = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
     const json& kf = j["parameters"]["keyframes"];
     if (kf.size() > 0) {
+      if (!kf.is_array() || !kf[0].is_array())
+        return Error::invalid(source + ": parameters.keyframes: expected an array of arrays (one per motor)");
       r.keyframes.resize(static_cast<Eigen::Index>(kf.size()), static_cast<Eigen::Index>(kf[0].size()));
-      for (size_t m = 0; m < kf.size(); ++m)
+      for (size_t m = 0; m < kf.size(); ++m) {
+        if (!kf[m].is_array() || kf[m].size() != kf[0].size())
+          return Error::invalid(source + ": parameters.keyframes[" + std::to_string(m) +
+                                "]: every motor needs the same number of keyframes (" + std::to_string(kf[0].size()) +
+                                ")");
         for (size_t c = 0; c < kf[m].size(); ++c) r.keyframes(m, c) = kf[m][c].get<double>();
+      }
     }
     const json& c = j["controls"];
     r.dt = c.at("dt").get<double>();
+    if (!(std::isfinite(r.dt) && r.dt > 0 && r.dt <= 1))
+      return Error::invalid(source + ": controls.dt: must be a time step in (0, 1] seconds, got " + std::to_string(r.dt));
     r.mode = c.value("mode", "contraction") == "tension" ? ControlMode::kTension : ControlMode::kContraction;
     const json& motors = c.at("motors");
+    if (!motors.is_array()) return Error::invalid(source + ": controls.motors: expected an array");
     const int M = static_cast<int>(motors.size());
     const int K = M ? static_cast<int>(motors[0].at("u").size()) : 0;
     r.controls.resize(K, M);
@@ -135,6 +145,14 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
     };
     read_points("com", r.com);
     read_points("target_com", r.target);
+    // a result's numbers feed plots, warm starts and motors: none may be huge or missing
+    for (const auto* pts : {&r.com, &r.target})
+      for (size_t k = 0; k < pts->size(); ++k)
+        if (!((*pts)[k].allFinite() && (*pts)[k].cwiseAbs().maxCoeff() <= 1e6))
+          return Error::invalid(source + ": " + (pts == &r.com ? "com" : "target_com") + "[" + std::to_string(k) +
+                                "]: position out of range (beyond 1e6 m)");
+    if (!r.z.allFinite() || !r.keyframes.allFinite())
+      return Error::invalid(source + ": parameters: non-finite keyframe values");
     for (const auto& it : j.value("iterations", json::array())) {
       IterationReport ir;
       ir.iteration = it.value("iteration", 0);

@@ -338,7 +338,22 @@ Result<Eigen::MatrixXd> match_controls(const ControlSequence& controls, const Mo
                                        const std::string& source) {
   std::vector<std::string> names;
   for (const MotorModel& m : model.motors) names.push_back(m.name);
-  return match_controls(controls, names, model.time_step, steps, source);
+  Result<Eigen::MatrixXd> u = match_controls(controls, names, model.time_step, steps, source);
+  if (!u || controls.mode != ControlMode::kContraction) return u;
+  // contractions outside the motor's bounds never reach the solver (1 um of slack for rounding)
+  for (Eigen::Index m = 0; m < u->cols(); ++m) {
+    const MotorModel& motor = model.motors[static_cast<size_t>(m)];
+    for (Eigen::Index k = 0; k < u->rows(); ++k) {
+      const double v = (*u)(k, m);
+      if (v < motor.min_contraction - 1e-6 || v > motor.max_contraction + 1e-6) {
+        return Error::invalid(source + ": motor '" + motor.name + "', step " + std::to_string(k + 1) +
+                              ": contraction " + number_text(v) + " m is outside the motor's bounds [" +
+                              number_text(motor.min_contraction) + ", " + number_text(motor.max_contraction) +
+                              "] m; clamp the controls or widen motors[].min/max_contraction in the robot file");
+      }
+    }
+  }
+  return u;
 }
 
 ControlSequence make_control_sequence(const Model& model, const Eigen::MatrixXd& controls, ControlMode mode) {

@@ -150,6 +150,12 @@ Result<SurfaceMesh> import_scene(const std::string& path, const void* memory, si
       return Error::invalid("importing '" + path + "': vertex " + std::to_string(i) +
                             " overflows after scaling by " + std::to_string(s) + "; check the unit scale");
     }
+    // a body beyond a thousand kilometres is a unit mistake, and its volumes would overflow
+    if (q.cwiseAbs().maxCoeff() > 1e6) {
+      return Error::invalid("importing '" + path + "': vertex " + std::to_string(i) + " lies at " +
+                            std::to_string(q.cwiseAbs().maxCoeff()) +
+                            " m, beyond the limit of 1e6 m; check the unit scale (0.001 for files in mm)");
+    }
     surface.vertices.row(static_cast<Eigen::Index>(i)) = q.transpose();
   }
   surface.triangles.resize(static_cast<Eigen::Index>(raw.triangles.size()), 3);

@@ -15,6 +15,8 @@
 namespace sinew {
 namespace {
 
+constexpr double kMaxCoordinate = 1e6;  // [m]: larger positions are a unit mistake, and overflow volumes
+
 struct Token {
   std::string_view text;
   int line;
@@ -59,6 +61,7 @@ class Parser {
   Parser(const std::string& path, std::vector<Token> tokens) : path_(path), tokens_(std::move(tokens)) {}
 
   bool done() const { return pos_ >= tokens_.size(); }
+  size_t remaining() const { return tokens_.size() - pos_; }
   const Token& peek() const { return tokens_[pos_]; }
   const Token& next() { return tokens_[pos_++]; }
 
@@ -103,6 +106,11 @@ class Parser {
                                  "', not a finite number; repair the file or export it again");
       return false;
     }
+    if (std::abs(value) > kMaxCoordinate) {
+      err = error_at(t.line, std::string(what) + " is " + std::string(t.text) +
+                                 " m, beyond the limit of 1e6 m; is the file in the wrong unit? rescale it");
+      return false;
+    }
     return true;
   }
 
@@ -125,7 +133,11 @@ Result<TetMesh> read_medit(const std::string& path) {
   if (!content.ok()) {
     return Error::io("reading Medit mesh: " + content.error().message + " (check the path)");
   }
-  Parser p(path, tokenize(*content));
+  return parse_medit(*content, path);
+}
+
+Result<TetMesh> parse_medit(const std::string& text, const std::string& path) {
+  Parser p(path, tokenize(text));
   Error err;
   bool have_version = false, have_vertices = false, have_tets = false;
   std::vector<double> coords;
@@ -157,10 +169,13 @@ Result<TetMesh> read_medit(const std::string& path) {
       if (!p.integer("the number of vertices", n, err)) return err;
       if (n < 0 || n > 100000000) return p.error_at(key.line, "invalid vertex count " + std::to_string(n));
       vertex_count = static_cast<int>(n);
-      coords.resize(static_cast<size_t>(n) * 3);
+      // memory for what the file can hold (four numbers a vertex), not for what its header claims
+      coords.reserve(std::min(static_cast<size_t>(n), p.remaining() / 4) * 3);
       for (long long i = 0; i < n; ++i) {
         for (int k = 0; k < 3; ++k) {
-          if (!p.real("a vertex coordinate", coords[static_cast<size_t>(3 * i + k)], err)) return err;
+          double x = 0;
+          if (!p.real("a vertex coordinate", x, err)) return err;
+          coords.push_back(x);
         }
         long long ref = 0;
         if (!p.integer("a vertex reference number", ref, err)) return err;
@@ -171,10 +186,13 @@ Result<TetMesh> read_medit(const std::string& path) {
       long long n = 0;
       if (!p.integer("the number of tetrahedra", n, err)) return err;
       if (n < 0 || n > 1000000000) return p.error_at(key.line, "invalid tetrahedron count " + std::to_string(n));
-      tets.resize(static_cast<size_t>(n) * 4);
-      tet_lines.resize(static_cast<size_t>(n));
+      // memory for what the file can hold (five numbers a tet)
+      const size_t fits = std::min(static_cast<size_t>(n), p.remaining() / 5);
+      tets.reserve(fits * 4);
+      tet_lines.reserve(fits);
       for (long long i = 0; i < n; ++i) {
-        tet_lines[static_cast<size_t>(i)] = p.done() ? 0 : p.peek().line;
+        tet_lines.push_back(p.done() ? 0 : p.peek().line);
+        tets.resize(tets.size() + 4);
         for (int k = 0; k < 4; ++k) {
           long long v = 0;
           if (!p.integer("a tetrahedron node index", v, err)) return err;

@@ -122,6 +122,7 @@ TetQuality analyze_tets(const TetMesh& mesh);
 
 // Medit ASCII .mesh (Vertices, Tetrahedra), readable by TetGen and Gmsh
 Result<TetMesh> read_medit(const std::string& path);
+Result<TetMesh> parse_medit(const std::string& text, const std::string& source = "mesh");  // the file's content
 Status write_medit(const std::string& path, const TetMesh& mesh);
 
 // VTK XML unstructured grid (ASCII) of tets with optional per-node vector fields

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <utility>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -50,6 +51,14 @@ class Checker {
   void at_least(const std::string& path, double v, double lo) {
     if (finite(path, v) && !(v >= lo)) fail(path, "must be >= " + num(lo) + ", got " + num(v));
   }
+  // an upper bound for a number that would otherwise overflow the solver or hang it
+  void at_most(const std::string& path, double v, double hi, const char* why) {
+    if (finite(path, v) && !(v <= hi)) fail(path, "must be <= " + num(hi) + ", got " + num(v) + " (" + why + ")");
+  }
+  void int_at_most(const std::string& path, long long v, long long hi, const char* why) {
+    if (!failed() && v > hi)
+      fail(path, "must be <= " + std::to_string(hi) + ", got " + std::to_string(v) + " (" + why + ")");
+  }
   void open_interval(const std::string& path, double v, double lo, double hi) {
     if (finite(path, v) && !(v > lo && v < hi))
       fail(path, "must be in (" + num(lo) + ", " + num(hi) + "), got " + num(v));
@@ -82,20 +91,30 @@ Status validate_robot(const RobotSpec& spec) {
   }
   if (has_surface) {
     c.positive("body.import.unit_scale", b.import_options.unit_scale);
+    c.at_most("body.import.unit_scale", b.import_options.unit_scale, 1e3, "file units larger than a kilometre?");
+    if (!c.failed() && b.import_options.unit_scale < 1e-9)
+      c.fail("body.import.unit_scale", "must be >= 1e-09, got " + num(b.import_options.unit_scale) +
+                                           " (0.001 for files in mm, 1e-06 for files in micrometres)");
     const auto axis = b.import_options.up_axis;
     if (axis != UpAxis::kX && axis != UpAxis::kY && axis != UpAxis::kZ)
       c.fail("body.import.up_axis", "expected \"x\", \"y\" or \"z\"");
     c.at_least("body.tetrahedralize.max_radius_edge_ratio", b.tet_options.max_radius_edge_ratio, 1.0);
+    c.at_most("body.tetrahedralize.max_radius_edge_ratio", b.tet_options.max_radius_edge_ratio, 1e6,
+              "larger bounds mean no bound");
     c.non_negative("body.tetrahedralize.max_volume", b.tet_options.max_volume);
+    c.at_most("body.tetrahedralize.max_volume", b.tet_options.max_volume, 1e9, "0 means no bound");
   }
 
   // material
   c.positive("material.youngs_modulus", spec.material.youngs_modulus);
+  c.at_most("material.youngs_modulus", spec.material.youngs_modulus, 1e12, "stiffer than diamond; check the unit, Pa");
   c.open_interval("material.poisson_ratio", spec.material.poisson_ratio, -1.0, 0.5);
   c.positive("material.density", spec.material.density);
+  c.at_most("material.density", spec.material.density, 1e5, "denser than any material; check the unit, kg/m^3");
 
   // motor mass
   c.non_negative("motor_mass.mass", spec.motor_mass.mass);
+  c.at_most("motor_mass.mass", spec.motor_mass.mass, 1e4, "check the unit, kg");
   for (size_t i = 0; i < spec.motor_mass.nodes.size(); ++i) {
     const int n = spec.motor_mass.nodes[i];
     if (n < 0) c.fail(at("motor_mass.nodes", i), "node index must be >= 0, got " + std::to_string(n));
@@ -106,6 +125,7 @@ Status validate_robot(const RobotSpec& spec) {
     }
   }
   c.non_negative("motor_mass.top_band", spec.motor_mass.top_band);
+  c.at_most("motor_mass.top_band", spec.motor_mass.top_band, 1e3, "check the unit, m");
 
   // cables
   std::map<std::string, size_t> cable_names;
@@ -119,7 +139,11 @@ Status validate_robot(const RobotSpec& spec) {
                               at("cables", it->second) + ")");
     }
     c.positive(p + ".stiffness", cable.stiffness);
-    if (cable.assembly_length) c.positive(p + ".assembly_length", *cable.assembly_length);
+    c.at_most(p + ".stiffness", cable.stiffness, 1e9, "check the unit, N/m");
+    if (cable.assembly_length) {
+      c.positive(p + ".assembly_length", *cable.assembly_length);
+      c.at_most(p + ".assembly_length", *cable.assembly_length, 1e3, "check the unit, m");
+    }
     if (cable.points.size() < 2) {
       c.fail(p + ".points", "a cable needs at least 2 points, got " + std::to_string(cable.points.size()));
     }
@@ -176,6 +200,9 @@ Status validate_robot(const RobotSpec& spec) {
       }
     }
     c.positive(p + ".spool_radius", m.spool_radius);
+    c.at_most(p + ".spool_radius", m.spool_radius, 10.0, "check the unit, m");
+    for (const auto& [key, v] : {std::pair{".min_contraction", m.min_contraction}, {".max_contraction", m.max_contraction}})
+      if (c.finite(p + key, v) && std::abs(v) > 1e3) c.fail(p + key, "must be within +-1000 m, got " + num(v));
     if (c.finite(p + ".min_contraction", m.min_contraction) && c.finite(p + ".max_contraction", m.max_contraction) &&
         m.min_contraction > m.max_contraction) {
       c.fail(p + ".min_contraction", "must be <= max_contraction, got min " + num(m.min_contraction) + " > max " +
@@ -200,7 +227,9 @@ Status validate_robot(const RobotSpec& spec) {
 
   // ground
   c.non_negative("ground.friction", spec.ground.friction);
+  c.at_most("ground.friction", spec.ground.friction, 1e9, "check the unit, 1/m");
   c.non_negative("ground.stiffness", spec.ground.stiffness);
+  c.at_most("ground.stiffness", spec.ground.stiffness, 1e12, "check the unit, N/m");
   c.open_interval("ground.incline_deg", spec.ground.incline_deg, -90.0, 90.0);
 
   // simulation
@@ -208,10 +237,15 @@ Status validate_robot(const RobotSpec& spec) {
   if (c.finite("simulation.time_step", s.time_step) && !(s.time_step > 0 && s.time_step <= 1))
     c.fail("simulation.time_step", "must be in (0, 1] seconds, got " + num(s.time_step));
   if (s.steps < 1) c.fail("simulation.steps", "must be >= 1, got " + std::to_string(s.steps));
+  c.int_at_most("simulation.steps", s.steps, 1000000, "a million steps is hours of motion");
   c.non_negative("simulation.gravity", s.gravity);
+  c.at_most("simulation.gravity", s.gravity, 1e3, "a hundred g; check the unit, m/s^2");
   if (s.max_newton_iterations < 1)
     c.fail("simulation.max_newton_iterations", "must be >= 1, got " + std::to_string(s.max_newton_iterations));
+  c.int_at_most("simulation.max_newton_iterations", s.max_newton_iterations, 1000,
+                "Newton converges in tens of iterations or not at all");
   c.positive("simulation.newton_tolerance", s.newton_tolerance);
+  c.at_most("simulation.newton_tolerance", s.newton_tolerance, 1.0, "it is relative to the robot's weight");
 
   // gaits: free-form, but must be a JSON object
   if (!c.failed()) {

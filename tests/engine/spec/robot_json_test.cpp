@@ -231,7 +231,7 @@ TEST(RobotJson, RoundTripAwkwardDoubles) {
   s.material.youngs_modulus = std::nextafter(3.0e4, 1e9);
   s.motor_mass.mass = 5e-324;  // smallest subnormal
   s.ground.incline_deg = -std::nextafter(0.0, 1.0);
-  s.ground.friction = 1.7976931348623157e308;
+  s.ground.friction = std::nextafter(1e9, 0.0);  // just inside the bound (larger values are refused)
   s.cables[0].points[0].barycentric = {0.1, 0.2, 0.7};
   Result<RobotSpec> back = parse_robot_json(robot_to_json(s));
   ASSERT_TRUE(back.ok()) << back.error().message;

@@ -1,0 +1,87 @@
+// Mesh files with NaN, infinite or huge coordinates and lying counts: refused with the
+// place named, or (where the format cannot say NaN) imported finite; never a crash.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <limits>
+
+#include "mesh/mesh_io.hpp"
+#include "test_meshes.hpp"
+
+namespace sinew {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(HostileMeshFiles, ObjWithNonFiniteOrHugeCoordinates) {
+  test::TempDir dir;
+  for (const char* v : {"nan", "NaN", "inf", "-inf", "1e999", "1e300", "3e7"}) {
+    std::string obj = test::to_obj(test::box_surface());
+    obj.replace(obj.find("v ") + 2, 8, std::string(v) + " ");
+    auto s = import_surface(dir.write("bad.obj", obj));
+    if (s.ok()) {
+      // assimp reads some spellings as 0: then the mesh must at least be finite and in range
+      EXPECT_TRUE(s->vertices.allFinite()) << v;
+      EXPECT_LE(s->vertices.cwiseAbs().maxCoeff(), 1e6) << v;
+    } else {
+      EXPECT_EQ(s.error().code, ErrorCode::kInvalidInput) << v;
+      EXPECT_TRUE(contains(s.error().message, "vertex")) << v << ": " << s.error().message;
+    }
+  }
+}
+
+TEST(HostileMeshFiles, BinaryStlWithNanOrHugeFloatsIsRefused) {
+  test::TempDir dir;
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 3e30f}) {
+    std::string stl = test::to_binary_stl(test::box_surface());
+    std::memcpy(&stl[84 + 12 + 4], &bad, 4);  // the y of the first corner of the first facet
+    auto s = import_surface(dir.write("bad.stl", stl));
+    ASSERT_FALSE(s.ok()) << bad;
+    EXPECT_TRUE(contains(s.error().message, "vertex")) << s.error().message;
+  }
+  // the unit scale can push a sane file out of range too
+  ImportOptions km;
+  km.unit_scale = 1e9;
+  auto s = import_surface(dir.write("box.stl", test::to_binary_stl(test::box_surface())), km);
+  ASSERT_FALSE(s.ok());
+  EXPECT_TRUE(contains(s.error().message, "beyond the limit of 1e6 m")) << s.error().message;
+}
+
+TEST(HostileMeshFiles, BinaryStlWithALyingFacetCountIsRefused) {
+  test::TempDir dir;
+  std::string stl = test::to_binary_stl(test::box_surface());
+  const uint32_t lie = 0xfffffff0u;
+  std::memcpy(&stl[80], &lie, 4);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto s = import_surface(dir.write("lie.stl", stl));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_FALSE(s.ok());
+}
+
+TEST(HostileMeshFiles, MeditWithHugeOrNonFiniteCoordinatesNamesTheLine) {
+  const std::string head = "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n";
+  const std::string tail = "1 0 0 0\n0 1 0 0\n0 0 1 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n";
+  for (const char* v : {"nan", "inf", "1e999", "1e300", "-2e6"}) {
+    auto m = parse_medit(head + std::string(v) + " 0 0 0\n" + tail, "body.mesh");
+    ASSERT_FALSE(m.ok()) << v;
+    EXPECT_TRUE(contains(m.error().message, "body.mesh', line 5")) << v << ": " << m.error().message;
+  }
+  EXPECT_TRUE(parse_medit(head + "0 0 0 0\n" + tail, "body.mesh").ok());
+}
+
+TEST(HostileMeshFiles, MeditWithALyingCountDoesNotAllocateForIt) {
+  // a 60-byte file claiming 100 million vertices and a billion tets
+  const auto t0 = std::chrono::steady_clock::now();
+  auto a = parse_medit("MeshVersionFormatted 1\nDimension 3\nVertices\n100000000\n0 0 0 0\n", "lie.mesh");
+  auto b = parse_medit("MeshVersionFormatted 1\nDimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1000000000\n1 1 1 1 0\n",
+                       "lie.mesh");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  ASSERT_FALSE(a.ok());
+  ASSERT_FALSE(b.ok());
+  EXPECT_TRUE(contains(a.error().message, "truncated")) << a.error().message;
+  EXPECT_TRUE(contains(b.error().message, "truncated")) << b.error().message;
+}
+
+}  // namespace
+}  // namespace sinew
