@@ -12,6 +12,7 @@ endif()
 option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SINEW_BUILD_TESTS "Build the test suite" ON)
 option(SINEW_BUILD_BENCH "Build the benchmark executable" ON)
+option(SINEW_FUZZ "Build only the libFuzzer targets in fuzz/ and the engine libraries they need (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(SINEW_SANITIZE)
@@ -21,6 +22,19 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/third_party)
 include(third_party/dependencies.cmake)
+
+# fuzzing: the engine with coverage, ASan and UBSan, and the fuzz targets; nothing else
+if(SINEW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SINEW_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (see fuzz/run.sh)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(engine)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(app)

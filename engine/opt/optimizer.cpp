@@ -212,6 +212,17 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     IterationReport rep;
     rep.iteration = it;
     bool accepted = false;
+    // a trial that diverged is never accepted (its objective is +inf); count it and keep why
+    std::string last_failure;
+    auto note_failure = [&](const Trajectory& tr, const ObjectiveValue& v) {
+      if (std::isfinite(v.total)) return;
+      ++rep.failed_rollouts;
+      if (!tr.reports.empty() && tr.failed_step > 0)
+        last_failure = std::string(to_string(tr.reports[static_cast<size_t>(tr.failed_step - 1)].status)) +
+                       " at step " + std::to_string(tr.failed_step);
+      else
+        last_failure = "a non-finite objective";
+    };
     if (opt.method == OptimizerMethod::kLbfgs) {
       // adjoint gradient; L-BFGS direction on the free parameters; projected Armijo backtracking
       const auto ts = Clock::now();
@@ -266,6 +277,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         ++rep.line_search_trials;
         Trajectory tr = simulate(z_try);
         const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
+        note_failure(tr, v);
         if (v.total <= res.objective.total + 1e-4 * grad.dot(z_try - res.z) && v.total < res.objective.total) {
           z_prev = res.z;
           grad_prev = grad;
@@ -335,7 +347,8 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         ++rep.line_search_trials;
         Trajectory tr = simulate(z_try);
         const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
-        if (v.total < res.objective.total) {
+        note_failure(tr, v);
+        if (std::isfinite(v.total) && v.total < res.objective.total) {
           rep.step_norm = (z_try - res.z).norm();
           res.z = z_try;
           res.trajectory = std::move(tr);
@@ -364,7 +377,14 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       break;
     }
     if (!accepted) {
-      res.stop_reason = "no decrease found along the Gauss-Newton direction (converged or stuck)";
+      if (rep.failed_rollouts > 0) {
+        res.stop_reason = "no decrease found: " + std::to_string(rep.failed_rollouts) + " of " +
+                          std::to_string(rep.line_search_trials) + " trial rollouts did not simulate (last: " +
+                          last_failure + "); keeping the best result so far (iteration " +
+                          std::to_string(it - 1) + "); smaller contraction bounds or a smaller time step may help";
+      } else {
+        res.stop_reason = "no decrease found along the Gauss-Newton direction (converged or stuck)";
+      }
       break;
     }
     if (previous - res.objective.total < opt.relative_tolerance * previous) {

@@ -48,6 +48,7 @@ struct IterationReport {
   double step_norm = 0;           // |z_new - z_old|
   double gradient_norm = 0;       // projected gradient
   int line_search_trials = 0;
+  int failed_rollouts = 0;        // trials whose rollout did not simulate (diverged) or gave a non-finite objective
   double seconds = 0;             // wall time of this iteration (sensitivities + line search)
   double rollout_seconds = 0;     // mean rollout time of its trials
   double sensitivity_seconds = 0;
