@@ -96,12 +96,14 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
     for (int k = 0; k < 3; ++k)
       if (F(f, k) < 0 || F(f, k) >= V.rows()) return;  // broken indices: reported as degenerate
 
-  // grid of about one cell per triangle, over the bounding box
+  // cubic cells, about 2 cbrt(#F) along the longest side: at most ~8 #F cells in all, so
+  // flat or thin surfaces cannot blow the grid up
   const Vec3 lo = V.colwise().minCoeff().transpose(), hi = V.colwise().maxCoeff().transpose();
   const Vec3 ext = (hi - lo).cwiseMax(1e-300);
-  const double cell = std::max(std::cbrt(ext.prod() / static_cast<double>(nf)), ext.maxCoeff() / 1024.0);
+  const int resolution = std::clamp(static_cast<int>(std::ceil(2.0 * std::cbrt(static_cast<double>(nf)))), 1, 1024);
+  const double cell = ext.maxCoeff() / resolution;
   Eigen::Vector3i dims;
-  for (int k = 0; k < 3; ++k) dims(k) = std::clamp(static_cast<int>(std::ceil(ext(k) / cell)), 1, 1024);
+  for (int k = 0; k < 3; ++k) dims(k) = std::clamp(static_cast<int>(std::ceil(ext(k) / cell)), 1, resolution);
   auto cell_of = [&](const Vec3& p, Eigen::Vector3i& c) {
     for (int k = 0; k < 3; ++k)
       c(k) = std::clamp(static_cast<int>(std::floor((p(k) - lo(k)) / ext(k) * dims(k))), 0, dims(k) - 1);
@@ -110,6 +112,7 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
   std::vector<std::pair<int64_t, int>> entries;  // (cell id, triangle)
   entries.reserve(static_cast<size_t>(nf) * 2);
   const long long budget = options.max_pair_tests;
+  const long long max_entries = 64 * static_cast<long long>(nf) + 4096;
   for (Eigen::Index f = 0; f < nf; ++f) {
     Eigen::AlignedBox3d b;
     for (int k = 0; k < 3; ++k) b.extend(V.row(F(f, k)).transpose());
@@ -117,11 +120,13 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
     Eigen::Vector3i c0, c1;
     cell_of(b.min(), c0);
     cell_of(b.max(), c1);
+    // memory is bounded too: giant triangles over most of the grid leave the check incomplete
+    const long long cells = static_cast<long long>(c1.x() - c0.x() + 1) * (c1.y() - c0.y() + 1) * (c1.z() - c0.z() + 1);
+    if (static_cast<long long>(entries.size()) + cells > max_entries) return;
     for (int x = c0.x(); x <= c1.x(); ++x)
       for (int y = c0.y(); y <= c1.y(); ++y)
         for (int z = c0.z(); z <= c1.z(); ++z)
           entries.push_back({(static_cast<int64_t>(x) * dims.y() + y) * dims.z() + z, static_cast<int>(f)});
-    if (static_cast<long long>(entries.size()) > 4 * budget + 16 * nf) return;  // huge triangles everywhere
   }
   std::sort(entries.begin(), entries.end());
 

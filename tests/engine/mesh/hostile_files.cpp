@@ -85,3 +85,27 @@ TEST(HostileMeshFiles, MeditWithALyingCountDoesNotAllocateForIt) {
 
 }  // namespace
 }  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// found by fuzz_mesh_import: a face that repeats a vertex ("3 5 5 7") makes assimp 5.2.5
+// abort in TriangulateProcess (ai_assert numOut != mNumFaces); the guarded import
+// turns that into an error and the process lives on
+TEST(HostileMeshFiles, AssimpAbortOnARepeatedFaceIndexIsAnError) {
+  test::TempDir dir;
+  const std::string off =
+      "OFF\n8 12 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n3 0 3 1\n3 5 5 7\n3 4 7 6\n3 0 1 5\n"
+      "3 0 5 4\n3 2 6 7\n3 2 7 3\n3 0 4 6\n3 0 6 2\n3 1 3 7\n3 1 7 5\n";
+  auto s = import_surface(dir.write("repeated.off", off));
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kInvalidInput);
+  EXPECT_TRUE(contains(s.error().message, "the assimp importer crashed (signal 6")) << s.error().message;
+  // and the next import works
+  auto good = import_surface(dir.write("box.off", test::to_off(test::box_surface())));
+  ASSERT_TRUE(good.ok()) << good.error().message;
+  EXPECT_EQ(good->triangles.rows(), 12);
+}
+
+}  // namespace
+}  // namespace sinew
