@@ -28,8 +28,9 @@ if(SINEW_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SINEW_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (see fuzz/run.sh)")
   endif()
+  # -O1 and line tables only: fast enough to fuzz, quick to build in CI, readable stacks
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
   add_subdirectory(engine)
   add_subdirectory(fuzz)

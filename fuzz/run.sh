@@ -14,8 +14,10 @@ build=build-fuzz
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-cmake -S . -B "$build" -DSINEW_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_C_COMPILER=clang "${launcher[@]}" > /dev/null
+cxx=$(command -v clang++ || command -v clang++-14)
+cc=$(command -v clang || command -v clang-14)
+cmake -S . -B "$build" -DSINEW_FUZZ=ON -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_C_COMPILER="$cc" "${launcher[@]}" > /dev/null
 cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" --target fuzzers
 
 work=$(mktemp -d)

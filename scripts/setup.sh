@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libimgui-dev libstb-dev libglfw3-dev libgl1-mesa-dev
   xvfb xauth xdotool
-  assimp-testmodels clang-14 libclang-rt-14-dev
+  assimp-testmodels clang libclang-rt-14-dev
 )
 
 missing=()

@@ -19,3 +19,9 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B "$build" "${flags[@]}"
 cmake --build "$build" -j"$jobs"
 ctest --test-dir "$build" --output-on-failure -j"$jobs"
+
+# a short run of every fuzz target (libFuzzer, clang; setup.sh installs clang and its runtime)
+if [ "$build" = build ] && command -v clang++ > /dev/null &&
+  compgen -G "/usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a" > /dev/null; then
+  bash fuzz/run.sh "${SINEW_FUZZ_SECONDS:-15}"
+fi

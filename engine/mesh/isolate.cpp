@@ -111,6 +111,11 @@ Result<std::string> run_isolated(const ChildBody& body, const IsolateOptions& op
     // the child: only this thread exists here; run the body, reply, and leave without
     // running atexit handlers or flushing the parent's stdio buffers
     close(fds[0]);
+    // drop every other descriptor: pipes of sibling children forked by other threads would
+    // otherwise stay open here and delay their parents' end-of-reply
+    const unsigned reply = static_cast<unsigned>(fds[1]);
+    if (reply > 3) close_range(3, reply - 1, 0);
+    close_range(reply + 1, ~0U, 0);
     const int devnull = open("/dev/null", O_WRONLY);
     if (devnull >= 0) dup2(devnull, STDOUT_FILENO);  // TetGen and assimp may print
     signal(SIGPIPE, SIG_DFL);
