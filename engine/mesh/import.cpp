@@ -6,17 +6,36 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include <assimp/Importer.hpp>
+#include <assimp/ai_assert.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include "mesh/isolate.hpp"
 #include "mesh/mesh_io.hpp"
+
+// Debian's assimp is built with its internal checks on, and a failed check aborts the
+// process (seen: an OFF face that repeats a vertex, TriangulateProcess.cpp:238). The
+// library calls this through the dynamic symbol table, so this definition takes
+// precedence: it notes the check and throws, assimp's importer catches it, and the
+// import fails with a message instead. The child process around the import still
+// guards what remains.
+namespace sinew::detail {
+thread_local std::string assimp_failed_check;
+}
+namespace Assimp {
+void aiAssertViolation(const char* failed_expression, const char* file, int line) {
+  sinew::detail::assimp_failed_check = std::string("assimp's internal check '") + failed_expression + "' failed (" +
+                                       file + ":" + std::to_string(line) + ")";
+  throw std::runtime_error(sinew::detail::assimp_failed_check);
+}
+}  // namespace Assimp
 
 namespace sinew {
 namespace {
@@ -73,11 +92,13 @@ Result<SurfaceMesh> import_scene(const std::string& path, const void* memory, si
                                                           aiComponent_CAMERAS | aiComponent_MATERIALS);
   // triangulate first and check the coordinates: JoinIdenticalVertices can silently merge a
   // NaN vertex into a finite one, which would hide a broken file
+  detail::assimp_failed_check.clear();
   const unsigned steps = aiProcess_Triangulate | aiProcess_RemoveComponent;
   const aiScene* scene = memory != nullptr ? importer.ReadFileFromMemory(memory, memory_size, steps, hint.c_str())
                                            : importer.ReadFile(path, steps);
   auto import_failed = [&]() {
     std::string reason = importer.GetErrorString();
+    if (!detail::assimp_failed_check.empty()) reason = detail::assimp_failed_check;
     if (reason.empty()) reason = "unknown reason";
     return Error::invalid("importing '" + path + "' failed: " + reason +
                           " (is it a valid OBJ, STL, PLY or OFF file? try re-exporting it from your CAD tool)");

@@ -100,7 +100,9 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
   // flat or thin surfaces cannot blow the grid up
   const Vec3 lo = V.colwise().minCoeff().transpose(), hi = V.colwise().maxCoeff().transpose();
   const Vec3 ext = (hi - lo).cwiseMax(1e-300);
-  const int resolution = std::clamp(static_cast<int>(std::ceil(2.0 * std::cbrt(static_cast<double>(nf)))), 1, 1024);
+  // (small surfaces: one cell, every pair once)
+  const int resolution =
+      nf <= 64 ? 1 : std::clamp(static_cast<int>(std::ceil(2.0 * std::cbrt(static_cast<double>(nf)))), 1, 1024);
   const double cell = ext.maxCoeff() / resolution;
   Eigen::Vector3i dims;
   for (int k = 0; k < 3; ++k) dims(k) = std::clamp(static_cast<int>(std::ceil(ext(k) / cell)), 1, resolution);
@@ -130,7 +132,7 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
   }
   std::sort(entries.begin(), entries.end());
 
-  long long tests = 0;
+  long long tests = 0, candidates = 0;
   for (size_t i = 0; i < entries.size();) {
     size_t j = i;
     while (j < entries.size() && entries[j].first == entries[i].first) ++j;
@@ -142,6 +144,8 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
         const int fa = entries[a].second, fb = entries[b].second;
         const auto& ba = box[static_cast<size_t>(fa)];
         const auto& bb = box[static_cast<size_t>(fb)];
+        // candidates count against the budget too: big triangles share many cells
+        if (++candidates > 8 * budget) return;
         if (!ba.intersects(bb)) continue;
         // test each pair once: in the cell of the low corner of the boxes' overlap
         Eigen::Vector3i owner;

@@ -90,8 +90,8 @@ namespace sinew {
 namespace {
 
 // found by fuzz_mesh_import: a face that repeats a vertex ("3 5 5 7") makes assimp 5.2.5
-// abort in TriangulateProcess (ai_assert numOut != mNumFaces); the guarded import
-// turns that into an error and the process lives on
+// abort in TriangulateProcess (ai_assert numOut != mNumFaces); the import turns that
+// into an error (its assert handler throws; the child process would catch the abort)
 TEST(HostileMeshFiles, AssimpAbortOnARepeatedFaceIndexIsAnError) {
   test::TempDir dir;
   const std::string off =
@@ -100,7 +100,14 @@ TEST(HostileMeshFiles, AssimpAbortOnARepeatedFaceIndexIsAnError) {
   auto s = import_surface(dir.write("repeated.off", off));
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kInvalidInput);
-  EXPECT_TRUE(contains(s.error().message, "the assimp importer crashed (signal 6")) << s.error().message;
+  EXPECT_TRUE(contains(s.error().message, "assimp's internal check 'numOut != pMesh->mNumFaces' failed"))
+      << s.error().message;
+  // in this process too, not only in the guarded child
+  ImportOptions in_process;
+  in_process.isolate = false;
+  auto again = import_surface(dir.file("repeated.off"), in_process);
+  ASSERT_FALSE(again.ok());
+  EXPECT_TRUE(contains(again.error().message, "internal check")) << again.error().message;
   // and the next import works
   auto good = import_surface(dir.write("box.off", test::to_off(test::box_surface())));
   ASSERT_TRUE(good.ok()) << good.error().message;
