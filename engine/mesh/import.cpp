@@ -1,8 +1,13 @@
 // Surface import through assimp: triangulate, weld, merge every mesh of the
 // file into one surface, then convert units and the up axis. By default assimp
 // runs in a child process (isolate.hpp): a crash or hang inside it is an error.
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <climits>
+#include <cstring>
+#include <fstream>
+#include <string_view>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -72,6 +77,71 @@ void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node.mNumChildren; ++c) append_node(scene, *node.mChildren[c], transform, out, used);
 }
 
+// the element counts a file's header claims, read without parsing the body, so a
+// file that announces millions of faces is refused before assimp allocates for them:
+// OFF ("OFF\n<vertices> <faces> <edges>"), PLY ("element vertex N", "element face N")
+// and binary STL (the facet count after the 80-byte header). -1: not known.
+struct HeaderCounts {
+  long long vertices = -1, faces = -1;
+};
+
+HeaderCounts header_counts(std::string_view head, long long total_size, const std::string& ext) {
+  HeaderCounts c;
+  auto number = [](std::string_view& s, long long& out) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r' || s.front() == '\n')) s.remove_prefix(1);
+    size_t n = 0;
+    while (n < s.size() && n < 18 && s[n] >= '0' && s[n] <= '9') ++n;
+    if (n == 0) return false;
+    out = 0;
+    for (size_t i = 0; i < n; ++i) out = out * 10 + (s[i] - '0');
+    s.remove_prefix(n);
+    return true;
+  };
+  if (ext == "off") {
+    // skip comment lines, then the keyword (OFF, COFF, NOFF, ...), then the counts
+    std::string_view s = head;
+    while (!s.empty() && (s.front() == '#' || s.front() == '\n' || s.front() == '\r' || s.front() == ' ')) {
+      if (s.front() == '#') {
+        const size_t eol = s.find('\n');
+        s.remove_prefix(eol == std::string_view::npos ? s.size() : eol);
+      } else {
+        s.remove_prefix(1);
+      }
+    }
+    const size_t key = s.find("OFF");
+    if (key == std::string_view::npos || key > 4) return c;
+    s.remove_prefix(key + 3);
+    long long v = -1, f = -1;
+    if (number(s, v) && number(s, f)) {
+      c.vertices = v;
+      c.faces = f;
+    }
+  } else if (ext == "ply") {
+    const size_t end = head.find("end_header");
+    const std::string_view header = head.substr(0, end);
+    for (const char* element : {"element vertex", "element face"}) {
+      const size_t at = header.find(element);
+      if (at == std::string_view::npos) continue;
+      std::string_view s = header.substr(at + std::strlen(element));
+      long long n = -1;
+      if (number(s, n)) (element[8] == 'v' ? c.vertices : c.faces) = n;
+    }
+  } else if (ext == "stl" && head.size() >= 84) {
+    // binary when the size matches the count exactly (what assimp checks too)
+    uint32_t n = 0;
+    std::memcpy(&n, head.data() + 80, 4);
+    if (total_size == 84 + 50ll * n) c.faces = n;
+  }
+  return c;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  if (!e.empty() && e[0] == '.') e.erase(0, 1);
+  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return e;
+}
+
 Error too_many_faces(const std::string& path, long long faces, int limit) {
   return Error::invalid("importing '" + path + "': the mesh has " + std::to_string(faces) +
                         " faces, more than the limit of " + std::to_string(limit) +
@@ -92,6 +162,32 @@ Result<SurfaceMesh> import_scene(const std::string& path, const void* memory, si
                                                           aiComponent_CAMERAS | aiComponent_MATERIALS);
   // triangulate first and check the coordinates: JoinIdenticalVertices can silently merge a
   // NaN vertex into a finite one, which would hide a broken file
+  // the header's counts against the caps, before assimp reads (and allocates for) the body
+  if (options.max_faces > 0) {
+    std::string head;
+    long long total = 0;
+    std::string ext = hint;
+    if (memory != nullptr) {
+      head.assign(static_cast<const char*>(memory), std::min<size_t>(memory_size, 4096));
+      total = static_cast<long long>(memory_size);
+    } else {
+      ext = lower_extension(path);
+      std::ifstream in(path, std::ios::binary);
+      head.resize(4096);
+      in.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<size_t>(in.gcount()));
+      std::error_code ec;
+      total = static_cast<long long>(std::filesystem::file_size(path, ec));
+    }
+    const HeaderCounts claimed = header_counts(head, total, ext);
+    if (claimed.faces > options.max_faces) return too_many_faces(path, claimed.faces, options.max_faces);
+    if (claimed.vertices > 4ll * options.max_faces)
+      return Error::invalid("importing '" + path + "': the file announces " + std::to_string(claimed.vertices) +
+                            " vertices, far more than a mesh within the limit of " +
+                            std::to_string(options.max_faces) +
+                            " faces has; decimate it in a mesh tool, raise max_faces, or check that the file is intact");
+  }
+
   detail::assimp_failed_check.clear();
   const unsigned steps = aiProcess_Triangulate | aiProcess_RemoveComponent;
   const aiScene* scene = memory != nullptr ? importer.ReadFileFromMemory(memory, memory_size, steps, hint.c_str())

@@ -65,7 +65,7 @@ struct SurfaceCheckOptions {
 };
 SurfaceReport analyze_surface(const SurfaceMesh& surface, const SurfaceCheckOptions& options = {});
 
-// the safe repairs: none of them moves a vertex or changes the enclosed shape
+// the safe repairs: no vertex moves (except onto a weld partner within weld_tolerance)
 struct RepairOptions {
   bool weld_vertices = true;          // merge vertices closer than weld_tolerance
   double weld_tolerance = 0.0;        // relative to the bounding box diagonal; 0: exact duplicates only

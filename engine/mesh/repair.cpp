@@ -1,6 +1,6 @@
 // The safe surface repairs: weld duplicate vertices, drop triangles that collapse or
 // repeat, orient each part consistently (and outward when it is closed), and drop
-// vertices no triangle uses. Nothing here moves a vertex.
+// vertices no triangle uses. No vertex moves, except onto a weld partner.
 #include <algorithm>
 #include <array>
 #include <cmath>

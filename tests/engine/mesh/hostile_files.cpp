@@ -116,3 +116,30 @@ TEST(HostileMeshFiles, AssimpAbortOnARepeatedFaceIndexIsAnError) {
 
 }  // namespace
 }  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// headers that announce more than the caps are refused before assimp allocates for them
+TEST(HostileMeshFiles, LyingHeadersAreRefusedBeforeParsing) {
+  test::TempDir dir;
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement face 900000000\nproperty list uchar int vertex_indices\n"
+                          "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string off = "# comment\nOFF\n353535235358 6 0\n0 0 0\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  auto a = import_surface(dir.write("lie.ply", ply));
+  auto b = import_surface(dir.write("lie.off", off));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  ASSERT_FALSE(a.ok());
+  ASSERT_FALSE(b.ok());
+  EXPECT_TRUE(contains(a.error().message, "900000000 faces, more than the limit")) << a.error().message;
+  EXPECT_TRUE(contains(b.error().message, "announces 353535235358 vertices")) << b.error().message;
+  // the same from memory
+  auto c = import_surface_from_memory(ply.data(), ply.size(), "ply");
+  ASSERT_FALSE(c.ok());
+  EXPECT_TRUE(contains(c.error().message, "more than the limit")) << c.error().message;
+}
+
+}  // namespace
+}  // namespace sinew
