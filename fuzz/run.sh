@@ -38,8 +38,9 @@ for target in robot mesh_import surface medit controls; do
     -artifact_prefix="$work/artifacts_$target/" "$work/$target" "fuzz/corpus/$target" > "$log" 2>&1
   rc=$?
   set -e
-  runs=$(grep -E '^stat::number_of_executed_units' "$log" | tail -1 | awk '{print $2}')
-  if [ -z "$runs" ]; then runs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#'); fi
+  runs=$( (grep -E '^stat::number_of_executed_units' "$log" || true) | tail -1 | awk '{print $2}')
+  # fork mode prints no final stats: its last "#N:" line counts the inputs
+  if [ -z "$runs" ]; then runs=$( (grep -oE '^#[0-9]+' "$log" || true) | tail -1 | tr -d '#'); fi
   ours=0 theirs=0
   for crash in "$work/artifacts_$target"/crash-* "$work/artifacts_$target"/timeout-* "$work/artifacts_$target"/oom-*; do
     [ -e "$crash" ] || continue

@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -77,8 +78,13 @@ TEST(AtomicSave, KilledMidSaveLeavesTheOldOrTheNewFileIntact) {
   const std::string path = dir.file("robot.json");
   ASSERT_TRUE(save_robot(path, v.a).ok());
 
+  // kill points spread over about three saves, however fast this machine (or sanitizer) saves
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(save_robot(path, i % 2 ? v.a : v.b).ok());
+  const int save_us = static_cast<int>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count() / 4);
   std::mt19937 rng(20261213);
-  std::uniform_int_distribution<int> delay_us(0, 30000);
+  std::uniform_int_distribution<int> delay_us(0, std::max(2000, 3 * save_us));
   constexpr int kKills = 200;
   int saw_a = 0, saw_b = 0, max_temporaries = 0;
   for (int kill_no = 0; kill_no < kKills; ++kill_no) {
@@ -110,8 +116,9 @@ TEST(AtomicSave, KilledMidSaveLeavesTheOldOrTheNewFileIntact) {
   }
   ASSERT_TRUE(save_robot(path, v.a).ok());
   EXPECT_EQ(dir.temporaries(), 0);
-  std::printf("%d kills survived: %d times the old version, %d times the new, at most %d stray temporary\n", kKills,
-              saw_a, saw_b, max_temporaries);
+  std::printf("%d kills survived (one save takes %d us): %d times the old version, %d times the new, at most %d "
+              "stray temporary\n",
+              kKills, save_us, saw_a, saw_b, max_temporaries);
   EXPECT_GT(saw_a, 0);
   EXPECT_GT(saw_b, 0);
 }
