@@ -36,7 +36,10 @@ TEST(TetgenGuard, SegfaultInTheChildIsAnError) {
   auto m = with_child([](int) { std::raise(SIGSEGV); });
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().code, ErrorCode::kMeshing);
-  EXPECT_TRUE(contains(m.error().message, "TetGen crashed (signal 11")) << m.error().message;
+  // SIGSEGV, or SIGABRT under AddressSanitizer (its handler reports the fault and aborts)
+  EXPECT_TRUE(contains(m.error().message, "TetGen crashed (signal 11") ||
+              contains(m.error().message, "TetGen crashed (signal 6"))
+      << m.error().message;
   expect_meshing_still_works();
 }
 

@@ -74,7 +74,7 @@ TEST(SurfaceReport, IntersectionSearchIsBoundedOnLargeSurfaces) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(r.self_intersections_checked);
   EXPECT_EQ(r.self_intersections, 0);
-  EXPECT_LT(seconds, 3.0);
+  EXPECT_LT(seconds, 10.0);  // about 0.2 s in Release; generous for sanitizers on a loaded machine
   // a tiny budget leaves the check incomplete, and says so
   const auto partial = analyze_surface(s, {.max_pair_tests = 10});
   EXPECT_FALSE(partial.self_intersections_checked);
