@@ -13,6 +13,7 @@ option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(SINEW_SANITIZE_THREAD "Build with ThreadSanitizer (not with SINEW_SANITIZE)" OFF)
 option(SINEW_BUILD_TESTS "Build the test suite" ON)
 option(SINEW_BUILD_BENCH "Build the benchmark executable" ON)
+option(SINEW_FUZZ "Build only the libFuzzer targets in fuzz/ and the engine libraries they need (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(SINEW_SANITIZE_THREAD)
@@ -26,6 +27,20 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/third_party)
 include(third_party/dependencies.cmake)
+
+# fuzzing: the engine with coverage, ASan and UBSan, and the fuzz targets; nothing else
+if(SINEW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SINEW_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (see fuzz/run.sh)")
+  endif()
+  # -O1 and line tables only: fast enough to fuzz, quick to build in CI, readable stacks
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -O1 -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(engine)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 add_subdirectory(engine)
 if(SINEW_HAVE_EDITOR_DEPS)
