@@ -527,7 +527,11 @@ void Editor::save_to(const std::string& path) {
 void Editor::import_surface_file(const std::string& path) {
   imported_path_ = path;
   const ImportOptions opts = import_options_;
-  import_task_.start("importing " + path, [path, opts](const std::atomic<bool>&) { return import_surface(path, opts); });
+  import_task_.start("importing " + path, [path, opts](const std::atomic<bool>& cancel) {
+    ImportOptions o = opts;
+    o.cancel = &cancel;
+    return import_surface(path, o);
+  });
   log("importing " + path + " ...");
 }
 
@@ -536,9 +540,9 @@ void Editor::start_tetrahedralize() {
   SurfaceMesh surface = *imported_;
   const TetrahedralizeOptions opts = tet_options_;
   mesh_task_.start("tetrahedralizing", [surface, opts](const std::atomic<bool>& cancel) -> Result<TetMesh> {
-    auto r = tetrahedralize(surface, opts);
-    if (cancel.load()) return Error{ErrorCode::kCancelled, "cancelled"};
-    return r;
+    TetrahedralizeOptions o = opts;
+    o.cancel = &cancel;  // TetGen runs in a child process: cancel kills it at once
+    return tetrahedralize(surface, o);
   });
   log("tetrahedralizing ...");
 }

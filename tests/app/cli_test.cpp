@@ -88,6 +88,20 @@ class CliTest : public ::testing::Test {
     return r;
   }
 
+  Outcome sinew_without_display(const std::string& args) const {
+    return sinew_env("env -u DISPLAY -u WAYLAND_DISPLAY ", args);
+  }
+  Outcome sinew_env(const std::string& prefix, const std::string& args) const {
+    const std::string out = file("stdout.txt"), err = file("stderr.txt");
+    const std::string cmd = prefix + quote(SINEW_BINARY) + " " + args + " >" + quote(out) + " 2>" + quote(err);
+    const int status = std::system(cmd.c_str());
+    Outcome r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
   fs::path dir_;
   RobotSpec spec_;
 };
@@ -109,13 +123,17 @@ TEST_F(CliTest, VersionAndHelp) {
   }
 }
 
-TEST_F(CliTest, WithoutHeadlessTheMissingEditorIsExplained) {
+TEST_F(CliTest, WithoutADisplayTheEditorSaysWhatToDoInstead) {
+  // no display: the editor cannot open its window, and says so (with the headless way out)
   for (const std::string& args : {std::string(), quote(file("box.json"))}) {
-    Outcome r = sinew(args);
-    EXPECT_EXIT_CODE(r, 2);
-    EXPECT_TRUE(contains(r.err, "editor")) << r.err;
-    EXPECT_TRUE(contains(r.err, "sinew --headless simulate")) << r.err;
+    Outcome r = sinew_without_display(args);
+    EXPECT_EXIT_CODE(r, 1);
+    EXPECT_TRUE(contains(r.err, "cannot open a window")) << r.err;
+    EXPECT_TRUE(contains(r.err, "headless")) << r.err;
   }
+  Outcome two = sinew_without_display(quote(file("box.json")) + " " + quote(file("box.json")));
+  EXPECT_EXIT_CODE(two, 2);
+  EXPECT_TRUE(contains(two.err, "at most one robot file")) << two.err;
   Outcome r = sinew("simulate " + quote(file("box.json")) + " --out " + quote(file("t.json")));
   EXPECT_EXIT_CODE(r, 2);
   EXPECT_TRUE(contains(r.err, "--headless")) << r.err;

@@ -116,17 +116,31 @@ TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
 TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
-  [[maybe_unused]] const auto& model = t.model;
-  [[maybe_unused]] const GaitSettings& g = t.gait;
-  const auto& problem = t.problem;
   const ControlParameterization& param = t.param;
-  std::atomic<bool> cancel{true};
-  OptimizerOptions opt;
-  opt.cancel = &cancel;
-  auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
-  ASSERT_TRUE(res.ok());
-  EXPECT_EQ(res->stop_reason, "cancelled");
-  EXPECT_EQ(res->iterations.size(), 1u);
+  const Eigen::VectorXd z0 = Eigen::VectorXd::Constant(param.num_parameters(), 0.003);
+  // cancelled during the initial rollout: there is nothing to keep
+  {
+    std::atomic<bool> cancel{true};
+    OptimizerOptions opt;
+    opt.cancel = &cancel;
+    auto res = optimize(*t.problem, param, z0, opt);
+    ASSERT_FALSE(res.ok());
+    EXPECT_EQ(res.error().code, ErrorCode::kCancelled);
+  }
+  // cancelled once the initial rollout is reported: its result is kept
+  {
+    std::atomic<bool> cancel{false};
+    OptimizerOptions opt;
+    opt.cancel = &cancel;
+    opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory&) {
+      if (r.iteration == 0) cancel = true;
+    };
+    auto res = optimize(*t.problem, param, z0, opt);
+    ASSERT_TRUE(res.ok()) << res.error().message;
+    EXPECT_EQ(res->stop_reason, "cancelled");
+    EXPECT_EQ(res->iterations.size(), 1u);
+    EXPECT_TRUE(res->trajectory.ok());
+  }
 }
 
 TEST(Optimizer, NonFiniteStartIsRefused) {
