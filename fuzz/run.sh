@@ -44,8 +44,14 @@ for target in robot mesh_import surface medit controls; do
   ours=0 theirs=0
   for crash in "$work/artifacts_$target"/crash-* "$work/artifacts_$target"/timeout-* "$work/artifacts_$target"/oom-*; do
     [ -e "$crash" ] || continue
+    # mesh_import fuzzes with -ignore_timeouts/-ignore_ooms: a slow input is the isolated
+    # import's time cap at work, not a crash; re-running it would only wait for that cap
+    if [ "$target" = mesh_import ] && [[ "$(basename "$crash")" != crash-* ]]; then
+      echo "  slow input (ignored: the isolated import's time cap bounds it): $(basename "$crash")"
+      continue
+    fi
     # the first frame of the stack that is not the sanitizer, libFuzzer or libc
-    frame=$("$bin" "$crash" 2>&1 | grep -E '^ +#[0-9]+ ' |
+    frame=$(timeout 300 "$bin" -timeout=60 "$crash" 2>&1 | grep -E '^ +#[0-9]+ ' |
       grep -vE 'sanitizer|libFuzzer|fuzzer::|libc\.so|raise|abort|pthread_kill|__assert' | head -1 || true)
     if echo "$frame" | grep -q 'libassimp'; then
       theirs=$((theirs + 1))
