@@ -77,16 +77,7 @@ class CliTest : public ::testing::Test {
   }
 
   // runs `sinew args...` with stdout and stderr captured
-  Outcome sinew(const std::string& args) const {
-    const std::string out = file("stdout.txt"), err = file("stderr.txt");
-    const std::string cmd = quote(SINEW_BINARY) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  Outcome sinew(const std::string& args) const { return sinew_env("", args); }
 
   Outcome sinew_without_display(const std::string& args) const {
     return sinew_env("env -u DISPLAY -u WAYLAND_DISPLAY ", args);
