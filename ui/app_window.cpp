@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <GL/gl.h>
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
@@ -37,6 +39,13 @@ void on_glfw_error(int code, const char* what) { std::fprintf(stderr, "sinew: GL
 }  // namespace
 
 int run_editor(const EditorOptions& options) {
+  // Mesa's software rasterizer allocates and frees megabytes of vertex and bin memory
+  // every frame; with glibc's default thresholds each of those is a fresh mmap (or a trim
+  // of the heap top) and a few hundred page faults. Keeping freed memory in the heap
+  // took 6 ms off a 1280x800 frame of the Puppy under Xvfb (24 -> 17 ms); the cost is
+  // that the editor returns freed memory to the system only past 256 MB.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) {
     std::fprintf(stderr,
@@ -80,6 +89,9 @@ int run_editor(const EditorOptions& options) {
     auto last = std::chrono::steady_clock::now();
     int frames = 0;
     while (exit_code == 0 && !editor.wants_quit() && !(options.self_test && editor.self_test_done())) {
+      using clock = std::chrono::steady_clock;
+      const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+      const auto t0 = clock::now();
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
@@ -88,13 +100,16 @@ int run_editor(const EditorOptions& options) {
       glfwGetFramebufferSize(window, &w, &h);
       editor.frame(w, h);
       ImGui::Render();
+      const auto t1 = clock::now();
       editor.render_viewport(w, h);
+      const auto t2 = clock::now();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       editor.after_render(w, h);
+      const auto t3 = clock::now();
       glfwSwapBuffers(window);
       // frame time: from one frame's start to the next (the first frames compile shaders)
-      const auto now = std::chrono::steady_clock::now();
-      if (++frames > 3) editor.record_frame_time(std::chrono::duration<double>(now - last).count());
+      const auto now = clock::now();
+      if (++frames > 3) editor.record_frame_time(seconds(last, now), FramePhases{seconds(t0, t1), seconds(t1, t2), seconds(t2, t3), seconds(t3, now)});
       last = now;
     }
     if (options.self_test) {

@@ -35,20 +35,31 @@ const char* to_string(Tool tool) {
 }
 
 std::string FrameStats::to_json() const {
-  auto summary = [](std::vector<double> v) {
-    nlohmann::json j;
+  auto percentiles = [](std::vector<double> v, nlohmann::json& j) {
     j["frames"] = v.size();
-    if (v.empty()) return j;
+    if (v.empty()) return;
     std::sort(v.begin(), v.end());
     auto pct = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))] * 1e3; };
     j["p50_ms"] = pct(0.5);
     j["p99_ms"] = pct(0.99);
     j["max_ms"] = v.back() * 1e3;
+  };
+  auto summary = [&](const std::vector<double>& v, const std::vector<FramePhases>& phases) {
+    nlohmann::json j;
+    percentiles(v, j);
+    const std::pair<const char*, double FramePhases::*> fields[] = {
+        {"ui", &FramePhases::ui}, {"scene", &FramePhases::scene}, {"imgui_gl", &FramePhases::imgui_gl}, {"swap", &FramePhases::swap}};
+    for (const auto& [name, field] : fields) {
+      std::vector<double> p;
+      for (const auto& f : phases) p.push_back(f.*field);
+      percentiles(p, j["phases"][name]);
+      j["phases"][name].erase("frames");
+    }
     return j;
   };
   nlohmann::json j;
-  j["idle"] = summary(idle);
-  j["optimizing"] = summary(optimizing);
+  j["idle"] = summary(idle, idle_phases);
+  j["optimizing"] = summary(optimizing, optimizing_phases);
   return j.dump(2);
 }
 

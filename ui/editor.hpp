@@ -45,10 +45,22 @@ const char* to_string(Tool tool);
 
 enum class BodyColoring { kPlain, kStrain };
 
-// frame times [s], split by whether an optimization was running
+// Where a frame's time goes [s]: building the ImGui frame (panels, input), building
+// and submitting the viewport's scene, submitting ImGui's draw data, and swapping
+// (which waits for the rasterizer: with Mesa's llvmpipe, the fill).
+struct FramePhases {
+  double ui = 0, scene = 0, imgui_gl = 0, swap = 0;
+};
+
+// frame times [s], from one frame's start to the next, split by whether an
+// optimization was running; with the phases of each frame
 struct FrameStats {
   std::vector<double> idle, optimizing;
-  void add(double seconds, bool busy) { (busy ? optimizing : idle).push_back(seconds); }
+  std::vector<FramePhases> idle_phases, optimizing_phases;
+  void add(double seconds, const FramePhases& phases, bool busy) {
+    (busy ? optimizing : idle).push_back(seconds);
+    (busy ? optimizing_phases : idle_phases).push_back(phases);
+  }
   std::string to_json() const;
 };
 
@@ -67,7 +79,7 @@ class Editor {
   void on_key(int key, int mods) { keys_.emplace_back(key, mods); }
   // called after the frame was drawn: screenshots need the finished frame
   void after_render(int framebuffer_width, int framebuffer_height);
-  void record_frame_time(double seconds) { frame_stats_.add(seconds, job_.busy()); }
+  void record_frame_time(double seconds, const FramePhases& phases) { frame_stats_.add(seconds, phases, job_.busy()); }
   const FrameStats& frame_stats() const { return frame_stats_; }
   int self_test_result() const { return self_test_failures_; }
   bool self_test_done() const { return self_test_done_; }

@@ -92,33 +92,106 @@ void DrawList::marker(const Eigen::Vector3d& p, const Color& color) {
   markers.push_back(make_vertex(p, Eigen::Vector3d::UnitY(), color));
 }
 
-void DrawList::tube(const std::vector<Eigen::Vector3d>& poly, double radius, const std::vector<Color>& colors) {
+void DrawList::tube(const std::vector<Eigen::Vector3d>& input, double radius, const std::vector<Color>& colors, bool caps) {
   constexpr int kSides = 8;
-  for (size_t i = 0; i + 1 < poly.size(); ++i) {
-    const Eigen::Vector3d a = poly[i], b = poly[i + 1], d = b - a;
-    if (d.norm() < 1e-12) continue;
-    const Eigen::Vector3d t = d.normalized();
-    const Eigen::Vector3d helper = std::abs(t.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d u = t.cross(helper).normalized(), v = t.cross(u);
-    const Color& c = colors.empty() ? Color{1, 1, 1, 1} : colors[std::min(i, colors.size() - 1)];
-    for (int k = 0; k < kSides; ++k) {
-      const double a0 = 2 * M_PI * k / kSides, a1 = 2 * M_PI * (k + 1) / kSides;
-      const Eigen::Vector3d n0 = std::cos(a0) * u + std::sin(a0) * v, n1 = std::cos(a1) * u + std::sin(a1) * v;
-      const Eigen::Vector3d p00 = a + radius * n0, p01 = a + radius * n1, p10 = b + radius * n0, p11 = b + radius * n1;
-      triangles.push_back(make_vertex(p00, n0, c));
-      triangles.push_back(make_vertex(p10, n0, c));
-      triangles.push_back(make_vertex(p11, n1, c));
-      triangles.push_back(make_vertex(p00, n0, c));
-      triangles.push_back(make_vertex(p11, n1, c));
-      triangles.push_back(make_vertex(p01, n1, c));
+  // Keep only the points the picture needs (Douglas-Peucker, a tenth of the radius): a
+  // target path sampled every time step is mostly straight, and a software rasterizer
+  // pays for every vertex. A colour change always keeps its point.
+  std::vector<char> keep(input.size(), 0);
+  if (!input.empty()) keep.front() = keep.back() = 1;
+  for (size_t i = 1; i + 1 < input.size() && colors.size() > 1; ++i)
+    if (colors[std::min(i, colors.size() - 1)] != colors[std::min(i - 1, colors.size() - 1)]) keep[i] = 1;
+  {
+    const double tol = 0.1 * radius;
+    std::vector<std::pair<size_t, size_t>> stack;
+    size_t prev = 0;
+    for (size_t i = 1; i < input.size(); ++i)
+      if (keep[i]) stack.emplace_back(prev, i), prev = i;
+    while (!stack.empty()) {
+      const auto [a, b] = stack.back();
+      stack.pop_back();
+      const Eigen::Vector3d d = input[b] - input[a];
+      const double len2 = d.squaredNorm();
+      double worst = tol;
+      size_t at = 0;
+      for (size_t i = a + 1; i < b; ++i) {
+        const Eigen::Vector3d r = input[i] - input[a];
+        const double s = len2 > 0 ? std::clamp(r.dot(d) / len2, 0.0, 1.0) : 0.0;
+        const double dist = (r - s * d).norm();
+        if (dist > worst) worst = dist, at = i;
+      }
+      if (at) {
+        keep[at] = 1;
+        stack.emplace_back(a, at);
+        stack.emplace_back(at, b);
+      }
     }
-    sphere(b, radius, c);  // joints
   }
-  if (!poly.empty()) sphere(poly.front(), radius, colors.empty() ? Color{1, 1, 1, 1} : colors.front());
+  // ... and drop repeated points (a zero-length segment has no direction)
+  std::vector<Eigen::Vector3d> poly;
+  std::vector<size_t> segment_of;  // the input segment each kept segment starts
+  for (size_t i = 0; i < input.size(); ++i)
+    if (keep[i] && (poly.empty() || (input[i] - poly.back()).norm() > 1e-9 * std::max(1.0, radius))) {
+      poly.push_back(input[i]);
+      segment_of.push_back(i);
+    }
+  if (poly.size() < 2) {
+    if (caps && !poly.empty()) sphere(poly.front(), radius, colors.empty() ? Color{1, 1, 1, 1} : colors.front());
+    return;
+  }
+  const size_t n = poly.size();
+  const auto color_of = [&](size_t segment) {
+    return colors.empty() ? Color{1, 1, 1, 1} : colors[std::min(segment_of[segment], colors.size() - 1)];
+  };
+  // one ring of vertices per point, in the plane halving the turn there (a mitre), so
+  // consecutive segments share a ring and the tube has no gaps at its joints; the ring's
+  // frame is carried along by parallel transport so the tube does not twist
+  std::vector<Eigen::Vector3d> dir(n - 1);
+  for (size_t i = 0; i + 1 < n; ++i) dir[i] = (poly[i + 1] - poly[i]).normalized();
+  Eigen::Vector3d u = dir[0].cross(std::abs(dir[0].y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX()).normalized();
+  std::vector<std::array<Eigen::Vector3d, kSides>> ring(n), normal(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d t_in = dir[i == 0 ? 0 : i - 1], t_out = dir[std::min(i, n - 2)];
+    Eigen::Vector3d t = t_in + t_out;
+    if (t.norm() < 1e-6) t = t_out;  // a full reversal: no mitre plane, use the outgoing one
+    t.normalize();
+    u = (u - u.dot(t) * t);
+    if (u.norm() < 1e-9) u = t.cross(std::abs(t.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX());
+    u.normalize();
+    const Eigen::Vector3d v = t.cross(u);
+    // the mitre plane cuts the tube obliquely: stretch the ring along the turn (at most 2x)
+    const double c = std::max(0.5, t.dot(t_out));
+    const Eigen::Vector3d bend = (t_out - t_in).norm() > 1e-9 ? Eigen::Vector3d((t_out - t_in).normalized()) : Eigen::Vector3d::Zero();
+    for (int k = 0; k < kSides; ++k) {
+      const double a = 2 * M_PI * k / kSides;
+      const Eigen::Vector3d d = std::cos(a) * u + std::sin(a) * v;
+      Eigen::Vector3d offset = radius * d;
+      offset += (1 / c - 1) * offset.dot(bend) * bend;
+      ring[i][k] = poly[i] + offset;
+      normal[i][k] = d;
+    }
+  }
+  triangles.reserve(triangles.size() + (n - 1) * kSides * 6);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const Color c = color_of(i);
+    for (int k = 0; k < kSides; ++k) {
+      const int k1 = (k + 1) % kSides;
+      triangles.push_back(make_vertex(ring[i][k], normal[i][k], c));
+      triangles.push_back(make_vertex(ring[i + 1][k], normal[i + 1][k], c));
+      triangles.push_back(make_vertex(ring[i + 1][k1], normal[i + 1][k1], c));
+      triangles.push_back(make_vertex(ring[i][k], normal[i][k], c));
+      triangles.push_back(make_vertex(ring[i + 1][k1], normal[i + 1][k1], c));
+      triangles.push_back(make_vertex(ring[i][k1], normal[i][k1], c));
+    }
+  }
+  if (caps) {
+    sphere(poly.front(), radius, color_of(0));
+    sphere(poly.back(), radius, color_of(n - 2));
+  }
 }
 
 void DrawList::sphere(const Eigen::Vector3d& centre, double radius, const Color& color) {
-  constexpr int kRings = 6, kSegments = 10;
+  constexpr int kRings = 5, kSegments = 8;
   auto at = [&](int r, int s) {
     const double th = M_PI * r / kRings, ph = 2 * M_PI * s / kSegments;
     return Eigen::Vector3d(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
@@ -174,37 +247,43 @@ bool Renderer::init() {
   return true;
 }
 
-void Renderer::upload_and_draw(const std::vector<Vertex>& v, unsigned mode) {
-  if (v.empty()) return;
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(), GL_STREAM_DRAW);
-  glDrawArrays(mode, 0, static_cast<GLsizei>(v.size()));
-}
-
 void Renderer::draw(const DrawList& list, const Eigen::Matrix4d& view_projection, const Eigen::Matrix4d& model) {
   if (!program_) return;
+  // one upload a frame: the four kinds of geometry go into one buffer, drawn by range
+  // (re-specifying a buffer between draws costs a software rasterizer a flush each)
+  const std::vector<Vertex>* parts[] = {&list.triangles, &list.lines, &list.markers, &list.points};
+  size_t first[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 4; ++i) first[i + 1] = first[i] + parts[i]->size();
+  staging_.resize(first[4]);
+  for (int i = 0; i < 4; ++i) std::copy(parts[i]->begin(), parts[i]->end(), staging_.begin() + static_cast<std::ptrdiff_t>(first[i]));
   const Eigen::Matrix4f mvp = (view_projection * model).cast<float>(), m = model.cast<float>();
   glUseProgram(program_);
   glUniformMatrix4fv(u_mvp_, 1, GL_FALSE, mvp.data());
   glUniformMatrix4fv(u_model_, 1, GL_FALSE, m.data());
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(staging_.size() * sizeof(Vertex)), staging_.data(), GL_STREAM_DRAW);
+  const auto draw_range = [&](int part, unsigned mode) {
+    if (first[part + 1] > first[part])
+      glDrawArrays(mode, static_cast<GLint>(first[part]), static_cast<GLsizei>(first[part + 1] - first[part]));
+  };
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glEnable(GL_PROGRAM_POINT_SIZE);
   glUniform1f(u_point_, list.point_size);
   glUniform1i(u_lit_, 1);
-  upload_and_draw(list.triangles, GL_TRIANGLES);
+  draw_range(0, GL_TRIANGLES);
   glUniform1i(u_lit_, 0);
-  upload_and_draw(list.lines, GL_LINES);
+  draw_range(1, GL_LINES);
   glUniform1i(u_lit_, 2);
   glUniform1f(u_point_, list.marker_size);
-  upload_and_draw(list.markers, GL_POINTS);
+  draw_range(2, GL_POINTS);
   glUniform1f(u_point_, list.point_size);
   // points draw over the body so handles stay visible
   glDisable(GL_DEPTH_TEST);
   glUniform1i(u_lit_, 2);
-  upload_and_draw(list.points, GL_POINTS);
+  draw_range(3, GL_POINTS);
   glBindVertexArray(0);
   glUseProgram(0);
 }

@@ -29,8 +29,9 @@ struct DrawList {
   void line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Color& color);
   void point(const Eigen::Vector3d& p, const Color& color);
   void marker(const Eigen::Vector3d& p, const Color& color);
-  // a tube of radius r along a polyline, with per-segment colours (colors.size() == points - 1, or 1)
-  void tube(const std::vector<Eigen::Vector3d>& polyline, double radius, const std::vector<Color>& colors);
+  // a tube of radius r along a polyline, with per-segment colours (colors.size() == points - 1,
+  // or 1), mitred at its joints; `caps` rounds its ends with spheres
+  void tube(const std::vector<Eigen::Vector3d>& polyline, double radius, const std::vector<Color>& colors, bool caps = true);
   void sphere(const Eigen::Vector3d& centre, double radius, const Color& color);
 };
 
@@ -46,7 +47,7 @@ class Renderer {
   void draw(const DrawList& list, const Eigen::Matrix4d& view_projection, const Eigen::Matrix4d& model);
 
  private:
-  void upload_and_draw(const std::vector<Vertex>& v, unsigned mode);
+  std::vector<Vertex> staging_;  // this frame's geometry, kept to reuse its memory
   unsigned program_ = 0, vao_ = 0, vbo_ = 0;
   int u_mvp_ = -1, u_model_ = -1, u_lit_ = -1, u_point_ = -1;
 };

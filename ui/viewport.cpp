@@ -250,14 +250,25 @@ void Editor::build_scene(DrawList& L) {
       c = doc_.mesh()->tets.nodes.colwise().mean().transpose();
       extent = std::max(0.3, 4 * (doc_.mesh()->tets.nodes.colwise().maxCoeff() - doc_.mesh()->tets.nodes.colwise().minCoeff()).norm());
     }
-    const double step = std::pow(10.0, std::floor(std::log10(extent / 10)));
-    const double x0 = std::floor((c.x() - extent) / step) * step, z0 = std::floor((c.z() - extent) / step) * step;
-    const int n = static_cast<int>(2 * extent / step);
-    for (int i = 0; i <= n; ++i) {
-      const Color col = (i % 10 == 0) ? Color{0.6f, 0.62f, 0.68f, 1} : kGrid;
-      L.line({x0 + i * step, 0, z0}, {x0 + i * step, 0, z0 + n * step}, col);
-      L.line({x0, 0, z0 + i * step}, {x0 + n * step, 0, z0 + i * step}, col);
-    }
+    // fine lines near the robot, every tenth line out to the full extent: a software
+    // rasterizer pays for every pixel of a line, and far fine lines are only noise
+    const double step = std::pow(10.0, std::floor(std::log10(extent / 10))), coarse = 10 * step;
+    const double near = std::max(0.25 * extent, 3 * step);
+    const auto grid = [&](double spacing, double half, const Color& col, bool skip_coarse) {
+      const double x0 = std::floor((c.x() - half) / spacing) * spacing, z0 = std::floor((c.z() - half) / spacing) * spacing;
+      const int n = static_cast<int>(std::ceil(2 * half / spacing));
+      for (int i = 0; i <= n; ++i) {
+        const double x = x0 + i * spacing, z = z0 + i * spacing;
+        if (skip_coarse && std::abs(std::remainder(x, coarse)) < 1e-3 * spacing) {
+        } else {
+          L.line({x, 0, z0}, {x, 0, z0 + n * spacing}, col);
+        }
+        if (skip_coarse && std::abs(std::remainder(z, coarse)) < 1e-3 * spacing) continue;
+        L.line({x0, 0, z}, {x0 + n * spacing, 0, z}, col);
+      }
+    };
+    grid(step, near, kGrid, true);
+    grid(coarse, extent, Color{0.6f, 0.62f, 0.68f, 1}, false);
   }
 
   // the imported surface that is not meshed yet, with its open and non-manifold edges
@@ -273,7 +284,7 @@ void Editor::build_scene(DrawList& L) {
         ++uses[{std::min(a, b), std::max(a, b)}];
       }
     for (const auto& [e, count] : uses)
-      if (count != 2) L.tube({V.row(e.first).transpose(), V.row(e.second).transpose()}, 4e-4, {kProblem});
+      if (count != 2) L.tube({V.row(e.first).transpose(), V.row(e.second).transpose()}, 4e-4, {kProblem}, false);
   }
 
   // body: the shown motion's frame, or the design at rest
