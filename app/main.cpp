@@ -70,6 +70,7 @@ struct EditorFlags {
   std::string config_dir, frame_stats, screenshot_dir;
   bool self_test = false;
   std::vector<int> size;
+  double max_fps = 60;
 };
 
 // the graphical editor's entry point
@@ -81,6 +82,7 @@ int run_editor(const std::vector<std::string>& files, const EditorFlags& flags) 
   o.frame_stats_path = flags.frame_stats;
   o.screenshot_dir = flags.screenshot_dir;
   o.self_test = flags.self_test;
+  o.max_fps = flags.max_fps;
   if (flags.size.size() == 2) o.width = flags.size[0], o.height = flags.size[1];
   return ui::run_editor(o);
 #else
@@ -106,6 +108,8 @@ int run(int argc, char** argv) {
   EditorFlags editor;
   app.add_option("--config-dir", editor.config_dir, "editor settings, layout, recent files and autosave (default ~/.config/sinew)");
   app.add_option("--frame-stats", editor.frame_stats, "editor: write frame-time statistics (JSON) here on exit");
+  app.add_option("--max-fps", editor.max_fps, "editor: frames a second at most, where the display does not throttle (0: no cap)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--screenshot-dir", editor.screenshot_dir, "editor: where F12 screenshots go (default: the current folder)");
   app.add_flag("--self-test", editor.self_test, "editor: open and close every panel, check for GL errors, and quit");
   app.add_option("--size", editor.size, "editor: window width and height in pixels")->expected(2);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <malloc.h>
@@ -18,7 +19,14 @@ namespace {
 
 Editor* g_editor = nullptr;  // for the GLFW callbacks (one window, one editor)
 
+// the last input event: the window draws continuously for a moment after one (hover
+// highlights, drags, tooltips), and otherwise only when the editor's picture changes
+double g_last_input = 0;
+void touched() { g_last_input = glfwGetTime(); }
+
+
 void on_drop(GLFWwindow*, int count, const char** paths) {
+  touched();
   if (!g_editor) return;
   std::vector<std::string> v(paths, paths + count);
   g_editor->on_drop(v);
@@ -31,8 +39,16 @@ void on_close(GLFWwindow* w) {
 }
 
 void on_key(GLFWwindow*, int key, int, int action, int mods) {
+  touched();
   if (g_editor && action == GLFW_PRESS) g_editor->on_key(key, mods);
 }
+void on_cursor(GLFWwindow*, double, double) { touched(); }
+void on_button(GLFWwindow*, int, int, int) { touched(); }
+void on_scroll(GLFWwindow*, double, double) { touched(); }
+void on_char(GLFWwindow*, unsigned) { touched(); }
+void on_focus(GLFWwindow*, int) { touched(); }
+void on_refresh(GLFWwindow*) { touched(); }
+void on_size(GLFWwindow*, int, int) { touched(); }
 
 void on_glfw_error(int code, const char* what) { std::fprintf(stderr, "sinew: GLFW error %d: %s\n", code, what); }
 
@@ -79,20 +95,40 @@ int run_editor(const EditorOptions& options) {
     io.IniFilename = ini.c_str();
     ImGui::StyleColorsDark();
     ImGui::GetStyle().WindowRounding = 3;
-    glfwSetKeyCallback(window, on_key);  // installed first: the ImGui backend chains to it
+    // installed first: the ImGui backend chains to them
+    glfwSetKeyCallback(window, on_key);
+    glfwSetCursorPosCallback(window, on_cursor);
+    glfwSetMouseButtonCallback(window, on_button);
+    glfwSetScrollCallback(window, on_scroll);
+    glfwSetCharCallback(window, on_char);
+    glfwSetWindowFocusCallback(window, on_focus);
+    glfwSetWindowRefreshCallback(window, on_refresh);
+    glfwSetFramebufferSizeCallback(window, on_size);
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330");
     glfwSetDropCallback(window, on_drop);
     glfwSetWindowCloseCallback(window, on_close);
     if (!editor.init_gl()) exit_code = 1;
 
-    auto last = std::chrono::steady_clock::now();
+    using clock = std::chrono::steady_clock;
+    const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    clock::time_point last_start{};
+    bool waited = true;
     int frames = 0;
+    touched();
     while (exit_code == 0 && !editor.wants_quit() && !(options.self_test && editor.self_test_done())) {
-      using clock = std::chrono::steady_clock;
-      const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+      // wait for input, or until the picture changes by itself; draw continuously for a
+      // second after input
+      constexpr double kInteractive = 1.0;
+      double wait = editor.seconds_until_next_frame();
+      if (glfwGetTime() - g_last_input < kInteractive) wait = 0;
+      if (wait > 0) {
+        glfwWaitEventsTimeout(wait);
+        waited = true;
+      } else {
+        glfwPollEvents();
+      }
       const auto t0 = clock::now();
-      glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -107,10 +143,15 @@ int run_editor(const EditorOptions& options) {
       editor.after_render(w, h);
       const auto t3 = clock::now();
       glfwSwapBuffers(window);
-      // frame time: from one frame's start to the next (the first frames compile shaders)
-      const auto now = clock::now();
-      if (++frames > 3) editor.record_frame_time(seconds(last, now), FramePhases{seconds(t0, t1), seconds(t1, t2), seconds(t2, t3), seconds(t3, now)});
-      last = now;
+      const auto done = clock::now();
+      // the first frames compile shaders
+      if (++frames > 3)
+        editor.record_frame_time(seconds(t0, done), waited ? -1.0 : seconds(last_start, t0),
+                                 FramePhases{seconds(t0, t1), seconds(t1, t2), seconds(t2, t3), seconds(t3, done)});
+      last_start = t0;
+      waited = false;
+      if (options.max_fps > 0 && !options.self_test)
+        std::this_thread::sleep_until(t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1 / options.max_fps)));
     }
     if (options.self_test) {
       exit_code = editor.self_test_result() == 0 ? exit_code : 1;

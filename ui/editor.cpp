@@ -44,22 +44,24 @@ std::string FrameStats::to_json() const {
     j["p99_ms"] = pct(0.99);
     j["max_ms"] = v.back() * 1e3;
   };
-  auto summary = [&](const std::vector<double>& v, const std::vector<FramePhases>& phases) {
+  auto summary = [&](const Series& s) {
     nlohmann::json j;
-    percentiles(v, j);
+    percentiles(s.frame, j["frame"]);
+    percentiles(s.interval, j["interval"]);
     const std::pair<const char*, double FramePhases::*> fields[] = {
         {"ui", &FramePhases::ui}, {"scene", &FramePhases::scene}, {"imgui_gl", &FramePhases::imgui_gl}, {"swap", &FramePhases::swap}};
     for (const auto& [name, field] : fields) {
       std::vector<double> p;
-      for (const auto& f : phases) p.push_back(f.*field);
+      for (const auto& f : s.phases) p.push_back(f.*field);
       percentiles(p, j["phases"][name]);
       j["phases"][name].erase("frames");
     }
     return j;
   };
   nlohmann::json j;
-  j["idle"] = summary(idle, idle_phases);
-  j["optimizing"] = summary(optimizing, optimizing_phases);
+  j["idle"] = summary(idle);
+  j["optimizing"] = summary(optimizing);
+  j["optimizer_iteration_seconds"] = iteration_seconds;
   return j.dump(2);
 }
 
@@ -112,6 +114,21 @@ double Editor::now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
 }
 
+double Editor::seconds_until_next_frame() const {
+  if (options_.self_test || !keys_.empty() || !screenshot_path_.empty()) return 0;
+  double wait = 0.5;  // a heartbeat: nothing here should go stale for long
+  // workers report progress, and the optimization publishes snapshots
+  if (job_.busy() || import_task_.busy() || mesh_task_.busy() || compile_task_.busy() || motors_) wait = 0.1;
+  if (playing_) {
+    if (const OptimizationSnapshot* s = shown_result(); s && s->model && play_speed_ > 0)
+      wait = std::min(wait, std::max(0.0, (s->model->time_step - play_accum_) / play_speed_));
+  }
+  if (doc_.dirty() && doc_.revision() != autosaved_revision_) wait = std::min(wait, std::max(0.0, last_autosave_ + 5.0 - now()));
+  // a design being recompiled or a result to pick up: look again soon
+  if (doc_.mesh() && compiled_revision_ != doc_.revision()) wait = 0;
+  return wait;
+}
+
 void Editor::request_quit() {
   if (doc_.dirty()) {
     after_unsaved_ = AfterUnsaved::kQuit;
@@ -124,6 +141,8 @@ void Editor::request_quit() {
 void Editor::on_exit() {
   motors_.reset();  // stops every motor and closes the line
   job_.cancel_and_wait();
+  if (const auto s = job_.snapshot())
+    for (size_t i = 1; i < s->iterations.size(); ++i) frame_stats_.iteration_seconds.push_back(s->iterations[i].seconds);
   // a clean exit leaves no autosave behind (the user chose to keep or discard)
   std::error_code ec;
   if (!doc_.dirty()) fs::remove_all(settings_.autosave_dir(), ec);
@@ -588,7 +607,10 @@ void Editor::start_optimization(bool warm_start) {
   req.gait = selected_gait();
   req.design_revision = doc_.revision();
   req.source = {doc_.path(), robot_to_json(doc_.spec())};
-  req.nice_increment = 5;  // the editor's frames come first
+  // the editor's frames come first: at +10 the optimizer yields the cores while a frame
+  // is made (p99 29 ms against 35 ms at +5, Puppy, two cores, bench/editor_frame_time.sh)
+  // and takes them back between frames, which the editor draws only when needed
+  req.nice_increment = 10;
   if (warm_start) {
     const OptimizationSnapshot* s = shown_result();
     if (!s || !s->result) {

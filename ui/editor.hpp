@@ -38,6 +38,9 @@ struct EditorOptions {
   std::string screenshot_dir;    // F12 screenshots go here ("" = the current directory)
   bool self_test = false;        // open and close every panel, check for GL errors, quit
   int width = 1280, height = 800;
+  // frames a second at most (0: no cap): what vsync does on a desktop, for displays that
+  // do not throttle (Xvfb, some remote desktops), so the editor leaves the optimizer the rest
+  double max_fps = 60;
 };
 
 enum class Tool { kNavigate, kRouteCable, kDrawPath, kSelectNodes };
@@ -52,14 +55,22 @@ struct FramePhases {
   double ui = 0, scene = 0, imgui_gl = 0, swap = 0;
 };
 
-// frame times [s], from one frame's start to the next, split by whether an
-// optimization was running; with the phases of each frame
+// Frame times [s], split by whether an optimization was running: the time to make a
+// frame (input to presented), with its phases, and the interval from one frame's start
+// to the next for frames drawn back to back (while the user interacts).
 struct FrameStats {
-  std::vector<double> idle, optimizing;
-  std::vector<FramePhases> idle_phases, optimizing_phases;
-  void add(double seconds, const FramePhases& phases, bool busy) {
-    (busy ? optimizing : idle).push_back(seconds);
-    (busy ? optimizing_phases : idle_phases).push_back(phases);
+  struct Series {
+    std::vector<double> frame, interval;
+    std::vector<FramePhases> phases;
+  };
+  Series idle, optimizing;
+  std::vector<double> iteration_seconds;  // the optimizer's iterations that ran meanwhile (its own timing)
+  // interval < 0: the frame followed a wait, not another frame
+  void add(double frame_seconds, double interval, const FramePhases& phases, bool busy) {
+    Series& s = busy ? optimizing : idle;
+    s.frame.push_back(frame_seconds);
+    s.phases.push_back(phases);
+    if (interval >= 0) s.interval.push_back(interval);
   }
   std::string to_json() const;
 };
@@ -79,7 +90,13 @@ class Editor {
   void on_key(int key, int mods) { keys_.emplace_back(key, mods); }
   // called after the frame was drawn: screenshots need the finished frame
   void after_render(int framebuffer_width, int framebuffer_height);
-  void record_frame_time(double seconds, const FramePhases& phases) { frame_stats_.add(seconds, phases, job_.busy()); }
+  void record_frame_time(double frame_seconds, double interval, const FramePhases& phases) {
+    frame_stats_.add(frame_seconds, interval, phases, job_.busy());
+  }
+  // How long the editor can wait for input before its picture changes by itself (the
+  // playback's next step, a worker's progress, an autosave); 0 = draw the next frame now.
+  // The window draws on input, and otherwise only when this says so.
+  double seconds_until_next_frame() const;
   const FrameStats& frame_stats() const { return frame_stats_; }
   int self_test_result() const { return self_test_failures_; }
   bool self_test_done() const { return self_test_done_; }
