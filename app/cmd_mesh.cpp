@@ -25,6 +25,7 @@ struct MeshOptions {
   double max_volume = 0.0;
   bool keep_surface = false;
   bool repair = false;
+  double weld_tolerance = 1e-7;  // relative to the bounding box diagonal: float round-off, as in STL files
 };
 
 enum class OutKind { kNone, kVtu, kMedit, kRobot };
@@ -83,7 +84,9 @@ int run_mesh(const MeshOptions& o) {
   if (o.repair) {
     // the safe repairs: weld, drop collapsed and repeated faces, orient outward
     RepairReport rep;
-    *surface = repair_surface(*surface, {}, &rep);
+    RepairOptions ropt;
+    ropt.weld_tolerance = o.weld_tolerance;
+    *surface = repair_surface(*surface, ropt, &rep);
     std::printf("%s", rep.summary().c_str());
   }
   const SurfaceReport report = analyze_surface(*surface);
@@ -96,7 +99,13 @@ int run_mesh(const MeshOptions& o) {
   topt.keep_surface = o.keep_surface;
   const Stopwatch t;
   Result<TetMesh> tets = tetrahedralize(*surface, topt);
-  if (!tets) return report_error(kName, tets.error());  // the engine's message says what to repair
+  if (!tets) {
+    // the engine's message says what to repair; some of it this command can do
+    Error e = tets.error();
+    if (!o.repair && e.code == ErrorCode::kMeshing)
+      e.message += "\n(--repair applies the safe repairs first: welding, degenerate and repeated triangles, orientation)";
+    return report_error(kName, e);
+  }
   std::printf("tetrahedralized in %.2f s: %d nodes, %d tets\n", t.seconds(), static_cast<int>(tets->nodes.rows()),
               static_cast<int>(tets->tets.rows()));
   std::printf("%s\n", trimmed(analyze_tets(*tets).summary()).c_str());
@@ -139,6 +148,11 @@ std::function<int()> attach_mesh(CLI::App& app) {
   app.add_flag("--repair", o->repair,
                "apply the safe repairs first: weld duplicate vertices, remove degenerate and repeated triangles, "
                "orient every part consistently and outward");
+  app.add_option("--weld-tolerance", o->weld_tolerance,
+                 "with --repair: weld vertices closer than this fraction of the bounding box diagonal (0: exact "
+                 "duplicates only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e-2));
   return [o] { return run_mesh(*o); };
 }
 

@@ -3,6 +3,7 @@
 #   fuzz/run.sh                 20 s per target (what CI runs)
 #   fuzz/run.sh 600             ten minutes per target
 #   RUNS=1000000 fuzz/run.sh    a fixed number of inputs per target instead of a time
+#   TARGETS="surface" fuzz/run.sh   only these targets
 # Seeds come from fuzz/corpus/<target>/ and are never modified: new inputs go to a
 # temporary folder. A crash fails the run, except a crash whose stack is inside
 # libassimp: assimp is not our code; the importer guards it (it runs in a child
@@ -24,7 +25,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1
 failed=0
-for target in robot mesh_import surface medit controls; do
+for target in ${TARGETS:-robot mesh_import surface medit controls}; do
   bin="$build/fuzz/fuzz_$target"
   mkdir -p "$work/$target" "$work/artifacts_$target"
   limit=(-max_total_time="$seconds")

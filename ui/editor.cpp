@@ -3,6 +3,7 @@
 //   frame: background polling, panels, shortcuts, playback clock, autosave, self test
 //   actions: files, import and meshing, optimization, exports
 #include "ui/editor.hpp"
+#include "ui/widgets.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -399,7 +400,7 @@ void Editor::draw_recovery_modal() {
     }
     ImGui::Text("Sinew did not close cleanly last time, and a design had unsaved changes.");
     ImGui::Text("Design: %s", original.empty() ? "(never saved)" : original.c_str());
-    if (ImGui::Button("Recover it", ImVec2(140, 0))) {
+    if (tipped(ImGui::Button("Recover it", ImVec2(140, 0)), "open the autosaved design (it stays unsaved until you save it)")) {
       auto d = Document::open_draft(dir + "/robot.json");
       if (!d) {
         log("the autosave could not be read (" + d.error().message + "); it is kept in " + dir, true);
@@ -415,7 +416,7 @@ void Editor::draw_recovery_modal() {
     }
     probe_.item("recovery.recover");
     ImGui::SameLine();
-    if (ImGui::Button("Discard it", ImVec2(140, 0))) {
+    if (tipped(ImGui::Button("Discard it", ImVec2(140, 0)), "delete the autosaved design and open as usual")) {
       std::error_code ec;
       fs::remove_all(dir, ec);
       offer_recovery_ = false;
@@ -450,12 +451,12 @@ void Editor::draw_unsaved_modal() {
       }
       after_unsaved_ = AfterUnsaved::kNothing;
     };
-    if (ImGui::Button("Save", ImVec2(110, 0))) {
+    if (tipped(ImGui::Button("Save", ImVec2(110, 0)), "save the design, then go on")) {
       if (save(false)) proceed();
     }
     probe_.item("unsaved.save");
     ImGui::SameLine();
-    if (ImGui::Button("Don't save", ImVec2(110, 0))) {
+    if (tipped(ImGui::Button("Don't save", ImVec2(110, 0)), "go on and lose the unsaved changes")) {
       std::error_code ec;
       fs::remove_all(settings_.autosave_dir(), ec);
       doc_.mark_clean_as(doc_.path());

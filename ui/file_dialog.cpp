@@ -7,6 +7,7 @@
 #include <imgui_stdlib.h>
 
 #include "ui/probe.hpp"
+#include "ui/widgets.hpp"
 
 namespace sinew::ui {
 namespace fs = std::filesystem;
@@ -58,7 +59,7 @@ bool FileDialog::draw(Probe& probe, const std::vector<std::string>& recent) {
   ImGui::SetNextWindowSize(ImVec2(640, 460), ImGuiCond_Appearing);
   if (ImGui::BeginPopupModal(title_.c_str(), &open_)) {
     ImGui::TextUnformatted(dir_.c_str());
-    if (ImGui::Button("Up")) {
+    if (tipped(ImGui::Button("Up"), "go to the parent folder")) {
       dir_ = fs::path(dir_).parent_path().string();
       list_directory();
     }

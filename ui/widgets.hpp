@@ -10,6 +10,13 @@ inline void tip(const char* text) {
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text);
 }
 
+// the same for a button or checkbox whose result is used at once:
+// if (tipped(ImGui::Button("Start"), "what it does")) ...
+inline bool tipped(bool result, const char* text) {
+  tip(text);
+  return result;
+}
+
 // a titled separator
 inline void section(const char* title) {
   ImGui::Spacing();

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -335,6 +336,62 @@ TEST_F(CliTest, MeshInputErrors) {
   write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   Outcome open = sinew("--headless mesh " + quote(file("open.obj")));
   EXPECT_EXIT_CODE(open, 1);
+}
+
+// a surface as exporters often write it (every triangle with its own vertices, some
+// inside out, one repeated and one collapsed) cannot be meshed as it is; --repair welds,
+// cleans and orients it, and the mesh that comes out has only positive tets
+TEST_F(CliTest, MeshRepairMakesATriangleSoupMeshable) {
+  const TetMesh box = make_box_tets({2, 1, 1}, 2, 1, 1);
+  const RowMatrixX3i surface = boundary_triangles(box);
+  std::string obj;
+  int v = 0;
+  // each copy of a corner a little off (1e-9 of the size, as float round-off leaves it),
+  // so the importer's exact join leaves them apart and only the repair's weld joins them
+  auto vertex = [&](int node) {
+    char line[128];
+    const double e = 1e-9 * (v % 5);
+    std::snprintf(line, sizeof line, "v %.12f %.12f %.12f\n", box.nodes(node, 0) + e, box.nodes(node, 1) - e,
+                  box.nodes(node, 2) + e);
+    obj += line;
+    return ++v;
+  };
+  auto face = [&](int a, int b, int c) {
+    const int i = vertex(a), j = vertex(b), k = vertex(c);
+    obj += "f " + std::to_string(i) + " " + std::to_string(j) + " " + std::to_string(k) + "\n";
+  };
+  for (Eigen::Index f = 0; f < surface.rows(); ++f) {
+    if (f % 3 == 1) face(surface(f, 0), surface(f, 2), surface(f, 1));  // inside out
+    else face(surface(f, 0), surface(f, 1), surface(f, 2));
+  }
+  face(surface(0, 0), surface(0, 1), surface(0, 2));  // repeated
+  face(surface(0, 0), surface(0, 0), surface(0, 1));  // collapsed
+  write("soup.obj", obj);
+
+  Outcome plain = sinew("--headless mesh " + quote(file("soup.obj")) + " --scale 0.02 --out " + quote(file("plain.mesh")));
+  EXPECT_EXIT_CODE(plain, 1);
+  EXPECT_TRUE(contains(plain.err, "--repair")) << plain.err;
+  EXPECT_FALSE(fs::exists(file("plain.mesh")));
+
+  Outcome fixed = sinew("--headless mesh " + quote(file("soup.obj")) + " --scale 0.02 --repair --out " + quote(file("fixed.mesh")));
+  EXPECT_EXIT_CODE(fixed, 0);
+  EXPECT_TRUE(contains(fixed.out, "duplicate vertices welded")) << fixed.out;
+  EXPECT_TRUE(contains(fixed.out, "degenerate triangles removed")) << fixed.out;
+  EXPECT_TRUE(contains(fixed.out, "duplicate triangles removed")) << fixed.out;
+  EXPECT_TRUE(contains(fixed.out, "flipped")) << fixed.out;
+  auto tets = read_medit(file("fixed.mesh"));
+  ASSERT_TRUE(tets.ok()) << tets.error().message;
+  ASSERT_GT(tets->tets.rows(), 0);
+  double volume = 0;
+  for (Eigen::Index t = 0; t < tets->tets.rows(); ++t) {
+    const Eigen::Vector3d a = tets->nodes.row(tets->tets(t, 0)), b = tets->nodes.row(tets->tets(t, 1)),
+                          c = tets->nodes.row(tets->tets(t, 2)), d = tets->nodes.row(tets->tets(t, 3));
+    const double vt = (b - a).cross(c - a).dot(d - a) / 6;
+    EXPECT_GT(vt, 0) << "tet " << t;
+    volume += vt;
+  }
+  // the box is 2 x 1 x 1 at a scale of 0.02
+  EXPECT_NEAR(volume, 2 * 0.02 * 0.02 * 0.02, 1e-9);
 }
 
 }  // namespace

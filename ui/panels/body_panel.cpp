@@ -57,14 +57,14 @@ void Editor::draw_body_panel() {
     ImGui::Checkbox("keep surface triangles", &tet_options_.keep_surface);
     tip("TetGen -Y: do not split the input surface");
     ImGui::BeginDisabled(mesh_task_.busy() || !r.closed);
-    if (ImGui::Button("Tetrahedralize")) start_tetrahedralize();
+    if (tipped(ImGui::Button("Tetrahedralize"), "fill the surface with tetrahedra (TetGen, on a worker thread: the editor stays usable, Cancel stops it)")) start_tetrahedralize();
     probe_.item("body.tetrahedralize");
     ImGui::EndDisabled();
   }
   if (mesh_task_.busy()) {
     ImGui::Text("meshing ... %.1f s", mesh_task_.seconds());
     ImGui::SameLine();
-    if (ImGui::Button("Cancel##mesh")) {
+    if (tipped(ImGui::Button("Cancel##mesh"), "stop meshing now (the TetGen process is killed; the design is unchanged)")) {
       mesh_task_.cancel();
       log("meshing cancelled");
     }
@@ -86,7 +86,7 @@ void Editor::draw_body_panel() {
     tip("show only the tets on the near side of a cut through the body's width");
     if (show_cut_) {
       float c = static_cast<float>(cut_height_);
-      if (ImGui::SliderFloat("cut", &c, 0.0f, 1.0f)) cut_height_ = c;
+      if (tipped(ImGui::SliderFloat("cut", &c, 0.0f, 1.0f), "where the cut-away plane crosses the body's width (0: nothing shown, 1: all of it)")) cut_height_ = c;
     }
   } else if (!imported_) {
     ImGui::TextWrapped("No body yet: import a closed surface mesh.");
@@ -116,7 +116,7 @@ void Editor::draw_material_panel() {
   } else {
     ImGui::Text("%d selected nodes carry it", static_cast<int>(s.motor_mass.nodes.size()));
     ImGui::SameLine();
-    if (ImGui::SmallButton("use top band"))
+    if (tipped(ImGui::SmallButton("use top band"), "carry the motor assembly on the nodes of the top band again, instead of the selected nodes"))
       doc_.edit("Motor nodes: top band", [](RobotSpec& d) { d.motor_mass.nodes.clear(); }, 0);
   }
   if (ImGui::RadioButton("box-select nodes (B)", tool_ == Tool::kSelectNodes)) tool_ = tool_ == Tool::kSelectNodes ? Tool::kNavigate : Tool::kSelectNodes;

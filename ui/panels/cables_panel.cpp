@@ -18,7 +18,7 @@ void Editor::draw_cables_panel() {
   const int n = static_cast<int>(spec.cables.size());
   if (selected_cable_ >= n) selected_cable_ = -1;
   ImGui::BeginDisabled(!doc_.mesh());
-  if (ImGui::Button("New cable")) {
+  if (tipped(ImGui::Button("New cable"), "add a cable and start routing it: click points on the body, in order along the cable")) {
     const int c = n;
     doc_.edit("New cable", [&](RobotSpec& s) {
       CableSpec cable;
@@ -43,7 +43,7 @@ void Editor::draw_cables_panel() {
     for (const auto& m : spec.motors)
       if (std::find(m.cables.begin(), m.cables.end(), c) != m.cables.end()) driven = m.name;
     const std::string label = cable.name + std::string("  (") + std::to_string(cable.points.size()) + " points, " + driven + std::string(")##cable") + std::to_string(c);
-    if (ImGui::Selectable(label.c_str(), selected_cable_ == c)) {
+    if (tipped(ImGui::Selectable(label.c_str(), selected_cable_ == c), "select this cable: its points are listed below and can be moved in the viewport")) {
       selected_cable_ = c;
       selected_point_ = -1;
     }
@@ -54,7 +54,7 @@ void Editor::draw_cables_panel() {
     const auto& cable = spec.cables[c];
     section("selected cable");
     std::string name = cable.name;
-    if (ImGui::InputText("name", &name)) doc_.edit("Rename cable", [&](RobotSpec& s) { s.cables[c].name = name; });
+    if (tipped(ImGui::InputText("name", &name), "the cable's name, used by motors and in result files")) doc_.edit("Rename cable", [&](RobotSpec& s) { s.cables[c].name = name; });
     double k = cable.stiffness;
     if (edit_number("stiffness [N/m]", k, 1.0, 10.0, 1e5, "%.0f", "of the one-sided spring that models the cable (stiff: nearly inextensible)"))
       doc_.edit("Cable stiffness", [&](RobotSpec& s) { s.cables[c].stiffness = k; });
@@ -63,19 +63,19 @@ void Editor::draw_cables_panel() {
       ImGui::PushID(p);
       const auto& pt = cable.points[p];
       const std::string l = std::string("point ") + std::to_string(p) + std::string(": triangle ") + std::to_string(pt.triangle);
-      if (ImGui::Selectable(l.c_str(), selected_point_ == p, 0, ImVec2(170, 0))) selected_point_ = p;
+      if (tipped(ImGui::Selectable(l.c_str(), selected_point_ == p, 0, ImVec2(170, 0)), "select this point (drag it in the viewport to slide it over the surface, Delete removes it)")) selected_point_ = p;
       ImGui::SameLine();
-      if (ImGui::SmallButton("up") && p > 0) {
+      if (tipped(ImGui::SmallButton("up"), "move this point one place earlier along the cable") && p > 0) {
         doc_.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p - 1]); }, 0);
         selected_point_ = p - 1;
       }
       ImGui::SameLine();
-      if (ImGui::SmallButton("down") && p + 1 < static_cast<int>(cable.points.size())) {
+      if (tipped(ImGui::SmallButton("down"), "move this point one place later along the cable") && p + 1 < static_cast<int>(cable.points.size())) {
         doc_.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p + 1]); }, 0);
         selected_point_ = p + 1;
       }
       ImGui::SameLine();
-      if (ImGui::SmallButton("x")) {
+      if (tipped(ImGui::SmallButton("x"), "delete this point (Ctrl+Z undoes)")) {
         doc_.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
         selected_point_ = -1;
         ImGui::PopID();
@@ -83,7 +83,7 @@ void Editor::draw_cables_panel() {
       }
       ImGui::PopID();
     }
-    if (ImGui::Button("Delete cable")) {
+    if (tipped(ImGui::Button("Delete cable"), "remove this cable; motors that pulled it no longer do (Ctrl+Z undoes)")) {
       doc_.edit("Delete cable", [&](RobotSpec& s) {
         s.cables.erase(s.cables.begin() + c);
         // motors refer to cables by index
@@ -104,7 +104,7 @@ void Editor::draw_motors_panel() {
   const RobotSpec& spec = doc_.spec();
   const int n = static_cast<int>(spec.motors.size());
   if (selected_motor_ >= n) selected_motor_ = -1;
-  if (ImGui::Button("New motor")) {
+  if (tipped(ImGui::Button("New motor"), "add a motor, then choose the cable it pulls (or two, a tendon pair) below")) {
     doc_.edit("New motor", [&](RobotSpec& s) {
       MotorSpec m;
       m.name = std::string("motor") + std::to_string(n);
@@ -120,7 +120,7 @@ void Editor::draw_motors_panel() {
     for (int c : spec.motors[m].cables)
       if (c >= 0 && c < static_cast<int>(spec.cables.size())) cables.append(cables.empty() ? "" : " + ").append(spec.cables[c].name);
     const std::string label = spec.motors[m].name + "  (" + (cables.empty() ? std::string("no cable") : cables) + std::string(")##motor") + std::to_string(m);
-    if (ImGui::Selectable(label.c_str(), selected_motor_ == m)) selected_motor_ = m;
+    if (tipped(ImGui::Selectable(label.c_str(), selected_motor_ == m), "select this motor to edit its cables, spool and bounds")) selected_motor_ = m;
     probe_.item(std::string("motors.item") + std::to_string(m));
   }
   if (selected_motor_ >= 0) {
@@ -128,7 +128,7 @@ void Editor::draw_motors_panel() {
     const MotorSpec& motor = spec.motors[m];
     section("selected motor");
     std::string name = motor.name;
-    if (ImGui::InputText("name##motor", &name)) doc_.edit("Rename motor", [&](RobotSpec& s) { s.motors[m].name = name; });
+    if (tipped(ImGui::InputText("name##motor", &name), "the motor's name, used in result files and on the hardware panel")) doc_.edit("Rename motor", [&](RobotSpec& s) { s.motors[m].name = name; });
     // one cable, or a tendon pair (two cables pulled by one spool)
     for (int slot = 0; slot < 2; ++slot) {
       const int current = slot < static_cast<int>(motor.cables.size()) ? motor.cables[slot] : -1;
@@ -171,7 +171,7 @@ void Editor::draw_motors_panel() {
       ImGui::EndCombo();
     }
     tip("bilateral symmetry: in a symmetric gait this motor plays its partner's signal half a period later");
-    if (ImGui::Button("Delete motor")) {
+    if (tipped(ImGui::Button("Delete motor"), "remove this motor; its cables stay (Ctrl+Z undoes)")) {
       doc_.edit("Delete motor", [&](RobotSpec& s) {
         s.motors.erase(s.motors.begin() + m);
         for (auto& o : s.motors) {

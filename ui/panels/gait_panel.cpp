@@ -24,7 +24,7 @@ void Editor::draw_path_panel() {
   probe_.item("path.gait");
   tip("the gait the target path, the gait settings and the optimizer work on");
   ImGui::SameLine();
-  if (ImGui::SmallButton("new")) {
+  if (tipped(ImGui::SmallButton("new"), "add a gait: a copy of this one under a new name (a robot keeps several)")) {
     GaitSettings g = selected_gait();
     int i = 1;
     while (gaits.count(std::string("gait") + std::to_string(i))) ++i;
@@ -39,7 +39,7 @@ void Editor::draw_path_panel() {
   bool changed = false;
   int kind = static_cast<int>(g.target.kind);
   static const char* kinds[] = {"straight line", "quarter-circle turn", "clicked points"};
-  if (ImGui::Combo("path", &kind, kinds, 3)) {
+  if (tipped(ImGui::Combo("path", &kind, kinds, 3), "the target path of the centre of mass: a straight line, a quarter turn, or points drawn on the ground")) {
     g.target.kind = static_cast<TargetPath::Kind>(kind);
     if (g.target.kind == TargetPath::Kind::kPolyline && g.target.polyline.size() < 2)
       g.target.polyline = {Eigen::Vector2d::Zero(), Eigen::Vector2d(0.05, 0.0)};
@@ -51,11 +51,11 @@ void Editor::draw_path_panel() {
     changed |= edit_number("heading [deg]", g.target.heading_deg, 1.0, -180.0, 180.0, "%.0f", "direction on the ground: 0 is +x (forward), 90 is +z (left)");
   } else if (g.target.kind == TargetPath::Kind::kArc) {
     changed |= edit_number("radius [cm]", g.target.radius, 100.0, 1.0, 200.0, "%.1f", "of the turn, starting along +x");
-    changed |= ImGui::Checkbox("turn left", &g.target.turn_left);
+    changed |= tipped(ImGui::Checkbox("turn left", &g.target.turn_left), "turn to the robot's left (else to its right)");
   } else {
     ImGui::Text("%d points after the start", std::max(0, static_cast<int>(g.target.polyline.size()) - 1));
     ImGui::SameLine();
-    if (ImGui::SmallButton("restart")) {
+    if (tipped(ImGui::SmallButton("restart"), "start the drawn path again: one short segment straight ahead of the rest centre of mass")) {
       g.target.polyline = {Eigen::Vector2d::Zero(), Eigen::Vector2d(0.05, 0.0)};
       changed = true;
     }
@@ -84,7 +84,7 @@ void Editor::draw_gait_panel() {
   tip("mirror partners play the same signal half a period apart (fewer parameters, straighter gaits)");
   int mode = g.mode == ControlMode::kContraction ? 0 : 1;
   static const char* modes[] = {"contraction (motor position)", "tension (force)"};
-  if (ImGui::Combo("control", &mode, modes, 2)) {
+  if (tipped(ImGui::Combo("control", &mode, modes, 2), "what the optimizer controls: cable contraction u [mm] (the paper), or cable tension")) {
     g.mode = mode == 0 ? ControlMode::kContraction : ControlMode::kTension;
     changed = true;
   }
@@ -96,7 +96,7 @@ void Editor::draw_gait_panel() {
   if (!g.initial_keyframes.empty()) {
     ImGui::TextDisabled("initial guess for %d motors", static_cast<int>(g.initial_keyframes.size()));
     ImGui::SameLine();
-    if (ImGui::SmallButton("clear guess")) {
+    if (tipped(ImGui::SmallButton("clear guess"), "forget the warm-start keyframes: the next optimization starts from rest")) {
       g.initial_keyframes.clear();
       changed = true;
     }

@@ -43,7 +43,7 @@ void Editor::draw_hardware_panel() {
 
   // the stop is first and never disabled
   ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.12f, 0.1f, 1));
-  if (ImGui::Button("STOP ALL MOTORS (Esc)", ImVec2(-1, 30))) stop_motors();
+  if (tipped(ImGui::Button("STOP ALL MOTORS (Esc)", ImVec2(-1, 30)), "stop every motor now (Esc does the same, whatever has the focus)")) stop_motors();
   ImGui::PopStyleColor();
   probe_.item("hardware.stop");
 
@@ -63,7 +63,7 @@ void Editor::draw_hardware_panel() {
   tip("no device: every packet that would be sent is recorded instead");
   ImGui::EndDisabled();
   if (!connected) {
-    if (ImGui::Button("Connect") && !spec.motors.empty()) {
+    if (tipped(ImGui::Button("Connect"), "open the serial port, read each controller's firmware, set its serial timeout and zero the encoders") && !spec.motors.empty()) {
       // the session is made for the design's motors as they are now
       motors_ = std::make_unique<MotorSession>(motors_from_robot(spec));
       motors_revision_ = doc_.revision();
@@ -73,7 +73,7 @@ void Editor::draw_hardware_panel() {
     tip("reads each controller's firmware, sets its serial timeout (the motors stop by themselves if Sinew goes "
         "silent) and zeroes the encoders: put the robot in its assembly pose first");
   } else {
-    if (ImGui::Button("Disconnect")) motors_->disconnect();
+    if (tipped(ImGui::Button("Disconnect"), "stop every motor and close the serial port")) motors_->disconnect();
   }
   ImGui::SameLine();
   ImGui::Text("%s %s", state_name(snap.state), snap.port.c_str());
@@ -101,9 +101,9 @@ void Editor::draw_hardware_panel() {
       else ImGui::TextDisabled("-");
       ImGui::TableNextColumn();
       ImGui::BeginDisabled(snap.state != MotorSnapshot::State::kIdle);
-      if (ImGui::SmallButton("-1 mm")) motors_->jog(m, -0.001);
+      if (tipped(ImGui::SmallButton("-1 mm"), "let out 1 mm of this motor's cable")) motors_->jog(m, -0.001);
       ImGui::SameLine();
-      if (ImGui::SmallButton("+1 mm")) motors_->jog(m, 0.001);
+      if (tipped(ImGui::SmallButton("+1 mm"), "pull in 1 mm of this motor's cable")) motors_->jog(m, 0.001);
       ImGui::EndDisabled();
       ImGui::TableNextColumn();
       if (rec && m < rec->controls_post.cols()) {
@@ -131,7 +131,7 @@ void Editor::draw_hardware_panel() {
   tip("the preparatory phase once, then the cyclic phase this many times");
   ImGui::SameLine();
   ImGui::BeginDisabled(!rec || snap.state != MotorSnapshot::State::kIdle);
-  if (ImGui::Button("Play on the robot")) {
+  if (tipped(ImGui::Button("Play on the robot"), "send the shown result to the motors, step by step (u_post: the zero-slack controls); STOP or Esc stops it")) {
     auto traj = trajectory_from_result(*rec);
     if (!traj) {
       log("cannot play: " + traj.error().message, true);

@@ -98,7 +98,7 @@ void Editor::draw_status_bar() {
 
 void Editor::draw_log_panel() {
   if (!begin_panel("Log", &show_log_, 340, 560, 600, 200)) return end_panel();
-  if (ImGui::Button("Clear")) log_.clear();
+  if (tipped(ImGui::Button("Clear"), "empty the log")) log_.clear();
   ImGui::BeginChild("log");
   for (const auto& [m, err] : log_) {
     if (err) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", m.c_str());

@@ -19,7 +19,7 @@ void Editor::draw_optimize_panel() {
   const bool busy = job_.busy();
   ImGui::Text("gait '%s'", selected_gait_name().c_str());
   ImGui::SameLine();
-  if (ImGui::SmallButton("settings...")) show_gait_ = true;
+  if (tipped(ImGui::SmallButton("settings..."), "open the gait settings: phases, keyframes, symmetry, weights, iterations")) show_gait_ = true;
   probe_.item("optimize.settings");
   ImGui::BeginDisabled(busy || !doc_.mesh());
   if (ImGui::Button("Start")) start_optimization(false);
@@ -90,14 +90,14 @@ void Editor::draw_playback_panel() {
   probe_.item("playback.play");
   tip("Space");
   ImGui::SameLine();
-  ImGui::Checkbox("loop", &loop_);
+  tipped(ImGui::Checkbox("loop", &loop_), "start the motion again when it ends");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
   float sp = static_cast<float>(play_speed_);
   if (ImGui::SliderFloat("speed", &sp, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) play_speed_ = sp;
   tip("playback speed relative to real time");
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::SliderInt("##frame", &frame_, 0, frames - 1, "step %d")) playing_ = false;
+  if (tipped(ImGui::SliderInt("##frame", &frame_, 0, frames - 1, "step %d"), "scrub through the motion, one simulation step at a time")) playing_ = false;
   probe_.item("playback.timeline");
   ImGui::Text("t = %.2f s of %.2f s", frame_ * dt, (frames - 1) * dt);
   if (!s->speeds.empty()) ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
@@ -111,7 +111,7 @@ void Editor::draw_playback_panel() {
   tip("taut cables glow brighter with tension; slack cables are pale blue");
   if (s->design_revision != doc_.revision()) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "computed for an earlier version of the design");
   if (s->result) {
-    if (ImGui::Button("Save result...")) dialog_.open(FileDialog::Mode::kSave, "save-result", "Save result", {".json"}, "", selected_gait_name() + "_result.json");
+    if (tipped(ImGui::Button("Save result..."), "save the shown result (controls, motion figures, iterations) as JSON")) dialog_.open(FileDialog::Mode::kSave, "save-result", "Save result", {".json"}, "", selected_gait_name() + "_result.json");
     probe_.item("playback.save_result");
     ImGui::SameLine();
     if (ImGui::Button("CSV...")) dialog_.open(FileDialog::Mode::kSave, "export-csv", "Export motor trajectories", {".csv"}, "", selected_gait_name() + ".csv");
@@ -121,7 +121,7 @@ void Editor::draw_playback_panel() {
   if (ImGui::Button("VTU...")) dialog_.open(FileDialog::Mode::kFolder, "export-vtu", "Export motion to folder", {}, "");
   tip("the motion as a ParaView animation (motion.pvd)");
   if (s->result && s->design_revision == doc_.revision() && s->state == JobState::kFinished) {
-    if (ImGui::Button("Use as the gait's initial guess")) {
+    if (tipped(ImGui::Button("Use as the gait's initial guess"), "store this result's keyframes in the gait: later optimizations start from them")) {
       GaitSettings g = selected_gait();
       g.initial_keyframes.clear();
       for (int m = 0; m < static_cast<int>(s->result->motor_names.size()); ++m) {
