@@ -371,7 +371,17 @@ Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, co
   if (size == 0) return Error::invalid("importing '" + name + "': the data is empty");
   if (options.max_file_bytes > 0 && static_cast<long long>(size) > options.max_file_bytes)
     return Error::invalid("importing '" + name + "': " + std::to_string(size) + " bytes is over the size limit");
-  return import_scene(name, data, size, format_hint, options);
+  if (!options.isolate) return import_scene(name, data, size, format_hint, options);
+  IsolateOptions iso;
+  iso.time_limit_s = options.time_limit_s;
+  iso.cancel = options.cancel;
+  iso.what = "the assimp importer";
+  iso.failure_code = ErrorCode::kInvalidInput;
+  // the child is a fork: it reads the caller's bytes where they are
+  Result<std::string> payload = run_isolated(
+      [&](int fd) { write_reply(fd, encode_surface(import_scene(name, data, size, format_hint, options))); }, iso);
+  if (!payload) return Error{payload.error().code, "importing '" + name + "': " + payload.error().message};
+  return decode_surface(*payload, name);
 }
 
 }  // namespace sinew

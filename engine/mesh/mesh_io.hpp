@@ -29,8 +29,8 @@ struct ImportOptions {
 // (STL included); merges all meshes of the file into one surface
 Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions& options = {});
 
-// the same from bytes in memory, in this process (isolate is ignored); format_hint is
-// the file extension without the dot ("obj", "stl", "ply", "off")
+// the same from bytes in memory (guarded like a file when options.isolate); format_hint
+// is the file extension without the dot ("obj", "stl", "ply", "off")
 Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, const std::string& format_hint,
                                                const ImportOptions& options = {});
 
