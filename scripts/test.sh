@@ -2,6 +2,8 @@
 # Sets up, builds and runs the whole test suite (ctest).
 #   scripts/test.sh              Release build in build/
 #   scripts/test.sh --sanitize   ASan + UBSan build in build-asan/
+#   scripts/test.sh --thread     ThreadSanitizer build in build-tsan/: the threaded tests only
+#                                (the optimization job with concurrent edits, the motor session)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -16,6 +18,14 @@ if [ "${1:-}" = "--sanitize" ]; then
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
+if [ "${1:-}" = "--thread" ]; then
+  # libgomp (CHOLMOD's OpenMP) is not instrumented: tests/sanitizers/tsan.supp says why
+  export TSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/tsan.supp halt_on_error=1"
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSINEW_SANITIZE_THREAD=ON
+  cmake --build build-tsan -j"$jobs" --target test_ui_document test_physics test_motors
+  ctest --test-dir build-tsan --output-on-failure -j"$jobs" -R 'ConcurrentEdit|OptimizationJob|MotorSession|Playback'
+  exit 0
+fi
 cmake -S . -B "$build" "${flags[@]}"
 cmake --build "$build" -j"$jobs"
 ctest --test-dir "$build" --output-on-failure -j"$jobs"

@@ -146,6 +146,7 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
   p.model = model;
   p.gait = gait;
   Simulator sim(model);
+  sim.options().cancel = cancel;
   const SettleResult rest = settle(sim, model->rest_positions(), 400, 1e-4, cancel);
   if (rest.cancelled) return Error{ErrorCode::kCancelled, "cancelled while the robot settled"};
   if (!succeeded(rest.status))
@@ -167,6 +168,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
 
   Simulator sim(prob.model);
+  sim.options().cancel = opt.cancel;  // a cancel also ends the step being solved
   double rollout_time = 0;
   int rollouts = 0;
   auto simulate = [&](const Eigen::VectorXd& z) {

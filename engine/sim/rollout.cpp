@@ -28,7 +28,7 @@ Trajectory rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::Vecto
     tr.states.push_back(x);
     tr.reports.push_back(r);
     if (!succeeded(r.status) && tr.failed_step < 0) tr.failed_step = k;
-    if (options.on_step && !options.on_step(k, r)) {
+    if ((options.on_step && !options.on_step(k, r)) || r.status == StepStatus::kCancelled) {
       tr.cancelled = true;
       break;
     }
@@ -51,6 +51,10 @@ SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_step
     StepReport r = sim.step(cur, prev, zero, next);
     out.steps = k + 1;
     out.status = r.status;
+    if (r.status == StepStatus::kCancelled) {
+      out.cancelled = true;
+      break;
+    }
     if (!succeeded(r.status)) break;
     double vmax = 0;
     for (int i = 0; i < m.num_nodes(); ++i)

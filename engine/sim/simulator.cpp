@@ -27,6 +27,7 @@ const char* to_string(StepStatus s) {
     case StepStatus::kLineSearchFailed: return "line search failed";
     case StepStatus::kNonFinite: return "non-finite";
     case StepStatus::kNotPositiveDefinite: return "not positive definite";
+    case StepStatus::kCancelled: return "cancelled";
   }
   return "unknown";
 }
@@ -127,6 +128,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   // one are capped at four times that
   for (int it = 0; rep.factorizations < options_.max_iterations && it < 5 * options_.max_iterations; ++it) {
     if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
+    if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) return finish(StepStatus::kCancelled);
 
     // a cheap step first: the factorization kept from the previous iteration or
     // time step (the Hessian at a nearby state) as a preconditioner. It is taken

@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 // The time stepper: Newton's method with a backtracking line search on the
 // step problem (sim/step_problem.hpp), sparse Cholesky through CHOLMOD.
 // A Simulator is the mutable workspace for one immutable Model: it owns the
@@ -22,6 +23,7 @@ enum class StepStatus {
   kLineSearchFailed,    // no decrease along the Newton direction (x is the last accepted iterate)
   kNonFinite,           // NaN or infinity in the energy, gradient or controls
   kNotPositiveDefinite, // even the regularized Hessian could not be factorized
+  kCancelled,           // NewtonOptions::cancel was set: x is the last accepted iterate
 };
 const char* to_string(StepStatus status);
 inline bool succeeded(StepStatus s) { return s == StepStatus::kConverged; }
@@ -40,6 +42,9 @@ struct StepReport {
 
 struct NewtonOptions {
   int max_iterations = 30;      // numeric factorizations per step (cheap reuse iterations: 4x more)
+  // checked before every Newton iteration: a hard step can take hundreds of iterations,
+  // and a user's cancel should not wait for them
+  const std::atomic<bool>* cancel = nullptr;
   double tolerance = 1e-6;      // max_i |grad_i| / (total mass * |g|), pinned DOFs excluded
   double armijo = 1e-4;
   int max_halvings = 40;

@@ -3,6 +3,7 @@
 // against Euler-Bernoulli, and uniaxial neo-Hookean stretch.
 #include "sim/simulator.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -192,6 +193,31 @@ TEST(Simulator, NonFiniteControlsAreReportedNotSimulated) {
   EXPECT_EQ(sim.step(x0, x0, u, x).status, StepStatus::kNonFinite);
   u[0] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(sim.step(x0, x0, u, x).status, StepStatus::kNonFinite);
+}
+
+// a cancel ends the step being solved, not only the rollout between steps
+TEST(Simulator, ACancelStopsNewtonInsideAStepAndEndsTheRollout) {
+  auto robot = testing::make_box_robot();
+  auto model = testing::compile_or_die(robot.spec, robot.mesh);
+  Simulator sim(model);
+  std::atomic<bool> cancel{false};
+  sim.options().cancel = &cancel;
+  const Eigen::VectorXd x0 = model->rest_positions();
+  Eigen::VectorXd x;
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(model->num_motors(), 0.005);
+  EXPECT_EQ(sim.step(x0, x0, u, x).status, StepStatus::kConverged);  // not set: solved as usual
+  cancel = true;
+  const StepReport r = sim.step(x0, x0, u, x);
+  EXPECT_EQ(r.status, StepStatus::kCancelled);
+  EXPECT_STREQ(to_string(r.status), "cancelled");
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_TRUE(x.allFinite());
+  const Trajectory tr = rollout(sim, x0, x0, Eigen::MatrixXd::Constant(10, model->num_motors(), 0.005));
+  EXPECT_TRUE(tr.cancelled);
+  EXPECT_FALSE(tr.ok());
+  EXPECT_EQ(tr.steps(), 1);
+  const SettleResult st = settle(sim, x0);
+  EXPECT_TRUE(st.cancelled);
 }
 
 TEST(Simulator, NewtonNeverAcceptsAnInvertedTet) {
