@@ -63,4 +63,13 @@ if(TARGET sinew_ui AND TARGET sinew)
            COMMAND xvfb-run -a -s "-screen 0 1280x800x24" $<TARGET_FILE:sinew> --self-test
                    --config-dir ${CMAKE_CURRENT_BINARY_DIR}/self_test_config ${PROJECT_SOURCE_DIR}/robots/puppy.json)
   set_tests_properties(editor_self_test PROPERTIES TIMEOUT 120 LABELS gui PASS_REGULAR_EXPRESSION "self-test: passed")
+  if(SINEW_SANITIZE)
+    # Mesa's driver (swrast_dri.so, dlopened and closed again by libGL) leaks 112 bytes
+    # that LeakSanitizer can only attribute to an "unknown module" once it is unloaded,
+    # so no suppression can name it: the processes that load a GL driver run without
+    # leak checking (every memory-error check stays on; the editor's own code is
+    # leak-checked in test_ui_document)
+    set_tests_properties(editor_gui editor_self_test PROPERTIES
+                         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
 endif()

@@ -328,6 +328,20 @@ Result<SurfaceMesh> decode_surface(const std::string& payload, const std::string
   return s;
 }
 
+// runs the import in a child process when options.isolate (a crash or hang there is an error)
+template <class Import>
+Result<SurfaceMesh> guarded(const std::string& name, const ImportOptions& options, Import import) {
+  if (!options.isolate) return import();
+  IsolateOptions iso;
+  iso.time_limit_s = options.time_limit_s;
+  iso.cancel = options.cancel;
+  iso.what = "the assimp importer";
+  iso.failure_code = ErrorCode::kInvalidInput;
+  Result<std::string> payload = run_isolated([&](int fd) { write_reply(fd, encode_surface(import())); }, iso);
+  if (!payload) return Error{payload.error().code, "importing '" + name + "': " + payload.error().message};
+  return decode_surface(*payload, name);
+}
+
 }  // namespace
 
 Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions& options) {
@@ -350,16 +364,7 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
                           " MB; decimate the mesh in a mesh tool (MeshLab, Blender: Decimate) or raise max_file_bytes");
   }
 
-  if (!options.isolate) return import_scene(path, nullptr, 0, "", options);
-  IsolateOptions iso;
-  iso.time_limit_s = options.time_limit_s;
-  iso.cancel = options.cancel;
-  iso.what = "the assimp importer";
-  iso.failure_code = ErrorCode::kInvalidInput;
-  Result<std::string> payload = run_isolated(
-      [&](int fd) { write_reply(fd, encode_surface(import_scene(path, nullptr, 0, "", options))); }, iso);
-  if (!payload) return Error{payload.error().code, "importing '" + path + "': " + payload.error().message};
-  return decode_surface(*payload, path);
+  return guarded(path, options, [&] { return import_scene(path, nullptr, 0, "", options); });
 }
 
 Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, const std::string& format_hint,
@@ -371,17 +376,8 @@ Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, co
   if (size == 0) return Error::invalid("importing '" + name + "': the data is empty");
   if (options.max_file_bytes > 0 && static_cast<long long>(size) > options.max_file_bytes)
     return Error::invalid("importing '" + name + "': " + std::to_string(size) + " bytes is over the size limit");
-  if (!options.isolate) return import_scene(name, data, size, format_hint, options);
-  IsolateOptions iso;
-  iso.time_limit_s = options.time_limit_s;
-  iso.cancel = options.cancel;
-  iso.what = "the assimp importer";
-  iso.failure_code = ErrorCode::kInvalidInput;
   // the child is a fork: it reads the caller's bytes where they are
-  Result<std::string> payload = run_isolated(
-      [&](int fd) { write_reply(fd, encode_surface(import_scene(name, data, size, format_hint, options))); }, iso);
-  if (!payload) return Error{payload.error().code, "importing '" + name + "': " + payload.error().message};
-  return decode_surface(*payload, name);
+  return guarded(name, options, [&] { return import_scene(name, data, size, format_hint, options); });
 }
 
 }  // namespace sinew
