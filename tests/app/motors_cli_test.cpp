@@ -181,9 +181,10 @@ TEST_F(MotorsCli, PlaysOnTheEmulatorAndListsTheControllers) {
   EXPECT_TRUE(has(r.out, "steps sent: 6 of 6")) << r.out;
   EXPECT_TRUE(has(r.out, "tracking error")) << r.out;
   EXPECT_DOUBLE_EQ(emu.serial_timeout(0x82), 0.3);
-  // the last set-point (the first cycle ends at 3.5 mm), reached
-  EXPECT_NEAR(emu.encoder(0x80, 1), 0.0035 / 0.005 / (2 * M_PI) * 3576, 1.5);
+  // the last set-point (the first cycle ends at 3.5 mm), reached once the emulated motor
+  // has stopped (under load it may still be on its way when play returns)
   EXPECT_TRUE(testing::eventually([&] { return !emu.moving(0x80); }));
+  EXPECT_NEAR(emu.encoder(0x80, 1), 0.0035 / 0.005 / (2 * M_PI) * 3576, 1.5);
   const std::string log = slurp(file("packets.csv"));
   EXPECT_TRUE(has(log, "received")) << log.substr(0, 400);
   EXPECT_TRUE(has(log, "STOP both motors")) << log.substr(0, 400);
