@@ -4,6 +4,7 @@
 #   fuzz/run.sh 600             ten minutes per target
 #   RUNS=1000000 fuzz/run.sh    a fixed number of inputs per target instead of a time
 #   TARGETS="surface" fuzz/run.sh   only these targets
+#   FORK_JOBS=2 fuzz/run.sh     mesh_import on two cores (it always fuzzes in fork mode)
 # Seeds come from fuzz/corpus/<target>/ and are never modified: new inputs go to a
 # temporary folder. A crash fails the run, except a crash whose stack is inside
 # libassimp: assimp is not our code; the importer guards it (it runs in a child
@@ -32,10 +33,13 @@ for target in ${TARGETS:-robot mesh_import surface medit controls}; do
   if [ -n "${RUNS:-}" ]; then limit=(-runs="$RUNS"); fi
   mode=()
   # assimp aborts on some inputs: fork mode keeps fuzzing past them, they are judged below
-  if [ "$target" = mesh_import ]; then mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1); fi
+  if [ "$target" = mesh_import ]; then mode=(-fork="${FORK_JOBS:-1}" -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1); fi
   log="$work/$target.log"
   set +e
-  "$bin" "${limit[@]}" "${mode[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  # mesh_import: assimp hangs on some PLY headers; a short timeout keeps the workers fuzzing
+  timeout=10
+  if [ "$target" = mesh_import ]; then timeout=2; fi
+  "$bin" "${limit[@]}" "${mode[@]}" -timeout="$timeout" -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts_$target/" "$work/$target" "fuzz/corpus/$target" > "$log" 2>&1
   rc=$?
   set -e
@@ -53,7 +57,7 @@ for target in ${TARGETS:-robot mesh_import surface medit controls}; do
     fi
     # the first frame of the stack that is not the sanitizer, libFuzzer or libc
     frame=$(timeout 300 "$bin" -timeout=60 "$crash" 2>&1 | grep -E '^ +#[0-9]+ ' |
-      grep -vE 'sanitizer|libFuzzer|fuzzer::|libc\.so|raise|abort|pthread_kill|__assert' | head -1 || true)
+      grep -vE 'sanitizer|libFuzzer|fuzzer::|libc\.so|raise|abort|pthread_kill|__assert| in operator new| in operator delete| in (malloc|calloc|realloc) ' | head -1 || true)
     if echo "$frame" | grep -q 'libassimp'; then
       theirs=$((theirs + 1))
       echo "  assimp crash (guarded by the isolated import): $(basename "$crash")"
