@@ -259,12 +259,10 @@ void Editor::build_scene(DrawList& L) {
       const int n = static_cast<int>(std::ceil(2 * half / spacing));
       for (int i = 0; i <= n; ++i) {
         const double x = x0 + i * spacing, z = z0 + i * spacing;
-        if (skip_coarse && std::abs(std::remainder(x, coarse)) < 1e-3 * spacing) {
-        } else {
-          L.line({x, 0, z0}, {x, 0, z0 + n * spacing}, col);
-        }
-        if (skip_coarse && std::abs(std::remainder(z, coarse)) < 1e-3 * spacing) continue;
-        L.line({x0, 0, z}, {x0 + n * spacing, 0, z}, col);
+        // the fine grid leaves out the lines the coarse grid draws
+        const auto drawn_by_coarse = [&](double v) { return skip_coarse && std::abs(std::remainder(v, coarse)) < 1e-3 * spacing; };
+        if (!drawn_by_coarse(x)) L.line({x, 0, z0}, {x, 0, z0 + n * spacing}, col);
+        if (!drawn_by_coarse(z)) L.line({x0, 0, z}, {x0 + n * spacing, 0, z}, col);
       }
     };
     grid(step, near, kGrid, true);

@@ -8,6 +8,7 @@
 #include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
+#include "opt/gait.hpp"
 #include "sim/rollout.hpp"
 
 namespace sinew::testing {
@@ -79,6 +80,16 @@ inline std::string describe(const Trajectory& tr) {
   const StepReport& r = tr.reports.back();
   return "step " + std::to_string(tr.steps()) + ": " + to_string(r.status) + " after " + std::to_string(r.iterations) +
          " iterations, residual " + std::to_string(r.residual);
+}
+
+// a short, asymmetric walk (6 prep, 12 cycle steps, 4 keyframes) for optimizer tests
+inline GaitSettings short_gait() {
+  GaitSettings g;
+  g.timing = {6, 12, 4};
+  g.symmetric = false;
+  g.target.speed = 0.02;
+  g.slack_weight = 0.1;
+  return g;
 }
 
 }  // namespace sinew::testing

@@ -16,11 +16,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 GaitSettings short_gait(int iterations) {
-  GaitSettings g;
-  g.timing = {6, 12, 4};
-  g.symmetric = false;
-  g.target.speed = 0.02;
-  g.slack_weight = 0.1;
+  GaitSettings g = testing::short_gait();
   g.iterations = iterations;
   return g;
 }

@@ -11,14 +11,7 @@
 namespace sinew {
 namespace {
 
-GaitSettings short_gait() {
-  GaitSettings g;
-  g.timing = {6, 12, 4};
-  g.symmetric = false;
-  g.target.speed = 0.02;
-  g.slack_weight = 0.1;
-  return g;
-}
+using testing::short_gait;
 
 // the Tripod with a Newton budget of one factorization a step: the gentle start
 // simulates, larger contractions diverge (iteration limit), so the line search meets

@@ -15,14 +15,7 @@
 namespace sinew {
 namespace {
 
-GaitSettings short_gait() {
-  GaitSettings g;
-  g.timing = {6, 12, 4};
-  g.symmetric = false;
-  g.target.speed = 0.02;
-  g.slack_weight = 0.1;
-  return g;
-}
+using testing::short_gait;
 
 // the Tripod on the short gait, settled, with its parameterization
 struct TripodSetup {
