@@ -104,7 +104,7 @@ int run_optimize(const OptimizeOptions& o) {
 
   const int its = static_cast<int>(res->iterations.size()) - 1;
   std::printf("\n%s after %d iteration%s (%s)\n", its > 0 ? "done" : "evaluated", its, its == 1 ? "" : "s",
-              res->stop_reason.c_str());
+              res->stop_message().c_str());
   std::printf("  objective %.5e (COM %.4e, slack %.4e)\n", res->objective.total, res->objective.com, res->objective.slack);
   std::printf("  speed over the cyclic phase: %.2f body lengths per minute (%.1f mm/s)\n", rec.speed_body_lengths_per_min,
               rec.speed_body_lengths_per_min * rec.body_length / 60 * 1e3);

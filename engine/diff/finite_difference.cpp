@@ -4,10 +4,7 @@
 #include <numeric>
 #include <random>
 
-#include "energy/cable.hpp"
-#include "energy/contact.hpp"
-#include "energy/elastic.hpp"
-#include "energy/inertia.hpp"
+#include "energy/energy_term.hpp"
 #include "sim/step_problem.hpp"
 
 namespace sinew {
@@ -67,11 +64,25 @@ std::vector<int> sample_coords(int n, int max_columns, std::mt19937& rng) {
   return all;
 }
 
-// gradient by FD of a scalar on sampled coordinates, Hessian by FD of the gradient
-struct ScalarTerm {
-  std::string name;
-  std::function<double(const Eigen::VectorXd&, Eigen::VectorXd*, BlockMatrix*)> eval;
-};
+// a 3N by #cols matrix from per-node blocks: column k is d(grad)/d(coordinate cols[k])
+Eigen::MatrixXd node_block_columns(const NodeBlocks& B, const std::vector<int>& cols, int n) {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(cols.size()));
+  for (size_t k = 0; k < cols.size(); ++k) {
+    const int node = cols[k] / 3, a = cols[k] % 3;
+    M.block<3, 1>(3 * node, static_cast<Eigen::Index>(k)) = B[node].col(a);
+  }
+  return M;
+}
+
+Eigen::MatrixXd hessian_columns(const BlockMatrix& H, const std::vector<int>& cols, int n) {
+  Eigen::MatrixXd out(n, static_cast<Eigen::Index>(cols.size()));
+  for (size_t k = 0; k < cols.size(); ++k) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e[cols[k]] = 1;
+    out.col(static_cast<Eigen::Index>(k)) = H.multiply(e);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -93,41 +104,81 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
   const Eigen::VectorXd cable_u = cable_values_from_motors(model, motor_u);
   const Eigen::VectorXd cable_tau = cable_values_from_motors(model, motor_tau);
 
-  std::vector<ScalarTerm> terms = {
-      {"elastic", [&](const Eigen::VectorXd& q, Eigen::VectorXd* g, BlockMatrix* H) { return elastic_energy(model, q, g, H); }},
-      {"cable", [&](const Eigen::VectorXd& q, Eigen::VectorXd* g, BlockMatrix* H) { return cable_energy(model, q, cable_u, g, H); }},
-      {"cable tension", [&](const Eigen::VectorXd& q, Eigen::VectorXd* g, BlockMatrix* H) { return cable_tension_energy(model, q, cable_tau, g, H); }},
-      {"contact", [&](const Eigen::VectorXd& q, Eigen::VectorXd* g, BlockMatrix* H) { return contact_energy(model, q, &x_prev, g, H); }},
-      {"gravity", [&](const Eigen::VectorXd& q, Eigen::VectorXd* g, BlockMatrix*) { return gravity_energy(model, q, g); }},
-      {"inertia", [&](const Eigen::VectorXd& q, Eigen::VectorXd* g, BlockMatrix* H) { return inertia_energy(model, q, x_prev, x_prev2, g, H); }},
-  };
-
   std::vector<DerivativeCheck> out;
   const std::vector<int> cols = sample_coords(n, opt.max_columns, rng);
   const std::vector<int> grad_coords = sample_coords(n, std::max(opt.max_columns * 8, 400), rng);
-  for (const auto& term : terms) {
+  // columns on contact nodes too, where friction couples to the previous state
+  std::vector<int> prev_cols = cols;
+  for (size_t k = 0; k < model.contact_nodes.size() && k < 8; ++k)
+    for (int a = 0; a < 3; ++a) prev_cols.push_back(3 * model.contact_nodes[k * model.contact_nodes.size() / 8] + a);
+  std::sort(prev_cols.begin(), prev_cols.end());
+  prev_cols.erase(std::unique(prev_cols.begin(), prev_cols.end()), prev_cols.end());
+
+  // every registered energy term, in a dynamic step of the first control mode it is active in
+  for (const EnergyTerm* term : energy_terms()) {
+    StepInputs in;
+    in.model = &model;
+    in.x_prev = &x_prev;
+    in.x_prev2 = &x_prev2;
+    bool active = false;
+    for (ControlMode mode : {ControlMode::kContraction, ControlMode::kTension}) {
+      in.mode = mode;
+      in.cable_values = mode == ControlMode::kContraction ? cable_u : cable_tau;
+      if ((active = term->active(in))) break;
+    }
+    if (!active) continue;  // e.g. contact on a robot without ground
+    const std::string name = term->name();
+    auto gradient_at = [&](const StepInputs& inputs, const Eigen::VectorXd& q) {
+      Eigen::VectorXd gq = Eigen::VectorXd::Zero(n);
+      term->evaluate(inputs, q, &gq, nullptr, false);
+      return gq;
+    };
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
     BlockMatrix H(model.pattern.get());
-    term.eval(x, &g, &H);
-    auto value = [&](const Eigen::VectorXd& q) { return Eigen::VectorXd::Constant(1, term.eval(q, nullptr, nullptr)); };
-    auto gradient = [&](const Eigen::VectorXd& q) {
-      Eigen::VectorXd gq = Eigen::VectorXd::Zero(n);
-      term.eval(q, &gq, nullptr);
-      return gq;
+    term->evaluate(in, x, &g, &H, false);
+    auto value = [&](const Eigen::VectorXd& q) {
+      return Eigen::VectorXd::Constant(1, term->evaluate(in, q, nullptr, nullptr, false));
     };
     const Eigen::MatrixXd fd_g = fd_jacobian(value, x, eps, grad_coords).transpose();
     Eigen::VectorXd g_sub(grad_coords.size());
     for (size_t k = 0; k < grad_coords.size(); ++k) g_sub[k] = g[grad_coords[k]];
-    out.push_back({term.name + ": gradient", relative_error(g_sub, fd_g), opt.gradient_tolerance});
-    if (term.name == "gravity") continue;  // linear: no Hessian
-    const Eigen::MatrixXd fd_H = fd_jacobian(gradient, x, eps, cols);
-    Eigen::MatrixXd H_cols(n, cols.size());
-    for (size_t k = 0; k < cols.size(); ++k) {
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-      e[cols[k]] = 1;
-      H_cols.col(k) = H.multiply(e);
+    out.push_back({name + ": gradient", relative_error(g_sub, fd_g), opt.gradient_tolerance});
+    if (term->has_hessian()) {
+      const Eigen::MatrixXd fd_H = fd_jacobian([&](const Eigen::VectorXd& q) { return gradient_at(in, q); }, x, eps, cols);
+      out.push_back({name + ": hessian", relative_error(hessian_columns(H, cols, n), fd_H), opt.hessian_tolerance});
     }
-    out.push_back({term.name + ": hessian", relative_error(H_cols, fd_H), opt.hessian_tolerance});
+    // mixed derivatives, where the term declares them
+    Eigen::MatrixXd d_controls = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(model.cables.size()));
+    if (!model.cables.empty() && term->add_gradient_control_derivative(in, x, d_controls)) {
+      const double eps_c = in.mode == ControlMode::kContraction ? eps : 1e-6;
+      auto grad_of_cables = [&](const Eigen::VectorXd& v) {
+        StepInputs q = in;
+        q.cable_values = v;
+        return gradient_at(q, x);
+      };
+      out.push_back({name + ": d grad / d controls",
+                     relative_error(d_controls, fd_jacobian(grad_of_cables, in.cable_values, eps_c)),
+                     opt.hessian_tolerance});
+    }
+    NodeBlocks d_prev(model.num_nodes(), Eigen::Matrix3d::Zero()), d_prev2 = d_prev;
+    if (term->add_gradient_prev_derivatives(in, x, d_prev, d_prev2)) {
+      auto grad_of_prev = [&](const Eigen::VectorXd& xp) {
+        StepInputs q = in;
+        q.x_prev = &xp;
+        return gradient_at(q, x);
+      };
+      auto grad_of_prev2 = [&](const Eigen::VectorXd& xp2) {
+        StepInputs q = in;
+        q.x_prev2 = &xp2;
+        return gradient_at(q, x);
+      };
+      out.push_back({name + ": d grad / d x_prev", relative_error(node_block_columns(d_prev, prev_cols, n),
+                                                                 fd_jacobian(grad_of_prev, x_prev, eps, prev_cols)),
+                     opt.hessian_tolerance});
+      out.push_back({name + ": d grad / d x_prev2", relative_error(node_block_columns(d_prev2, cols, n),
+                                                                  fd_jacobian(grad_of_prev2, x_prev2, eps, cols)),
+                     opt.hessian_tolerance});
+    }
   }
 
   // mixed derivatives of the assembled step gradient, in both control modes
@@ -152,20 +203,6 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
       out.push_back({tag + ": d grad / d controls",
                      relative_error(c.d_grad_d_controls, fd_jacobian(grad_of_controls, p.motor_controls, eps_u)),
                      opt.hessian_tolerance});
-    auto node_blocks_cols = [&](const NodeBlocks& B, const std::vector<int>& cs) {
-      Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, cs.size());
-      for (size_t k = 0; k < cs.size(); ++k) {
-        const int node = cs[k] / 3, a = cs[k] % 3;
-        M.block<3, 1>(3 * node, k) = B[node].col(a);
-      }
-      return M;
-    };
-    // columns on contact nodes, where friction couples to the previous state
-    std::vector<int> prev_cols = cols;
-    for (size_t k = 0; k < model.contact_nodes.size() && k < 8; ++k)
-      for (int a = 0; a < 3; ++a) prev_cols.push_back(3 * model.contact_nodes[k * model.contact_nodes.size() / 8] + a);
-    std::sort(prev_cols.begin(), prev_cols.end());
-    prev_cols.erase(std::unique(prev_cols.begin(), prev_cols.end()), prev_cols.end());
     auto grad_of_prev = [&](const Eigen::VectorXd& xp) {
       StepProblem q = p;
       q.x_prev = &xp;
@@ -180,10 +217,10 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
       q.evaluate(x, &g, nullptr);
       return g;
     };
-    out.push_back({tag + ": d grad / d x_prev", relative_error(node_blocks_cols(c.d_grad_d_prev, prev_cols),
+    out.push_back({tag + ": d grad / d x_prev", relative_error(node_block_columns(c.d_grad_d_prev, prev_cols, n),
                                                                fd_jacobian(grad_of_prev, x_prev, eps, prev_cols)),
                    opt.hessian_tolerance});
-    out.push_back({tag + ": d grad / d x_prev2", relative_error(node_blocks_cols(c.d_grad_d_prev2, cols),
+    out.push_back({tag + ": d grad / d x_prev2", relative_error(node_block_columns(c.d_grad_d_prev2, cols, n),
                                                                 fd_jacobian(grad_of_prev2, x_prev2, eps, cols)),
                    opt.hessian_tolerance});
     // the assembled Hessian
@@ -195,13 +232,8 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
       p.evaluate(q, &gq, nullptr);
       return gq;
     };
-    Eigen::MatrixXd H_cols(n, cols.size());
-    for (size_t k = 0; k < cols.size(); ++k) {
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-      e[cols[k]] = 1;
-      H_cols.col(k) = H.multiply(e);
-    }
-    out.push_back({tag + ": hessian", relative_error(H_cols, fd_jacobian(grad_x, x, eps, cols)), opt.hessian_tolerance});
+    out.push_back({tag + ": hessian", relative_error(hessian_columns(H, cols, n), fd_jacobian(grad_x, x, eps, cols)),
+                   opt.hessian_tolerance});
   }
   return out;
 }

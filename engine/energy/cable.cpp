@@ -162,4 +162,49 @@ void cable_gradient_tension_derivative(const Model& model, const Eigen::VectorXd
   }
 }
 
+namespace {
+class CableTerm final : public EnergyTerm {
+ public:
+  const char* name() const override { return "cable"; }
+  bool active(const StepInputs& in) const override { return in.mode == ControlMode::kContraction; }
+  double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
+                  bool) const override {
+    return cable_energy(*in.model, x, in.cable_values, grad, hess);
+  }
+  bool add_gradient_control_derivative(const StepInputs& in, const Eigen::VectorXd& x,
+                                       Eigen::MatrixXd& out) const override {
+    Eigen::MatrixXd d;
+    cable_gradient_contraction_derivative(*in.model, x, in.cable_values, d);
+    out += d;
+    return true;
+  }
+};
+
+class CableTensionTerm final : public EnergyTerm {
+ public:
+  const char* name() const override { return "cable tension"; }
+  bool active(const StepInputs& in) const override { return in.mode == ControlMode::kTension; }
+  double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
+                  bool) const override {
+    return cable_tension_energy(*in.model, x, in.cable_values, grad, hess);
+  }
+  bool add_gradient_control_derivative(const StepInputs& in, const Eigen::VectorXd& x,
+                                       Eigen::MatrixXd& out) const override {
+    Eigen::MatrixXd d;
+    cable_gradient_tension_derivative(*in.model, x, d);
+    out += d;
+    return true;
+  }
+};
+}  // namespace
+
+const EnergyTerm& cable_term() {
+  static const CableTerm term;
+  return term;
+}
+const EnergyTerm& cable_tension_term() {
+  static const CableTensionTerm term;
+  return term;
+}
+
 }  // namespace sinew

@@ -7,6 +7,7 @@
 // Tension control (paper appendix A) replaces Q(Gamma) by tau * L(x).
 #include <Eigen/Core>
 
+#include "energy/energy_term.hpp"
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
 
@@ -28,5 +29,10 @@ double cable_tension_energy(const Model& model, const Eigen::VectorXd& x, const 
                             Eigen::VectorXd* grad, BlockMatrix* hess);
 // d(grad E_tension)/d tau: column c = dL_c/dx
 void cable_gradient_tension_derivative(const Model& model, const Eigen::VectorXd& x, Eigen::MatrixXd& out);
+
+// the terms of the step problem (energy_term.hpp): one-sided springs in contraction
+// mode, tau * L in tension mode
+const EnergyTerm& cable_term();
+const EnergyTerm& cable_tension_term();
 
 }  // namespace sinew

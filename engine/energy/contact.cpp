@@ -61,4 +61,30 @@ void contact_gradient_prev_derivative(const Model& model, const Eigen::VectorXd&
   }
 }
 
+namespace {
+class ContactTerm final : public EnergyTerm {
+ public:
+  const char* name() const override { return "contact"; }
+  bool active(const StepInputs& in) const override { return in.model->ground; }
+  double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
+                  bool) const override {
+    return contact_energy(*in.model, x, in.anchor(), grad, hess);
+  }
+  bool add_gradient_prev_derivatives(const StepInputs& in, const Eigen::VectorXd& x, NodeBlocks& d_prev,
+                                     NodeBlocks&) const override {
+    // friction anchored at x^{k-1} couples to it; a separate anchor is a constant
+    if (!in.anchor_is_prev()) return false;
+    NodeBlocks friction;
+    contact_gradient_prev_derivative(*in.model, x, *in.x_prev, friction);
+    for (size_t i = 0; i < friction.size(); ++i) d_prev[i] += friction[i];
+    return true;
+  }
+};
+}  // namespace
+
+const EnergyTerm& contact_term() {
+  static const ContactTerm term;
+  return term;
+}
+
 }  // namespace sinew

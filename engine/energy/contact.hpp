@@ -5,6 +5,7 @@
 // An incline is modelled by rotating gravity, so the plane stays y = 0.
 #include <Eigen/Core>
 
+#include "energy/energy_term.hpp"
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
 
@@ -21,5 +22,8 @@ double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen:
 // includes the dependence of N^{k-1} on y^{k-1}
 void contact_gradient_prev_derivative(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
                                       NodeBlocks& out);
+
+// the term of the step problem (energy_term.hpp); friction is anchored at StepInputs::anchor()
+const EnergyTerm& contact_term();
 
 }  // namespace sinew

@@ -105,4 +105,20 @@ double elastic_energy(const Model& model, const Eigen::VectorXd& x, Eigen::Vecto
   return energy;
 }
 
+namespace {
+class ElasticTerm final : public EnergyTerm {
+ public:
+  const char* name() const override { return "elastic"; }
+  double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
+                  bool project_psd) const override {
+    return elastic_energy(*in.model, x, grad, hess, project_psd);
+  }
+};
+}  // namespace
+
+const EnergyTerm& elastic_term() {
+  static const ElasticTerm term;
+  return term;
+}
+
 }  // namespace sinew

@@ -4,6 +4,7 @@
 //   E_FEM(x) = sum_t  V_t Psi(F_t),  F_t = Ds(x) Dm^-1
 #include <Eigen/Core>
 
+#include "energy/energy_term.hpp"
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
 
@@ -28,5 +29,8 @@ double elastic_energy(const Model& model, const Eigen::VectorXd& x, Eigen::Vecto
 
 // smallest J = det F over all tets (inversion check, strain display)
 double min_volume_ratio(const Model& model, const Eigen::VectorXd& x);
+
+// the term of the step problem (energy_term.hpp)
+const EnergyTerm& elastic_term();
 
 }  // namespace sinew

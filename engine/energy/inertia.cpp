@@ -35,4 +35,45 @@ double gravity_energy(const Model& model, const Eigen::VectorXd& x, Eigen::Vecto
   return energy;
 }
 
+namespace {
+class InertiaTerm final : public EnergyTerm {
+ public:
+  const char* name() const override { return "inertia"; }
+  bool active(const StepInputs& in) const override { return in.dynamic(); }
+  double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
+                  bool) const override {
+    return inertia_energy(*in.model, x, *in.x_prev, *in.x_prev2, grad, hess);
+  }
+  bool add_gradient_prev_derivatives(const StepInputs& in, const Eigen::VectorXd&, NodeBlocks& d_prev,
+                                     NodeBlocks& d_prev2) const override {
+    NodeBlocks a, b;
+    inertia_gradient_prev_derivatives(*in.model, a, b);
+    for (size_t i = 0; i < a.size(); ++i) {
+      d_prev[i] += a[i];
+      d_prev2[i] += b[i];
+    }
+    return true;
+  }
+};
+
+class GravityTerm final : public EnergyTerm {
+ public:
+  const char* name() const override { return "gravity"; }
+  bool has_hessian() const override { return false; }
+  double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix*,
+                  bool) const override {
+    return gravity_energy(*in.model, x, grad);
+  }
+};
+}  // namespace
+
+const EnergyTerm& inertia_term() {
+  static const InertiaTerm term;
+  return term;
+}
+const EnergyTerm& gravity_term() {
+  static const GravityTerm term;
+  return term;
+}
+
 }  // namespace sinew

@@ -6,6 +6,7 @@
 // Gravity: -sum_i m_i g . x_i.
 #include <Eigen/Core>
 
+#include "energy/energy_term.hpp"
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
 
@@ -18,5 +19,9 @@ double inertia_energy(const Model& model, const Eigen::VectorXd& x, const Eigen:
 void inertia_gradient_prev_derivatives(const Model& model, NodeBlocks& d_prev, NodeBlocks& d_prev2);
 
 double gravity_energy(const Model& model, const Eigen::VectorXd& x, Eigen::VectorXd* grad);
+
+// the terms of the step problem (energy_term.hpp); inertia only in dynamic steps
+const EnergyTerm& inertia_term();
+const EnergyTerm& gravity_term();
 
 }  // namespace sinew

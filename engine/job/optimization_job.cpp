@@ -149,9 +149,9 @@ void OptimizationJob::run(OptimizationRequest request) {
   work.controls = res->controls;
   work.result = std::make_shared<const ResultRecord>(
       make_result_record(model, gait, *prepared->param, prepared->problem, *res, request.source));
-  const bool cancelled = res->stop_reason == "cancelled";
+  const bool cancelled = res->stop == OptimizerStop::kCancelled;
   publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished,
-               (cancelled ? std::string("cancelled; best result so far kept") : "done: " + res->stop_reason));
+               (cancelled ? std::string("cancelled; best result so far kept") : "done: " + res->stop_message()));
   busy_.store(false);
 }
 

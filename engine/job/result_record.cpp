@@ -20,7 +20,7 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
   rec.keyframes = param.keyframes(result.z);
   rec.symmetric = gait.symmetric;
   rec.iterations = result.iterations;
-  rec.stop_reason = result.stop_reason;
+  rec.stop_reason = result.stop_message();
   rec.rollout_seconds = result.mean_rollout_seconds;
   rec.sensitivity_seconds = result.mean_sensitivity_seconds;
   rec.iteration_seconds = result.mean_iteration_seconds;

@@ -6,9 +6,6 @@
 
 #include <Eigen/Dense>
 
-#include "energy/cable.hpp"
-#include "diff/adjoint.hpp"
-#include "energy/penalty.hpp"
 
 namespace sinew {
 namespace {
@@ -16,95 +13,23 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-OneSidedQuadratic slack_penalty(const GaitSettings& g) {
-  // Q(eps - Gamma): fully engaged (stiffness 1/eps^2, scale-free) once the cable is eps slack
-  OneSidedQuadratic q;
-  q.stiffness = 1.0 / (g.slack_epsilon * g.slack_epsilon + 1e-30);
-  q.delta = g.slack_epsilon;
-  return q;
-}
-
 }  // namespace
 
-ObjectiveValue evaluate_objective(const Model& m, const Trajectory& tr, const std::vector<Eigen::Vector3d>& targets,
-                                  const GaitSettings& g) {
-  ObjectiveValue v;
-  if (!tr.ok()) {
-    v.total = v.com = std::numeric_limits<double>::infinity();
-    return v;
+const char* to_string(OptimizerStop r) {
+  switch (r) {
+    case OptimizerStop::kIterationLimit: return "iteration limit";
+    case OptimizerStop::kConverged: return "converged (relative decrease below tolerance)";
+    case OptimizerStop::kStationary: return "stationary (projected gradient is zero)";
+    case OptimizerStop::kNoDecrease: return "no decrease found along the step direction (converged or stuck)";
+    case OptimizerStop::kTrialsFailed: return "no decrease found";
+    case OptimizerStop::kDerivativesFailed: return "derivatives failed";
+    case OptimizerStop::kCancelled: return "cancelled";
   }
-  const double L2 = m.body_length * m.body_length;
-  const OneSidedQuadratic Q = slack_penalty(g);
-  for (int k = 1; k <= tr.steps(); ++k) {
-    v.com += g.com_weight * (center_of_mass(m, tr.states[k]) - targets[k - 1]).squaredNorm() / L2;
-    if (g.mode == ControlMode::kContraction && g.slack_weight > 0)
-      for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) {
-        const int motor = m.cables[c].motor;
-        const double u = motor >= 0 ? tr.controls(k - 1, motor) : 0.0;
-        v.slack += g.slack_weight * Q.value(g.slack_epsilon - cable_deformation(m, c, tr.states[k], u));
-      }
-  }
-  v.total = v.com + v.slack;
-  if (!std::isfinite(v.total)) v.total = std::numeric_limits<double>::infinity();
-  return v;
+  return "unknown";
 }
 
-void objective_derivatives(const Model& m, const Trajectory& tr, const TrajectoryJacobians& jac,
-                           const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g, Eigen::VectorXd& grad,
-                           Eigen::MatrixXd& H) {
-  const int P = static_cast<int>(jac.com[0].cols());
-  grad.setZero(P);
-  H.setZero(P, P);
-  const double L2 = m.body_length * m.body_length;
-  const OneSidedQuadratic Q = slack_penalty(g);
-  for (int k = 1; k <= tr.steps(); ++k) {
-    // COM: r = COM - target, O = w |r|^2 / L^2: grad 2 w J^T r / L^2, GN 2 w J^T J / L^2
-    const Eigen::Vector3d r = center_of_mass(m, tr.states[k]) - targets[k - 1];
-    const Eigen::MatrixXd& J = jac.com[k - 1];
-    grad.noalias() += (2 * g.com_weight / L2) * J.transpose() * r;
-    H.noalias() += (2 * g.com_weight / L2) * J.transpose() * J;
-    // slack: O = w Q(eps - Gamma): grad -w Q' dGamma/dz, generalized GN w Q'' dG^T dG
-    if (g.mode == ControlMode::kContraction && g.slack_weight > 0)
-      for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) {
-        const int motor = m.cables[c].motor;
-        const double u = motor >= 0 ? tr.controls(k - 1, motor) : 0.0;
-        const double a = g.slack_epsilon - cable_deformation(m, c, tr.states[k], u);
-        const double q1 = Q.first(a), q2 = Q.second(a);
-        if (q1 == 0 && q2 == 0) continue;
-        const Eigen::RowVectorXd dG = jac.gamma[k - 1].row(c);
-        grad.noalias() -= g.slack_weight * q1 * dG.transpose();
-        H.noalias() += g.slack_weight * q2 * dG.transpose() * dG;
-      }
-  }
-}
-
-Result<Eigen::VectorXd> objective_adjoint_gradient(const std::shared_ptr<const Model>& model, const Trajectory& tr,
-                                                   const ControlParameterization& param,
-                                                   const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g) {
-  const Model& m = *model;
-  const double L2 = m.body_length * m.body_length;
-  const OneSidedQuadratic Q = slack_penalty(g);
-  const Eigen::VectorXd w = m.node_mass / m.node_mass.sum();
-  Eigen::MatrixXd length_grads;
-  ObjectivePartials partials;
-  partials.at_step = [&](int k, Eigen::VectorXd& dx, Eigen::VectorXd& du) {
-    const Eigen::VectorXd& x = tr.states[k];
-    // COM: (2 w_com / L^2) (dCOM/dx)^T r, dCOM/dx_i = w_i I
-    const Eigen::Vector3d r = (2 * g.com_weight / L2) * (center_of_mass(m, x) - targets[k - 1]);
-    for (int i = 0; i < m.num_nodes(); ++i) dx.segment<3>(3 * i) += w[i] * r;
-    if (g.mode != ControlMode::kContraction || g.slack_weight <= 0) return;
-    cable_gradient_tension_derivative(m, x, length_grads);  // dL_c/dx
-    for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) {
-      const int motor = m.cables[c].motor;
-      const double u = motor >= 0 ? tr.controls(k - 1, motor) : 0.0;
-      const double q1 = Q.first(g.slack_epsilon - cable_deformation(m, c, x, u));
-      if (q1 == 0) continue;
-      // O = w Q(eps - Gamma), Gamma = L(x) - alpha0 + u
-      dx.noalias() -= g.slack_weight * q1 * length_grads.col(c);
-      if (motor >= 0) du[motor] -= g.slack_weight * q1;
-    }
-  };
-  return adjoint_gradient(model, tr, param, partials);
+std::string OptimizationResult::stop_message() const {
+  return stop_detail.empty() ? std::string(to_string(stop)) : std::string(to_string(stop)) + ": " + stop_detail;
 }
 
 double yaw_angle(const Model& m, const Eigen::VectorXd& x) {
@@ -210,10 +135,10 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   bool have_prev = false;
   double sens_time = 0, iter_time = 0;
   int iters_done = 0;
-  res.stop_reason = "iteration limit";
+  res.stop = OptimizerStop::kIterationLimit;
   for (int it = 1; it <= opt.max_iterations; ++it) {
     if (cancelled()) {
-      res.stop_reason = "cancelled";
+      res.stop = OptimizerStop::kCancelled;
       break;
     }
     const auto t_it = Clock::now();
@@ -237,7 +162,8 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       auto g_adj = objective_adjoint_gradient(prob.model, res.trajectory, param, prob.targets, g);
       rep.sensitivity_seconds = since(ts);
       if (!g_adj) {
-        res.stop_reason = "adjoint gradient failed: " + g_adj.error().message;
+        res.stop = OptimizerStop::kDerivativesFailed;
+        res.stop_detail = "adjoint gradient: " + g_adj.error().message;
         break;
       }
       const Eigen::VectorXd grad = *g_adj;
@@ -257,7 +183,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         if ((res.z[p] <= lo[p] + 1e-12 && grad[p] > 0) || (res.z[p] >= hi[p] - 1e-12 && grad[p] < 0)) pg[p] = 0;
       rep.gradient_norm = pg.norm();
       if (rep.gradient_norm == 0) {
-        res.stop_reason = "stationary (projected gradient is zero)";
+        res.stop = OptimizerStop::kStationary;
         break;
       }
       // two-loop recursion on the projected gradient
@@ -306,8 +232,12 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       auto jac = trajectory_sensitivities(prob.model, res.trajectory, param, so);
       rep.sensitivity_seconds = since(ts);
       if (!jac) {
-        res.stop_reason = jac.error().code == ErrorCode::kCancelled ? std::string("cancelled")
-                                                                      : "sensitivities failed: " + jac.error().message;
+        if (jac.error().code == ErrorCode::kCancelled) {
+          res.stop = OptimizerStop::kCancelled;
+        } else {
+          res.stop = OptimizerStop::kDerivativesFailed;
+          res.stop_detail = "sensitivities: " + jac.error().message;
+        }
         break;
       }
       Eigen::VectorXd grad;
@@ -324,7 +254,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       }
       rep.gradient_norm = pg.norm();
       if (free.empty() || rep.gradient_norm == 0) {
-        res.stop_reason = "stationary (projected gradient is zero)";
+        res.stop = OptimizerStop::kStationary;
         break;
       }
       const int F = static_cast<int>(free.size());
@@ -383,22 +313,23 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     res.iterations.push_back(rep);
     if (opt.on_iteration) opt.on_iteration(rep, res.z, res.trajectory);
     if (cancelled()) {
-      res.stop_reason = "cancelled";
+      res.stop = OptimizerStop::kCancelled;
       break;
     }
     if (!accepted) {
       if (rep.failed_rollouts > 0) {
-        res.stop_reason = "no decrease found: " + std::to_string(rep.failed_rollouts) + " of " +
+        res.stop = OptimizerStop::kTrialsFailed;
+        res.stop_detail = std::to_string(rep.failed_rollouts) + " of " +
                           std::to_string(rep.line_search_trials) + " trial rollouts did not simulate (last: " +
                           last_failure + "); keeping the best result so far (iteration " +
                           std::to_string(it - 1) + "); smaller contraction bounds or a smaller time step may help";
       } else {
-        res.stop_reason = "no decrease found along the Gauss-Newton direction (converged or stuck)";
+        res.stop = OptimizerStop::kNoDecrease;
       }
       break;
     }
     if (previous - res.objective.total < opt.relative_tolerance * previous) {
-      res.stop_reason = "converged (relative decrease below tolerance)";
+      res.stop = OptimizerStop::kConverged;
       break;
     }
   }

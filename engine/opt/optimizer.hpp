@@ -20,27 +20,10 @@
 #include "diff/sensitivity.hpp"
 #include "model/model.hpp"
 #include "opt/gait.hpp"
+#include "opt/objective.hpp"
 #include "sim/rollout.hpp"
 
 namespace sinew {
-
-struct ObjectiveValue {
-  double total = 0, com = 0, slack = 0;
-};
-
-// the objective of a complete trajectory (+inf if the rollout failed)
-ObjectiveValue evaluate_objective(const Model& model, const Trajectory& trajectory,
-                                  const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait);
-
-// its gradient dO/dz and Gauss-Newton Hessian from the trajectory Jacobians
-void objective_derivatives(const Model& model, const Trajectory& trajectory, const TrajectoryJacobians& jac,
-                           const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait,
-                           Eigen::VectorXd& gradient, Eigen::MatrixXd& gauss_newton_hessian);
-
-// the same gradient by the adjoint method (one backward pass, any number of parameters)
-Result<Eigen::VectorXd> objective_adjoint_gradient(const std::shared_ptr<const Model>& model, const Trajectory& trajectory,
-                                                   const ControlParameterization& param,
-                                                   const std::vector<Eigen::Vector3d>& targets, const GaitSettings& gait);
 
 struct IterationReport {
   int iteration = 0;              // 0 is the initial guess
@@ -82,13 +65,27 @@ struct OptimizerOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
+// why an optimization stopped; the message for users comes from stop_message()
+enum class OptimizerStop {
+  kIterationLimit,       // ran its iterations
+  kConverged,            // an iteration improved the objective by less than the relative tolerance
+  kStationary,           // the projected gradient is zero
+  kNoDecrease,           // no trial along the step direction decreased the objective (converged or stuck)
+  kTrialsFailed,         // no decrease, and some trial rollouts did not simulate
+  kDerivativesFailed,    // the sensitivities or the adjoint gradient could not be computed
+  kCancelled,            // OptimizerOptions::cancel was set
+};
+const char* to_string(OptimizerStop reason);
+
 struct OptimizationResult {
   Eigen::VectorXd z;                      // best parameters found
   Eigen::MatrixXd controls, controls_post;  // K by #motors: u(z) and zero-slack u_post
   Trajectory trajectory;                  // the rollout of the best z
   ObjectiveValue objective;
   std::vector<IterationReport> iterations;
-  std::string stop_reason;
+  OptimizerStop stop = OptimizerStop::kIterationLimit;
+  std::string stop_detail;                // what the reason alone does not say (which trial failed, ...)
+  std::string stop_message() const;       // to_string(stop), with the detail
   double total_seconds = 0;
   double mean_rollout_seconds = 0, mean_sensitivity_seconds = 0, mean_iteration_seconds = 0;
 };

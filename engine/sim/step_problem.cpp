@@ -4,10 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "energy/cable.hpp"
-#include "energy/contact.hpp"
-#include "energy/elastic.hpp"
-#include "energy/inertia.hpp"
+#include "energy/energy_term.hpp"
 
 namespace sinew {
 
@@ -19,42 +16,45 @@ Eigen::VectorXd cable_values_from_motors(const Model& model, const Eigen::Vector
   return c;
 }
 
+StepInputs StepProblem::inputs() const {
+  StepInputs in;
+  in.model = model;
+  in.x_prev = x_prev;
+  in.x_prev2 = x_prev2;
+  in.friction_anchor = friction_anchor;
+  in.cable_values = cable_values_from_motors(*model, motor_controls);
+  in.mode = mode;
+  return in;
+}
+
 double StepProblem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
                              bool project_psd) const {
-  const Model& m = *model;
-  double e = elastic_energy(m, x, grad, hess, project_psd);
-  if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
-  const Eigen::VectorXd cable_values = cable_values_from_motors(m, motor_controls);
-  if (mode == ControlMode::kContraction) e += cable_energy(m, x, cable_values, grad, hess);
-  else e += cable_tension_energy(m, x, cable_values, grad, hess);
-  e += contact_energy(m, x, anchor(), grad, hess);
-  e += gravity_energy(m, x, grad);
-  if (dynamic()) e += inertia_energy(m, x, *x_prev, *x_prev2, grad, hess);
+  const StepInputs in = inputs();
+  double e = 0;
+  for (const EnergyTerm* term : energy_terms()) {
+    if (!term->active(in)) continue;
+    e += term->evaluate(in, x, grad, hess, project_psd);
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+  }
   return e;
 }
 
 StepCouplings step_couplings(const StepProblem& p, const Eigen::VectorXd& x) {
   const Model& m = *p.model;
+  const StepInputs in = p.inputs();
   StepCouplings out;
-  // controls: per-cable columns summed into their motor's column
-  Eigen::MatrixXd per_cable;
-  const Eigen::VectorXd cable_values = cable_values_from_motors(m, p.motor_controls);
-  if (p.mode == ControlMode::kContraction) cable_gradient_contraction_derivative(m, x, cable_values, per_cable);
-  else cable_gradient_tension_derivative(m, x, per_cable);
+  Eigen::MatrixXd per_cable = Eigen::MatrixXd::Zero(x.size(), static_cast<Eigen::Index>(m.cables.size()));
+  out.d_grad_d_prev.assign(m.num_nodes(), Eigen::Matrix3d::Zero());
+  out.d_grad_d_prev2.assign(m.num_nodes(), Eigen::Matrix3d::Zero());
+  for (const EnergyTerm* term : energy_terms()) {
+    if (!term->active(in)) continue;
+    term->add_gradient_control_derivative(in, x, per_cable);
+    if (p.dynamic()) term->add_gradient_prev_derivatives(in, x, out.d_grad_d_prev, out.d_grad_d_prev2);
+  }
+  // per-cable columns summed into their motor's column (a tendon pair shares one)
   out.d_grad_d_controls.setZero(x.size(), m.num_motors());
   for (int mi = 0; mi < m.num_motors(); ++mi)
     for (int ci : m.motors[mi].cables) out.d_grad_d_controls.col(mi) += per_cable.col(ci);
-
-  out.d_grad_d_prev.assign(m.num_nodes(), Eigen::Matrix3d::Zero());
-  out.d_grad_d_prev2.assign(m.num_nodes(), Eigen::Matrix3d::Zero());
-  if (p.dynamic()) {
-    inertia_gradient_prev_derivatives(m, out.d_grad_d_prev, out.d_grad_d_prev2);
-    if (!p.friction_anchor) {  // friction anchored at x^{k-1} couples to it too
-      NodeBlocks friction;
-      contact_gradient_prev_derivative(m, x, *p.x_prev, friction);
-      for (int i = 0; i < m.num_nodes(); ++i) out.d_grad_d_prev[i] += friction[i];
-    }
-  }
   return out;
 }
 

@@ -9,15 +9,11 @@
 // Without previous states the same function is the quasi-static problem.
 #include <Eigen/Core>
 
+#include "energy/energy_term.hpp"
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
 
 namespace sinew {
-
-enum class ControlMode {
-  kContraction,  // controls are contracted lengths u per motor [m] (paper II-B)
-  kTension,      // controls are cable tensions tau >= 0 per motor [N] (paper appendix A)
-};
 
 // per-cable values of per-motor controls (a tendon pair shares its motor's value)
 Eigen::VectorXd cable_values_from_motors(const Model& model, const Eigen::VectorXd& motor_values);
@@ -32,8 +28,11 @@ struct StepProblem {
 
   bool dynamic() const { return x_prev != nullptr; }
   const Eigen::VectorXd* anchor() const { return friction_anchor ? friction_anchor : x_prev; }
+  // what the energy terms see (controls mapped to cables)
+  StepInputs inputs() const;
 
-  // Phi(x); adds grad Phi and its Hessian when given (outputs must be zeroed by the caller).
+  // Phi(x), the sum of the active registered energy terms (energy/registry.cpp); adds
+  // grad Phi and its Hessian when given (outputs must be zeroed by the caller).
   // +inf when a tet is inverted.
   double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess, bool project_psd = false) const;
 };

@@ -6,6 +6,9 @@
 
 #include "../test_robots.hpp"
 #include "energy/elastic.hpp"
+#include "energy/energy_term.hpp"
+
+#include <algorithm>
 
 namespace sinew {
 namespace {
@@ -25,7 +28,20 @@ TEST(FiniteDifference, AllTermsOnBoxRobot) {
   DerivativeCheckOptions opt;
   opt.max_columns = 1000;  // small enough to check every column
   const auto checks = check_all_derivatives(*model, opt);
-  EXPECT_EQ(checks.size(), 19u);
+  // every registered term is checked (gradient, and whatever else it declares), with no count to keep
+  for (const EnergyTerm* term : energy_terms()) {
+    const std::string name = term->name();
+    auto has = [&](const std::string& what) {
+      return std::any_of(checks.begin(), checks.end(), [&](const DerivativeCheck& c) { return c.term == name + ": " + what; });
+    };
+    EXPECT_TRUE(has("gradient")) << name;
+    EXPECT_EQ(has("hessian"), term->has_hessian()) << name;
+  }
+  for (const char* what : {"cable: d grad / d controls", "cable tension: d grad / d controls",
+                           "contact: d grad / d x_prev", "inertia: d grad / d x_prev2",
+                           "step (contraction): d grad / d x_prev", "step (tension): hessian"})
+    EXPECT_TRUE(std::any_of(checks.begin(), checks.end(), [&](const DerivativeCheck& c) { return c.term == what; }))
+        << what;
   for (const auto& c : checks) {
     EXPECT_TRUE(c.passed()) << c.term << ": relative error " << c.error << " > " << c.tolerance;
   }

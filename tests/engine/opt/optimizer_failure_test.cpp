@@ -50,14 +50,14 @@ TEST(OptimizerFailures, DivergingTrialsAreRejectedAndTheBestResultIsKept) {
     EXPECT_EQ(evaluate_objective(*fragile, res->trajectory, p.targets, gait).total, res->objective.total);
     for (const auto& x : res->trajectory.states) ASSERT_TRUE(x.allFinite());
     EXPECT_TRUE(res->controls.allFinite() && res->controls_post.allFinite());
-    EXPECT_GT(failed, 0) << "the scenario should make some trial rollouts diverge; stop reason: " << res->stop_reason;
+    EXPECT_GT(failed, 0) << "the scenario should make some trial rollouts diverge; stop reason: " << res->stop_message();
     if (!res->iterations.back().accepted && res->iterations.back().failed_rollouts > 0) {
-      EXPECT_NE(res->stop_reason.find("trial rollouts did not simulate"), std::string::npos) << res->stop_reason;
-      EXPECT_NE(res->stop_reason.find("keeping the best result"), std::string::npos) << res->stop_reason;
+      EXPECT_NE(res->stop_message().find("trial rollouts did not simulate"), std::string::npos) << res->stop_message();
+      EXPECT_NE(res->stop_message().find("keeping the best result"), std::string::npos) << res->stop_message();
     }
     std::printf("%s: %zu iterations, %d diverged trials, objective %.4g -> %.4g, stop: %s\n",
                 method == OptimizerMethod::kLbfgs ? "L-BFGS" : "Gauss-Newton", res->iterations.size() - 1, failed,
-                res->iterations.front().objective, res->objective.total, res->stop_reason.c_str());
+                res->iterations.front().objective, res->objective.total, res->stop_message().c_str());
   }
 }
 

@@ -130,7 +130,7 @@ TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
     };
     auto res = optimize(*t.problem, param, z0, opt);
     ASSERT_TRUE(res.ok()) << res.error().message;
-    EXPECT_EQ(res->stop_reason, "cancelled");
+    EXPECT_EQ(res->stop, OptimizerStop::kCancelled);
     EXPECT_EQ(res->iterations.size(), 1u);
     EXPECT_TRUE(res->trajectory.ok());
   }

@@ -1,0 +1,167 @@
+#include "opt/objective.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "diff/adjoint.hpp"
+#include "energy/cable.hpp"
+#include "energy/penalty.hpp"
+
+namespace sinew {
+namespace {
+
+// COM tracking (Eq. 5): r = COM_k - target_k, O_k = w |r|^2 / L^2
+class ComTracking final : public ObjectiveTerm {
+ public:
+  const char* name() const override { return "com"; }
+  bool active(const GaitSettings& g) const override { return g.com_weight > 0; }
+  double value(const ObjectiveInputs& in, int k) const override {
+    return in.gait.com_weight * residual(in, k).squaredNorm() / length2(in);
+  }
+  // grad 2 w J^T r / L^2, Gauss-Newton 2 w J^T J / L^2
+  void add_gauss_newton(const ObjectiveInputs& in, int k, const TrajectoryJacobians& jac, Eigen::VectorXd& grad,
+                        Eigen::MatrixXd& H) const override {
+    const double s = 2 * in.gait.com_weight / length2(in);
+    const Eigen::MatrixXd& J = jac.com[k - 1];
+    grad.noalias() += s * J.transpose() * residual(in, k);
+    H.noalias() += s * J.transpose() * J;
+  }
+  // dO/dx_i = 2 w / L^2 r w_i, with dCOM/dx_i = w_i I (w_i the node's mass fraction)
+  void add_partials(const ObjectiveInputs& in, int k, Eigen::VectorXd& dx, Eigen::VectorXd&) const override {
+    const Model& m = in.model;
+    const Eigen::Vector3d r = (2 * in.gait.com_weight / length2(in)) * residual(in, k);
+    const double total = m.node_mass.sum();
+    for (int i = 0; i < m.num_nodes(); ++i) dx.segment<3>(3 * i) += (m.node_mass[i] / total) * r;
+  }
+
+ private:
+  static double length2(const ObjectiveInputs& in) { return in.model.body_length * in.model.body_length; }
+  static Eigen::Vector3d residual(const ObjectiveInputs& in, int k) {
+    return center_of_mass(in.model, in.trajectory.states[k]) - in.targets[k - 1];
+  }
+};
+
+// the slack-eating regularizer (Eq. 13): O_k = w sum_c Q(eps - Gamma_kc), with Q fully
+// engaged (stiffness 1/eps^2, scale-free) once the cable is eps slack
+class SlackRegularizer final : public ObjectiveTerm {
+ public:
+  const char* name() const override { return "slack"; }
+  bool active(const GaitSettings& g) const override {
+    return g.mode == ControlMode::kContraction && g.slack_weight > 0;
+  }
+  double value(const ObjectiveInputs& in, int k) const override {
+    const OneSidedQuadratic Q = penalty(in.gait);
+    double v = 0;
+    for (int c = 0; c < num_cables(in); ++c) v += in.gait.slack_weight * Q.value(argument(in, k, c));
+    return v;
+  }
+  // grad -w Q' dGamma/dz, generalized Gauss-Newton w Q'' dGamma^T dGamma
+  void add_gauss_newton(const ObjectiveInputs& in, int k, const TrajectoryJacobians& jac, Eigen::VectorXd& grad,
+                        Eigen::MatrixXd& H) const override {
+    const OneSidedQuadratic Q = penalty(in.gait);
+    const double w = in.gait.slack_weight;
+    for (int c = 0; c < num_cables(in); ++c) {
+      const double a = argument(in, k, c);
+      const double q1 = Q.first(a), q2 = Q.second(a);
+      if (q1 == 0 && q2 == 0) continue;
+      const Eigen::RowVectorXd dG = jac.gamma[k - 1].row(c);
+      grad.noalias() -= w * q1 * dG.transpose();
+      H.noalias() += w * q2 * dG.transpose() * dG;
+    }
+  }
+  // Gamma = L(x) - alpha0 + u: dO/dx = -w Q' dL/dx, dO/du = -w Q'
+  void add_partials(const ObjectiveInputs& in, int k, Eigen::VectorXd& dx, Eigen::VectorXd& du) const override {
+    const OneSidedQuadratic Q = penalty(in.gait);
+    const double w = in.gait.slack_weight;
+    Eigen::MatrixXd length_grads;
+    bool have_grads = false;
+    for (int c = 0; c < num_cables(in); ++c) {
+      const double q1 = Q.first(argument(in, k, c));
+      if (q1 == 0) continue;
+      if (!have_grads) {
+        cable_gradient_tension_derivative(in.model, in.trajectory.states[k], length_grads);  // dL_c/dx
+        have_grads = true;
+      }
+      dx.noalias() -= w * q1 * length_grads.col(c);
+      const int motor = in.model.cables[c].motor;
+      if (motor >= 0) du[motor] -= w * q1;
+    }
+  }
+
+ private:
+  static int num_cables(const ObjectiveInputs& in) { return static_cast<int>(in.model.cables.size()); }
+  static OneSidedQuadratic penalty(const GaitSettings& g) {
+    OneSidedQuadratic q;
+    q.stiffness = 1.0 / (g.slack_epsilon * g.slack_epsilon + 1e-30);
+    q.delta = g.slack_epsilon;
+    return q;
+  }
+  // eps - Gamma_kc
+  static double argument(const ObjectiveInputs& in, int k, int c) {
+    const int motor = in.model.cables[c].motor;
+    const double u = motor >= 0 ? in.trajectory.controls(k - 1, motor) : 0.0;
+    return in.gait.slack_epsilon - cable_deformation(in.model, c, in.trajectory.states[k], u);
+  }
+};
+
+}  // namespace
+
+const std::vector<const ObjectiveTerm*>& objective_terms() {
+  static const ComTracking com;
+  static const SlackRegularizer slack;
+  static const std::vector<const ObjectiveTerm*> terms = {&com, &slack};
+  return terms;
+}
+
+double ObjectiveValue::term(const std::string& name) const {
+  for (const auto& t : terms)
+    if (t.name == name) return t.value;
+  return 0;
+}
+
+ObjectiveValue evaluate_objective(const Model& m, const Trajectory& tr, const std::vector<Eigen::Vector3d>& targets,
+                                  const GaitSettings& g) {
+  ObjectiveValue v;
+  if (!tr.ok()) {
+    v.total = v.com = std::numeric_limits<double>::infinity();
+    return v;
+  }
+  const ObjectiveInputs in{m, tr, targets, g};
+  for (const ObjectiveTerm* term : objective_terms()) {
+    if (!term->active(g)) continue;
+    double sum = 0;
+    for (int k = 1; k <= tr.steps(); ++k) sum += term->value(in, k);
+    v.terms.push_back({term->name(), sum});
+    v.total += sum;
+  }
+  v.com = v.term("com");
+  v.slack = v.term("slack");
+  if (!std::isfinite(v.total)) v.total = std::numeric_limits<double>::infinity();
+  return v;
+}
+
+void objective_derivatives(const Model& m, const Trajectory& tr, const TrajectoryJacobians& jac,
+                           const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g, Eigen::VectorXd& grad,
+                           Eigen::MatrixXd& H) {
+  const int P = static_cast<int>(jac.com[0].cols());
+  grad.setZero(P);
+  H.setZero(P, P);
+  const ObjectiveInputs in{m, tr, targets, g};
+  for (int k = 1; k <= tr.steps(); ++k)
+    for (const ObjectiveTerm* term : objective_terms())
+      if (term->active(g)) term->add_gauss_newton(in, k, jac, grad, H);
+}
+
+Result<Eigen::VectorXd> objective_adjoint_gradient(const std::shared_ptr<const Model>& model, const Trajectory& tr,
+                                                   const ControlParameterization& param,
+                                                   const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g) {
+  const ObjectiveInputs in{*model, tr, targets, g};
+  ObjectivePartials partials;
+  partials.at_step = [&](int k, Eigen::VectorXd& dx, Eigen::VectorXd& du) {
+    for (const ObjectiveTerm* term : objective_terms())
+      if (term->active(g)) term->add_partials(in, k, dx, du);
+  };
+  return adjoint_gradient(model, tr, param, partials);
+}
+
+}  // namespace sinew
