@@ -4,7 +4,8 @@
 //   B) the cantilever beams SOFA was timed on (PLATFORM.md, "Peer figure: SOFA")
 //   C) CHOLMOD factorization and solve times per case, and where a rollout's time goes
 //   D) motors: stop latency on a lost line, a silent controller and a user stop; the real-time loop
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors] [--robots DIR] [--json FILE] [--blas-threads N]
+//   E) Gauss-Newton on the Puppy walk; F) random in-bounds controls (only with --only robustness)
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -42,7 +43,8 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false;
+  int trajectories = 1000;       // --only robustness: random trajectories per robot (a tenth on the fine Puppy)
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
   int blas_threads = 1;          // openblas_set_num_threads(n) before measuring (sinew itself uses 1)
@@ -50,9 +52,10 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
+      "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
       "  --json FILE     also write the figures as JSON\n"
       "  --blas-threads N  set OpenBLAS's thread count (openblas_set_num_threads) before measuring\n",
@@ -78,8 +81,20 @@ std::optional<Options> parse_args(int argc, char** argv) {
       else if (std::strcmp(v, "beams") == 0) o.robots = o.optimization = o.motors = false;
       else if (std::strcmp(v, "optimization") == 0) o.robots = o.beams = o.motors = false;
       else if (std::strcmp(v, "motors") == 0) o.robots = o.beams = o.optimization = false;
+      else if (std::strcmp(v, "robustness") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.robustness = true;
+      }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization' or 'motors', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors' or 'robustness', not '%s'\n", v);
+        return std::nullopt;
+      }
+    } else if (a == "--trajectories") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.trajectories = std::atoi(v);
+      if (o.trajectories < 1) {
+        std::fprintf(stderr, "--trajectories needs a positive count, not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--robots") {
@@ -496,6 +511,7 @@ Json to_json(const CaseFigures& c) {
 namespace sinew::bench {
 bool run_optimization_bench(const std::string& robots_dir, bool quick);
 bool run_motors_bench(const std::string& robots_dir, bool quick);
+bool run_robustness_bench(const std::string& robots_dir, int count);
 }
 
 int main(int argc, char** argv) {
@@ -545,6 +561,7 @@ int main(int argc, char** argv) {
 
   if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
+  if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;

@@ -29,18 +29,22 @@ LengthDerivatives length_derivatives(const CableModel& c, const Eigen::VectorXd&
   LengthDerivatives d;
   d.dL_dp.assign(p.size(), Eigen::Vector3d::Zero());
   if (want_hessian) d.segment_hessian.resize(p.size() > 0 ? p.size() - 1 : 0);
+  // each segment s = p_{j+1} - p_j counts l(s) = sqrt(|s|^2 + eps^2) - eps: |s| to within
+  // eps^2 / (2|s|), and smooth where |s| is not (two points meeting); with r = sqrt(|s|^2 + eps^2)
+  //   dl/ds = s / r,   d2l/ds2 = (I - s s^T / r^2) / r
+  const double eps2 = c.segment_smoothing * c.segment_smoothing;
   for (size_t j = 0; j + 1 < p.size(); ++j) {
     const Eigen::Vector3d s = p[j + 1] - p[j];
-    const double len = s.norm();
-    d.length += len;
-    if (len <= 1e-15) {  // coincident points: direction undefined, contributes nothing
+    const double r = std::sqrt(s.squaredNorm() + eps2);
+    d.length += r - c.segment_smoothing;
+    if (r <= 1e-300) {  // coincident points without smoothing: direction undefined, contributes nothing
       if (want_hessian) d.segment_hessian[j].setZero();
       continue;
     }
-    const Eigen::Vector3d dir = s / len;
+    const Eigen::Vector3d dir = s / r;
     d.dL_dp[j + 1] += dir;
     d.dL_dp[j] -= dir;
-    if (want_hessian) d.segment_hessian[j] = (Eigen::Matrix3d::Identity() - dir * dir.transpose()) / len;
+    if (want_hessian) d.segment_hessian[j] = (Eigen::Matrix3d::Identity() - dir * dir.transpose()) / r;
   }
   return d;
 }
@@ -97,7 +101,8 @@ void add_cable_hessian(const CableModel& c, const LengthDerivatives& d, double q
 double cable_length(const Model& model, int cable, const Eigen::VectorXd& x) {
   const auto p = point_positions(model.cables[cable], x);
   double L = 0;
-  for (size_t j = 0; j + 1 < p.size(); ++j) L += (p[j + 1] - p[j]).norm();
+  const double eps = model.cables[cable].segment_smoothing;
+  for (size_t j = 0; j + 1 < p.size(); ++j) L += std::sqrt((p[j + 1] - p[j]).squaredNorm() + eps * eps) - eps;
   return L;
 }
 

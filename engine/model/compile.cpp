@@ -13,6 +13,25 @@
 namespace sinew {
 namespace {
 
+// two barycentric points of (possibly different) surface triangles at the same combination of nodes
+bool same_surface_point(const std::array<int, 3>& na, const Eigen::Vector3d& wa, const std::array<int, 3>& nb,
+                        const Eigen::Vector3d& wb) {
+  auto weight_of = [](const std::array<int, 3>& n, const Eigen::Vector3d& w, int node) {
+    double s = 0;
+    for (int a = 0; a < 3; ++a)
+      if (n[a] == node) s += w[a];
+    return s;
+  };
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(weight_of(na, wa, na[a]) - weight_of(nb, wb, na[a])) > 1e-9) return false;
+    if (std::abs(weight_of(na, wa, nb[a]) - weight_of(nb, wb, nb[a])) > 1e-9) return false;
+  }
+  return true;
+}
+
+}  // namespace
+namespace {
+
 std::string resolve(const RobotSpec& spec, const std::string& path) {
   std::filesystem::path p(path);
   if (p.is_absolute() || spec.base_dir.empty()) return p.string();
@@ -144,6 +163,7 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
     c.name = cs.name;
     c.spring.stiffness = cs.stiffness;
     c.spring.delta = 1e-3;
+    c.segment_smoothing = 1e-5 * std::max(m.body_length, 1e-3);
     for (size_t j = 0; j < cs.points.size(); ++j) {
       const CablePoint& pt = cs.points[j];
       if (pt.triangle < 0 || pt.triangle >= F)
@@ -151,8 +171,13 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
                               std::to_string(pt.triangle) + " does not exist (the body surface has " +
                               std::to_string(F) + " triangles)");
       std::array<int, 3> tri{m.surface(pt.triangle, 0), m.surface(pt.triangle, 1), m.surface(pt.triangle, 2)};
+      const Eigen::Vector3d w(pt.barycentric[0], pt.barycentric[1], pt.barycentric[2]);
+      // a point on an edge or vertex shared with the previous point's triangle, at the same
+      // place (clicked twice, or routed across the edge), is the same point: its zero-length
+      // segment would only add a kink (the direction of a null vector) to the cable length
+      if (!c.point_nodes.empty() && same_surface_point(c.point_nodes.back(), c.point_weights.back(), tri, w)) continue;
       c.point_nodes.push_back(tri);
-      c.point_weights.emplace_back(pt.barycentric[0], pt.barycentric[1], pt.barycentric[2]);
+      c.point_weights.push_back(w);
       c.nodes.insert(c.nodes.end(), tri.begin(), tri.end());
     }
     std::sort(c.nodes.begin(), c.nodes.end());

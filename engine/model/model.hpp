@@ -24,6 +24,7 @@ struct CableModel {
   std::vector<int> nodes;                           // distinct nodes the cable touches, sorted
   OneSidedQuadratic spring;                         // energy Q(Gamma), stiffness [N/m], delta [m]
   double assembly_length = 0;                       // alpha0 [m]
+  double segment_smoothing = 0;                     // eps [m]: each segment counts sqrt(|s|^2 + eps^2) - eps
   int motor = -1;                                   // driving motor, -1 if undriven
 };
 
