@@ -5,7 +5,6 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
@@ -33,15 +32,14 @@ int run_optimize(const OptimizeOptions& o) {
   if (!text) return report_error(kName, text.error());
   Result<RobotSpec> spec = load_robot(o.robot);
   if (!spec) return report_error(kName, spec.error());
-  auto gaits = parse_gaits(spec->gaits_json);
-  if (!gaits) return report_error(kName, Error::invalid(o.robot + ": " + gaits.error().message));
-  if (!gaits->count(o.gait)) {
+  const auto& gaits = spec->gaits;
+  if (!gaits.count(o.gait)) {
     std::string names;
-    for (const auto& [n, g] : *gaits) names += (names.empty() ? "" : ", ") + n;
+    for (const auto& [n, g] : gaits) names += (names.empty() ? "" : ", ") + n;
     return report_error(kName, Error::invalid(o.robot + " has no gait named '" + o.gait + "' (it has: " +
                                               (names.empty() ? "none" : names) + ")"));
   }
-  GaitSettings gait = gaits->at(o.gait);
+  GaitSettings gait = gaits.at(o.gait);
   if (o.iterations >= 0) gait.iterations = o.iterations;
   if (auto st = check_output_file(o.out, "--out"); !st) return report_error(kName, st.error());
 

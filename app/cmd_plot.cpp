@@ -14,7 +14,6 @@
 #include "io/result_io.hpp"
 #include "svg_plot.hpp"
 
-#include <nlohmann/json.hpp>
 
 namespace sinew::cli {
 namespace {
@@ -62,11 +61,9 @@ int run_plot(const PlotOptions& o) {
     controls.series.push_back(s);
   }
   // phase boundaries (prep | cycle | cycle) from the gait settings, when present
-  try {
-    const auto j = nlohmann::json::parse(r->gait_json);
-    const int prep = j.value("prep_steps", 0), cycle = j.value("cycle_steps", 0);
-    if (prep > 0 && cycle > 0) controls.vertical_markers = {prep * r->dt, (prep + cycle) * r->dt};
-  } catch (...) {
+  if (r->gait) {
+    const int prep = r->gait->timing.prep_steps, cycle = r->gait->timing.cycle_steps;
+    controls.vertical_markers = {prep * r->dt, (prep + cycle) * r->dt};
   }
 
   PlotSpec obj;

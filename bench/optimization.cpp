@@ -24,12 +24,12 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
     std::printf("  %s\n", spec.error().message.c_str());
     return false;
   }
-  auto gaits = parse_gaits(spec->gaits_json);
-  if (!gaits || !gaits->count("walk")) {
+  const auto& gaits = spec->gaits;
+  if (!gaits.count("walk")) {
     std::printf("  no 'walk' gait in puppy.json\n");
     return false;
   }
-  const GaitSettings gait = gaits->at("walk");
+  const GaitSettings gait = gaits.at("walk");
   auto model = compile_model(*spec);
   if (!model) {
     std::printf("  %s\n", model.error().message.c_str());

@@ -3,8 +3,6 @@
 #include <chrono>
 #include <filesystem>
 
-#include <nlohmann/json.hpp>
-
 #include "common/atomic_file.hpp"
 #include "model/compile.hpp"
 
@@ -35,7 +33,6 @@ Document::Document() { spec_.name = "untitled"; }
 Document Document::blank(const std::string& name) {
   Document d;
   d.spec_.name = name;
-  d.spec_.gaits_json = "{}";
   return d;
 }
 
@@ -148,20 +145,12 @@ Status Document::save(const std::string& path) {
   return Ok{};
 }
 
-std::map<std::string, GaitSettings> Document::gaits() const {
-  auto g = parse_gaits(spec_.gaits_json);
-  return g ? *g : std::map<std::string, GaitSettings>{};
-}
-
 Status Document::set_gait(const GaitSettings& gait, const std::string& label) {
-  auto all = gaits();
+  auto all = spec_.gaits;
   all[gait.name] = gait;
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const auto& [name, g] : all) j[name] = nlohmann::ordered_json::parse(gait_to_json(g));
-  const std::string text = j.dump(2);
   // a gait the robot file could not read back is refused, not stored
-  if (auto check = parse_gaits(text); !check) return check.error();
-  edit(label, [&](RobotSpec& s) { s.gaits_json = text; });
+  if (auto check = validate_gaits(all); !check) return check.error();
+  edit(label, [&](RobotSpec& s) { s.gaits = std::move(all); });
   return Ok{};
 }
 

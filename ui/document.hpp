@@ -67,9 +67,10 @@ class Document {
   // an empty design named `name` (no body yet)
   static Document blank(const std::string& name);
 
-  // gaits (the spec keeps them as JSON text owned by opt/)
-  std::map<std::string, GaitSettings> gaits() const;
-  Status set_gait(const GaitSettings& gait, const std::string& label);  // refuses settings that do not read back
+  // gaits (part of the spec)
+  const std::map<std::string, GaitSettings>& gaits() const { return spec_.gaits; }
+  // adds or replaces the gait named gait.name; refuses settings the robot file could not read back
+  Status set_gait(const GaitSettings& gait, const std::string& label);
 
  private:
   struct Snapshot {

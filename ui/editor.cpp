@@ -579,13 +579,13 @@ void Editor::start_tetrahedralize() {
 }
 
 std::string Editor::selected_gait_name() {
-  const auto gaits = doc_.gaits();
+  const auto& gaits = doc_.gaits();
   if (gaits.empty() || gaits.count(gait_name_)) return gait_name_;
   return gaits.count("walk") ? "walk" : gaits.begin()->first;
 }
 
 GaitSettings Editor::selected_gait() {
-  const auto gaits = doc_.gaits();
+  const auto& gaits = doc_.gaits();
   const std::string name = selected_gait_name();
   if (auto it = gaits.find(name); it != gaits.end()) return it->second;
   GaitSettings g;
@@ -650,16 +650,15 @@ void Editor::open_result(const std::string& path) {
         true);
     return;
   }
-  auto gaits = parse_gaits("{\"" + rec->gait_name + "\": " + rec->gait_json + "}");
-  if (!gaits || gaits->empty()) {
-    log("the result's gait settings cannot be read: " + (gaits ? std::string("empty") : gaits.error().message), true);
+  if (!rec->gait) {
+    log("the result's gait settings cannot be read: empty", true);
     return;
   }
   if (job_.busy()) job_.cancel_and_wait();
   OptimizationRequest req;
   req.spec = doc_.spec();
   req.mesh = std::shared_ptr<const TetMesh>(doc_.mesh(), &doc_.mesh()->tets);
-  req.gait = gaits->begin()->second;
+  req.gait = *rec->gait;
   req.gait.iterations = 0;  // simulate it, do not optimize
   req.warm_keyframes = rec->keyframes;
   req.design_revision = doc_.revision();

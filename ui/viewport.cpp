@@ -51,7 +51,7 @@ Eigen::Matrix4d Editor::world_transform() const {
     const Eigen::Vector3d g = s->model->gravity.normalized();
     incline = std::atan2(-g.x(), -g.y()) * 180 / M_PI;
   } else {
-    const auto gaits = doc_.gaits();
+    const auto& gaits = doc_.gaits();
     if (auto it = gaits.find(gait_name_); it != gaits.end()) incline = it->second.incline_deg;
   }
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();

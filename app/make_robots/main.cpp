@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -166,6 +167,26 @@ void write_robot(const fs::path& root, const Design& d, const Built& b, RobotSpe
   std::printf("  wrote %s (%zu cables, %zu motors)\n", out.string().c_str(), spec.cables.size(), spec.motors.size());
 }
 
+// the shipped gaits: 24 prep + 2 x 72 cycle steps, 4 keyframes, 12 iterations
+GaitSpec gait(const std::string& name, const std::string& description, bool symmetric, const TargetPath& target) {
+  GaitSpec g;
+  g.name = name;
+  g.description = description;
+  g.timing = {24, 72, 4};
+  g.symmetric = symmetric;
+  g.target = target;
+  g.iterations = 12;
+  return g;
+}
+
+TargetPath line_target(double speed) {
+  TargetPath t;
+  t.kind = TargetPath::Kind::kLine;
+  t.speed = speed;
+  t.heading_deg = 0;
+  return t;
+}
+
 MotorSpec motor(const std::string& name, std::vector<int> cables, int mirror = -1, double max_contraction = 0.02) {
   MotorSpec m;
   m.name = name;
@@ -205,11 +226,9 @@ void make_tripod(const fs::path& root) {
   s.motors.push_back(motor("front", {0}, -1, maxc));
   s.motors.push_back(motor("back", {1}, -1, maxc));
   // the paper's Tripod walks at 6.1 body lengths per minute in simulation (14.2 mm/s)
-  s.gaits_json = R"({
-    "walk": {"description": "straight walk", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": false,
-             "target": {"type": "line", "speed": 0.017, "heading_deg": 0}, "iterations": 12,
-             "initial_keyframes": {"front": [0.015, 0.030, 0.015, 0.0], "back": [0.0292, 0.0102, 0.0008, 0.0198]}}
-  })";
+  GaitSpec walk = gait("walk", "straight walk", false, line_target(0.017));
+  walk.initial_keyframes = {{"front", {0.015, 0.030, 0.015, 0.0}}, {"back", {0.0292, 0.0102, 0.0008, 0.0198}}};
+  s.gaits = {{"walk", walk}};
   write_robot(root, d, b, s, "tripod");
 }
 
@@ -294,35 +313,34 @@ void make_puppy(const fs::path& root, bool fine) {
   // initial guess for the walk: a trot, diagonal legs in phase, each leg's forward and
   // backward tendons following u = A (1 + sin(phase)) with the backward one 1.9 rad later,
   // sampled at the keyframes (keyframe j at cycle step 18 j, i.e. step 24 + 18 j)
-  std::string init = "{";
+  std::map<std::string, std::vector<double>> init;
   {
     const double A = 0.015, lag = 1.9;
     char buf[64];
     for (size_t mi = 0; mi < s.motors.size(); ++mi) {
       const int leg_i = static_cast<int>(mi) / 2, face = static_cast<int>(mi) % 2;
       const double psi = (leg_i == 0 || leg_i == 3) ? 0.0 : M_PI;  // front_left with hind_right
-      init += (mi ? ", \"" : "\"") + s.motors[mi].name + "\": [";
       for (int j = 0; j < 4; ++j) {
         const double t = 2 * M_PI * (24 + 18 * j) / 72.0 + psi + (face ? lag : 0.0);
-        std::snprintf(buf, sizeof buf, "%s%.4f", j ? ", " : "", A * (1 + std::sin(t)));
-        init += buf;
+        std::snprintf(buf, sizeof buf, "%.4f", A * (1 + std::sin(t)));  // 4 decimals, as the file shows them
+        init[s.motors[mi].name].push_back(std::strtod(buf, nullptr));
       }
-      init += "]";
     }
-    init += "}";
   }
   // the paper's Puppy walks at 8.6 body lengths per minute in simulation (18.6 mm/s)
-  s.gaits_json = R"({
-    "walk": {"description": "straight walk, bilateral symmetry", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4,
-             "symmetric": true, "target": {"type": "line", "speed": 0.022, "heading_deg": 0}, "iterations": 12,
-             "initial_keyframes": )" + init + R"(},
-    "incline": {"description": "walking up a 12 degree incline", "prep_steps": 24, "cycle_steps": 72, "keyframes": 4,
-                "symmetric": true, "incline_deg": 12, "target": {"type": "line", "speed": 0.015, "heading_deg": 0},
-                "iterations": 12, "warm_start": "walk"},
-    "turn": {"description": "turning right on a quarter circle, symmetry off", "prep_steps": 24, "cycle_steps": 72,
-             "keyframes": 4, "symmetric": false, "target": {"type": "arc", "radius": 0.12, "turn": "right", "speed": 0.02},
-             "iterations": 12, "warm_start": "walk"}
-  })";
+  GaitSpec walk = gait("walk", "straight walk, bilateral symmetry", true, line_target(0.022));
+  walk.initial_keyframes = init;
+  GaitSpec incline = gait("incline", "walking up a 12 degree incline", true, line_target(0.015));
+  incline.incline_deg = 12;
+  incline.warm_start = "walk";
+  TargetPath arc;
+  arc.kind = TargetPath::Kind::kArc;
+  arc.radius = 0.12;
+  arc.turn_left = false;
+  arc.speed = 0.02;
+  GaitSpec turn = gait("turn", "turning right on a quarter circle, symmetry off", false, arc);
+  turn.warm_start = "walk";
+  s.gaits = {{"walk", walk}, {"incline", incline}, {"turn", turn}};
   write_robot(root, d, b, s, d.name);
   if (!fine) write_demo_controls(root / "robots" / "puppy_demo_controls.csv", s);
 }

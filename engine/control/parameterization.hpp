@@ -13,15 +13,9 @@
 #include <Eigen/Core>
 
 #include "model/model.hpp"
+#include "spec/gait_spec.hpp"  // GaitTiming
 
 namespace sinew {
-
-struct GaitTiming {
-  int prep_steps = 24;
-  int cycle_steps = 72;
-  int keyframes = 4;  // per cycle
-  int total_steps() const { return prep_steps + 2 * cycle_steps; }
-};
 
 // h(s) = 3 s^2 - 2 s^3: the zero-tangent cubic Hermite blend on [0, 1]
 inline double hermite_blend(double s) { return s * s * (3 - 2 * s); }

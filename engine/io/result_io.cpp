@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "io/trajectory_io.hpp"
+#include "spec/gait_json.hpp"
 
 namespace sinew {
 namespace {
@@ -16,6 +18,23 @@ json vec3s(const std::vector<Eigen::Vector3d>& v) {
   json a = json::array();
   for (const auto& p : v) a.push_back({p.x(), p.y(), p.z()});
   return a;
+}
+
+// every field of an iteration report, with its key in the file (written and read the same way)
+template <class Visitor, class Report>
+void visit_iteration_fields(Visitor&& v, Report& it) {
+  v("iteration", it.iteration);
+  v("objective", it.objective);
+  v("com", it.com);
+  v("slack", it.slack);
+  v("step", it.step_norm);
+  v("gradient", it.gradient_norm);
+  v("line_search_trials", it.line_search_trials);
+  v("failed_rollouts", it.failed_rollouts);
+  v("accepted", it.accepted);
+  v("seconds", it.seconds);
+  v("sensitivity_seconds", it.sensitivity_seconds);
+  v("rollout_seconds", it.rollout_seconds);
 }
 
 json column(const Eigen::MatrixXd& M, int c) {
@@ -43,13 +62,15 @@ std::string result_to_json(const ResultRecord& r) {
   j["version"] = kResultFileVersion;
   j["robot"] = {{"path", r.robot_path}, {"name", r.robot_name}, {"hash_fnv1a64", r.robot_hash},
                 {"body_length", r.body_length}};
-  j["gait"] = {{"name", r.gait_name}, {"settings", json::parse(r.gait_json.empty() ? "{}" : r.gait_json)}};
+  // the gait as the robot file writes it
+  j["gait"] = {{"name", r.gait_name}, {"settings", r.gait ? json(gait_to_json(*r.gait)) : json::object()}};
   json its = json::array();
-  for (const auto& it : r.iterations)
-    its.push_back({{"iteration", it.iteration}, {"objective", it.objective}, {"com", it.com}, {"slack", it.slack},
-                   {"step", it.step_norm}, {"gradient", it.gradient_norm}, {"line_search_trials", it.line_search_trials},
-                   {"accepted", it.accepted}, {"seconds", it.seconds}, {"sensitivity_seconds", it.sensitivity_seconds},
-                   {"rollout_seconds", it.rollout_seconds}});
+  for (const auto& it : r.iterations) {
+    json o;
+    visit_iteration_fields(
+        [&](const char* key, const auto& v) { o[key] = v; }, it);
+    its.push_back(std::move(o));
+  }
   j["iterations"] = its;
   j["stop_reason"] = r.stop_reason;
   j["objective"] = r.objective;
@@ -94,7 +115,12 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
     r.robot_hash = j["robot"].value("hash_fnv1a64", "");
     r.body_length = j["robot"].value("body_length", 0.0);
     r.gait_name = j["gait"].value("name", "");
-    r.gait_json = j["gait"]["settings"].dump();
+    // the settings, read by the robot file's gait reader; none (or {}) in files written without them
+    if (const json& settings = j["gait"]["settings"]; !settings.is_null() && !settings.empty()) {
+      auto gait = gait_from_json(nlohmann::ordered_json(settings), r.gait_name, "gait.settings");
+      if (!gait) return Error::invalid(source + ": " + gait.error().message);
+      r.gait = std::move(*gait);
+    }
     r.stop_reason = j.value("stop_reason", "");
     r.objective = j.value("objective", 0.0);
     r.speed_body_lengths_per_min = j.value("speed_body_lengths_per_min", 0.0);
@@ -115,27 +141,28 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
         for (size_t c = 0; c < kf[m].size(); ++c) r.keyframes(m, c) = kf[m][c].get<double>();
       }
     }
-    const json& c = j["controls"];
-    r.dt = c.at("dt").get<double>();
+    // the controls block, read by the controls reader (io/trajectory_io.hpp), once its time step is one
+    r.dt = j["controls"].at("dt").get<double>();
     if (!(std::isfinite(r.dt) && r.dt > 0 && r.dt <= 1))
       return Error::invalid(source + ": controls.dt: must be a time step in (0, 1] seconds, got " + std::to_string(r.dt));
-    r.mode = c.value("mode", "contraction") == "tension" ? ControlMode::kTension : ControlMode::kContraction;
-    const json& motors = c.at("motors");
-    if (!motors.is_array()) return Error::invalid(source + ": controls.motors: expected an array");
-    const int M = static_cast<int>(motors.size());
-    const int K = M ? static_cast<int>(motors[0].at("u").size()) : 0;
+    auto controls = parse_controls_json(text, source);
+    if (!controls) {
+      std::string why = controls.error().message;
+      if (why.rfind(source + ": ", 0) == 0) why.erase(0, source.size() + 2);
+      return Error::invalid(source + ": malformed result file (" + why + ")");
+    }
+    r.mode = controls->mode;
+    r.motor_names = controls->motors;
+    const int M = static_cast<int>(controls->motors.size());
+    const int K = M ? static_cast<int>(controls->values[0].size()) : 0;
     r.controls.resize(K, M);
     r.controls_post.resize(K, M);
     for (int m = 0; m < M; ++m) {
-      r.motor_names.push_back(motors[m].at("name").get<std::string>());
-      const auto u = motors[m].at("u").get<std::vector<double>>();
-      const auto up = motors[m].value("u_post", u);
-      if (static_cast<int>(u.size()) != K || static_cast<int>(up.size()) != K)
+      const std::vector<double>& u = controls->values[m];
+      const std::vector<double>& up = controls->values_post[m].empty() ? u : controls->values_post[m];
+      if (static_cast<int>(u.size()) != K)
         return Error::invalid(source + ": controls.motors[" + std::to_string(m) + "]: every motor needs the same number of steps");
       for (int k = 0; k < K; ++k) {
-        if (!std::isfinite(u[k]) || !std::isfinite(up[k]))
-          return Error::invalid(source + ": controls.motors[" + std::to_string(m) + "]: non-finite value at step " +
-                                std::to_string(k + 1));
         r.controls(k, m) = u[k];
         r.controls_post(k, m) = up[k];
       }
@@ -155,9 +182,7 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
       return Error::invalid(source + ": parameters: non-finite keyframe values");
     for (const auto& it : j.value("iterations", json::array())) {
       IterationReport ir;
-      ir.iteration = it.value("iteration", 0);
-      ir.objective = it.value("objective", 0.0);
-      ir.seconds = it.value("seconds", 0.0);
+      visit_iteration_fields([&](const char* key, auto& v) { v = it.value(key, v); }, ir);
       r.iterations.push_back(ir);
     }
     return r;

@@ -4,6 +4,7 @@
 // reports, timing, the COM trajectory and its target, speed and heading, and the
 // controls (u and zero-slack u_post per motor) in the control-file format, so a
 // result can be simulated, plotted, warm-started from or played on motors.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,7 @@ inline constexpr int kResultFileVersion = 1;
 struct ResultRecord {
   std::string robot_path, robot_name, robot_hash;  // hash: FNV-1a 64 of the robot file's bytes, hex
   std::string gait_name;
-  std::string gait_json;            // the settings used
+  std::optional<GaitSettings> gait;  // the settings used; absent in a file written without them
   double dt = 0;
   ControlMode mode = ControlMode::kContraction;
   std::vector<std::string> motor_names;

@@ -206,8 +206,17 @@ Result<ControlSequence> parse_controls_json(const std::string& text, const std::
       std::vector<double> vals;
       vals.reserve(u.size());
       for (size_t k = 0; k < u.size(); ++k) vals.push_back(finite_number(u[k], index_path(p + ".u", k), source));
+      std::vector<double> post;
+      if (auto it = m.find("u_post"); it != m.end()) {
+        const Json& up = array_of(*it, p + ".u_post", source);
+        if (up.size() != u.size())
+          fail(source + ": " + p + ".u_post: motor '" + n + "' has " + std::to_string(up.size()) + " values, its u " +
+               std::to_string(u.size()) + "; give one per step");
+        for (size_t k = 0; k < up.size(); ++k) post.push_back(finite_number(up[k], index_path(p + ".u_post", k), source));
+      }
       seq.motors.push_back(n);
       seq.values.push_back(std::move(vals));
+      seq.values_post.push_back(std::move(post));
     }
     return seq;
   } catch (const ParseFailure& f) {

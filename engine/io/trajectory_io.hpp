@@ -2,6 +2,7 @@
 // File formats shared by the command line and the editor:
 //  - control sequences (what drives the motors): JSON
 //      {"dt": s, "mode": "contraction"|"tension" (optional), "motors": [{"name": .., "u": [..]}, ..]}
+//    (a motor of an optimization result also has "u_post": [..], the zero-slack controls)
 //    also found under the key "controls" of a larger object (an optimization result), or CSV
 //      step,<motor name>,<motor name>,...
 //      1,0.0,0.001
@@ -29,6 +30,8 @@ struct ControlSequence {
   ControlMode mode = ControlMode::kContraction;
   std::vector<std::string> motors;            // motor names, in file order
   std::vector<std::vector<double>> values;    // values[m][k-1]: motor m at step k
+  // an optimization result's zero-slack controls "u_post", like values; empty where the file has none
+  std::vector<std::vector<double>> values_post;
   int length() const;                         // the longest sequence (steps the file describes)
 };
 

@@ -10,7 +10,7 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
   rec.robot_name = model.name;
   rec.robot_hash = fnv1a_hex(source.robot_bytes);
   rec.gait_name = gait.name;
-  rec.gait_json = gait_to_json(gait);
+  rec.gait = gait;
   rec.dt = model.time_step;
   rec.mode = gait.mode;
   for (const auto& m : model.motors) rec.motor_names.push_back(m.name);

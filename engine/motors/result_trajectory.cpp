@@ -1,7 +1,5 @@
 #include "motors/result_trajectory.hpp"
 
-#include <nlohmann/json.hpp>
-
 namespace sinew {
 
 Result<MotorTrajectory> trajectory_from_result(const ResultRecord& r, const ResultTrajectoryOptions& o) {
@@ -13,13 +11,9 @@ Result<MotorTrajectory> trajectory_from_result(const ResultRecord& r, const Resu
   t.motor_names = r.motor_names;
   t.controls = o.zero_slack ? r.controls_post : r.controls;
   // phases from the gait settings; a result without them plays once, start to end
-  const auto gait = nlohmann::json::parse(r.gait_json.empty() ? "{}" : r.gait_json, nullptr, false);
-  if (gait.is_object()) {
-    const auto prep = gait.find("prep_steps"), cycle = gait.find("cycle_steps");
-    if (prep != gait.end() && cycle != gait.end() && prep->is_number_integer() && cycle->is_number_integer()) {
-      t.prep_steps = prep->get<int>();
-      t.cycle_steps = cycle->get<int>();
-    }
+  if (r.gait) {
+    t.prep_steps = r.gait->timing.prep_steps;
+    t.cycle_steps = r.gait->timing.cycle_steps;
   }
   return t;
 }

@@ -11,13 +11,9 @@
 
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
+#include "spec/gait_spec.hpp"  // ControlMode
 
 namespace sinew {
-
-enum class ControlMode {
-  kContraction,  // controls are contracted lengths u per motor [m] (paper II-B)
-  kTension,      // controls are cable tensions tau >= 0 per motor [N] (paper appendix A)
-};
 
 // per-cable values of per-motor controls (a tendon pair shares its motor's value)
 Eigen::VectorXd cable_values_from_motors(const Model& model, const Eigen::VectorXd& motor_values);

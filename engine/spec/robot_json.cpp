@@ -12,11 +12,13 @@
 #include <initializer_list>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "spec/gait_json.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
@@ -106,12 +108,14 @@ std::string as_string(const Json& v, const std::string& path) {
 class Section {
  public:
   Section(const Json& j, std::string path, std::initializer_list<const char*> allowed)
+      : Section(j, std::move(path), std::vector<std::string>(allowed.begin(), allowed.end())) {}
+  Section(const Json& j, std::string path, const std::vector<std::string>& allowed)
       : j_(as_object(j, path)), path_(std::move(path)) {
     std::string list;
-    for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
+    for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
     for (const auto& item : j_.items()) {
       bool known = false;
-      for (const char* k : allowed) known = known || item.key() == k;
+      for (const std::string& k : allowed) known = known || item.key() == k;
       if (!known) fail(key_path(path_, item.key()), "unknown key (expected one of: " + list + ")");
     }
   }
@@ -346,6 +350,160 @@ MotorSpec parse_motor(const Json& j, const std::string& path) {
   return m;
 }
 
+// ---------------------------------------------------------------- gaits
+// A gait's fields are listed once, in visit_gait_fields (spec/gait_spec.hpp); the
+// three visitors below read them, write them and list their keys.
+
+const char* target_type_name(TargetPath::Kind k) {
+  switch (k) {
+    case TargetPath::Kind::kArc: return "arc";
+    case TargetPath::Kind::kPolyline: return "polyline";
+    case TargetPath::Kind::kLine: break;
+  }
+  return "line";
+}
+
+const char* control_mode_name(ControlMode m) { return m == ControlMode::kTension ? "tension" : "contraction"; }
+
+// the keys a gait (or a target path of any kind) may contain
+struct KeyLister {
+  std::vector<std::string> keys;
+  template <class T, class... Range>
+  void operator()(const char* key, const T&, const Range&...) {
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.emplace_back(key);
+  }
+};
+
+std::vector<std::string> target_keys() {
+  KeyLister l;
+  l.keys = {"type"};
+  for (auto kind : {TargetPath::Kind::kLine, TargetPath::Kind::kArc, TargetPath::Kind::kPolyline}) {
+    TargetPath t;
+    t.kind = kind;
+    visit_target_fields(l, t);
+  }
+  return l.keys;
+}
+
+// reads the fields present in a gait's object; the ranges are validate_gait's
+class GaitReader {
+ public:
+  GaitReader(const Json& j, const std::string& path, const std::vector<std::string>& keys) : s_(j, path, keys) {}
+
+  void operator()(const char* key, std::string& out) { s_.read(key, out); }
+  void operator()(const char* key, int& out, int, int) { s_.read(key, out); }
+  void operator()(const char* key, double& out, double, double) { s_.read(key, out); }
+  void operator()(const char* key, bool& out) { s_.read(key, out); }
+  void operator()(const char* key, bool& out, const char* when_true, const char* when_false) {
+    if (!s_.has(key)) return;
+    const Json& v = s_.at(key);
+    if (v == when_true) out = true;
+    else if (v == when_false) out = false;
+    else fail(s_.sub(key), std::string("expected \"") + when_true + "\" or \"" + when_false + "\", got " + describe(v));
+  }
+  void operator()(const char* key, ControlMode& out) {
+    if (!s_.has(key)) return;
+    const Json& v = s_.at(key);
+    if (v == "contraction") out = ControlMode::kContraction;
+    else if (v == "tension") out = ControlMode::kTension;
+    else fail(s_.sub(key), "expected \"contraction\" or \"tension\", got " + describe(v));
+  }
+  void operator()(const char* key, TargetPath& out) {
+    if (!s_.has(key)) return;
+    const Json& t = s_.at(key);
+    if (!t.is_object() || !t.contains("type") || !t["type"].is_string())
+      fail(s_.sub(key), "expected an object with \"type\": \"line\", \"arc\" or \"polyline\"");
+    const std::string type = t["type"].get<std::string>();
+    if (type == "line") out.kind = TargetPath::Kind::kLine;
+    else if (type == "arc") out.kind = TargetPath::Kind::kArc;
+    else if (type == "polyline") out.kind = TargetPath::Kind::kPolyline;
+    else fail(key_path(s_.sub(key), "type"), "expected \"line\", \"arc\" or \"polyline\", got \"" + type + "\"");
+    GaitReader r(t, s_.sub(key), target_keys());
+    visit_target_fields(r, out);
+  }
+  // [[x, z], ...] [m]
+  void operator()(const char* key, std::vector<Eigen::Vector2d>& out) {
+    if (!s_.has(key)) return;
+    const Json& pts = as_array(s_.at(key), s_.sub(key));
+    out.clear();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const std::string p = index_path(s_.sub(key), i);
+      const Json& q = pts[i];
+      if (!q.is_array() || q.size() != 2) fail(p, "expected [x, z] (metres, from the rest COM)");
+      out.emplace_back(as_double(q[0], index_path(p, 0)), as_double(q[1], index_path(p, 1)));
+    }
+  }
+  // {"motor name": [values], ...}
+  void operator()(const char* key, std::map<std::string, std::vector<double>>& out) {
+    if (!s_.has(key)) return;
+    const Json& m = s_.at(key);
+    if (!m.is_object()) fail(s_.sub(key), "expected an object {\"motor\": [keyframe values], ...}");
+    out.clear();
+    for (const auto& item : m.items()) {
+      const std::string p = key_path(s_.sub(key), item.key());
+      const Json& values = as_array(item.value(), p);
+      std::vector<double>& v = out[item.key()];
+      for (size_t i = 0; i < values.size(); ++i) v.push_back(as_double(values[i], index_path(p, i)));
+    }
+  }
+
+ private:
+  Section s_;
+};
+
+class GaitWriter {
+ public:
+  explicit GaitWriter(Json& j) : j_(j) {}
+  void operator()(const char* key, const std::string& v) {
+    if (!v.empty()) j_[key] = v;
+  }
+  void operator()(const char* key, int v, int, int) { j_[key] = v; }
+  void operator()(const char* key, double v, double, double) { j_[key] = v; }
+  void operator()(const char* key, bool v) { j_[key] = v; }
+  void operator()(const char* key, bool v, const char* when_true, const char* when_false) {
+    j_[key] = v ? when_true : when_false;
+  }
+  void operator()(const char* key, ControlMode v) { j_[key] = control_mode_name(v); }
+  void operator()(const char* key, const TargetPath& t) {
+    Json o = {{"type", target_type_name(t.kind)}};
+    GaitWriter w(o);
+    visit_target_fields(w, t);
+    j_[key] = std::move(o);
+  }
+  void operator()(const char* key, const std::vector<Eigen::Vector2d>& pts) {
+    Json a = Json::array();
+    for (const Eigen::Vector2d& p : pts) a.push_back(Json::array({p.x(), p.y()}));
+    j_[key] = std::move(a);
+  }
+  void operator()(const char* key, const std::map<std::string, std::vector<double>>& m) {
+    if (!m.empty()) j_[key] = m;
+  }
+
+ private:
+  Json& j_;
+};
+
+GaitSpec parse_gait(const Json& j, const std::string& name, const std::string& path) {
+  static const std::vector<std::string> keys = [] {
+    KeyLister l;
+    const GaitSpec any;
+    visit_gait_fields(l, any);
+    return l.keys;
+  }();
+  GaitSpec g;
+  g.name = name;
+  GaitReader r(j, path, keys);
+  visit_gait_fields(r, g);
+  if (Status st = validate_gait(g, path); !st) throw ParseFailure{st.error().message};
+  return g;
+}
+
+void read_gaits(const Section& root, std::map<std::string, GaitSpec>& gaits) {
+  const Json& j = as_object(root.at("gaits"), "gaits");
+  for (const auto& item : j.items()) gaits[item.key()] = parse_gait(item.value(), item.key(), key_path("gaits", item.key()));
+  if (Status st = validate_gaits(gaits); !st) throw ParseFailure{st.error().message};
+}
+
 RobotSpec parse_root(const Json& j) {
   if (!j.is_object()) fail("(top level)", std::string("expected a JSON object, got ") + j.type_name());
   // format and version first: a newer file may legitimately contain keys this build does not know
@@ -412,7 +570,7 @@ RobotSpec parse_root(const Json& j) {
     s.read("baud", spec.serial.baud);
     s.read("timeout", spec.serial.timeout);
   }
-  if (root.has("gaits")) spec.gaits_json = as_object(root.at("gaits"), "gaits").dump();
+  if (root.has("gaits")) read_gaits(root, spec.gaits);
   return spec;
 }
 
@@ -530,12 +688,26 @@ std::string robot_to_json(const RobotSpec& spec) {
   if (!(spec.serial == SerialSpec{}))
     j["serial"] = {{"port", spec.serial.port}, {"baud", spec.serial.baud}, {"timeout", spec.serial.timeout}};
 
-  // gaits are kept verbatim; an unparsable text (only possible for a spec built in
-  // memory, which validate_robot rejects) is written as an empty object
-  Json gaits = Json::parse(spec.gaits_json, nullptr, /*allow_exceptions=*/false);
-  j["gaits"] = gaits.is_object() ? std::move(gaits) : Json::object();
+  Json gaits = Json::object();
+  for (const auto& [name, gait] : spec.gaits) gaits[name] = gait_to_json(gait);
+  j["gaits"] = std::move(gaits);
 
   return j.dump(2) + "\n";
+}
+
+Json gait_to_json(const GaitSpec& gait) {
+  Json j = Json::object();
+  GaitWriter w(j);
+  visit_gait_fields(w, gait);
+  return j;
+}
+
+Result<GaitSpec> gait_from_json(const Json& j, const std::string& name, const std::string& path) {
+  try {
+    return parse_gait(j, name, path);
+  } catch (const ParseFailure& f) {
+    return Error::invalid(f.message);
+  }
 }
 
 Result<RobotSpec> load_robot(const std::string& path) {

@@ -4,6 +4,7 @@
 // engine compiles it into an immutable Model (model/compile.hpp).
 // All quantities are SI: metres, kilograms, seconds, pascals, newtons.
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "common/result.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_io.hpp"
+#include "spec/gait_spec.hpp"
 
 namespace sinew {
 
@@ -111,8 +113,8 @@ struct RobotSpec {
   GroundSpec ground;
   SimulationSpec simulation;
   SerialSpec serial;
-  // gait settings are free-form JSON text owned by the optimizer (opt/); kept verbatim
-  std::string gaits_json = "{}";
+  // the gaits the optimizer can run, by name (each GaitSpec::name is its key)
+  std::map<std::string, GaitSpec> gaits;
   // directory that relative paths resolve against; set by load_robot, never saved
   std::string base_dir;
 };
@@ -136,5 +138,9 @@ Status save_robot(const std::string& path, const RobotSpec& spec);      // atomi
 
 // checks ranges and cross references that do not need the mesh (names the field on error)
 Status validate_robot(const RobotSpec& spec);
+// the gait part of validate_robot: each gait's ranges, names and warm_start references
+Status validate_gaits(const std::map<std::string, GaitSpec>& gaits);
+// one gait's ranges; `path` names it in messages ("gaits.walk")
+Status validate_gait(const GaitSpec& gait, const std::string& path);
 
 }  // namespace sinew

@@ -8,8 +8,6 @@
 #include <string>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
@@ -280,16 +278,81 @@ Status validate_robot(const RobotSpec& spec) {
   c.positive("simulation.newton_tolerance", s.newton_tolerance);
   c.at_most("simulation.newton_tolerance", s.newton_tolerance, 1.0, "it is relative to the robot's weight");
 
-  // gaits: free-form, but must be a JSON object
-  if (!c.failed()) {
-    const auto g = nlohmann::ordered_json::parse(spec.gaits_json, nullptr, /*allow_exceptions=*/false);
-    if (g.is_discarded()) {
-      c.fail("gaits", "is not valid JSON");
-    } else if (!g.is_object()) {
-      c.fail("gaits", std::string("expected an object, got ") + g.type_name());
+  if (c.failed()) return Error::invalid(c.message());
+  return validate_gaits(spec.gaits);
+}
+
+namespace {
+
+// checks the ranges of a gait's fields (the visitor of visit_gait_fields)
+class GaitChecker {
+ public:
+  GaitChecker(Checker& c, std::string path, const GaitSpec& gait) : c_(c), path_(std::move(path)), gait_(gait) {}
+
+  void operator()(const char*, const std::string&) {}
+  void operator()(const char*, bool) {}
+  void operator()(const char*, bool, const char*, const char*) {}
+  void operator()(const char* key, int v, int lo, int hi) {
+    if (!c_.failed() && (v < lo || v > hi))
+      c_.fail(sub(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+  }
+  void operator()(const char* key, double v, double lo, double hi) {
+    if (c_.finite(sub(key), v) && !(v >= lo && v <= hi))
+      c_.fail(sub(key), "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(v));
+  }
+  void operator()(const char* key, ControlMode m) {
+    if (m != ControlMode::kContraction && m != ControlMode::kTension)
+      c_.fail(sub(key), "expected \"contraction\" or \"tension\"");
+  }
+  void operator()(const char* key, const TargetPath& t) {
+    using K = TargetPath::Kind;
+    if (t.kind != K::kLine && t.kind != K::kArc && t.kind != K::kPolyline)
+      c_.fail(sub(key) + ".type", "expected \"line\", \"arc\" or \"polyline\"");
+    GaitChecker target(c_, sub(key), gait_);
+    visit_target_fields(target, t);
+  }
+  void operator()(const char* key, const std::vector<Eigen::Vector2d>& points) {
+    if (points.size() < 2) c_.fail(sub(key), "expected at least two [x, z] points (metres, from the rest COM)");
+    for (size_t i = 0; i < points.size(); ++i)
+      if (!points[i].allFinite()) c_.fail(at(sub(key), i), "not finite");
+  }
+  void operator()(const char* key, const std::map<std::string, std::vector<double>>& keyframes) {
+    for (const auto& [motor, values] : keyframes) {
+      const std::string p = sub(key) + "." + motor;
+      if (values.size() != static_cast<size_t>(gait_.timing.keyframes))
+        c_.fail(p, "expected an array of " + std::to_string(gait_.timing.keyframes) + " numbers (one per keyframe)");
+      for (size_t i = 0; i < values.size(); ++i) c_.finite(at(p, i), values[i]);
     }
   }
 
+ private:
+  std::string sub(const char* key) const { return path_ + "." + key; }
+  Checker& c_;
+  std::string path_;
+  const GaitSpec& gait_;
+};
+
+}  // namespace
+
+Status validate_gait(const GaitSpec& gait, const std::string& path) {
+  Checker c;
+  GaitChecker check(c, path, gait);
+  visit_gait_fields(check, gait);
+  if (c.failed()) return Error::invalid(c.message());
+  return ok_status();
+}
+
+Status validate_gaits(const std::map<std::string, GaitSpec>& gaits) {
+  Checker c;
+  for (const auto& [name, g] : gaits) {
+    const std::string path = "gaits." + name;
+    if (name.empty()) c.fail("gaits", "a gait's name must not be empty");
+    if (g.name != name) c.fail(path, "the gait is named " + quoted(g.name) + "; a gait's name is its key");
+    if (c.failed()) break;
+    if (Status st = validate_gait(g, path); !st) return st;
+    if (!g.warm_start.empty() && !gaits.count(g.warm_start))
+      c.fail(path + ".warm_start", "no gait named " + quoted(g.warm_start));
+  }
   if (c.failed()) return Error::invalid(c.message());
   return ok_status();
 }

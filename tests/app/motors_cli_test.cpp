@@ -69,7 +69,9 @@ class MotorsCli : public ::testing::Test {
     EXPECT_TRUE(walk.ok());
     ResultRecord r = *walk;
     r.robot_path = kPuppy;
-    r.gait_json = R"({"prep_steps": 2, "cycle_steps": 4})";
+    r.gait = GaitSettings{};
+    r.gait->timing.prep_steps = 2;
+    r.gait->timing.cycle_steps = 4;
     const int K = 10, M = static_cast<int>(r.motor_names.size());
     r.controls.resize(K, M);
     for (int k = 0; k < K; ++k)

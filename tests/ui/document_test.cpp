@@ -11,6 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_file.hpp"
 #include "mesh/primitives.hpp"
 
 namespace sinew::ui {
@@ -94,14 +97,37 @@ TEST(Document, GaitSettingsThatDoNotReadBackAreRefused) {
   GaitSettings g = d->gaits().at("walk");
   g.target.kind = TargetPath::Kind::kPolyline;
   g.target.polyline = {Eigen::Vector2d::Zero()};  // one point is not a path
-  const auto before = d->spec().gaits_json;
+  const auto before = d->spec().gaits;
   EXPECT_FALSE(d->set_gait(g, "Target path").ok());
-  EXPECT_EQ(d->spec().gaits_json, before);
+  EXPECT_EQ(d->spec().gaits, before);
   g.target.polyline.push_back({0.05, 0.01});
   ASSERT_TRUE(d->set_gait(g, "Target path").ok());
   EXPECT_EQ(d->gaits().at("walk").target.polyline.size(), 2u);
   d->undo();
-  EXPECT_EQ(d->spec().gaits_json, before);
+  EXPECT_EQ(d->spec().gaits, before);
+}
+
+// editing one gait keeps every gait's other settings, the descriptions included
+// (they were dropped: the gait type did not hold them); checked in the saved file
+TEST(Document, EditingOneGaitKeepsEveryGaitsDescription) {
+  const fs::path dir = fs::temp_directory_path() / ("sinew_doc_gait_desc_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto d = Document::open(shipped("puppy"));
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  GaitSettings g = d->gaits().at("walk");
+  g.iterations = 3;
+  ASSERT_TRUE(d->set_gait(g, "Gait settings").ok());
+  const std::string path = (dir / "puppy.json").string();
+  ASSERT_TRUE(d->save(path).ok());
+  auto text = read_file(path);
+  ASSERT_TRUE(text.ok());
+  const auto gaits = nlohmann::json::parse(*text).at("gaits");
+  EXPECT_EQ(gaits.at("walk").value("iterations", -1), 3);
+  EXPECT_EQ(gaits.at("walk").value("description", ""), "straight walk, bilateral symmetry");
+  EXPECT_EQ(gaits.at("incline").value("description", ""), "walking up a 12 degree incline");
+  EXPECT_EQ(gaits.at("turn").value("description", ""), "turning right on a quarter circle, symmetry off");
+  fs::remove_all(dir);
 }
 
 }  // namespace

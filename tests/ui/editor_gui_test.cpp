@@ -326,12 +326,11 @@ TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   }
   ASSERT_EQ(static_cast<int>(saved->motors.size()), motors_before + 1);
   EXPECT_EQ(saved->motors.back().cables, std::vector<int>{cables_before});
-  auto gaits = parse_gaits(saved->gaits_json);
-  ASSERT_TRUE(gaits.ok());
-  ASSERT_TRUE(gaits->count("walk"));
-  EXPECT_EQ(gaits->at("walk").target.kind, TargetPath::Kind::kPolyline);
+  const auto& gaits = saved->gaits;  // read (and checked) with the robot file
+  ASSERT_TRUE(gaits.count("walk"));
+  EXPECT_EQ(gaits.at("walk").target.kind, TargetPath::Kind::kPolyline);
   // the rest COM, then the two clicked points, as offsets from the rest COM
-  const auto& poly = gaits->at("walk").target.polyline;
+  const auto& poly = gaits.at("walk").target.polyline;
   ASSERT_EQ(poly.size(), 3u);
   EXPECT_LT(poly[0].norm(), 1e-12);
   for (size_t i = 0; i < 2; ++i)

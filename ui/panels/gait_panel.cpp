@@ -14,7 +14,7 @@ namespace sinew::ui {
 
 void Editor::draw_path_panel() {
   if (!begin_panel("Target path", &show_path_, 0, 20, 350, 215, true)) return end_panel();
-  const auto gaits = doc_.gaits();
+  const auto& gaits = doc_.gaits();
   const std::string current = selected_gait_name();
   if (ImGui::BeginCombo("gait", current.c_str())) {
     for (const auto& [name, g] : gaits)

@@ -3,9 +3,12 @@
 #include "control/parameterization.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../test_robots.hpp"
+#include "common/atomic_file.hpp"
 #include "opt/gait.hpp"
+#include "spec/robot_spec.hpp"
 
 namespace sinew {
 namespace {
@@ -121,10 +124,21 @@ TEST(TargetPaths, LineArcAndPolyline) {
   EXPECT_NEAR((c.back() - rest).z(), 0.01 * 20 * 0.05 - 0.005, 1e-12);
 }
 
+// the gaits a robot file with `gaits` as its "gaits" reads as (the shipped Puppy otherwise)
+Result<std::map<std::string, GaitSettings>> parse_gaits(const std::string& gaits) {
+  auto text = read_file(std::string(SINEW_SOURCE_DIR) + "/robots/puppy.json");
+  if (!text) return text.error();
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(*text);
+  j["gaits"] = nlohmann::ordered_json::parse(gaits);
+  auto spec = parse_robot_json(j.dump());
+  if (!spec) return spec.error();
+  return spec->gaits;
+}
+
 TEST(Gaits, ShippedGaitsParseAndBadOnesAreNamed) {
   auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/puppy.json");
   ASSERT_TRUE(spec.ok());
-  auto gaits = parse_gaits(spec->gaits_json);
+  Result<std::map<std::string, GaitSettings>> gaits = spec->gaits;
   ASSERT_TRUE(gaits.ok()) << gaits.error().message;
   EXPECT_TRUE(gaits->count("walk") && gaits->count("incline") && gaits->count("turn"));
   EXPECT_TRUE(gaits->at("walk").symmetric);

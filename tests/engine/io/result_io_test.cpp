@@ -12,7 +12,9 @@ ResultRecord sample() {
   r.robot_name = std::string("robot-x");
   r.robot_hash = fnv1a_hex("abc");
   r.gait_name = "walk";
-  r.gait_json = R"({"prep_steps":2})";
+  r.gait = GaitSettings{};
+  r.gait->name = "walk";
+  r.gait->timing.prep_steps = 2;
   r.dt = 0.033;
   r.motor_names = {"a", "b"};
   r.controls = Eigen::MatrixXd::Random(3, 2);
@@ -46,6 +48,57 @@ TEST(ResultIo, RoundTrip) {
   EXPECT_DOUBLE_EQ(back->speed_body_lengths_per_min, 6.5);
   ASSERT_EQ(back->iterations.size(), 1u);
   EXPECT_DOUBLE_EQ(back->iterations[0].seconds, 1.5);
+}
+
+// every field written for an iteration and the whole gait come back
+TEST(ResultIo, RoundTripKeepsEveryIterationFieldAndTheGait) {
+  ResultRecord r = sample();
+  IterationReport it;
+  it.iteration = 3;
+  it.objective = 0.125;
+  it.com = 0.1;
+  it.slack = 0.025;
+  it.step_norm = 1.0 / 3;
+  it.gradient_norm = 2.5e-7;
+  it.line_search_trials = 4;
+  it.failed_rollouts = 2;
+  it.seconds = 1.75;
+  it.rollout_seconds = 0.3;
+  it.sensitivity_seconds = 0.6;
+  it.accepted = true;
+  r.iterations.push_back(it);
+  GaitSettings& g = *r.gait;
+  g.description = "a \"described\" gait";
+  g.mode = ControlMode::kContraction;
+  g.target.kind = TargetPath::Kind::kPolyline;
+  g.target.polyline = {{0, 0}, {0.05, 0.01}};
+  g.initial_keyframes = {{"a", {0.001, 0.002, 0.003, 0.004}}};
+  g.warm_start = "other";
+  g.iterations = 33;
+  auto back = parse_result_json(result_to_json(r));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->iterations.size(), 2u);
+  const IterationReport& b = back->iterations[1];
+  EXPECT_EQ(b.iteration, it.iteration);
+  EXPECT_EQ(b.objective, it.objective);
+  EXPECT_EQ(b.com, it.com);
+  EXPECT_EQ(b.slack, it.slack);
+  EXPECT_EQ(b.step_norm, it.step_norm);
+  EXPECT_EQ(b.gradient_norm, it.gradient_norm);
+  EXPECT_EQ(b.line_search_trials, it.line_search_trials);
+  EXPECT_EQ(b.failed_rollouts, it.failed_rollouts);
+  EXPECT_EQ(b.seconds, it.seconds);
+  EXPECT_EQ(b.rollout_seconds, it.rollout_seconds);
+  EXPECT_EQ(b.sensitivity_seconds, it.sensitivity_seconds);
+  EXPECT_EQ(b.accepted, it.accepted);
+  ASSERT_TRUE(back->gait.has_value());
+  EXPECT_TRUE(*back->gait == g);
+  EXPECT_EQ(back->gait_name, "walk");
+  // a result file written without gait settings has none
+  r.gait.reset();
+  back = parse_result_json(result_to_json(r));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_FALSE(back->gait.has_value());
 }
 
 TEST(ResultIo, RefusesOtherFilesAndBadNumbers) {

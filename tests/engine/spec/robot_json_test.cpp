@@ -75,7 +75,42 @@ RobotSpec full_spec() {
   s.simulation.gravity = 1.62;
   s.simulation.max_newton_iterations = 50;
   s.simulation.newton_tolerance = 1e-8;
-  s.gaits_json = R"({"zeta":{"period":1.25,"phases":[0,0.5]},"alpha":"walk","nested":{"b":[true,null,{"x":1e-300}]}})";
+  // three gaits, one per kind of target path, every field away from its default
+  GaitSpec walk;
+  walk.name = "walk";
+  walk.description = "straight \"walk\"\nsecond line";
+  walk.timing = {10, 30, 3};
+  walk.symmetric = false;
+  walk.mode = ControlMode::kTension;
+  walk.target.kind = TargetPath::Kind::kLine;
+  walk.target.speed = 0.0125;
+  walk.target.heading_deg = -12.5;
+  walk.incline_deg = 7.25;
+  walk.com_weight = 2.5;
+  walk.slack_weight = 0.1 + 0.2;
+  walk.slack_epsilon = 2e-3;
+  walk.initial_value = 0.004;
+  walk.initial_keyframes = {{"left", {0.001, 0.002, 1.0 / 3}}, {"tail", {0, -1e-300, 5e-324}}};
+  walk.max_tension = 3.5;
+  walk.iterations = 25;
+  GaitSpec turn = walk;
+  turn.name = "turn";
+  turn.description.clear();
+  turn.target = TargetPath{};
+  turn.target.kind = TargetPath::Kind::kArc;
+  turn.target.speed = 0.03;
+  turn.target.radius = 0.125;
+  turn.target.turn_left = true;
+  turn.initial_keyframes.clear();
+  turn.warm_start = "walk";
+  GaitSpec drawn = walk;
+  drawn.name = "drawn";
+  drawn.mode = ControlMode::kContraction;
+  drawn.target = TargetPath{};
+  drawn.target.kind = TargetPath::Kind::kPolyline;
+  drawn.target.polyline = {{0, 0}, {0.05, 0.01}, {0.1, -1.0 / 3}};
+  drawn.warm_start = "turn";
+  s.gaits = {{"walk", walk}, {"turn", turn}, {"drawn", drawn}};
   return s;
 }
 
@@ -127,7 +162,7 @@ void expect_same(const RobotSpec& a, const RobotSpec& b) {
   EXPECT_EQ(a.simulation.gravity, b.simulation.gravity);
   EXPECT_EQ(a.simulation.max_newton_iterations, b.simulation.max_newton_iterations);
   EXPECT_EQ(a.simulation.newton_tolerance, b.simulation.newton_tolerance);
-  EXPECT_EQ(a.gaits_json, b.gaits_json);
+  EXPECT_EQ(a.gaits, b.gaits);
   EXPECT_EQ(a.base_dir, b.base_dir);
 }
 
@@ -220,7 +255,7 @@ TEST(RobotJson, RoundTripTetBody) {
   s.body.tet_mesh_path = "../meshes/body with spaces.mesh";
   s.motors[0].mirror = -1;
   s.motors[1].mirror = -1;
-  s.gaits_json = "{}";
+  s.gaits.clear();
   Result<RobotSpec> back = parse_robot_json(robot_to_json(s));
   ASSERT_TRUE(back.ok()) << back.error().message;
   expect_same(s, *back);
@@ -261,18 +296,60 @@ TEST(RobotJson, WritesTheDocumentedShape) {
   EXPECT_EQ(text.back(), '\n');
 }
 
-TEST(RobotJson, GaitsAreKeptVerbatim) {
+// gaits are typed (spec/gait_spec.hpp): every field is read and written back as it was
+TEST(RobotJson, GaitsKeepEveryField) {
   Json j = base_json();
-  j["gaits"] = Json::parse(R"({"zz": {"b": 1, "a": [1, 2.5, "x"]}, "aa": null, "Odd Key": {"typo_ok": true}})");
+  j["gaits"] = Json::parse(R"({
+    "aa": {"description": "a \"quoted\" gait", "prep_steps": 12, "cycle_steps": 40, "keyframes": 2,
+           "symmetric": false, "control": "tension",
+           "target": {"type": "arc", "speed": 0.0125, "radius": 0.2, "turn": "left"},
+           "incline_deg": -3.5, "com_weight": 0.5, "slack_weight": 0.25, "slack_epsilon": 0.002,
+           "initial_value": 0.5, "initial_keyframes": {"m0": [0.5, 1.25], "m1": [0.0, 2.0]},
+           "max_tension": 4.0, "iterations": 7, "warm_start": "zz"},
+    "zz": {"prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": true, "control": "contraction",
+           "target": {"type": "polyline", "speed": 0.02, "points": [[0.0, 0.0], [0.05, -0.01], [0.1, 0.02]]},
+           "incline_deg": 0.0, "com_weight": 1.0, "slack_weight": 0.01, "slack_epsilon": 0.001,
+           "initial_value": 0.002, "max_tension": 2.0, "iterations": 10}})");
   Result<RobotSpec> r = parse_robot_json(j.dump(4));
   ASSERT_TRUE(r.ok()) << r.error().message;
-  // key order and content preserved exactly; no unknown-key checks inside gaits
-  EXPECT_EQ(r->gaits_json, R"({"zz":{"b":1,"a":[1,2.5,"x"]},"aa":null,"Odd Key":{"typo_ok":true}})");
+  ASSERT_EQ(r->gaits.size(), 2u);
+  const GaitSpec& aa = r->gaits.at("aa");
+  EXPECT_EQ(aa.name, "aa");
+  EXPECT_EQ(aa.description, "a \"quoted\" gait");
+  EXPECT_EQ(aa.mode, ControlMode::kTension);
+  EXPECT_EQ(aa.target.kind, TargetPath::Kind::kArc);
+  EXPECT_TRUE(aa.target.turn_left);
+  EXPECT_EQ(aa.initial_keyframes.at("m0"), (std::vector<double>{0.5, 1.25}));
+  EXPECT_EQ(aa.warm_start, "zz");
+  EXPECT_EQ(r->gaits.at("zz").target.polyline.size(), 3u);
+  // written back key for key (empty description, initial_keyframes and warm_start are left out)
   const Json written = Json::parse(robot_to_json(*r));
   EXPECT_EQ(written["gaits"], j["gaits"]);
   Result<RobotSpec> again = parse_robot_json(robot_to_json(*r));
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(again->gaits_json, r->gaits_json);
+  EXPECT_EQ(again->gaits, r->gaits);
+}
+
+TEST(RobotJson, BadGaitsAreNamed) {
+  auto gait_error = [](const char* gaits) {
+    return mutate_error([&](Json& j) { j["gaits"] = Json::parse(gaits); });
+  };
+  EXPECT_EQ(gait_error(R"({"walk": {"itrations": 3}})").rfind("gaits.walk.itrations: unknown key (expected one of: ", 0), 0u);
+  EXPECT_EQ(gait_error(R"({"walk": {"cycle_steps": "many"}})"), "gaits.walk.cycle_steps: expected an integer, got string");
+  EXPECT_EQ(gait_error(R"({"walk": {"cycle_steps": 1}})"), "gaits.walk.cycle_steps: must be in [2, 10000], got 1");
+  EXPECT_EQ(gait_error(R"({"walk": {"slack_epsilon": 2}})"), "gaits.walk.slack_epsilon: must be in [0, 1], got 2");
+  EXPECT_EQ(gait_error(R"({"walk": {"control": "speed"}})"),
+            "gaits.walk.control: expected \"contraction\" or \"tension\", got string \"speed\"");
+  EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "spiral"}}})"),
+            "gaits.walk.target.type: expected \"line\", \"arc\" or \"polyline\", got \"spiral\"");
+  EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "arc", "turn": "up"}}})"),
+            "gaits.walk.target.turn: expected \"left\" or \"right\", got string \"up\"");
+  EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "polyline", "points": [[0, 0]]}}})"),
+            "gaits.walk.target.points: expected at least two [x, z] points (metres, from the rest COM)");
+  EXPECT_EQ(gait_error(R"({"walk": {"keyframes": 2, "initial_keyframes": {"m0": [1, 2, 3]}}})"),
+            "gaits.walk.initial_keyframes.m0: expected an array of 2 numbers (one per keyframe)");
+  EXPECT_EQ(gait_error(R"({"walk": {"warm_start": "run"}})"), "gaits.walk.warm_start: no gait named \"run\"");
+  EXPECT_EQ(gait_error(R"({"walk": 3})"), "gaits.walk: expected an object, got number");
 }
 
 TEST(RobotJson, OptionalSectionsTakeDefaults) {
@@ -293,7 +370,7 @@ TEST(RobotJson, OptionalSectionsTakeDefaults) {
   EXPECT_EQ(r->simulation.time_step, d.simulation.time_step);
   EXPECT_EQ(r->simulation.steps, d.simulation.steps);
   EXPECT_EQ(r->simulation.max_newton_iterations, d.simulation.max_newton_iterations);
-  EXPECT_EQ(r->gaits_json, "{}");
+  EXPECT_TRUE(r->gaits.empty());
   EXPECT_EQ(r->base_dir, "");
 
   // optional keys inside a section, null mirror / assembly_length, cable point without barycentric
@@ -629,11 +706,13 @@ TEST(ValidateRobot, AcceptsAValidSpecAndRejectsNonFinite) {
   EXPECT_EQ(st.error().message.rfind("cables[1].points[0].barycentric[1]: must be a finite number", 0), 0u);
 
   s = full_spec();
-  s.gaits_json = "{not json";
+  s.gaits[""] = s.gaits.at("walk");  // a gait without a name
+  s.gaits[""].name = "";
   st = validate_robot(s);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().message.rfind("gaits:", 0), 0u);
-  s.gaits_json = "[1]";
+  s = full_spec();
+  s.gaits.at("walk").timing.keyframes = 0;
   EXPECT_FALSE(validate_robot(s).ok());
 
   s = full_spec();
