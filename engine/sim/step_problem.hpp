@@ -12,6 +12,7 @@
 #include "energy/energy_term.hpp"
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
+#include "spec/gait_spec.hpp"  // ControlMode
 
 namespace sinew {
 
