@@ -13,13 +13,9 @@
 
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
+#include "spec/gait_spec.hpp"  // ControlMode
 
 namespace sinew {
-
-enum class ControlMode {
-  kContraction,  // controls are contracted lengths u per motor [m] (paper II-B)
-  kTension,      // controls are cable tensions tau >= 0 per motor [N] (paper appendix A)
-};
 
 // everything a term may depend on besides the unknown positions x
 struct StepInputs {
