@@ -9,6 +9,7 @@
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
 #include "io/result_io.hpp"
+#include "job/optimization_job.hpp"
 #include "job/result_record.hpp"
 #include "model/compile.hpp"
 #include "opt/gait.hpp"
@@ -43,59 +44,48 @@ int run_optimize(const OptimizeOptions& o) {
   if (o.iterations >= 0) gait.iterations = o.iterations;
   if (auto st = check_output_file(o.out, "--out"); !st) return report_error(kName, st.error());
 
-  // the gait's incline is gravity rotated: compile the robot with it
-  RobotSpec s = *spec;
-  s.ground.incline_deg = gait.incline_deg;
-  auto model = compile_model(s);
-  if (!model) return report_error(kName, Error{model.error().code, o.robot + ": " + model.error().message});
-  ControlParameterization param(**model, gait.timing, gait.symmetric);
-  if (gait.mode == ControlMode::kTension) param.set_uniform_bounds(0.0, gait.max_tension);
-
-  auto initial = initial_parameters(**model, param, gait);
-  if (!initial) return report_error(kName, Error::invalid(o.robot + ": " + initial.error().message));
-  Eigen::VectorXd z0 = *initial;
+  std::optional<Eigen::MatrixXd> warm;
+  std::vector<std::string> warm_names;
   if (!o.warm_start.empty()) {
     auto prior = load_result(o.warm_start);
     if (!prior) return report_error(kName, prior.error());
-    if (prior->keyframes.cols() != gait.timing.keyframes || prior->keyframes.rows() != (*model)->num_motors())
-      return report_error(kName, Error::invalid("--warm-start " + o.warm_start + ": its keyframes (" +
-                                                std::to_string(prior->keyframes.rows()) + " motors x " +
-                                                std::to_string(prior->keyframes.cols()) +
-                                                ") do not fit this gait's (" + std::to_string((*model)->num_motors()) +
-                                                " x " + std::to_string(gait.timing.keyframes) + ")"));
-    for (int m = 0; m < (*model)->num_motors(); ++m)
-      if (prior->motor_names[m] != (*model)->motors[m].name)
-        return report_error(kName, Error::invalid("--warm-start " + o.warm_start + ": motor " + std::to_string(m) +
-                                                  " is '" + prior->motor_names[m] + "' there, '" +
-                                                  (*model)->motors[m].name + "' here"));
-    z0 = param.parameters_from_keyframes(prior->keyframes);
+    warm = prior->keyframes;
+    warm_names = prior->motor_names;
     std::printf("warm start from %s (%s, objective %.4g)\n", o.warm_start.c_str(), prior->gait_name.c_str(), prior->objective);
   }
-
-  std::printf("robot '%s' (%d nodes), gait '%s': %d steps (%d prep + 2 x %d), %d keyframes, %s, %d parameters, "
-              "incline %.1f deg\n",
-              (*model)->name.c_str(), (*model)->num_nodes(), gait.name.c_str(), gait.timing.total_steps(),
-              gait.timing.prep_steps, gait.timing.cycle_steps, gait.timing.keyframes,
-              gait.symmetric ? "symmetric" : "asymmetric", param.num_parameters(), gait.incline_deg);
+  std::printf("robot '%s', gait '%s': %d steps (%d prep + 2 x %d), %d keyframes, %s, incline %.1f deg; settling\n",
+              spec->name.c_str(), gait.name.c_str(), gait.timing.total_steps(), gait.timing.prep_steps,
+              gait.timing.cycle_steps, gait.timing.keyframes, gait.symmetric ? "symmetric" : "asymmetric",
+              gait.incline_deg);
   std::fflush(stdout);
-  auto problem = make_problem(*model, gait);
-  if (!problem) return report_error(kName, problem.error());
-
-  OptimizerOptions opt;
-  opt.max_iterations = gait.iterations;
-  opt.sensitivity_threads = o.threads;
+  auto prepared = prepare_optimization(*spec, nullptr, gait, warm, nullptr, warm_names);
+  if (!prepared) {
+    const Error& e = prepared.error();
+    return report_error(kName, Error{e.code, (o.warm_start.empty() ? o.robot : "--warm-start " + o.warm_start) + ": " + e.message});
+  }
+  const auto& model = prepared->model;
+  const ControlParameterization& param = *prepared->param;
+  const OptimizationProblem& problem_ref = prepared->problem;
+  std::printf("%d nodes, %d parameters%s\n", model->num_nodes(), param.num_parameters(),
+              problem_ref.settle_note.empty() ? "" : ("; " + problem_ref.settle_note).c_str());
+  OptimizerOptions opt = optimizer_options_for(gait, warm.has_value(), o.threads);
+  opt.on_discovery = [&](const DiscoveryProgress& p) {
+    std::printf("discovery %-6s %2d: %3d rollouts (%d did not simulate)  best objective %.5e  speed %.2f BL/min  %.1f s\n",
+                p.stage.c_str(), p.generation, p.evaluations, p.failed, p.best_objective, p.best_speed, p.seconds);
+    std::fflush(stdout);
+  };
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
-    const double speed = speed_body_lengths_per_minute(**model, tr, gait.timing, &gait.target);
+    const double speed = speed_body_lengths_per_minute(*model, tr, gait.timing, &gait.target);
     std::printf("iteration %2d: objective %.5e (COM %.4e, slack %.4e)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n",
                 r.iteration, r.objective, r.com, r.slack, speed, r.step_norm, r.line_search_trials,
                 r.line_search_trials == 1 ? "" : "s", r.seconds);
     std::fflush(stdout);
   };
-  auto res = optimize(*problem, param, z0, opt);
+  auto res = optimize(problem_ref, param, prepared->z0, opt);
   if (!res) return report_error(kName, res.error());
 
-  const ResultRecord rec = make_result_record(**model, gait, param, *problem, *res, ResultSource{o.robot, *text});
+  const ResultRecord rec = make_result_record(*model, gait, param, problem_ref, *res, ResultSource{o.robot, *text});
   if (auto st = save_result(o.out, rec); !st) return report_error(kName, st.error());
   std::string csv_path = std::filesystem::path(o.out).replace_extension(".csv").string();
   if (auto st = write_file_atomic(csv_path, result_controls_csv(rec)); !st) return report_error(kName, st.error());

@@ -225,9 +225,9 @@ void make_tripod(const fs::path& root) {
   s.cables.push_back(make_cable("centre_back", b.mesh, b.boundary, leg_cable_path(c0, -1, legh, W / 2, false, 0, ro, low), 2000));
   s.motors.push_back(motor("front", {0}, -1, maxc));
   s.motors.push_back(motor("back", {1}, -1, maxc));
-  // the paper's Tripod walks at 6.1 body lengths per minute in simulation (14.2 mm/s)
-  GaitSpec walk = gait("walk", "straight walk", false, line_target(0.017));
-  walk.initial_keyframes = {{"front", {0.015, 0.030, 0.015, 0.0}}, {"back", {0.0292, 0.0102, 0.0008, 0.0198}}};
+  // the target is the paper's achieved speed: its Tripod walks at 6.1 body lengths per minute in
+  // simulation (14.2 mm/s); no initial guess: gait discovery finds the start
+  GaitSpec walk = gait("walk", "straight walk", false, line_target(0.0142));
   s.gaits = {{"walk", walk}};
   write_robot(root, d, b, s, "tripod");
 }
@@ -312,32 +312,20 @@ void make_puppy(const fs::path& root, bool fine) {
     }
   // initial guess for the walk: a trot, diagonal legs in phase, each leg's forward and
   // backward tendons following u = A (1 + sin(phase)) with the backward one 1.9 rad later,
-  // sampled at the keyframes (keyframe j at cycle step 18 j, i.e. step 24 + 18 j)
-  std::map<std::string, std::vector<double>> init;
-  {
-    const double A = 0.015, lag = 1.9;
-    char buf[64];
-    for (size_t mi = 0; mi < s.motors.size(); ++mi) {
-      const int leg_i = static_cast<int>(mi) / 2, face = static_cast<int>(mi) % 2;
-      const double psi = (leg_i == 0 || leg_i == 3) ? 0.0 : M_PI;  // front_left with hind_right
-      for (int j = 0; j < 4; ++j) {
-        const double t = 2 * M_PI * (24 + 18 * j) / 72.0 + psi + (face ? lag : 0.0);
-        std::snprintf(buf, sizeof buf, "%.4f", A * (1 + std::sin(t)));  // 4 decimals, as the file shows them
-        init[s.motors[mi].name].push_back(std::strtod(buf, nullptr));
-      }
-    }
-  }
-  // the paper's Puppy walks at 8.6 body lengths per minute in simulation (18.6 mm/s)
-  GaitSpec walk = gait("walk", "straight walk, bilateral symmetry", true, line_target(0.022));
-  walk.initial_keyframes = init;
-  GaitSpec incline = gait("incline", "walking up a 12 degree incline", true, line_target(0.015));
+  // targets are the paper's achieved speeds: its Puppy walks at 8.6 body lengths per minute in
+  // simulation (18.6 mm/s); the paper gives no incline speed, so the incline asks for the same.
+  // No initial guess: gait discovery finds the walk's start, the others warm-start from it.
+  GaitSpec walk = gait("walk", "straight walk, bilateral symmetry", true, line_target(0.0186));
+  GaitSpec incline = gait("incline", "walking up a 12 degree incline", true, line_target(0.0186));
   incline.incline_deg = 12;
   incline.warm_start = "walk";
   TargetPath arc;
   arc.kind = TargetPath::Kind::kArc;
-  arc.radius = 0.12;
+  // a quarter circle covered over the two cycles at the walk's speed: 18.6 mm/s x 4.75 s = 88 mm
+  // of arc, radius 88 mm / (pi / 2) = 5.6 cm (the paper's Puppy pivots on one straight leg)
+  arc.radius = 0.0563;
   arc.turn_left = false;
-  arc.speed = 0.02;
+  arc.speed = 0.0186;
   GaitSpec turn = gait("turn", "turning right on a quarter circle, symmetry off", false, arc);
   turn.warm_start = "walk";
   s.gaits = {{"walk", walk}, {"incline", incline}, {"turn", turn}};

@@ -37,6 +37,21 @@ void visit_iteration_fields(Visitor&& v, Report& it) {
   v("rollout_seconds", it.rollout_seconds);
 }
 
+// the gait's figures beyond speed and heading, under "report" (written and read the same way)
+template <class Visitor, class Record>
+void visit_report_fields(Visitor&& v, Record& r) {
+  v("speed_cycles_1_2_body_lengths_per_min", r.speed_cycles_1_2);
+  v("speed_cycles_3_4_body_lengths_per_min", r.speed_cycles_3_4);
+  v("target_heading_change_deg", r.target_heading_change_deg);
+  v("heading_error_deg", r.heading_error_deg);
+  v("max_tilt_deg", r.max_tilt_deg);
+  v("settle_speed_m_per_s", r.settle_speed);
+  v("settle_note", r.settle_note);
+  v("discovery_seconds", r.discovery_seconds);
+  v("discovery_evaluations", r.discovery_evaluations);
+  v("discovery_origin", r.discovery_origin);
+}
+
 json column(const Eigen::MatrixXd& M, int c) {
   json a = json::array();
   for (int k = 0; k < M.rows(); ++k) a.push_back(M(k, c));
@@ -80,6 +95,9 @@ std::string result_to_json(const ResultRecord& r) {
   j["target_com"] = vec3s(r.target);
   j["speed_body_lengths_per_min"] = r.speed_body_lengths_per_min;
   j["heading_change_deg"] = r.heading_change_deg;
+  j["objective_terms"] = r.objective_terms;
+  j["report"] = json::object();
+  visit_report_fields([&](const char* key, const auto& v) { j["report"][key] = v; }, r);
   j["parameters"] = {{"symmetric", r.symmetric}, {"z", std::vector<double>(r.z.data(), r.z.data() + r.z.size())}};
   json kf = json::array();
   for (int m = 0; m < r.keyframes.rows(); ++m) {
@@ -125,6 +143,11 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
     r.objective = j.value("objective", 0.0);
     r.speed_body_lengths_per_min = j.value("speed_body_lengths_per_min", 0.0);
     r.heading_change_deg = j.value("heading_change_deg", 0.0);
+    if (j.contains("objective_terms") && j["objective_terms"].is_object())
+      for (auto it = j["objective_terms"].begin(); it != j["objective_terms"].end(); ++it)
+        if (it->is_number()) r.objective_terms[it.key()] = it->get<double>();
+    if (j.contains("report") && j["report"].is_object())
+      visit_report_fields([&](const char* key, auto& v) { v = j["report"].value(key, v); }, r);
     r.symmetric = j["parameters"].value("symmetric", false);
     const auto z = j["parameters"]["z"].get<std::vector<double>>();
     r.z = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));

@@ -4,6 +4,7 @@
 // reports, timing, the COM trajectory and its target, speed and heading, and the
 // controls (u and zero-slack u_post per motor) in the control-file format, so a
 // result can be simulated, plotted, warm-started from or played on motors.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,18 @@ struct ResultRecord {
   std::vector<Eigen::Vector3d> com, target;  // per state (com: K+1 from x_0) and per step (target: K)
   double speed_body_lengths_per_min = 0, heading_change_deg = 0, body_length = 0;
   double objective = 0;
+  std::map<std::string, double> objective_terms;  // the objective per term ("com", "slack", ...)
+  // the best controls with the cycle played four times: speeds of cycles 1-2 and 3-4 [BL/min]
+  double speed_cycles_1_2 = 0, speed_cycles_3_4 = 0;
+  double target_heading_change_deg = 0;  // of the target path over the cycles (0 for a line)
+  double heading_error_deg = 0;          // heading change minus the target's
+  double max_tilt_deg = 0;               // largest tilt of the body from upright over the motion
+  double settle_speed = 0;               // [m/s] fastest node speed of the starting state
+  std::string settle_note;               // set when the robot had not come to rest before the gait
+  // gait discovery, when it ran (opt/discovery.hpp)
+  double discovery_seconds = 0;
+  int discovery_evaluations = 0;
+  std::string discovery_origin;          // which candidate started Gauss-Newton
 };
 
 std::string fnv1a_hex(const std::string& bytes);

@@ -2,6 +2,8 @@
 
 #include "model/compile.hpp"
 
+#include <cstdio>
+
 #ifdef __linux__
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -24,7 +26,8 @@ const char* to_string(JobState state) {
 
 Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
                                                   const std::optional<Eigen::MatrixXd>& warm_keyframes,
-                                                  const std::atomic<bool>* cancel) {
+                                                  const std::atomic<bool>* cancel,
+                                                  const std::vector<std::string>& warm_motor_names) {
   // the gait's incline is gravity rotated: compile the robot with it
   RobotSpec s = spec;
   s.ground.incline_deg = gait.incline_deg;
@@ -41,6 +44,12 @@ Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const T
                             std::to_string(warm_keyframes->cols()) + ") do not fit this gait (" +
                             std::to_string((*model)->num_motors()) + " x " + std::to_string(gait.timing.keyframes) +
                             "); start without it");
+    if (!warm_motor_names.empty())
+      for (int m = 0; m < (*model)->num_motors(); ++m)
+        if (m >= static_cast<int>(warm_motor_names.size()) || warm_motor_names[m] != (*model)->motors[m].name)
+          return Error::invalid("the warm start's motor " + std::to_string(m) + " is '" +
+                                (m < static_cast<int>(warm_motor_names.size()) ? warm_motor_names[m] : "") +
+                                "', this robot's is '" + (*model)->motors[m].name + "'; start without it");
     out.z0 = param->parameters_from_keyframes(*warm_keyframes);
   } else {
     auto z0 = initial_parameters(**model, *param, gait);
@@ -51,6 +60,17 @@ Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const T
   if (!problem) return problem.error();
   out.problem = std::move(*problem);
   return out;
+}
+
+OptimizerOptions optimizer_options_for(const GaitSettings& gait, bool warm_start, int threads) {
+  OptimizerOptions opt;
+  opt.max_iterations = gait.iterations;
+  opt.sensitivity_threads = threads;
+  opt.discover = !warm_start && gait.initial_keyframes.empty();
+  opt.discovery.seed = static_cast<unsigned>(gait.search_seed);
+  opt.discovery.generations = gait.search_generations;
+  opt.discovery.threads = threads;
+  return opt;
 }
 
 OptimizationJob::OptimizationJob() : snapshot_(std::make_shared<OptimizationSnapshot>()) {}
@@ -121,15 +141,19 @@ void OptimizationJob::run(OptimizationRequest request) {
     busy_.store(false);
     return;
   }
-  publish_copy(JobState::kRunning, "initial rollout");
+  publish_copy(JobState::kRunning, "initial rollout");  // or gait discovery: its progress follows
 
   const Model& model = *prepared->model;
   const GaitSettings& gait = request.gait;
-  OptimizerOptions opt;
+  OptimizerOptions opt = optimizer_options_for(gait, request.warm_keyframes.has_value(), request.sensitivity_threads);
   opt.method = request.method;
-  opt.max_iterations = gait.iterations;
-  opt.sensitivity_threads = request.sensitivity_threads;
   opt.cancel = &cancel_;
+  opt.on_discovery = [&](const DiscoveryProgress& p) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "gait discovery: %s %d, %d rollouts (%d did not simulate), best %.3g, %.2f BL/min",
+                  p.stage.c_str(), p.generation, p.evaluations, p.failed, p.best_objective, p.best_speed);
+    publish_copy(JobState::kRunning, msg);
+  };
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd& z, const Trajectory& best) {
     work.iterations.push_back(r);
     work.speeds.push_back(speed_body_lengths_per_minute(model, best, gait.timing, &gait.target));

@@ -67,9 +67,15 @@ struct PreparedOptimization {
   Eigen::VectorXd z0;
   OptimizationProblem problem;
 };
+// warm_motor_names, if not empty, names the warm start's motors: they must be this robot's, in order
 Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
                                                   const std::optional<Eigen::MatrixXd>& warm_keyframes,
-                                                  const std::atomic<bool>* cancel = nullptr);
+                                                  const std::atomic<bool>* cancel = nullptr,
+                                                  const std::vector<std::string>& warm_motor_names = {});
+
+// the optimizer's options for a gait: its iteration cap, and gait discovery when the start is
+// neither a warm start nor the gait's own initial_keyframes
+OptimizerOptions optimizer_options_for(const GaitSettings& gait, bool warm_start, int threads);
 
 class OptimizationJob {
  public:

@@ -1,5 +1,7 @@
 #include "job/result_record.hpp"
 
+#include <algorithm>
+
 namespace sinew {
 
 ResultRecord make_result_record(const Model& model, const GaitSettings& gait, const ControlParameterization& param,
@@ -31,6 +33,19 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
   rec.speed_body_lengths_per_min = speed_body_lengths_per_minute(model, result.trajectory, gait.timing, &gait.target);
   rec.heading_change_deg = heading_change_deg(model, result.trajectory, gait.timing);
   rec.objective = result.objective.total;
+  for (const auto& t : result.objective.terms) rec.objective_terms[t.name] = t.value;
+  rec.speed_cycles_1_2 = result.speed_cycles_12;
+  rec.speed_cycles_3_4 = result.speed_cycles_34;
+  rec.target_heading_change_deg = target_heading_change_deg(gait.target, gait.timing, model.time_step);
+  rec.heading_error_deg = rec.heading_change_deg - rec.target_heading_change_deg;
+  for (const auto& x : result.trajectory.states) rec.max_tilt_deg = std::max(rec.max_tilt_deg, tilt_deg(model, x));
+  rec.settle_speed = problem.settle_speed;
+  rec.settle_note = problem.settle_note;
+  if (result.discovery) {
+    rec.discovery_seconds = result.discovery->seconds;
+    rec.discovery_evaluations = result.discovery->evaluations;
+    rec.discovery_origin = result.discovery->best_origin;
+  }
   return rec;
 }
 

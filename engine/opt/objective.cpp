@@ -10,31 +10,38 @@
 namespace sinew {
 namespace {
 
-// COM tracking (Eq. 5): r = COM_k - target_k, O_k = w |r|^2 / L^2
+// COM tracking (Eq. 5): r = COM_k - target_k, O_k = r^T W r / L^2 with W = diag(w, w_y, w):
+// the horizontal error weighted by com_weight, the height by com_height_weight (free by
+// default: the loaded robot cannot hold its rest height, and the paper's Fig. 3 tracks
+// the path from above)
 class ComTracking final : public ObjectiveTerm {
  public:
   const char* name() const override { return "com"; }
-  bool active(const GaitSettings& g) const override { return g.com_weight > 0; }
+  bool active(const GaitSettings& g) const override { return g.com_weight > 0 || g.com_height_weight > 0; }
   double value(const ObjectiveInputs& in, int k) const override {
-    return in.gait.com_weight * residual(in, k).squaredNorm() / length2(in);
+    const Eigen::Vector3d r = residual(in, k);
+    return r.dot(weights(in).cwiseProduct(r)) / length2(in);
   }
-  // grad 2 w J^T r / L^2, Gauss-Newton 2 w J^T J / L^2
+  // grad 2 J^T W r / L^2, Gauss-Newton 2 J^T W J / L^2
   void add_gauss_newton(const ObjectiveInputs& in, int k, const TrajectoryJacobians& jac, Eigen::VectorXd& grad,
                         Eigen::MatrixXd& H) const override {
-    const double s = 2 * in.gait.com_weight / length2(in);
+    const Eigen::Vector3d W = (2 / length2(in)) * weights(in);
     const Eigen::MatrixXd& J = jac.com[k - 1];
-    grad.noalias() += s * J.transpose() * residual(in, k);
-    H.noalias() += s * J.transpose() * J;
+    grad.noalias() += J.transpose() * W.cwiseProduct(residual(in, k));
+    H.noalias() += J.transpose() * W.asDiagonal() * J;
   }
-  // dO/dx_i = 2 w / L^2 r w_i, with dCOM/dx_i = w_i I (w_i the node's mass fraction)
+  // dO/dx_i = 2 W r w_i / L^2, with dCOM/dx_i = w_i I (w_i the node's mass fraction)
   void add_partials(const ObjectiveInputs& in, int k, Eigen::VectorXd& dx, Eigen::VectorXd&) const override {
     const Model& m = in.model;
-    const Eigen::Vector3d r = (2 * in.gait.com_weight / length2(in)) * residual(in, k);
+    const Eigen::Vector3d r = (2 / length2(in)) * weights(in).cwiseProduct(residual(in, k));
     const double total = m.node_mass.sum();
     for (int i = 0; i < m.num_nodes(); ++i) dx.segment<3>(3 * i) += (m.node_mass[i] / total) * r;
   }
 
  private:
+  static Eigen::Vector3d weights(const ObjectiveInputs& in) {
+    return Eigen::Vector3d(in.gait.com_weight, in.gait.com_height_weight, in.gait.com_weight);
+  }
   static double length2(const ObjectiveInputs& in) { return in.model.body_length * in.model.body_length; }
   static Eigen::Vector3d residual(const ObjectiveInputs& in, int k) {
     return center_of_mass(in.model, in.trajectory.states[k]) - in.targets[k - 1];

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/Dense>
@@ -59,6 +60,57 @@ double speed_body_lengths_per_minute(const Model& m, const Trajectory& tr, const
   return dist / m.body_length / seconds * 60.0;
 }
 
+Eigen::MatrixXd repeat_cycles(const Eigen::MatrixXd& u, const GaitTiming& t, int cycles) {
+  Eigen::MatrixXd out(t.prep_steps + cycles * t.cycle_steps, u.cols());
+  out.topRows(t.prep_steps) = u.topRows(t.prep_steps);
+  for (int c = 0; c < cycles; ++c)
+    out.middleRows(t.prep_steps + c * t.cycle_steps, t.cycle_steps) =
+        u.middleRows(t.prep_steps + std::min(c, 1) * t.cycle_steps, t.cycle_steps);
+  return out;
+}
+
+double speed_over_cycles(const Model& m, const Trajectory& tr, const GaitTiming& t, int first, int last,
+                         const TargetPath* target) {
+  const int k0 = t.prep_steps + (first - 1) * t.cycle_steps, k1 = t.prep_steps + last * t.cycle_steps;
+  if (first < 1 || last < first || tr.steps() < k1) return 0;
+  const Eigen::Vector3d a = center_of_mass(m, tr.states[k0]), b = center_of_mass(m, tr.states[k1]);
+  double dist = std::hypot(b.x() - a.x(), b.z() - a.z());
+  if (target && target->kind == TargetPath::Kind::kLine) {
+    const double h = target->heading_deg * M_PI / 180;
+    dist = (b.x() - a.x()) * std::cos(h) + (b.z() - a.z()) * std::sin(h);
+  }
+  return dist / m.body_length / ((k1 - k0) * m.time_step) * 60.0;
+}
+
+double target_heading_change_deg(const TargetPath& t, const GaitTiming& timing, double time_step) {
+  const double length = t.speed * 2 * timing.cycle_steps * time_step;  // walked over the two cycles
+  switch (t.kind) {
+    case TargetPath::Kind::kLine: return 0;
+    case TargetPath::Kind::kArc: return (t.turn_left ? 1 : -1) * length / t.radius * 180 / M_PI;
+    case TargetPath::Kind::kPolyline: {
+      if (t.polyline.size() < 3) return 0;
+      const Eigen::Vector2d a = t.polyline[1] - t.polyline[0], b = t.polyline.back() - t.polyline[t.polyline.size() - 2];
+      // (x, z) with +z to the left: a left turn is positive
+      return std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180 / M_PI;
+    }
+  }
+  return 0;
+}
+
+double tilt_deg(const Model& m, const Eigen::VectorXd& x) {
+  // Kabsch: R maximizing sum_i m_i q_i . R p_i, from the SVD of sum_i m_i q_i p_i^T
+  const Eigen::VectorXd X = m.rest_positions();
+  const Eigen::Vector3d c0 = center_of_mass(m, X), c1 = center_of_mass(m, x);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < m.num_nodes(); ++i)
+    A += m.node_mass[i] * (x.segment<3>(3 * i) - c1) * (X.segment<3>(3 * i) - c0).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
+  return std::acos(std::max(-1.0, std::min(1.0, R(1, 1)))) * 180 / M_PI;  // angle between R e_y and e_y
+}
+
 double heading_change_deg(const Model& m, const Trajectory& tr, const GaitTiming& t) {
   if (tr.steps() < t.total_steps()) return 0;
   // heading is about +y; a left turn (towards +z) is a positive change
@@ -78,6 +130,16 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
     return Error::solver(std::string("the robot does not come to rest under gravity (") + to_string(rest.status) +
                          " after " + std::to_string(rest.steps) + " steps); check its material and ground settings");
   p.rest_state = rest.x;
+  p.settle_speed = rest.max_speed;
+  p.settle_steps = rest.steps;
+  if (rest.max_speed >= 1e-4) {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "the robot had not come to rest after %d settling steps: still creeping at %.2f mm/s (the paper's "
+                  "viscous friction cannot hold it on a %.1f degree slope); the gait starts from that state",
+                  rest.steps, rest.max_speed * 1e3, std::acos(std::max(-1.0, std::min(1.0, -model->gravity.y() / model->gravity.norm()))) * 180 / M_PI);
+    p.settle_note = note;
+  }
   p.targets = target_com(gait.target, center_of_mass(*model, rest.x), gait.timing, model->time_step);
   return p;
 }
@@ -96,20 +158,30 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   sim.options().cancel = opt.cancel;  // a cancel also ends the step being solved
   double rollout_time = 0;
   int rollouts = 0;
-  auto simulate = [&](const Eigen::VectorXd& z) {
+  auto simulate_controls = [&](const Eigen::MatrixXd& controls) {
     const auto t0 = Clock::now();
     // a cancel request ends the rollout within one time step (it then counts as failed)
     RolloutOptions ro;
     if (opt.cancel) ro.on_step = [&](int, const StepReport&) { return !opt.cancel->load(); };
-    Trajectory tr = rollout(sim, prob.rest_state, prob.rest_state, param.controls(z), ro, g.mode);
+    Trajectory tr = rollout(sim, prob.rest_state, prob.rest_state, controls, ro, g.mode);
     rollout_time += since(t0);
     ++rollouts;
     return tr;
   };
+  auto simulate = [&](const Eigen::VectorXd& z) { return simulate_controls(param.controls(z)); };
   auto cancelled = [&] { return opt.cancel && opt.cancel->load(); };
 
   OptimizationResult res;
   res.z = z0.cwiseMax(lo).cwiseMin(hi);
+  if (opt.discover) {
+    DiscoveryOptions dopt = opt.discovery;
+    dopt.cancel = opt.cancel;
+    auto found = discover_gait(prob, param, res.z, dopt, opt.on_discovery);
+    if (!found) return found.error();
+    res.discovery = *found;
+    res.z = found->z;
+    if (found->cancelled) return Error{ErrorCode::kCancelled, "optimization cancelled during gait discovery"};
+  }
   res.trajectory = simulate(res.z);
   if (res.trajectory.cancelled) return Error{ErrorCode::kCancelled, "optimization cancelled before its first rollout finished"};
   if (!res.trajectory.ok())
@@ -337,6 +409,17 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   res.controls_post = g.mode == ControlMode::kContraction
                           ? zero_slack_controls(m, res.controls, res.trajectory.states)
                           : res.controls;
+  // does it keep walking? the best controls over prep + four cycles
+  if (!cancelled()) {
+    const Trajectory four = simulate_controls(repeat_cycles(res.controls, param.timing(), 4));
+    if (four.ok()) {
+      res.speed_cycles_12 = speed_over_cycles(m, four, param.timing(), 1, 2, &g.target);
+      res.speed_cycles_34 = speed_over_cycles(m, four, param.timing(), 3, 4, &g.target);
+    } else if (!four.reports.empty()) {
+      res.sustained_failure = std::string(to_string(four.reports.back().status)) + " at step " +
+                              std::to_string(four.steps()) + " of the four-cycle rollout";
+    }
+  }
   res.total_seconds = since(t_start);
   res.mean_rollout_seconds = rollouts ? rollout_time / rollouts : 0;
   res.mean_sensitivity_seconds = iters_done ? sens_time / iters_done : 0;

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "diff/sensitivity.hpp"
 #include "model/model.hpp"
 #include "opt/gait.hpp"
+#include "opt/discovery.hpp"
 #include "opt/objective.hpp"
 #include "sim/rollout.hpp"
 
@@ -43,6 +45,11 @@ struct OptimizationProblem {
   GaitSettings gait;
   Eigen::VectorXd rest_state;          // settled initial state x_0 = x_{-1}
   std::vector<Eigen::Vector3d> targets;
+  // the settled state's fastest node speed [m/s]; when it did not come to rest (a slope the
+  // viscous friction law cannot hold), settle_note says so and how fast it still crept
+  double settle_speed = 0;
+  int settle_steps = 0;
+  std::string settle_note;
 };
 
 // builds the problem: settles the robot and computes the targets
@@ -61,6 +68,11 @@ struct OptimizerOptions {
   int max_line_search = 8;   // rollouts per iteration at most
   double relative_tolerance = 1e-4;    // stop when an iteration improves O by less than this fraction
   int sensitivity_threads = 2;
+  // gait discovery before the local method (opt/discovery.hpp): z0 is then only one of its
+  // candidates; its cancel flag is `cancel`
+  bool discover = false;
+  DiscoveryOptions discovery;
+  std::function<void(const DiscoveryProgress&)> on_discovery;
   std::function<void(const IterationReport&, const Eigen::VectorXd& z, const Trajectory& best)> on_iteration;
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -86,6 +98,11 @@ struct OptimizationResult {
   OptimizerStop stop = OptimizerStop::kIterationLimit;
   std::string stop_detail;                // what the reason alone does not say (which trial failed, ...)
   std::string stop_message() const;       // to_string(stop), with the detail
+  std::optional<DiscoveryReport> discovery;  // when discovery ran
+  // the best controls with the cycle played four times (prep + 4 cycles): speeds of cycles
+  // 1-2 and 3-4 [body lengths / min]; a gait that keeps walking has sustained >= 0.9 first
+  double speed_cycles_12 = 0, speed_cycles_34 = 0;
+  std::string sustained_failure;          // why the four-cycle rollout did not simulate, if it did not
   double total_seconds = 0;
   double mean_rollout_seconds = 0, mean_sensitivity_seconds = 0, mean_iteration_seconds = 0;
 };
@@ -100,6 +117,19 @@ Result<OptimizationResult> optimize(const OptimizationProblem& problem, const Co
 double speed_body_lengths_per_minute(const Model& model, const Trajectory& tr, const GaitTiming& timing,
                                      const TargetPath* target = nullptr);
 double heading_change_deg(const Model& model, const Trajectory& tr, const GaitTiming& timing);
+// the cycle's controls repeated: prep + `cycles` cycles (rows beyond the two-cycle horizon
+// repeat the second cycle, which equals the first)
+Eigen::MatrixXd repeat_cycles(const Eigen::MatrixXd& controls, const GaitTiming& timing, int cycles);
+// COM speed over cycles [first, last] (1-based) of a trajectory of prep + n cycles, as
+// speed_body_lengths_per_minute measures it [body lengths / min]
+double speed_over_cycles(const Model& model, const Trajectory& tr, const GaitTiming& timing, int first, int last,
+                         const TargetPath* target = nullptr);
+// the heading change the target path asks for over the cycles [deg]: an arc's swept angle
+// (negative to the right), a polyline's turn between its first and last segment, 0 for a line
+double target_heading_change_deg(const TargetPath& target, const GaitTiming& timing, double time_step);
+// tilt of a state from upright: the angle between the rest frame's up axis, carried by the
+// best-fit rotation of the body (mass-weighted, about the COM), and the ground normal [deg]
+double tilt_deg(const Model& model, const Eigen::VectorXd& x);
 // yaw of a state relative to the rest shape (mass-weighted 2D rotation fit in the ground plane) [rad]
 double yaw_angle(const Model& model, const Eigen::VectorXd& x);
 

@@ -76,6 +76,10 @@ class Simulator {
   StepReport minimize(const StepProblem& problem, Eigen::VectorXd& x);
 
 
+  // forgets the kept factorization, so the next step starts from an exact Hessian: a rollout
+  // after this depends only on its own inputs (not on what this simulator solved before)
+  void reset_warm_start() { factor_valid_ = false; }
+
   // the residual measure used for convergence
   double residual(const Eigen::VectorXd& grad) const;
 

@@ -48,8 +48,10 @@ struct GaitSpec {
   ControlMode mode = ControlMode::kContraction;
   TargetPath target;
   double incline_deg = 0;         // overrides the robot's ground incline for this gait
-  double com_weight = 1.0;        // on sum_k |COM_k - target_k|^2 [1/m^2 scale-free: see objective.hpp]
-  double slack_weight = 1e-2;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13)
+  double com_weight = 1.0;        // on the horizontal COM error sum_k |COM_k - target_k|^2 over (x, z) (scale-free: objective.hpp)
+  double com_height_weight = 0;   // on the COM height error (y): free by default, as in the paper's top-down Fig. 3
+  double slack_weight = 1e-3;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13): takes in slack, small
+                                  // enough that tracking the path dominates (at 1e-2 it was half the objective)
   double slack_epsilon = 1e-3;    // eps [m]
   double initial_value = 0.002;   // initial keyframe value [m] (or [N] in tension mode)
   // optional initial guess per motor name: one value per keyframe (others start at initial_value)
@@ -57,6 +59,9 @@ struct GaitSpec {
   double max_tension = 2.0;       // [N] upper bound on tension controls
   int iterations = 10;            // Gauss-Newton iteration cap
   std::string warm_start;         // optional: name of another gait whose result starts this one
+  // gait discovery (opt/discovery.hpp), run when there is neither a warm start nor initial_keyframes
+  int search_seed = 1;            // the search's random seed
+  int search_generations = 6;     // CMA-ES generations after the structured seeds (0: seeds only)
   bool operator==(const GaitSpec&) const = default;
 };
 
@@ -79,6 +84,7 @@ void visit_gait_fields(Visitor& v, Gait& g) {
   v("target", g.target);
   v("incline_deg", g.incline_deg, -60.0, 60.0);
   v("com_weight", g.com_weight, 0.0, 1e12);
+  v("com_height_weight", g.com_height_weight, 0.0, 1e12);
   v("slack_weight", g.slack_weight, 0.0, 1e12);
   v("slack_epsilon", g.slack_epsilon, 0.0, 1.0);
   v("initial_value", g.initial_value, -1.0, 10.0);
@@ -86,6 +92,8 @@ void visit_gait_fields(Visitor& v, Gait& g) {
   v("max_tension", g.max_tension, 0.0, 1e4);
   v("iterations", g.iterations, 0, 10000);
   v("warm_start", g.warm_start);
+  v("search_seed", g.search_seed, 0, 1000000000);
+  v("search_generations", g.search_generations, 0, 1000);
 }
 
 // the fields of a target path of its kind (the kind itself is the file's "type"),

@@ -33,11 +33,14 @@ void expect_descent_within_bounds(const OptimizationResult& res, const ControlPa
   EXPECT_TRUE((res.z.array() <= param.upper_bounds().array()).all());
 }
 
-TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
+// the objective's gradient (forward sensitivities and adjoint) against finite differences of
+// rollouts, with the COM height free (the default) or weighted too
+void check_objective_gradient(double com_height_weight) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
   [[maybe_unused]] const auto& model = t.model;
-  [[maybe_unused]] const GaitSettings& g = t.gait;
+  GaitSettings g = t.gait;
+  g.com_height_weight = com_height_weight;
   const auto& problem = t.problem;
   const ControlParameterization& param = t.param;
   std::mt19937 rng(11);
@@ -70,6 +73,9 @@ TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) {
   EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
   EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(), -1e-9 * H.norm());
 }
+
+TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) { check_objective_gradient(0.0); }
+TEST(Optimizer, ObjectiveGradientWithHeightWeightMatchesFiniteDifferences) { check_objective_gradient(0.7); }
 
 TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
   const TripodSetup t;

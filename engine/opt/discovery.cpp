@@ -1,0 +1,261 @@
+#include "opt/discovery.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <thread>
+
+#include <Eigen/Eigenvalues>
+
+#include "opt/optimizer.hpp"
+
+namespace sinew {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Candidate {
+  Eigen::VectorXd z;
+  std::string origin;
+  double objective = kInf;
+  double speed = 0;
+};
+
+// scores candidates by rollouts on the screening horizon, `threads` at a time
+class Evaluator {
+ public:
+  Evaluator(const OptimizationProblem& prob, const ControlParameterization& param, const DiscoveryOptions& opt)
+      : prob_(prob), param_(param), opt_(opt) {
+    const GaitTiming& t = param.timing();
+    steps_ = std::min(t.total_steps(), t.prep_steps + std::max(1, opt.screening_cycles) * t.cycle_steps);
+    cycles_ = (steps_ - t.prep_steps) / t.cycle_steps;
+    for (int i = 0; i < std::max(1, opt.threads); ++i) sims_.push_back(std::make_unique<Simulator>(prob.model));
+    for (auto& s : sims_) s->options().cancel = opt.cancel;
+  }
+
+  void evaluate(std::vector<Candidate>& cs, int& evaluations, int& failed) {
+    const int n = static_cast<int>(cs.size());
+    const int T = std::min<int>(static_cast<int>(sims_.size()), n);
+    auto work = [&](int t) {
+      for (int i = t; i < n; i += T) score(*sims_[t], cs[i]);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < T; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+    for (const Candidate& c : cs) {
+      ++evaluations;
+      if (!std::isfinite(c.objective)) ++failed;
+    }
+  }
+
+ private:
+  void score(Simulator& sim, Candidate& c) const {
+    c.objective = kInf;
+    c.speed = 0;
+    if (opt_.cancel && opt_.cancel->load()) return;
+    try {
+      const Eigen::MatrixXd u = param_.controls(c.z).topRows(steps_);
+      sim.reset_warm_start();
+      RolloutOptions ro;
+      if (opt_.cancel) ro.on_step = [&](int, const StepReport&) { return !opt_.cancel->load(); };
+      const Trajectory tr = rollout(sim, prob_.rest_state, prob_.rest_state, u, ro, prob_.gait.mode);
+      if (!tr.ok()) return;
+      c.objective = evaluate_objective(*prob_.model, tr, prob_.targets, prob_.gait).total;
+      const Model& m = *prob_.model;
+      const int prep = param_.timing().prep_steps;
+      const Eigen::Vector3d a = center_of_mass(m, tr.states[prep]), b = center_of_mass(m, tr.states[steps_]);
+      const double h = prob_.gait.target.kind == TargetPath::Kind::kLine ? prob_.gait.target.heading_deg * M_PI / 180 : 0;
+      const double dist = prob_.gait.target.kind == TargetPath::Kind::kLine
+                              ? (b.x() - a.x()) * std::cos(h) + (b.z() - a.z()) * std::sin(h)
+                              : std::hypot(b.x() - a.x(), b.z() - a.z());
+      c.speed = dist / m.body_length / ((steps_ - prep) * m.time_step) * 60.0;
+    } catch (const std::exception&) {  // an allocation failure in one candidate is that candidate's failure
+      c.objective = kInf;
+    }
+  }
+
+  const OptimizationProblem& prob_;
+  const ControlParameterization& param_;
+  const DiscoveryOptions& opt_;
+  int steps_ = 0, cycles_ = 0;
+  std::vector<std::unique_ptr<Simulator>> sims_;
+};
+
+// the structured seeds: raised-cosine waves over the cycle's keyframes with phase lags
+std::vector<Candidate> structured_seeds(const ControlParameterization& param, const Eigen::VectorXd& z_default,
+                                        std::mt19937& rng) {
+  const int P = param.num_parameters(), K = param.timing().keyframes;
+  const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
+  // the independent motors, in order (a mirrored motor follows its partner)
+  std::vector<int> motors;
+  for (int p = 0; p < P; ++p)
+    if (std::find(motors.begin(), motors.end(), param.parameter_motor(p)) == motors.end())
+      motors.push_back(param.parameter_motor(p));
+  const int M = static_cast<int>(motors.size());
+  std::vector<Candidate> seeds;
+  seeds.push_back({z_default.cwiseMax(lo).cwiseMin(hi), "default start"});
+  struct Pattern {
+    std::string name;
+    std::vector<double> phase;  // per independent motor [rad]
+  };
+  std::vector<Pattern> patterns(6);
+  std::uniform_real_distribution<double> turn(0, 2 * M_PI);
+  for (int i = 0; i < M; ++i) {
+    patterns[0].phase.push_back(2 * M_PI * i / M);
+    patterns[1].phase.push_back(-2 * M_PI * i / M);
+    patterns[2].phase.push_back(M_PI * (i % 2));
+    patterns[3].phase.push_back(M_PI * (i % 2) + 0.5 * M_PI * (i / 2));
+  }
+  for (int r = 4; r < 6; ++r)
+    for (int i = 0; i < M; ++i) patterns[r].phase.push_back(turn(rng));
+  patterns[0].name = "travelling wave";
+  patterns[1].name = "reverse travelling wave";
+  patterns[2].name = "alternating antiphase";
+  patterns[3].name = "antiphase pairs, quarter lag";
+  patterns[4].name = "random phases 1";
+  patterns[5].name = "random phases 2";
+  for (double amplitude : {1.0, 0.5})
+    for (const Pattern& pat : patterns) {
+      Eigen::VectorXd z(P);
+      for (int p = 0; p < P; ++p) {
+        const int i = static_cast<int>(std::find(motors.begin(), motors.end(), param.parameter_motor(p)) - motors.begin());
+        const double base = std::max(lo[p], std::min(0.0, hi[p]));  // rest (no contraction) where the bounds allow
+        const double s = 0.5 - 0.5 * std::cos(2 * M_PI * param.parameter_keyframe(p) / K + pat.phase[i]);
+        z[p] = base + amplitude * (hi[p] - base) * s;
+      }
+      char name[96];
+      std::snprintf(name, sizeof name, "seed: %s, amplitude %.0f%%", pat.name.c_str(), amplitude * 100);
+      seeds.push_back({z.cwiseMax(lo).cwiseMin(hi), name});
+    }
+  return seeds;
+}
+
+bool better(const Candidate& a, const Candidate& b) { return a.objective < b.objective; }
+
+}  // namespace
+
+Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const ControlParameterization& param,
+                                      const Eigen::VectorXd& z_default, const DiscoveryOptions& opt,
+                                      const std::function<void(const DiscoveryProgress&)>& on_progress) {
+  const auto t0 = Clock::now();
+  const int n = param.num_parameters();
+  if (n == 0) return Error::invalid("gait discovery: the robot has no motors to drive");
+  const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
+  const Eigen::VectorXd range = (hi - lo).cwiseMax(1e-12);
+  std::mt19937 rng(opt.seed);
+  Evaluator eval(prob, param, opt);
+  DiscoveryReport rep;
+  Candidate best;
+  auto cancelled = [&] { return opt.cancel && opt.cancel->load(); };
+  auto progress = [&](const char* stage, int generation) {
+    if (!on_progress) return;
+    DiscoveryProgress p;
+    p.stage = stage;
+    p.generation = generation;
+    p.evaluations = rep.evaluations;
+    p.failed = rep.failed;
+    p.best_objective = best.objective;
+    p.best_speed = best.speed;
+    p.seconds = since(t0);
+    on_progress(p);
+  };
+
+  // 1. structured seeds
+  std::vector<Candidate> seeds = structured_seeds(param, z_default, rng);
+  eval.evaluate(seeds, rep.evaluations, rep.failed);
+  rep.default_objective = seeds[0].objective;
+  for (const Candidate& c : seeds)
+    if (better(c, best)) best = c;
+  progress("seeds", 0);
+
+  // 2. CMA-ES on y = (z - lo) / range in [0, 1]^n, from the best seed
+  const int lambda = opt.population > 0 ? opt.population : 4 + static_cast<int>(std::floor(3 * std::log(n)));
+  const int mu = lambda / 2;
+  Eigen::VectorXd w(mu);
+  for (int i = 0; i < mu; ++i) w[i] = std::log(mu + 0.5) - std::log(i + 1.0);
+  w /= w.sum();
+  const double mu_eff = 1.0 / w.squaredNorm();
+  const double c_sigma = (mu_eff + 2) / (n + mu_eff + 5);
+  const double d_sigma = 1 + 2 * std::max(0.0, std::sqrt((mu_eff - 1) / (n + 1)) - 1) + c_sigma;
+  const double c_c = (4 + mu_eff / n) / (n + 4 + 2 * mu_eff / n);
+  const double c_1 = 2 / ((n + 1.3) * (n + 1.3) + mu_eff);
+  const double c_mu = std::min(1 - c_1, 2 * (mu_eff - 2 + 1 / mu_eff) / ((n + 2) * (n + 2) + mu_eff));
+  const double chi_n = std::sqrt(n) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
+  Eigen::VectorXd mean = std::isfinite(best.objective) ? Eigen::VectorXd(((best.z - lo).array() / range.array()).matrix())
+                                                       : Eigen::VectorXd::Constant(n, 0.3);
+  double sigma = 0.2;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n), B = C;
+  Eigen::VectorXd D = Eigen::VectorXd::Ones(n), p_sigma = Eigen::VectorXd::Zero(n), p_c = p_sigma;
+  std::normal_distribution<double> gauss;
+  int stagnant = 0;  // generations without a better candidate
+  for (int gen = 1; gen <= opt.generations && !cancelled(); ++gen) {
+    std::vector<Candidate> pop(lambda);
+    std::vector<Eigen::VectorXd> ys(lambda);
+    for (int k = 0; k < lambda; ++k) {
+      Eigen::VectorXd s(n);
+      for (int i = 0; i < n; ++i) s[i] = gauss(rng);
+      // sampled in the unit box; a sample outside is evaluated (and learnt from) at its projection
+      const Eigen::VectorXd y = (mean + sigma * (B * D.asDiagonal() * s)).cwiseMax(0.0).cwiseMin(1.0);
+      ys[k] = (y - mean) / sigma;
+      pop[k].z = lo + (y.array() * range.array()).matrix();
+      pop[k].origin = "cma-es generation " + std::to_string(gen);
+    }
+    eval.evaluate(pop, rep.evaluations, rep.failed);
+    if (cancelled()) break;
+    rep.generations = gen;
+    std::vector<int> order(lambda);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return better(pop[a], pop[b]); });
+    if (better(pop[order[0]], best)) {
+      best = pop[order[0]];
+      stagnant = 0;
+    } else if (++stagnant >= opt.patience) {  // Gauss-Newton takes it from here
+      progress("cma-es", gen);
+      break;
+    }
+    if (!std::isfinite(pop[order[mu - 1]].objective)) {  // too few candidates simulate: search closer
+      sigma *= 0.5;
+      progress("cma-es", gen);
+      continue;
+    }
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < mu; ++i) step += w[i] * ys[order[i]];
+    mean += sigma * step;
+    // C^{-1/2} step = B D^{-1} B^T step
+    const Eigen::VectorXd whitened = B * (B.transpose() * step).cwiseQuotient(D);
+    p_sigma = (1 - c_sigma) * p_sigma + std::sqrt(c_sigma * (2 - c_sigma) * mu_eff) * whitened;
+    const double h_sigma =
+        p_sigma.norm() / std::sqrt(1 - std::pow(1 - c_sigma, 2.0 * gen)) < (1.4 + 2.0 / (n + 1)) * chi_n ? 1 : 0;
+    p_c = (1 - c_c) * p_c + h_sigma * std::sqrt(c_c * (2 - c_c) * mu_eff) * step;
+    Eigen::MatrixXd rank_mu = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < mu; ++i) rank_mu += w[i] * ys[order[i]] * ys[order[i]].transpose();
+    C = (1 - c_1 - c_mu) * C + c_1 * (p_c * p_c.transpose() + (1 - h_sigma) * c_c * (2 - c_c) * C) + c_mu * rank_mu;
+    sigma *= std::exp((c_sigma / d_sigma) * (p_sigma.norm() / chi_n - 1));
+    sigma = std::min(sigma, 0.5);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (C + C.transpose()));
+    B = eig.eigenvectors();
+    D = eig.eigenvalues().cwiseMax(1e-20).cwiseSqrt();
+    progress("cma-es", gen);
+  }
+  rep.cancelled = cancelled();
+  rep.seconds = since(t0);
+  if (!std::isfinite(best.objective)) {
+    if (rep.cancelled) return Error{ErrorCode::kCancelled, "gait discovery cancelled before any candidate simulated"};
+    return Error::solver("gait discovery: none of " + std::to_string(rep.evaluations) +
+                         " candidate controls simulated; check the material, the cable stiffness and the motors' bounds");
+  }
+  rep.z = best.z;
+  rep.best_origin = best.origin;
+  rep.objective = best.objective;
+  rep.speed = best.speed;
+  return rep;
+}
+
+}  // namespace sinew

@@ -1,0 +1,126 @@
+// The figures a gait is judged by, against trajectories whose answer is known by
+// hand: rigid motions of a small box robot (every node translated or rotated the
+// same way), so the COM speed, the heading change and the tilt are exact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "../test_robots.hpp"
+#include "opt/optimizer.hpp"
+
+namespace sinew {
+namespace {
+
+// a trajectory of prep + `cycles` cycles whose state k is pose(k) applied to the rest shape
+template <class Pose>
+Trajectory rigid_trajectory(const Model& m, const GaitTiming& t, int cycles, Pose pose) {
+  Trajectory tr;
+  const Eigen::VectorXd X = m.rest_positions();
+  const Eigen::Vector3d c = center_of_mass(m, X);
+  const int K = t.prep_steps + cycles * t.cycle_steps;
+  for (int k = 0; k <= K; ++k) {
+    const Eigen::Isometry3d T = pose(k);
+    Eigen::VectorXd x(X.size());
+    for (int i = 0; i < m.num_nodes(); ++i) x.segment<3>(3 * i) = T * (X.segment<3>(3 * i) - c) + c;
+    tr.states.push_back(x);
+  }
+  tr.initial_prev = tr.states[0];
+  tr.controls = Eigen::MatrixXd::Zero(K, m.num_motors());
+  tr.reports.resize(K);
+  return tr;
+}
+
+GaitTiming timing() {
+  GaitTiming t;
+  t.prep_steps = 10;
+  t.cycle_steps = 20;
+  return t;
+}
+
+TEST(GaitMeasures, SpeedIsCyclicDisplacementPerMinuteInBodyLengths) {
+  auto robot = testing::make_box_robot();
+  auto model = testing::compile_or_die(robot.spec, robot.mesh);
+  ASSERT_TRUE(model);
+  const Model& m = *model;
+  const GaitTiming t = timing();
+  // 3 mm per step forward during the cycles, 1 mm per step sideways (+z), nothing in the prep
+  auto pose = [&](int k) {
+    const int cyc = std::max(0, k - t.prep_steps);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0.003 * cyc, 0, 0.001 * cyc);
+    return T;
+  };
+  const Trajectory tr = rigid_trajectory(m, t, 2, pose);
+  const double seconds = 2 * t.cycle_steps * m.time_step;
+  TargetPath line;
+  const double along = 0.003 * 2 * t.cycle_steps / m.body_length / seconds * 60;
+  EXPECT_NEAR(speed_body_lengths_per_minute(m, tr, t, &line), along, 1e-9 * along);
+  const double planar = std::hypot(0.003, 0.001) * 2 * t.cycle_steps / m.body_length / seconds * 60;
+  EXPECT_NEAR(speed_body_lengths_per_minute(m, tr, t), planar, 1e-9 * planar);
+  line.heading_deg = 90;  // progress along +z only
+  EXPECT_NEAR(speed_body_lengths_per_minute(m, tr, t, &line), along / 3, 1e-9 * along);
+}
+
+TEST(GaitMeasures, SustainedSpeedComparesCyclesThreeFourWithOneTwo) {
+  auto robot = testing::make_box_robot();
+  auto model = testing::compile_or_die(robot.spec, robot.mesh);
+  ASSERT_TRUE(model);
+  const Model& m = *model;
+  const GaitTiming t = timing();
+  // 2 mm per step in cycles 1-2, 1 mm per step in cycles 3-4: half the speed
+  auto pose = [&](int k) {
+    const int a = std::clamp(k - t.prep_steps, 0, 2 * t.cycle_steps);
+    const int b = std::max(0, k - t.prep_steps - 2 * t.cycle_steps);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0.002 * a + 0.001 * b, 0, 0);
+    return T;
+  };
+  const Trajectory tr = rigid_trajectory(m, t, 4, pose);
+  TargetPath line;
+  const double v12 = 0.002 / m.time_step / m.body_length * 60;
+  EXPECT_NEAR(speed_over_cycles(m, tr, t, 1, 2, &line), v12, 1e-9 * v12);
+  EXPECT_NEAR(speed_over_cycles(m, tr, t, 3, 4, &line), v12 / 2, 1e-9 * v12);
+  EXPECT_EQ(speed_over_cycles(m, tr, t, 3, 5, &line), 0) << "beyond the trajectory";
+  // the four-cycle controls repeat the cycle
+  Eigen::MatrixXd u(t.total_steps(), 1);
+  for (int k = 0; k < u.rows(); ++k) u(k, 0) = k < t.prep_steps ? -1 : (k - t.prep_steps) % t.cycle_steps;
+  const Eigen::MatrixXd four = repeat_cycles(u, t, 4);
+  ASSERT_EQ(four.rows(), t.prep_steps + 4 * t.cycle_steps);
+  for (int k = t.prep_steps; k < four.rows(); ++k) EXPECT_EQ(four(k, 0), (k - t.prep_steps) % t.cycle_steps);
+}
+
+TEST(GaitMeasures, HeadingChangeAndTiltOfRigidRotations) {
+  auto robot = testing::make_box_robot();
+  auto model = testing::compile_or_die(robot.spec, robot.mesh);
+  ASSERT_TRUE(model);
+  const Model& m = *model;
+  const GaitTiming t = timing();
+  // a right turn of 30 degrees over the cycles (y up, z to the left: +30 degrees about +y takes
+  // x towards -z), and a 10 degree roll
+  auto pose = [&](int k) {
+    const double f = std::clamp(double(k - t.prep_steps) / (2 * t.cycle_steps), 0.0, 1.0);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(30 * M_PI / 180 * f, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    return T;
+  };
+  const Trajectory tr = rigid_trajectory(m, t, 2, pose);
+  EXPECT_NEAR(heading_change_deg(m, tr, t), -30, 1e-6);
+  EXPECT_NEAR(tilt_deg(m, tr.states.back()), 0, 1e-6) << "a turn is not a tilt";
+  Eigen::VectorXd rolled(m.num_dofs());
+  const Eigen::VectorXd X = m.rest_positions();
+  const Eigen::Vector3d c = center_of_mass(m, X);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (int i = 0; i < m.num_nodes(); ++i) rolled.segment<3>(3 * i) = R * (X.segment<3>(3 * i) - c) + c;
+  EXPECT_NEAR(tilt_deg(m, rolled), 10, 1e-6);
+  // the target's own heading change: a quarter circle to the right covered in the two cycles
+  TargetPath arc;
+  arc.kind = TargetPath::Kind::kArc;
+  arc.speed = 0.01;
+  arc.radius = arc.speed * 2 * t.cycle_steps * m.time_step / (M_PI / 2);
+  EXPECT_NEAR(target_heading_change_deg(arc, t, m.time_step), -90, 1e-9);
+}
+
+}  // namespace
+}  // namespace sinew
