@@ -64,7 +64,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
 
   const Eigen::VectorXd com_weights = m.node_mass / m.node_mass.sum();
 
-  auto worker = [&](int w) {
+  auto worker_steps = [&](int w) {
     Worker& wk = *workers[w];
     for (int k = 1 + w; k <= K; k += T) {
       {
@@ -139,6 +139,16 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
     }
   };
 
+  // no exception leaves a worker (a CHOLMOD allocation failure becomes this pass's error)
+  auto worker = [&](int w) {
+    try {
+      worker_steps(w);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (failure.empty()) failure = std::string("sensitivity pass: ") + e.what();
+      cv.notify_all();
+    }
+  };
   if (T == 1) {
     worker(0);
   } else {

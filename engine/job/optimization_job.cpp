@@ -112,6 +112,20 @@ void OptimizationJob::publish(std::shared_ptr<OptimizationSnapshot> s) {
 }
 
 void OptimizationJob::run(OptimizationRequest request) {
+  // nothing thrown below may end the process (a CHOLMOD allocation failure, std::bad_alloc):
+  // the run fails with the reason, and the design it was given is untouched
+  try {
+    run_guarded(std::move(request));
+  } catch (const std::exception& e) {
+    auto s = std::make_shared<OptimizationSnapshot>(*snapshot());
+    s->state = JobState::kFailed;
+    s->message = std::string("failed: ") + e.what() + "; the design is unchanged (free some memory and start again)";
+    publish(s);
+    busy_.store(false);
+  }
+}
+
+void OptimizationJob::run_guarded(OptimizationRequest request) {
 #ifdef __linux__
   // nice is per thread on Linux, and the sensitivity workers started from here inherit it
   if (request.nice_increment > 0) {

@@ -96,6 +96,7 @@ class OptimizationJob {
 
  private:
   void run(OptimizationRequest request);
+  void run_guarded(OptimizationRequest request);
   void publish(std::shared_ptr<OptimizationSnapshot> s);
 
   mutable std::mutex mutex_;

@@ -1,5 +1,8 @@
 #include "sim/cholesky.hpp"
 
+#include <algorithm>
+#include <atomic>
+
 #include <cassert>
 #include <cstring>
 #include <stdexcept>
@@ -7,6 +10,18 @@
 #include <cholmod.h>
 
 namespace sinew {
+namespace {
+std::atomic<int> g_injected_failure{0};  // solves until an injected failure, 0: none
+bool injected_failure_due() {
+  int n = g_injected_failure.load(std::memory_order_relaxed);
+  while (n > 0)
+    if (g_injected_failure.compare_exchange_weak(n, n - 1)) return n == 1;
+  return false;
+}
+}  // namespace
+
+void inject_cholmod_failure_for_testing(int nth_solve) { g_injected_failure.store(std::max(0, nth_solve)); }
+
 
 struct SparseCholesky::Impl {
   cholmod_common common;
@@ -33,13 +48,13 @@ SparseCholesky::SparseCholesky(const BlockPattern& pattern) : impl_(std::make_un
   const auto& rowi = pattern.csc_row_idx();
   const size_t nnz = rowi.size();
   impl_->A = cholmod_allocate_sparse(n_, n_, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, &c);
-  if (!impl_->A) throw std::runtime_error("CHOLMOD could not allocate the system matrix (out of memory?)");
+  if (!impl_->A) throw CholmodError("CHOLMOD could not allocate the system matrix (out of memory?)");
   std::memcpy(impl_->A->p, colp.data(), sizeof(int) * colp.size());
   std::memcpy(impl_->A->i, rowi.data(), sizeof(int) * nnz);
   std::memset(impl_->A->x, 0, sizeof(double) * nnz);
   // symbolic analysis once per pattern: CHOLMOD tries AMD (and METIS where built) and keeps the best
   impl_->L = cholmod_analyze(impl_->A, &c);
-  if (!impl_->L) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+  if (!impl_->L) throw CholmodError("CHOLMOD symbolic analysis failed");
 }
 
 SparseCholesky::~SparseCholesky() {
@@ -85,8 +100,9 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
   b.z = nullptr;
   b.xtype = CHOLMOD_REAL;
   b.dtype = CHOLMOD_DOUBLE;
+  if (injected_failure_due()) throw CholmodError("CHOLMOD solve failed (out of memory?; injected for testing)");
   cholmod_dense* X = cholmod_solve(CHOLMOD_A, impl_->L, &b, &c);
-  if (!X) throw std::runtime_error("CHOLMOD solve failed (out of memory?)");
+  if (!X) throw CholmodError("CHOLMOD solve failed (out of memory?)");
   Eigen::MatrixXd out = Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(X->x), n_, B.cols());
   cholmod_free_dense(&X, &c);
   return out;

@@ -1,4 +1,5 @@
 #pragma once
+#include <stdexcept>
 // Sparse Cholesky through CHOLMOD on a fixed BlockPattern: the symbolic
 // analysis (fill-reducing ordering, supernodes) runs once in the constructor;
 // each factorize() only refills the numeric values.
@@ -10,6 +11,15 @@
 #include "model/block_pattern.hpp"
 
 namespace sinew {
+
+// testing: make the n-th CHOLMOD solve from now (n >= 1) fail as an allocation failure
+// would, once; 0 disarms. Failures throw CholmodError, which every worker thread catches
+// and reports as an error (nothing of the design is lost).
+void inject_cholmod_failure_for_testing(int nth_solve);
+
+struct CholmodError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class SparseCholesky {
  public:

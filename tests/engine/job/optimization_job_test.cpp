@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "../test_robots.hpp"
+#include "diff/sensitivity.hpp"
+#include "sim/cholesky.hpp"
 
 namespace sinew {
 namespace {
@@ -18,6 +20,8 @@ using Clock = std::chrono::steady_clock;
 GaitSettings short_gait(int iterations) {
   GaitSettings g = testing::short_gait();
   g.iterations = iterations;
+  // a given start (the default value), so these tests time the job, not gait discovery
+  g.initial_keyframes = {{"front", {0.002, 0.002, 0.002, 0.002}}, {"back", {0.002, 0.002, 0.002, 0.002}}};
   return g;
 }
 
@@ -120,6 +124,41 @@ TEST(OptimizationJob, DestroyingARunningJobCancelsIt) {
     wait_until(job, [](const OptimizationSnapshot& s) { return s.state == JobState::kRunning || s.finished(); });
   }
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 60.0);
+}
+
+// a CHOLMOD allocation failure on the worker (injected) fails the run with its reason;
+// the process lives on, and the next run works
+TEST(OptimizationJob, AllocationFailureOnTheWorkerIsAnError) {
+  OptimizationJob job;
+  inject_cholmod_failure_for_testing(40);  // during the settle or the first rollout
+  ASSERT_TRUE(job.start(tripod_request(2, 3)).ok());
+  auto s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  inject_cholmod_failure_for_testing(0);
+  EXPECT_EQ(s->state, JobState::kFailed);
+  EXPECT_NE(s->message.find("CHOLMOD"), std::string::npos) << s->message;
+  EXPECT_NE(s->message.find("design is unchanged"), std::string::npos) << s->message;
+  EXPECT_FALSE(job.busy());
+  ASSERT_TRUE(job.start(tripod_request(1, 4)).ok());
+  s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  EXPECT_EQ(s->state, JobState::kFinished) << s->message;
+}
+
+// the same failure inside the sensitivity workers is the pass's error, not a dead process
+TEST(OptimizationJob, AllocationFailureInSensitivityWorkersIsAnError) {
+  auto req = tripod_request(1, 0);
+  auto prepared = prepare_optimization(req.spec, nullptr, req.gait, std::nullopt);
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  Simulator sim(prepared->model);
+  const Trajectory tr = rollout(sim, prepared->problem.rest_state, prepared->problem.rest_state,
+                                prepared->param->controls(prepared->z0));
+  ASSERT_TRUE(tr.ok());
+  inject_cholmod_failure_for_testing(5);
+  SensitivityOptions so;
+  so.threads = 2;
+  auto jac = trajectory_sensitivities(prepared->model, tr, *prepared->param, so);
+  inject_cholmod_failure_for_testing(0);
+  ASSERT_FALSE(jac.ok());
+  EXPECT_NE(jac.error().message.find("CHOLMOD"), std::string::npos) << jac.error().message;
 }
 
 }  // namespace
