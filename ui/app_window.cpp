@@ -38,9 +38,34 @@ void on_close(GLFWwindow* w) {
   if (g_editor) g_editor->request_quit();
 }
 
+// the editor's shortcut keys from GLFW's (the only place that knows GLFW's codes)
+Key editor_key(int key) {
+  switch (key) {
+    case GLFW_KEY_ESCAPE: return Key::kEscape;
+    case GLFW_KEY_SPACE: return Key::kSpace;
+    case GLFW_KEY_DELETE: return Key::kDelete;
+    case GLFW_KEY_BACKSPACE: return Key::kBackspace;
+    case GLFW_KEY_F5: return Key::kF5;
+    case GLFW_KEY_F12: return Key::kF12;
+    case GLFW_KEY_B: return Key::kB;
+    case GLFW_KEY_C: return Key::kC;
+    case GLFW_KEY_F: return Key::kF;
+    case GLFW_KEY_N: return Key::kN;
+    case GLFW_KEY_O: return Key::kO;
+    case GLFW_KEY_P: return Key::kP;
+    case GLFW_KEY_Q: return Key::kQ;
+    case GLFW_KEY_S: return Key::kS;
+    case GLFW_KEY_Y: return Key::kY;
+    case GLFW_KEY_Z: return Key::kZ;
+    default: return Key::kNone;
+  }
+}
+
 void on_key(GLFWwindow*, int key, int, int action, int mods) {
   touched();
-  if (g_editor && action == GLFW_PRESS) g_editor->on_key(key, mods);
+  const Key k = editor_key(key);
+  if (g_editor && action == GLFW_PRESS && k != Key::kNone)
+    g_editor->on_key({k, (mods & GLFW_MOD_CONTROL) != 0, (mods & GLFW_MOD_SHIFT) != 0});
 }
 void on_cursor(GLFWwindow*, double, double) { touched(); }
 void on_button(GLFWwindow*, int, int, int) { touched(); }

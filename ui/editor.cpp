@@ -1,70 +1,25 @@
 // [SECTION] index
-//   lifetime: construction (which robot opens), recovery, exit
-//   frame: background polling, panels, shortcuts, playback clock, autosave, self test
-//   actions: files, import and meshing, optimization, exports
+//   lifetime: construction (which robot opens), exit
+//   frame: background polling, shortcuts, panels and their commands, file dialog
+//   answers, the unsaved-changes and recovery questions, the playback clock,
+//   autosave, the probe, the self test
+// The actions (files, optimization, exports) are in ui/editor_actions.cpp.
 #include "ui/editor.hpp"
-#include "ui/widgets.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <GL/gl.h>
-#include <GLFW/glfw3.h>
 #include <imgui.h>
-#include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
-#include "io/trajectory_io.hpp"
-#include "model/compile.hpp"
 #include "motors/motor_session.hpp"
+#include "ui/viewport.hpp"
 
 namespace sinew::ui {
 namespace fs = std::filesystem;
-
-const char* to_string(Tool tool) {
-  switch (tool) {
-    case Tool::kNavigate: return "navigate";
-    case Tool::kRouteCable: return "route-cable";
-    case Tool::kDrawPath: return "draw-path";
-    case Tool::kSelectNodes: return "select-nodes";
-  }
-  return "?";
-}
-
-std::string FrameStats::to_json() const {
-  auto percentiles = [](std::vector<double> v, nlohmann::json& j) {
-    j["frames"] = v.size();
-    if (v.empty()) return;
-    std::sort(v.begin(), v.end());
-    auto pct = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))] * 1e3; };
-    j["p50_ms"] = pct(0.5);
-    j["p99_ms"] = pct(0.99);
-    j["max_ms"] = v.back() * 1e3;
-  };
-  auto summary = [&](const Series& s) {
-    nlohmann::json j;
-    percentiles(s.frame, j["frame"]);
-    percentiles(s.interval, j["interval"]);
-    const std::pair<const char*, double FramePhases::*> fields[] = {
-        {"ui", &FramePhases::ui}, {"scene", &FramePhases::scene}, {"imgui_gl", &FramePhases::imgui_gl}, {"swap", &FramePhases::swap}};
-    for (const auto& [name, field] : fields) {
-      std::vector<double> p;
-      for (const auto& f : s.phases) p.push_back(f.*field);
-      percentiles(p, j["phases"][name]);
-      j["phases"][name].erase("frames");
-    }
-    return j;
-  };
-  nlohmann::json j;
-  j["idle"] = summary(idle);
-  j["optimizing"] = summary(optimizing);
-  j["optimizer_iteration_seconds"] = iteration_seconds;
-  return j.dump(2);
-}
 
 namespace {
 
@@ -88,14 +43,17 @@ std::string shipped_robot(const std::string& name) {
 // ---------------------------------------------------------------- lifetime
 
 Editor::Editor(EditorOptions options)
-    : options_(std::move(options)), settings_(options_.config_dir), probe_(options_.probe_path) {
+    : options_(std::move(options)),
+      settings_(options_.config_dir),
+      autosave_(settings_.autosave_dir()),
+      probe_(options_.probe_path) {
   if (options_.probe_path.empty())
     if (const char* p = std::getenv("SINEW_UI_PROBE")) probe_ = Probe(p);
   // a design left unsaved by a crash comes first: offer it back
-  std::error_code ec;
-  offer_recovery_ = fs::is_regular_file(settings_.autosave_dir() + "/robot.json", ec);
+  offer_recovery_ = autosave_.exists();
   std::string path = options_.robot_path;
   if (path.empty()) {
+    std::error_code ec;
     const std::string last = settings_.last_project();
     path = !last.empty() && fs::is_regular_file(last, ec) ? last : shipped_robot("puppy");
   }
@@ -119,365 +77,260 @@ double Editor::seconds_until_next_frame() const {
   if (options_.self_test || !keys_.empty() || !screenshot_path_.empty()) return 0;
   double wait = 0.5;  // a heartbeat: nothing here should go stale for long
   // workers report progress, and the optimization publishes snapshots
-  if (job_.busy() || import_task_.busy() || mesh_task_.busy() || compile_task_.busy() || motors_) wait = 0.1;
-  if (playing_) {
-    if (const OptimizationSnapshot* s = shown_result(); s && s->model && play_speed_ > 0)
-      wait = std::min(wait, std::max(0.0, (s->model->time_step - play_accum_) / play_speed_));
+  if (optimization_.busy() || meshing_.busy() || compiler_.task.busy() || motors_.session) wait = 0.1;
+  const Playback& p = state_.playback;
+  if (p.playing) {
+    if (const OptimizationSnapshot* s = optimization_.shown(); s && p.speed > 0)
+      wait = std::min(wait, std::max(0.0, (s->model->time_step - p.accum) / p.speed));
   }
-  if (doc_.dirty() && doc_.revision() != autosaved_revision_) wait = std::min(wait, std::max(0.0, last_autosave_ + 5.0 - now()));
+  wait = std::min(wait, autosave_.seconds_until_due(doc_, now()));
   // a design being recompiled or a result to pick up: look again soon
-  if (doc_.mesh() && compiled_revision_ != doc_.revision()) wait = 0;
+  if (doc_.mesh() && !compiler_.up_to_date(doc_)) wait = 0;
   return wait;
 }
 
 void Editor::request_quit() {
-  if (doc_.dirty()) {
-    after_unsaved_ = AfterUnsaved::kQuit;
-    quit_requested_ = true;
-  } else {
-    quit_confirmed_ = true;
-  }
+  after_unsaved_changes([this] { quit_confirmed_ = true; });
 }
 
 void Editor::on_exit() {
-  motors_.reset();  // stops every motor and closes the line
-  job_.cancel_and_wait();
-  if (const auto s = job_.snapshot())
+  motors_.session.reset();  // stops every motor and closes the line
+  optimization_.job.cancel_and_wait();
+  if (const auto s = optimization_.job.snapshot())
     for (size_t i = 1; i < s->iterations.size(); ++i) frame_stats_.iteration_seconds.push_back(s->iterations[i].seconds);
   // a clean exit leaves no autosave behind (the user chose to keep or discard)
-  std::error_code ec;
-  if (!doc_.dirty()) fs::remove_all(settings_.autosave_dir(), ec);
+  if (!doc_.dirty()) autosave_.remove();
   if (!options_.frame_stats_path.empty()) (void)write_file_atomic(options_.frame_stats_path, frame_stats_.to_json());
-}
-
-void Editor::log(const std::string& message, bool error) {
-  status_ = message;
-  status_error_ = error;
-  log_.emplace_back(message, error);
-  if (log_.size() > 500) log_.pop_front();
-  if (error) std::fprintf(stderr, "sinew: %s\n", message.c_str());
-}
-
-std::vector<Editor::PanelFlag> Editor::panels() {
-  return {{"Body", &show_body_},         {"Material", &show_material_}, {"Cables", &show_cables_},
-          {"Motors", &show_motors_},     {"Target path", &show_path_},  {"Gait", &show_gait_},
-          {"Optimize", &show_optimize_}, {"Playback", &show_playback_}, {"Motor hardware", &show_hardware_},
-          {"Log", &show_log_},           {"Help", &show_help_}};
 }
 
 // ---------------------------------------------------------------- frame
 
 void Editor::poll_background() {
-  snapshot_ = job_.snapshot();
-  if (auto r = import_task_.poll()) {
+  optimization_.poll();
+  if (auto r = meshing_.import_task.poll()) {
     if (!*r) {
-      log("import failed: " + r->error().message, true);
+      log_.add("import failed: " + r->error().message, true);
     } else {
-      imported_ = std::move(**r);
-      imported_report_ = analyze_surface(*imported_);
-      log("imported " + imported_path_ + std::string(": ") + std::to_string(imported_report_.vertices) + " vertices, " +
-          std::to_string(imported_report_.triangles) + " triangles" +
-          (imported_report_.closed ? "" : " (not closed: see the Body panel)"));
-      show_body_ = true;
+      meshing_.imported = std::move(**r);
+      meshing_.imported_report = analyze_surface(*meshing_.imported);
+      const SurfaceReport& report = meshing_.imported_report;
+      log_.add("imported " + meshing_.imported_path + std::string(": ") + std::to_string(report.vertices) +
+               " vertices, " + std::to_string(report.triangles) + " triangles" +
+               (report.closed ? "" : " (not closed: see the Body panel)"));
+      state_.panels.body = true;
       frame_robot();
     }
   }
-  if (auto r = mesh_task_.poll()) {
+  if (auto r = meshing_.mesh_task.poll()) {
     if (!*r) {
-      log("tetrahedralization failed: " + r->error().message, true);
+      log_.add("tetrahedralization failed: " + r->error().message, true);
     } else {
-      auto body = make_body_mesh(std::move(**r), imported_, false);
-      log(std::string("meshed: ") + std::to_string(body->tets.nodes.rows()) + std::string(" nodes, ") + std::to_string(body->tets.tets.rows()) +
-          " tets; " + body->quality.summary());
+      auto body = make_body_mesh(std::move(**r), meshing_.imported, false);
+      log_.add(std::string("meshed: ") + std::to_string(body->tets.nodes.rows()) + std::string(" nodes, ") +
+               std::to_string(body->tets.tets.rows()) + " tets; " + body->quality.summary());
       doc_.set_mesh(body, "Tetrahedralize");
-      imported_.reset();
+      meshing_.imported.reset();
       frame_robot();
     }
   }
-  if (auto r = compile_task_.poll()) {
-    compiled_revision_ = compiling_revision_;
-    if (*r) {
-      design_model_ = **r;
-      design_problem_.clear();
-    } else {
-      design_model_.reset();
-      design_problem_ = r->error().message;
-    }
-  }
-  // recompile the design (off the UI thread) a moment after it stops changing
-  if (doc_.mesh() && compiled_revision_ != doc_.revision() && compiling_revision_ != doc_.revision() &&
-      !compile_task_.busy()) {
-    compiling_revision_ = doc_.revision();
-    RobotSpec spec = doc_.spec();
-    auto mesh = doc_.mesh();
-    compile_task_.start("compiling the design", [spec, mesh](const std::atomic<bool>&) -> Result<std::shared_ptr<const Model>> {
-      return compile_model(spec, mesh->tets);
-    });
-  }
+  compiler_.poll(doc_);
 }
 
-void Editor::frame(int fb_w, int fb_h) {
-  ImGuiIO& io = ImGui::GetIO();
-  poll_background();
-
-  // shortcuts (shown in the menus)
-  const bool typing = io.WantTextInput;
-  // key presses come from the window's callback (a tap shorter than a frame still counts)
-  auto pressed = [&](int key, bool ctrl) {
-    for (const auto& e : keys_)
-      if (e.first == key && ((e.second & GLFW_MOD_CONTROL) != 0) == ctrl) return true;
-    return false;
-  };
-  auto shift_pressed = [&](int key) {
-    for (const auto& e : keys_)
-      if (e.first == key && (e.second & GLFW_MOD_SHIFT)) return true;
-    return false;
-  };
-  if (pressed(GLFW_KEY_ESCAPE, false)) stop_motors();  // always, whatever has the focus
-  if (pressed(GLFW_KEY_F12, false)) {  // screenshots work in dialogs too
+void Editor::handle_shortcuts() {
+  const bool typing = ImGui::GetIO().WantTextInput;
+  if (keys_.pressed(Key::kEscape)) motors_.stop();  // always, whatever has the focus
+  if (keys_.pressed(Key::kF12)) {                     // screenshots work in dialogs too
     const std::string dir = options_.screenshot_dir.empty() ? "." : options_.screenshot_dir;
     char name[64];
     std::snprintf(name, sizeof name, "/sinew_%03d.png", ++screenshots_);
-    request_screenshot(dir + name);
+    screenshot_path_ = dir + name;
   }
-  if (!typing && !dialog_.is_open()) {
-    if (pressed(GLFW_KEY_Z, true)) shift_pressed(GLFW_KEY_Z) ? doc_.redo() : doc_.undo();
-    if (pressed(GLFW_KEY_Y, true)) doc_.redo();
-    if (pressed(GLFW_KEY_S, true)) save(shift_pressed(GLFW_KEY_S));
-    if (pressed(GLFW_KEY_O, true))
-      dialog_.open(FileDialog::Mode::kOpen, "open", "Open robot", {".json"}, fs::path(doc_.path()).parent_path().string());
-    if (pressed(GLFW_KEY_N, true)) new_design();
-    if (pressed(GLFW_KEY_Q, true)) request_quit();
-    {
-      if (pressed(GLFW_KEY_F, false)) frame_robot();
-      if (pressed(GLFW_KEY_SPACE, false)) playing_ = !playing_;
-      if (pressed(GLFW_KEY_ESCAPE, false)) {
-        tool_ = Tool::kNavigate;
-        playing_ = false;
-      }
-      if (pressed(GLFW_KEY_N, false)) tool_ = Tool::kNavigate;
-      if (pressed(GLFW_KEY_C, false)) tool_ = Tool::kRouteCable;
-      if (pressed(GLFW_KEY_P, false)) tool_ = Tool::kDrawPath;
-      if (pressed(GLFW_KEY_B, false)) tool_ = Tool::kSelectNodes;
-      if (pressed(GLFW_KEY_F5, false)) shift_pressed(GLFW_KEY_F5) ? job_.cancel() : start_optimization(false);
-      if ((pressed(GLFW_KEY_DELETE, false) || pressed(GLFW_KEY_BACKSPACE, false)) &&
-          selected_cable_ >= 0 && selected_cable_ < static_cast<int>(doc_.spec().cables.size()) && selected_point_ >= 0 &&
-          selected_point_ < static_cast<int>(doc_.spec().cables[selected_cable_].points.size())) {
-        const int c = selected_cable_, p = selected_point_;
-        doc_.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
-        selected_point_ = -1;
-      }
-    }
+  if (typing || dialog_.is_open()) return;
+  using K = Command::Kind;
+  if (keys_.pressed(Key::kZ, true)) run({keys_.pressed_with_shift(Key::kZ) ? K::kRedo : K::kUndo, ""});
+  if (keys_.pressed(Key::kY, true)) run({K::kRedo, ""});
+  if (keys_.pressed(Key::kS, true)) run({keys_.pressed_with_shift(Key::kS) ? K::kSaveAs : K::kSave, ""});
+  if (keys_.pressed(Key::kO, true))
+    dialog_.open(FileDialog::Mode::kOpen, FilePurpose::kOpenRobot, "Open robot", {".json"},
+                 fs::path(doc_.path()).parent_path().string());
+  if (keys_.pressed(Key::kN, true)) run({K::kNew, ""});
+  if (keys_.pressed(Key::kQ, true)) run({K::kQuit, ""});
+  Tool& tool = state_.tool;
+  if (keys_.pressed(Key::kF)) frame_robot();
+  if (keys_.pressed(Key::kSpace)) state_.playback.playing = !state_.playback.playing;
+  if (keys_.pressed(Key::kEscape)) {
+    tool = Tool::kNavigate;
+    state_.playback.playing = false;
   }
-
-  draw_menu_bar();
-  if (show_body_) draw_body_panel();
-  if (show_material_) draw_material_panel();
-  if (show_cables_) draw_cables_panel();
-  if (show_motors_) draw_motors_panel();
-  if (show_path_) draw_path_panel();
-  if (show_gait_) draw_gait_panel();
-  if (show_optimize_) draw_optimize_panel();
-  if (show_playback_) draw_playback_panel();
-  if (show_hardware_) draw_hardware_panel();
-  if (show_log_) draw_log_panel();
-  if (show_help_) draw_help_window();
-  draw_status_bar();
-  draw_recovery_modal();
-  draw_unsaved_modal();
-  if (dialog_.draw(probe_, settings_.recent())) {
-    const std::string p = dialog_.path(), what = dialog_.purpose();
-    if (what == "open") open_robot(p);
-    else if (what == "open-result") open_result(p);
-    else if (what == "save") save_to(p);
-    else if (what == "import") import_surface_file(p);
-    else if (what == "export-vtu") export_vtu(p);
-    else if (what == "export-csv") export_csv(p);
-    else if (what == "screenshot") request_screenshot(p);
-    else if (what == "save-result" && shown_result() && shown_result()->result) {
-      if (auto st = save_result(p, *shown_result()->result); !st) log(st.error().message, true);
-      else log("saved result " + p);
-    }
-  }
-  handle_viewport_input(fb_w, fb_h);
-
-  // the playback clock advances in simulated time
-  if (const OptimizationSnapshot* s = shown_result(); s && s->best && s->model) {
-    const int frames = static_cast<int>(s->best->states.size());
-    if (playing_ && frames > 1) {
-      play_accum_ += io.DeltaTime * play_speed_;
-      const double dt = s->model->time_step;
-      while (play_accum_ >= dt) {
-        play_accum_ -= dt;
-        if (++frame_ >= frames) {
-          frame_ = loop_ ? 0 : frames - 1;
-          if (!loop_) playing_ = false;
-        }
-      }
-    }
-    frame_ = std::clamp(frame_, 0, frames - 1);
-  } else {
-    frame_ = 0;
-  }
-
-  keys_.clear();
-  autosave_tick();
-  if (options_.self_test) run_self_test_step();
-
-  // what a GUI test needs to know
-  if (probe_.enabled()) {
-    auto& st = probe_.state();
-    st["revision"] = doc_.revision();
-    st["dirty"] = doc_.dirty();
-    st["path"] = doc_.path();
-    st["tool"] = to_string(tool_);
-    st["cables"] = doc_.spec().cables.size();
-    st["selected_cable"] = selected_cable_;
-    st["selected_cable_points"] = selected_cable_ >= 0 && selected_cable_ < static_cast<int>(doc_.spec().cables.size())
-                                      ? static_cast<int>(doc_.spec().cables[selected_cable_].points.size())
-                                      : 0;
-    st["motors"] = doc_.spec().motors.size();
-    st["has_result"] = shown_result() && shown_result()->result;
-    st["screenshots"] = screenshots_;
-    st["job"] = to_string(snapshot_->state);
-    st["job_message"] = snapshot_->message;
-    st["iterations"] = snapshot_->iterations.empty() ? 0 : static_cast<int>(snapshot_->iterations.size()) - 1;
-    st["status"] = status_;
-    st["status_error"] = status_error_;
-    st["frame"] = frame_;
-    st["recovery_offered"] = offer_recovery_;
-    st["dialog_open"] = dialog_.is_open();
-    st["design_problem"] = design_problem_;
-    st["meshing"] = mesh_task_.busy() || import_task_.busy();
-    st["has_mesh"] = doc_.mesh() != nullptr;
-    const auto g = selected_gait();
-    st["gait"] = g.name;
-    st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included
-    probe_.flush(now());
+  if (keys_.pressed(Key::kN)) tool = Tool::kNavigate;
+  if (keys_.pressed(Key::kC)) tool = Tool::kRouteCable;
+  if (keys_.pressed(Key::kP)) tool = Tool::kDrawPath;
+  if (keys_.pressed(Key::kB)) tool = Tool::kSelectNodes;
+  if (keys_.pressed(Key::kF5)) run({keys_.pressed_with_shift(Key::kF5) ? K::kCancelOptimization : K::kStartOptimization, ""});
+  // Delete removes the selected cable point
+  Selection& sel = state_.selection;
+  const auto& cables = doc_.spec().cables;
+  if ((keys_.pressed(Key::kDelete) || keys_.pressed(Key::kBackspace)) && sel.cable >= 0 &&
+      sel.cable < static_cast<int>(cables.size()) && sel.point >= 0 &&
+      sel.point < static_cast<int>(cables[sel.cable].points.size())) {
+    const int c = sel.cable, p = sel.point;
+    doc_.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
+    sel.point = -1;
   }
 }
 
-// ---------------------------------------------------------------- autosave and recovery
-
-void Editor::autosave_tick() {
-  if (!doc_.dirty() || doc_.revision() == autosaved_revision_ || now() - last_autosave_ < 5.0 || offer_recovery_) return;
-  last_autosave_ = now();
-  autosaved_revision_ = doc_.revision();
-  const std::string dir = settings_.autosave_dir();
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  RobotSpec s = doc_.spec();
-  if (doc_.mesh()) {
-    if (auto st = write_medit(dir + "/robot.mesh", doc_.mesh()->tets); !st) {
-      log("autosave failed: " + st.error().message, true);
-      return;
-    }
-    s.body.tet_mesh_path = "robot.mesh";
-    s.body.surface_mesh_path.clear();
-  }
-  nlohmann::json meta;
-  meta["original_path"] = doc_.path();
-  meta["revision"] = doc_.revision();
-  if (auto st = write_file_atomic(dir + "/robot.json", robot_to_json(s)); !st) {
-    log("autosave failed: " + st.error().message, true);
-    return;
-  }
-  (void)write_file_atomic(dir + "/meta.json", meta.dump(2));
+void Editor::draw_panels(Commands& commands) {
+  EditorState& s = state_;
+  PanelVisibility& open = s.panels;
+  const OptimizationSnapshot* shown = optimization_.shown();
+  const bool busy = optimization_.busy();
+  ShowMenuBar({doc_, settings_, s.selection, shown, busy}, s.tool, open, dialog_, probe_, commands);
+  if (open.body) ShowBodyPanel(&open.body, doc_, meshing_, s.view, dialog_, probe_, log_);
+  if (open.material) ShowMaterialPanel(&open.material, doc_, s.tool, compiler_.model.get());
+  if (open.cables) ShowCablesPanel(&open.cables, doc_, s.selection, s.tool, probe_);
+  if (open.motors) ShowMotorsPanel(&open.motors, doc_, s.selection, probe_);
+  if (open.path) ShowPathPanel(&open.path, doc_, s.selection, s.tool, probe_, log_);
+  if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, log_);
+  if (open.optimize)
+    ShowOptimizePanel(&open.optimize, doc_, s.selection, *optimization_.snapshot, busy, &open.gait, probe_, commands);
+  if (open.playback) ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, s.playback, s.view, dialog_, probe_, log_);
+  if (open.hardware) ShowHardwarePanel(&open.hardware, doc_, shown, s.playback.frame, motors_, probe_, log_);
+  if (open.log) ShowLogPanel(&open.log, log_);
+  if (open.help) ShowHelpWindow(&open.help);
+  ShowStatusBar(s.tool, log_, *optimization_.snapshot, busy, doc_, compiler_.problem, &open.log);
 }
 
-void Editor::draw_recovery_modal() {
-  if (!offer_recovery_) return;
-  ImGui::OpenPopup("Recover unsaved design?");
-  if (ImGui::BeginPopupModal("Recover unsaved design?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    const std::string dir = settings_.autosave_dir();
-    std::string original;
-    {
-      std::ifstream in(dir + "/meta.json");
-      std::stringstream ss;
-      ss << in.rdbuf();
-      auto j = nlohmann::json::parse(ss.str(), nullptr, false);
-      if (j.is_object() && j.contains("original_path") && j["original_path"].is_string()) original = j["original_path"];
-    }
-    ImGui::Text("Sinew did not close cleanly last time, and a design had unsaved changes.");
-    ImGui::Text("Design: %s", original.empty() ? "(never saved)" : original.c_str());
-    if (tipped(ImGui::Button("Recover it", ImVec2(140, 0)), "open the autosaved design (it stays unsaved until you save it)")) {
-      auto d = Document::open_draft(dir + "/robot.json");
+void Editor::run(const Command& c) {
+  using K = Command::Kind;
+  switch (c.kind) {
+    case K::kNew: new_design(); break;
+    case K::kOpenRobot: open_robot(c.path); break;
+    case K::kSave: save(false); break;
+    case K::kSaveAs: save(true); break;
+    case K::kQuit: request_quit(); break;
+    case K::kUndo: doc_.undo(); break;
+    case K::kRedo: doc_.redo(); break;
+    case K::kFrameRobot: frame_robot(); break;
+    case K::kStartOptimization: start_optimization(false); break;
+    case K::kContinueOptimization: start_optimization(true); break;
+    case K::kCancelOptimization: optimization_.job.cancel(); break;
+  }
+}
+
+void Editor::on_file_chosen(FilePurpose purpose, const std::string& p) {
+  switch (purpose) {
+    case FilePurpose::kOpenRobot: open_robot(p); break;
+    case FilePurpose::kOpenResult: open_result(p); break;
+    case FilePurpose::kSaveRobot: save_to(p); break;
+    case FilePurpose::kImportMesh: meshing_.start_import(p, log_); break;
+    case FilePurpose::kExportVtu: export_vtu(p); break;
+    case FilePurpose::kExportCsv: export_csv(p); break;
+    case FilePurpose::kScreenshot: screenshot_path_ = p; break;
+    case FilePurpose::kSaveResult: save_shown_result(p); break;
+  }
+}
+
+void Editor::draw_lifetime_modals() {
+  if (offer_recovery_) {
+    const RecoveryChoice choice = ShowRecoveryModal(autosave_.original_path(), probe_);
+    if (choice == RecoveryChoice::kRecover) {
+      const std::string original = autosave_.original_path();
+      auto d = Document::open_draft(autosave_.dir() + "/robot.json");
       if (!d) {
-        log("the autosave could not be read (" + d.error().message + "); it is kept in " + dir, true);
+        log_.add("the autosave could not be read (" + d.error().message + "); it is kept in " + autosave_.dir(), true);
       } else {
         doc_ = std::move(*d);
         doc_.mark_clean_as(original);
         doc_.edit("Recover", [](RobotSpec&) {});  // recovered work is unsaved work
-        log("recovered the unsaved design; save it to keep it");
+        log_.add("recovered the unsaved design; save it to keep it");
         frame_robot();
       }
-      offer_recovery_ = false;
-      ImGui::CloseCurrentPopup();
+    } else if (choice == RecoveryChoice::kDiscard) {
+      autosave_.remove();
     }
-    probe_.item("recovery.recover");
-    ImGui::SameLine();
-    if (tipped(ImGui::Button("Discard it", ImVec2(140, 0)), "delete the autosaved design and open as usual")) {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      offer_recovery_ = false;
-      ImGui::CloseCurrentPopup();
-    }
-    probe_.item("recovery.discard");
-    ImGui::EndPopup();
+    if (choice != RecoveryChoice::kUndecided) offer_recovery_ = false;
   }
-}
-
-void Editor::draw_unsaved_modal() {
-  if (!quit_requested_) return;
-  ImGui::OpenPopup("Unsaved changes");
-  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("%s has unsaved changes.", doc_.spec().name.c_str());
-    auto proceed = [&] {
-      quit_requested_ = false;
-      ImGui::CloseCurrentPopup();
-      switch (after_unsaved_) {
-        case AfterUnsaved::kQuit: quit_confirmed_ = true; break;
-        case AfterUnsaved::kNew: doc_ = Document::blank("untitled"); break;
-        case AfterUnsaved::kOpen: {
-          auto d = Document::open(pending_open_);
-          if (d) {
-            doc_ = std::move(*d);
-            settings_.add_recent(pending_open_);
-            frame_robot();
-          }
-          break;
-        }
-        case AfterUnsaved::kNothing: break;
-      }
-      after_unsaved_ = AfterUnsaved::kNothing;
-    };
-    if (tipped(ImGui::Button("Save", ImVec2(110, 0)), "save the design, then go on")) {
-      if (save(false)) proceed();
-    }
-    probe_.item("unsaved.save");
-    ImGui::SameLine();
-    if (tipped(ImGui::Button("Don't save", ImVec2(110, 0)), "go on and lose the unsaved changes")) {
-      std::error_code ec;
-      fs::remove_all(settings_.autosave_dir(), ec);
+  if (after_unsaved_) {
+    const UnsavedChoice choice = ShowUnsavedModal(doc_.spec().name, [this] { return save(false); }, probe_);
+    if (choice == UnsavedChoice::kDiscard) {
+      autosave_.remove();
       doc_.mark_clean_as(doc_.path());
-      proceed();
     }
-    probe_.item("unsaved.discard");
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel", ImVec2(110, 0))) {
-      quit_requested_ = false;
-      after_unsaved_ = AfterUnsaved::kNothing;
-      ImGui::CloseCurrentPopup();
+    if (choice == UnsavedChoice::kSave || choice == UnsavedChoice::kDiscard) {
+      auto then = std::move(after_unsaved_);
+      after_unsaved_ = nullptr;
+      then();
+    } else if (choice == UnsavedChoice::kCancel) {
+      after_unsaved_ = nullptr;
     }
-    ImGui::EndPopup();
   }
 }
 
-// ---------------------------------------------------------------- self test
+void Editor::frame(int fb_w, int fb_h) {
+  (void)fb_w;
+  (void)fb_h;
+  poll_background();
+  // key presses come from the window's callback (a tap shorter than a frame still counts)
+  handle_shortcuts();
+
+  Commands commands;
+  draw_panels(commands);
+  for (const Command& c : commands) run(c);
+  draw_lifetime_modals();
+  if (dialog_.draw(probe_, settings_.recent())) on_file_chosen(dialog_.purpose(), dialog_.path());
+  handle_viewport_input(camera_, doc_, state_, compiler_.model.get(),
+                        world_transform(doc_, state_.selection, optimization_.shown()), probe_, log_);
+
+  // the playback clock advances in simulated time
+  if (const OptimizationSnapshot* s = optimization_.shown())
+    state_.playback.advance(ImGui::GetIO().DeltaTime, s->model->time_step, static_cast<int>(s->best->states.size()));
+  else
+    state_.playback.frame = 0;
+
+  keys_.clear();
+  if (!offer_recovery_) autosave_.tick(doc_, now(), log_);
+  if (options_.self_test) run_self_test_step();
+  if (probe_.enabled()) write_probe_state();
+}
+
+// what a GUI test needs to know
+void Editor::write_probe_state() {
+  auto& st = probe_.state();
+  const Selection& sel = state_.selection;
+  const auto& cables = doc_.spec().cables;
+  const OptimizationSnapshot& snap = *optimization_.snapshot;
+  const OptimizationSnapshot* shown = optimization_.shown();
+  st["revision"] = doc_.revision();
+  st["dirty"] = doc_.dirty();
+  st["path"] = doc_.path();
+  st["tool"] = to_string(state_.tool);
+  st["cables"] = cables.size();
+  st["selected_cable"] = sel.cable;
+  st["selected_cable_points"] =
+      sel.cable >= 0 && sel.cable < static_cast<int>(cables.size()) ? static_cast<int>(cables[sel.cable].points.size()) : 0;
+  st["motors"] = doc_.spec().motors.size();
+  st["has_result"] = shown && shown->result;
+  st["screenshots"] = screenshots_;
+  st["job"] = to_string(snap.state);
+  st["job_message"] = snap.message;
+  st["iterations"] = snap.iterations.empty() ? 0 : static_cast<int>(snap.iterations.size()) - 1;
+  st["status"] = log_.status();
+  st["status_error"] = log_.status_is_error();
+  st["frame"] = state_.playback.frame;
+  st["recovery_offered"] = offer_recovery_;
+  st["dialog_open"] = dialog_.is_open();
+  st["design_problem"] = compiler_.problem;
+  st["meshing"] = meshing_.busy();
+  st["has_mesh"] = doc_.mesh() != nullptr;
+  const auto g = selected_gait(doc_, sel);
+  st["gait"] = g.name;
+  st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included
+  probe_.flush(now());
+}
 
 // opens and closes every panel and menu, a few frames each; any GL error fails it
 void Editor::run_self_test_step() {
-  auto all = panels();
+  auto all = state_.panels.entries();
   const int per_panel = 4;
   const int n = static_cast<int>(all.size());
   const int step = self_test_step_++;
@@ -489,7 +342,7 @@ void Editor::run_self_test_step() {
     if (phase == 0) std::printf("self-test: panel %s\n", all[panel].name);
   } else if (panel == n) {
     for (auto& p : all) *p.open = true;  // everything at once
-    tool_ = static_cast<Tool>(phase % 4);
+    state_.tool = static_cast<Tool>(phase % 4);
   } else if (panel == n + 1) {
     for (auto& p : all) *p.open = false;
   } else {
@@ -498,228 +351,6 @@ void Editor::run_self_test_step() {
   for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) {
     std::printf("self-test: GL error 0x%x at step %d\n", e, step);
     ++self_test_failures_;
-  }
-}
-
-// ---------------------------------------------------------------- actions
-
-void Editor::new_design() {
-  if (doc_.dirty()) {
-    after_unsaved_ = AfterUnsaved::kNew;
-    quit_requested_ = true;
-    return;
-  }
-  doc_ = Document::blank("untitled");
-  selected_cable_ = selected_point_ = selected_motor_ = -1;
-  log("new design: import a body mesh (File > Import mesh) to start");
-}
-
-void Editor::open_robot(const std::string& path) {
-  if (doc_.dirty()) {
-    pending_open_ = path;
-    after_unsaved_ = AfterUnsaved::kOpen;
-    quit_requested_ = true;
-    return;
-  }
-  auto d = Document::open(path);
-  if (!d) {
-    log("could not open " + path + ": " + d.error().message, true);
-    return;
-  }
-  doc_ = std::move(*d);
-  selected_cable_ = selected_point_ = selected_motor_ = -1;
-  settings_.add_recent(path);
-  log("opened " + path);
-  frame_robot();
-}
-
-bool Editor::save(bool ask_path) {
-  if (ask_path || doc_.path().empty()) {
-    dialog_.open(FileDialog::Mode::kSave, "save", "Save robot as", {".json"},
-                 doc_.path().empty() ? "" : fs::path(doc_.path()).parent_path().string(),
-                 doc_.path().empty() ? doc_.spec().name + ".json" : fs::path(doc_.path()).filename().string());
-    return false;
-  }
-  save_to(doc_.path());
-  return !doc_.dirty();
-}
-
-void Editor::save_to(const std::string& path) {
-  if (auto st = doc_.save(path); !st) {
-    log("not saved: " + st.error().message + " (your design is unchanged in the editor; try another folder)", true);
-    return;
-  }
-  std::error_code ec;
-  fs::remove_all(settings_.autosave_dir(), ec);
-  settings_.add_recent(path);
-  log("saved " + path);
-}
-
-void Editor::import_surface_file(const std::string& path) {
-  imported_path_ = path;
-  const ImportOptions opts = import_options_;
-  import_task_.start("importing " + path, [path, opts](const std::atomic<bool>& cancel) {
-    ImportOptions o = opts;
-    o.cancel = &cancel;
-    return import_surface(path, o);
-  });
-  log("importing " + path + " ...");
-}
-
-void Editor::start_tetrahedralize() {
-  if (!imported_) return;
-  SurfaceMesh surface = *imported_;
-  const TetrahedralizeOptions opts = tet_options_;
-  mesh_task_.start("tetrahedralizing", [surface, opts](const std::atomic<bool>& cancel) -> Result<TetMesh> {
-    TetrahedralizeOptions o = opts;
-    o.cancel = &cancel;  // TetGen runs in a child process: cancel kills it at once
-    return tetrahedralize(surface, o);
-  });
-  log("tetrahedralizing ...");
-}
-
-std::string Editor::selected_gait_name() {
-  const auto& gaits = doc_.gaits();
-  if (gaits.empty() || gaits.count(gait_name_)) return gait_name_;
-  return gaits.count("walk") ? "walk" : gaits.begin()->first;
-}
-
-GaitSettings Editor::selected_gait() {
-  const auto& gaits = doc_.gaits();
-  const std::string name = selected_gait_name();
-  if (auto it = gaits.find(name); it != gaits.end()) return it->second;
-  GaitSettings g;
-  g.name = name;
-  return g;
-}
-
-void Editor::start_optimization(bool warm_start) {
-  if (job_.busy()) {
-    log("an optimization is already running: cancel it first", true);
-    return;
-  }
-  if (!doc_.mesh()) {
-    log("the design has no body yet: import and tetrahedralize a mesh first", true);
-    return;
-  }
-  OptimizationRequest req;
-  req.spec = doc_.spec();
-  req.mesh = std::shared_ptr<const TetMesh>(doc_.mesh(), &doc_.mesh()->tets);
-  req.gait = selected_gait();
-  req.design_revision = doc_.revision();
-  req.source = {doc_.path(), robot_to_json(doc_.spec())};
-  // the editor's frames come first: at +10 the optimizer yields the cores while a frame
-  // is made (p99 29 ms against 35 ms at +5, Puppy, two cores, bench/editor_frame_time.sh)
-  // and takes them back between frames, which the editor draws only when needed
-  req.nice_increment = 10;
-  if (warm_start) {
-    const OptimizationSnapshot* s = shown_result();
-    if (!s || !s->result) {
-      log("no result to continue from: start an optimization first", true);
-      return;
-    }
-    if (s->design_revision != doc_.revision()) {
-      log("the result was computed for an earlier version of the design: start a new optimization", true);
-      return;
-    }
-    req.warm_keyframes = s->result->keyframes;
-  }
-  shown_is_loaded_ = false;
-  if (auto st = job_.start(std::move(req)); !st) {
-    log(st.error().message, true);
-    return;
-  }
-  frame_ = 0;
-  playing_ = true;
-  log(std::string(warm_start ? "continuing" : "started") + " optimizing gait '" + selected_gait_name() + "'");
-}
-
-void Editor::open_result(const std::string& path) {
-  auto rec = load_result(path);
-  if (!rec) {
-    log("could not open result: " + rec.error().message, true);
-    return;
-  }
-  if (!doc_.mesh()) {
-    log("open the robot the result was computed for first (" + rec->robot_path + ")", true);
-    return;
-  }
-  if (static_cast<int>(rec->motor_names.size()) != static_cast<int>(doc_.spec().motors.size())) {
-    log(std::string("the result drives ") + std::to_string(rec->motor_names.size()) + " motors, this design has " +
-            std::to_string(doc_.spec().motors.size()) + ": open the robot it was computed for (" + rec->robot_path + ")",
-        true);
-    return;
-  }
-  if (!rec->gait) {
-    log("the result's gait settings cannot be read: empty", true);
-    return;
-  }
-  if (job_.busy()) job_.cancel_and_wait();
-  OptimizationRequest req;
-  req.spec = doc_.spec();
-  req.mesh = std::shared_ptr<const TetMesh>(doc_.mesh(), &doc_.mesh()->tets);
-  req.gait = *rec->gait;
-  req.gait.iterations = 0;  // simulate it, do not optimize
-  req.warm_keyframes = rec->keyframes;
-  req.design_revision = doc_.revision();
-  req.source = {doc_.path(), robot_to_json(doc_.spec())};
-  if (auto st = job_.start(std::move(req)); !st) {
-    log(st.error().message, true);
-    return;
-  }
-  shown_is_loaded_ = true;
-  frame_ = 0;
-  playing_ = true;
-  log("simulating result " + path);
-}
-
-const OptimizationSnapshot* Editor::shown_result() const {
-  return snapshot_ && snapshot_->best && snapshot_->model ? snapshot_.get() : nullptr;
-}
-
-void Editor::export_vtu(const std::string& dir) {
-  const OptimizationSnapshot* s = shown_result();
-  if (!s) {
-    log("no motion to export: optimize or open a result first", true);
-    return;
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (auto st = write_vtu_animation(dir, s->model->mesh, s->best->states, s->model->time_step); !st)
-    log("export failed: " + st.error().message, true);
-  else
-    log(std::string("wrote ") + std::to_string(s->best->states.size()) + " frames to " + dir + "/motion.pvd (open it in ParaView)");
-}
-
-void Editor::export_csv(const std::string& path) {
-  const OptimizationSnapshot* s = shown_result();
-  if (!s || !s->result) {
-    log("no finished result to export: let the optimization finish, or cancel it to keep its best", true);
-    return;
-  }
-  if (auto st = write_file_atomic(path, result_controls_csv(*s->result)); !st)
-    log("export failed: " + st.error().message, true);
-  else
-    log("wrote motor trajectories to " + path);
-}
-
-void Editor::request_screenshot(const std::string& path) { screenshot_path_ = path; }
-
-void Editor::on_drop(const std::vector<std::string>& paths) {
-  for (const auto& p : paths) {
-    std::string ext = fs::path(p).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".json") {
-      // a result file names its format; anything else is a robot
-      std::ifstream in(p);
-      std::string head(256, '\0');
-      in.read(head.data(), static_cast<std::streamsize>(head.size()));
-      if (head.find("sinew-result") != std::string::npos) open_result(p);
-      else open_robot(p);
-    } else {
-      import_surface_file(p);
-    }
-    return;  // one file at a time
   }
 }
 

@@ -12,10 +12,10 @@
 namespace sinew::ui {
 namespace fs = std::filesystem;
 
-void FileDialog::open(Mode mode, std::string purpose, std::string title, std::vector<std::string> extensions,
+void FileDialog::open(Mode mode, FilePurpose purpose, std::string title, std::vector<std::string> extensions,
                       std::string start_dir, std::string default_name) {
   mode_ = mode;
-  purpose_ = std::move(purpose);
+  purpose_ = purpose;
   title_ = std::move(title);
   extensions_ = std::move(extensions);
   std::error_code ec;

@@ -10,16 +10,19 @@ namespace sinew::ui {
 
 class Probe;
 
+// what a chosen path is for: the editor routes the answer by it
+enum class FilePurpose { kOpenRobot, kOpenResult, kSaveRobot, kImportMesh, kExportVtu, kExportCsv, kScreenshot, kSaveResult };
+
 class FileDialog {
  public:
   enum class Mode { kOpen, kSave, kFolder };
-  // `purpose` identifies the request (the caller routes the answer by it)
-  void open(Mode mode, std::string purpose, std::string title, std::vector<std::string> extensions,
+  // `purpose` says what the path is for (the caller routes the answer by it)
+  void open(Mode mode, FilePurpose purpose, std::string title, std::vector<std::string> extensions,
             std::string start_dir, std::string default_name = "");
   // draws the dialog if open; returns true on the frame the user confirmed (path() holds the choice)
   bool draw(Probe& probe, const std::vector<std::string>& recent);
   const std::string& path() const { return chosen_; }
-  const std::string& purpose() const { return purpose_; }
+  FilePurpose purpose() const { return purpose_; }
   bool is_open() const { return open_; }
 
  private:
@@ -27,7 +30,8 @@ class FileDialog {
   bool matches(const std::string& name) const;
   Mode mode_ = Mode::kOpen;
   bool open_ = false, just_opened_ = false;
-  std::string purpose_, title_, dir_, name_, chosen_, error_;
+  FilePurpose purpose_ = FilePurpose::kOpenRobot;
+  std::string title_, dir_, name_, chosen_, error_;
   std::vector<std::string> extensions_;
   struct Entry {
     std::string name;

@@ -2,6 +2,7 @@
 // Surface import (assimp), mesh validation reports, tetrahedralization
 // (TetGen, guarded), boundary extraction, tet quality, and mesh files
 // (Medit .mesh for stored tet meshes, VTU for ParaView).
+#include <array>
 #include <atomic>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct SurfaceReport {
   int open_edges = 0;             // edges used by one triangle
   int non_manifold_edges = 0;     // edges used by three or more triangles
   int inconsistent_edges = 0;     // edges whose two triangles disagree on orientation
+  std::vector<std::array<int, 2>> problem_edges;  // the open and non-manifold edges (vertex pairs), to show them
   int duplicate_vertices = 0;     // vertices at exactly the position of another vertex
   int duplicate_triangles = 0;    // triangles over the same three vertices as an earlier one
   int components = 0;             // edge-connected parts

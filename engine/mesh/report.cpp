@@ -76,6 +76,7 @@ SurfaceReport analyze_surface(const SurfaceMesh& surface, const SurfaceCheckOpti
     if (uses == 1) ++r.open_edges;
     else if (uses >= 3) ++r.non_manifold_edges;
     else if (forward != 1) ++r.inconsistent_edges;
+    if (uses != 2) r.problem_edges.push_back({edges[i].lo, edges[i].hi});
     i = j;
   }
   r.signed_volume = volume6 / 6.0;

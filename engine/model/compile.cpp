@@ -30,6 +30,14 @@ Eigen::VectorXd Model::rest_positions() const {
   return x;
 }
 
+std::vector<Eigen::Vector3d> cable_point_positions(const Model& model, int cable, const Eigen::VectorXd& x) {
+  const CableModel& c = model.cables[cable];
+  std::vector<Eigen::Vector3d> p(c.point_nodes.size(), Eigen::Vector3d::Zero());
+  for (size_t j = 0; j < p.size(); ++j)
+    for (int a = 0; a < 3; ++a) p[j] += c.point_weights[j][a] * x.segment<3>(3 * c.point_nodes[j][a]);
+  return p;
+}
+
 Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   double m = 0;

@@ -88,5 +88,7 @@ Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x);
 
 // current length L(x) of a cable polyline
 double cable_length(const Model& model, int cable, const Eigen::VectorXd& x);
+// the positions of a cable's points at x (3N): #P points, each the barycentric mix of its three nodes [m]
+std::vector<Eigen::Vector3d> cable_point_positions(const Model& model, int cable, const Eigen::VectorXd& x);
 
 }  // namespace sinew

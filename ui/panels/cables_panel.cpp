@@ -7,33 +7,33 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "ui/editor.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
 
-void Editor::draw_cables_panel() {
-  if (!begin_panel("Cables", &show_cables_, 0, 489, 330, 200)) return end_panel();
-  const RobotSpec& spec = doc_.spec();
+void ShowCablesPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe) {
+  if (!begin_panel("Cables", open, 0, 489, 330, 200)) return end_panel();
+  const RobotSpec& spec = doc.spec();
   const int n = static_cast<int>(spec.cables.size());
-  if (selected_cable_ >= n) selected_cable_ = -1;
-  ImGui::BeginDisabled(!doc_.mesh());
+  if (selection.cable >= n) selection.cable = -1;
+  ImGui::BeginDisabled(!doc.mesh());
   if (tipped(ImGui::Button("New cable"), "add a cable and start routing it: click points on the body, in order along the cable")) {
     const int c = n;
-    doc_.edit("New cable", [&](RobotSpec& s) {
+    doc.edit("New cable", [&](RobotSpec& s) {
       CableSpec cable;
       cable.name = std::string("cable") + std::to_string(c);
       s.cables.push_back(cable);
     }, 0);
-    selected_cable_ = c;
-    selected_point_ = -1;
-    tool_ = Tool::kRouteCable;
+    selection.cable = c;
+    selection.point = -1;
+    tool = Tool::kRouteCable;
   }
-  probe_.item("cables.new");
+  probe.item("cables.new");
   tip("adds a cable and starts routing it: click points on the body, in order");
   ImGui::SameLine();
-  if (ImGui::RadioButton("route (C)", tool_ == Tool::kRouteCable)) tool_ = tool_ == Tool::kRouteCable ? Tool::kNavigate : Tool::kRouteCable;
-  probe_.item("cables.route");
+  if (ImGui::RadioButton("route (C)", tool == Tool::kRouteCable)) tool = tool == Tool::kRouteCable ? Tool::kNavigate : Tool::kRouteCable;
+  probe.item("cables.route");
   tip("click on the body to add a point after the selected one; drag a point to move it along the surface");
   ImGui::EndDisabled();
 
@@ -43,48 +43,48 @@ void Editor::draw_cables_panel() {
     for (const auto& m : spec.motors)
       if (std::find(m.cables.begin(), m.cables.end(), c) != m.cables.end()) driven = m.name;
     const std::string label = cable.name + std::string("  (") + std::to_string(cable.points.size()) + " points, " + driven + std::string(")##cable") + std::to_string(c);
-    if (tipped(ImGui::Selectable(label.c_str(), selected_cable_ == c), "select this cable: its points are listed below and can be moved in the viewport")) {
-      selected_cable_ = c;
-      selected_point_ = -1;
+    if (tipped(ImGui::Selectable(label.c_str(), selection.cable == c), "select this cable: its points are listed below and can be moved in the viewport")) {
+      selection.cable = c;
+      selection.point = -1;
     }
-    probe_.item(std::string("cables.item") + std::to_string(c));
+    probe.item(std::string("cables.item") + std::to_string(c));
   }
-  if (selected_cable_ >= 0) {
-    const int c = selected_cable_;
+  if (selection.cable >= 0) {
+    const int c = selection.cable;
     const auto& cable = spec.cables[c];
     section("selected cable");
     std::string name = cable.name;
-    if (tipped(ImGui::InputText("name", &name), "the cable's name, used by motors and in result files")) doc_.edit("Rename cable", [&](RobotSpec& s) { s.cables[c].name = name; });
+    if (tipped(ImGui::InputText("name", &name), "the cable's name, used by motors and in result files")) doc.edit("Rename cable", [&](RobotSpec& s) { s.cables[c].name = name; });
     double k = cable.stiffness;
     if (edit_number("stiffness [N/m]", k, 1.0, 10.0, 1e5, "%.0f", "of the one-sided spring that models the cable (stiff: nearly inextensible)"))
-      doc_.edit("Cable stiffness", [&](RobotSpec& s) { s.cables[c].stiffness = k; });
+      doc.edit("Cable stiffness", [&](RobotSpec& s) { s.cables[c].stiffness = k; });
     if (cable.points.size() < 2) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "a cable needs at least 2 points");
     for (int p = 0; p < static_cast<int>(cable.points.size()); ++p) {
       ImGui::PushID(p);
       const auto& pt = cable.points[p];
       const std::string l = std::string("point ") + std::to_string(p) + std::string(": triangle ") + std::to_string(pt.triangle);
-      if (tipped(ImGui::Selectable(l.c_str(), selected_point_ == p, 0, ImVec2(170, 0)), "select this point (drag it in the viewport to slide it over the surface, Delete removes it)")) selected_point_ = p;
+      if (tipped(ImGui::Selectable(l.c_str(), selection.point == p, 0, ImVec2(170, 0)), "select this point (drag it in the viewport to slide it over the surface, Delete removes it)")) selection.point = p;
       ImGui::SameLine();
       if (tipped(ImGui::SmallButton("up"), "move this point one place earlier along the cable") && p > 0) {
-        doc_.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p - 1]); }, 0);
-        selected_point_ = p - 1;
+        doc.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p - 1]); }, 0);
+        selection.point = p - 1;
       }
       ImGui::SameLine();
       if (tipped(ImGui::SmallButton("down"), "move this point one place later along the cable") && p + 1 < static_cast<int>(cable.points.size())) {
-        doc_.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p + 1]); }, 0);
-        selected_point_ = p + 1;
+        doc.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p + 1]); }, 0);
+        selection.point = p + 1;
       }
       ImGui::SameLine();
       if (tipped(ImGui::SmallButton("x"), "delete this point (Ctrl+Z undoes)")) {
-        doc_.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
-        selected_point_ = -1;
+        doc.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
+        selection.point = -1;
         ImGui::PopID();
         break;
       }
       ImGui::PopID();
     }
     if (tipped(ImGui::Button("Delete cable"), "remove this cable; motors that pulled it no longer do (Ctrl+Z undoes)")) {
-      doc_.edit("Delete cable", [&](RobotSpec& s) {
+      doc.edit("Delete cable", [&](RobotSpec& s) {
         s.cables.erase(s.cables.begin() + c);
         // motors refer to cables by index
         for (auto& m : s.motors) {
@@ -93,42 +93,42 @@ void Editor::draw_cables_panel() {
             if (i > c) --i;
         }
       }, 0);
-      selected_cable_ = -1;
+      selection.cable = -1;
     }
   }
   end_panel();
 }
 
-void Editor::draw_motors_panel() {
-  if (!begin_panel("Motors", &show_motors_, 0, 691, 330, 85)) return end_panel();
-  const RobotSpec& spec = doc_.spec();
+void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& probe) {
+  if (!begin_panel("Motors", open, 0, 691, 330, 85)) return end_panel();
+  const RobotSpec& spec = doc.spec();
   const int n = static_cast<int>(spec.motors.size());
-  if (selected_motor_ >= n) selected_motor_ = -1;
+  if (selection.motor >= n) selection.motor = -1;
   if (tipped(ImGui::Button("New motor"), "add a motor, then choose the cable it pulls (or two, a tendon pair) below")) {
-    doc_.edit("New motor", [&](RobotSpec& s) {
+    doc.edit("New motor", [&](RobotSpec& s) {
       MotorSpec m;
       m.name = std::string("motor") + std::to_string(n);
-      if (selected_cable_ >= 0) m.cables = {selected_cable_};
+      if (selection.cable >= 0) m.cables = {selection.cable};
       s.motors.push_back(m);
     }, 0);
-    selected_motor_ = n;
+    selection.motor = n;
   }
-  probe_.item("motors.new");
+  probe.item("motors.new");
   tip("adds a motor driving the selected cable");
   for (int m = 0; m < n; ++m) {
     std::string cables;
     for (int c : spec.motors[m].cables)
       if (c >= 0 && c < static_cast<int>(spec.cables.size())) cables.append(cables.empty() ? "" : " + ").append(spec.cables[c].name);
     const std::string label = spec.motors[m].name + "  (" + (cables.empty() ? std::string("no cable") : cables) + std::string(")##motor") + std::to_string(m);
-    if (tipped(ImGui::Selectable(label.c_str(), selected_motor_ == m), "select this motor to edit its cables, spool and bounds")) selected_motor_ = m;
-    probe_.item(std::string("motors.item") + std::to_string(m));
+    if (tipped(ImGui::Selectable(label.c_str(), selection.motor == m), "select this motor to edit its cables, spool and bounds")) selection.motor = m;
+    probe.item(std::string("motors.item") + std::to_string(m));
   }
-  if (selected_motor_ >= 0) {
-    const int m = selected_motor_;
+  if (selection.motor >= 0) {
+    const int m = selection.motor;
     const MotorSpec& motor = spec.motors[m];
     section("selected motor");
     std::string name = motor.name;
-    if (tipped(ImGui::InputText("name##motor", &name), "the motor's name, used in result files and on the hardware panel")) doc_.edit("Rename motor", [&](RobotSpec& s) { s.motors[m].name = name; });
+    if (tipped(ImGui::InputText("name##motor", &name), "the motor's name, used in result files and on the hardware panel")) doc.edit("Rename motor", [&](RobotSpec& s) { s.motors[m].name = name; });
     // one cable, or a tendon pair (two cables pulled by one spool)
     for (int slot = 0; slot < 2; ++slot) {
       const int current = slot < static_cast<int>(motor.cables.size()) ? motor.cables[slot] : -1;
@@ -136,35 +136,35 @@ void Editor::draw_motors_panel() {
       const char* label = slot == 0 ? "cable" : "tendon pair";
       if (ImGui::BeginCombo(label, preview.c_str())) {
         if (slot == 1 && ImGui::Selectable("none", current < 0))
-          doc_.edit("Motor cables", [&](RobotSpec& s) { s.motors[m].cables.resize(std::min<size_t>(1, s.motors[m].cables.size())); }, 0);
+          doc.edit("Motor cables", [&](RobotSpec& s) { s.motors[m].cables.resize(std::min<size_t>(1, s.motors[m].cables.size())); }, 0);
         for (int c = 0; c < static_cast<int>(spec.cables.size()); ++c)
           if (ImGui::Selectable(spec.cables[c].name.c_str(), current == c))
-            doc_.edit("Motor cables", [&](RobotSpec& s) {
+            doc.edit("Motor cables", [&](RobotSpec& s) {
               auto& cs = s.motors[m].cables;
               if (static_cast<int>(cs.size()) <= slot) cs.resize(slot + 1, c);
               cs[slot] = c;
             }, 0);
         ImGui::EndCombo();
       }
-      probe_.item(std::string("motors.") + (slot == 0 ? "cable" : "pair"));
+      probe.item(std::string("motors.") + (slot == 0 ? "cable" : "pair"));
       tip(slot == 0 ? "the cable this motor's spool winds in" : "a second cable on the same spool (a tendon pair: both contract together)");
     }
     MotorSpec e = motor;
     if (edit_number("spool radius [mm]", e.spool_radius, 1e3, 0.5, 50.0, "%.2f", "u = r * theta: contraction per radian of the spool"))
-      doc_.edit("Spool radius", [&](RobotSpec& s) { s.motors[m].spool_radius = e.spool_radius; });
+      doc.edit("Spool radius", [&](RobotSpec& s) { s.motors[m].spool_radius = e.spool_radius; });
     if (edit_number("min contraction [mm]", e.min_contraction, 1e3, -100.0, 0.0, "%.1f", "lower bound on u (negative lets the cable out beyond its assembly length)"))
-      doc_.edit("Contraction bounds", [&](RobotSpec& s) { s.motors[m].min_contraction = e.min_contraction; });
+      doc.edit("Contraction bounds", [&](RobotSpec& s) { s.motors[m].min_contraction = e.min_contraction; });
     if (edit_number("max contraction [mm]", e.max_contraction, 1e3, 0.0, 200.0, "%.1f", "upper bound on u, the most cable the spool pulls in"))
-      doc_.edit("Contraction bounds", [&](RobotSpec& s) { s.motors[m].max_contraction = e.max_contraction; });
+      doc.edit("Contraction bounds", [&](RobotSpec& s) { s.motors[m].max_contraction = e.max_contraction; });
     const std::string mirror = motor.mirror >= 0 && motor.mirror < n ? spec.motors[motor.mirror].name : std::string("none");
     if (ImGui::BeginCombo("mirror partner", mirror.c_str())) {
-      if (ImGui::Selectable("none", motor.mirror < 0)) doc_.edit("Mirror partner", [&](RobotSpec& s) {
+      if (ImGui::Selectable("none", motor.mirror < 0)) doc.edit("Mirror partner", [&](RobotSpec& s) {
           if (s.motors[m].mirror >= 0 && s.motors[m].mirror < n) s.motors[s.motors[m].mirror].mirror = -1;
           s.motors[m].mirror = -1;
         }, 0);
       for (int o = 0; o < n; ++o)
         if (o != m && ImGui::Selectable(spec.motors[o].name.c_str(), motor.mirror == o))
-          doc_.edit("Mirror partner", [&](RobotSpec& s) {
+          doc.edit("Mirror partner", [&](RobotSpec& s) {
             s.motors[m].mirror = o;
             s.motors[o].mirror = m;  // symmetry is mutual
           }, 0);
@@ -172,14 +172,14 @@ void Editor::draw_motors_panel() {
     }
     tip("bilateral symmetry: in a symmetric gait this motor plays its partner's signal half a period later");
     if (tipped(ImGui::Button("Delete motor"), "remove this motor; its cables stay (Ctrl+Z undoes)")) {
-      doc_.edit("Delete motor", [&](RobotSpec& s) {
+      doc.edit("Delete motor", [&](RobotSpec& s) {
         s.motors.erase(s.motors.begin() + m);
         for (auto& o : s.motors) {
           if (o.mirror == m) o.mirror = -1;
           else if (o.mirror > m) --o.mirror;
         }
       }, 0);
-      selected_motor_ = -1;
+      selection.motor = -1;
     }
   }
   end_panel();

@@ -7,35 +7,50 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "ui/editor.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
 
-void Editor::draw_path_panel() {
-  if (!begin_panel("Target path", &show_path_, 0, 20, 350, 215, true)) return end_panel();
-  const auto& gaits = doc_.gaits();
-  const std::string current = selected_gait_name();
+std::string selected_gait_name(const Document& doc, const Selection& selection) {
+  const auto& gaits = doc.gaits();
+  if (gaits.empty() || gaits.count(selection.gait)) return selection.gait;
+  return gaits.count("walk") ? "walk" : gaits.begin()->first;
+}
+
+GaitSettings selected_gait(const Document& doc, const Selection& selection) {
+  const auto& gaits = doc.gaits();
+  const std::string name = selected_gait_name(doc, selection);
+  if (auto it = gaits.find(name); it != gaits.end()) return it->second;
+  GaitSettings g;
+  g.name = name;
+  return g;
+}
+
+void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log) {
+  if (!begin_panel("Target path", open, 0, 20, 350, 215, true)) return end_panel();
+  const auto& gaits = doc.gaits();
+  const std::string current = selected_gait_name(doc, selection);
   if (ImGui::BeginCombo("gait", current.c_str())) {
     for (const auto& [name, g] : gaits)
-      if (ImGui::Selectable(name.c_str(), name == current)) gait_name_ = name;
+      if (ImGui::Selectable(name.c_str(), name == current)) selection.gait = name;
     ImGui::EndCombo();
   }
-  probe_.item("path.gait");
+  probe.item("path.gait");
   tip("the gait the target path, the gait settings and the optimizer work on");
   ImGui::SameLine();
   if (tipped(ImGui::SmallButton("new"), "add a gait: a copy of this one under a new name (a robot keeps several)")) {
-    GaitSettings g = selected_gait();
+    GaitSettings g = selected_gait(doc, selection);
     int i = 1;
     while (gaits.count(std::string("gait") + std::to_string(i))) ++i;
     g.name = std::string("gait") + std::to_string(i);
     g.initial_keyframes.clear();
     g.warm_start.clear();
-    if (auto st = doc_.set_gait(g, "New gait"); !st) log(st.error().message, true);
-    gait_name_ = g.name;
+    if (auto st = doc.set_gait(g, "New gait"); !st) log.add(st.error().message, true);
+    selection.gait = g.name;
   }
   tip("a copy of this gait under a new name");
-  GaitSettings g = selected_gait();
+  GaitSettings g = selected_gait(doc, selection);
   bool changed = false;
   int kind = static_cast<int>(g.target.kind);
   static const char* kinds[] = {"straight line", "quarter-circle turn", "clicked points"};
@@ -45,7 +60,7 @@ void Editor::draw_path_panel() {
       g.target.polyline = {Eigen::Vector2d::Zero(), Eigen::Vector2d(0.05, 0.0)};
     changed = true;
   }
-  probe_.item("path.kind");
+  probe.item("path.kind");
   changed |= edit_number("speed [mm/s]", g.target.speed, 1e3, 0.0, 200.0, "%.1f", "how fast the target moves along the path during the cycles");
   if (g.target.kind == TargetPath::Kind::kLine) {
     changed |= edit_number("heading [deg]", g.target.heading_deg, 1.0, -180.0, 180.0, "%.0f", "direction on the ground: 0 is +x (forward), 90 is +z (left)");
@@ -61,24 +76,24 @@ void Editor::draw_path_panel() {
     }
     tip("back to a 5 cm straight path; then click points on the ground (P)");
   }
-  if (ImGui::RadioButton("draw on the ground (P)", tool_ == Tool::kDrawPath)) tool_ = tool_ == Tool::kDrawPath ? Tool::kNavigate : Tool::kDrawPath;
-  probe_.item("path.draw");
+  if (ImGui::RadioButton("draw on the ground (P)", tool == Tool::kDrawPath)) tool = tool == Tool::kDrawPath ? Tool::kNavigate : Tool::kDrawPath;
+  probe.item("path.draw");
   tip("click points on the ground: the COM should walk through them in order at the speed above");
   changed |= edit_number("incline [deg]", g.incline_deg, 1.0, -45.0, 45.0, "%.1f", "ground slope rising along +x (gravity is rotated; the ground is drawn tilted)");
   if (changed)
-    if (auto st = doc_.set_gait(g, "Target path"); !st) log(st.error().message, true);
+    if (auto st = doc.set_gait(g, "Target path"); !st) log.add(st.error().message, true);
   end_panel();
 }
 
-void Editor::draw_gait_panel() {
-  if (!begin_panel("Gait", &show_gait_, 355, 240, 350, 330, true)) return end_panel();
-  GaitSettings g = selected_gait();
+void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& log) {
+  if (!begin_panel("Gait", open, 355, 240, 350, 330, true)) return end_panel();
+  GaitSettings g = selected_gait(doc, selection);
   ImGui::Text("gait '%s'", g.name.c_str());
   bool changed = false;
   changed |= edit_int("preparatory steps", g.timing.prep_steps, 0, 1000, "steps before the cycles start (the robot gets into its gait)");
   changed |= edit_int("cycle steps", g.timing.cycle_steps, 2, 1000, "steps in one cycle; the motion is the preparatory phase and two cycles");
   changed |= edit_int("keyframes per cycle", g.timing.keyframes, 2, 64, "spline keyframes per motor and cycle: the optimizer's parameters");
-  const double dt = doc_.spec().simulation.time_step;
+  const double dt = doc.spec().simulation.time_step;
   ImGui::TextDisabled("%d steps of %.0f ms = %.2f s", g.timing.total_steps(), dt * 1e3, g.timing.total_steps() * dt);
   changed |= ImGui::Checkbox("bilateral symmetry", &g.symmetric);
   tip("mirror partners play the same signal half a period apart (fewer parameters, straighter gaits)");
@@ -102,7 +117,7 @@ void Editor::draw_gait_panel() {
     }
   }
   if (changed)
-    if (auto st = doc_.set_gait(g, "Gait settings"); !st) log(st.error().message, true);
+    if (auto st = doc.set_gait(g, "Gait settings"); !st) log.add(st.error().message, true);
   end_panel();
 }
 

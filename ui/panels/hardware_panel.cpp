@@ -11,7 +11,7 @@
 #include "motors/motor_map.hpp"
 #include "motors/motor_session.hpp"
 #include "motors/result_trajectory.hpp"
-#include "ui/editor.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
@@ -31,61 +31,57 @@ const char* state_name(MotorSnapshot::State s) {
 
 }  // namespace
 
-void Editor::stop_motors() {
-  if (motors_) motors_->request_stop();
-}
-
-void Editor::draw_hardware_panel() {
-  if (!begin_panel("Motor hardware", &show_hardware_, 340, 380, 580, 390)) return end_panel();
-  const RobotSpec& spec = doc_.spec();
-  const OptimizationSnapshot* shown = shown_result();
-  if (motor_port_.empty()) motor_port_ = spec.serial.port, motor_baud_ = spec.serial.baud;
+void ShowHardwarePanel(bool* open, const Document& doc, const OptimizationSnapshot* shown, int frame, Motors& motors,
+                       Probe& probe, Log& log) {
+  if (!begin_panel("Motor hardware", open, 340, 380, 580, 390)) return end_panel();
+  const RobotSpec& spec = doc.spec();
+  if (motors.port.empty()) motors.port = spec.serial.port, motors.baud = spec.serial.baud;
 
   // the stop is first and never disabled
   ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.12f, 0.1f, 1));
-  if (tipped(ImGui::Button("STOP ALL MOTORS (Esc)", ImVec2(-1, 30)), "stop every motor now (Esc does the same, whatever has the focus)")) stop_motors();
+  if (tipped(ImGui::Button("STOP ALL MOTORS (Esc)", ImVec2(-1, 30)), "stop every motor now (Esc does the same, whatever has the focus)")) motors.stop();
   ImGui::PopStyleColor();
-  probe_.item("hardware.stop");
+  probe.item("hardware.stop");
 
-  const MotorSnapshot snap = motors_ ? motors_->snapshot() : MotorSnapshot{};
+  const MotorSnapshot snap = motors.session ? motors.session->snapshot() : MotorSnapshot{};
   const bool connected = snap.state == MotorSnapshot::State::kIdle || snap.state == MotorSnapshot::State::kJogging ||
                          snap.state == MotorSnapshot::State::kPlaying;
   ImGui::BeginDisabled(connected || snap.state == MotorSnapshot::State::kConnecting);
   ImGui::SetNextItemWidth(200);
-  ImGui::InputText("port", &motor_port_);
+  ImGui::InputText("port", &motors.port);
   tip("the serial device of the controllers, e.g. /dev/ttyACM0 (USB) or /dev/ttyS0");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
-  ImGui::InputInt("baud", &motor_baud_, 0);
+  ImGui::InputInt("baud", &motors.baud, 0);
   tip("packet-serial baud rate set on the controllers (USB ports ignore it)");
   ImGui::SameLine();
-  ImGui::Checkbox("dry run", &motor_dry_run_);
+  ImGui::Checkbox("dry run", &motors.dry_run);
   tip("no device: every packet that would be sent is recorded instead");
   ImGui::EndDisabled();
   if (!connected) {
     if (tipped(ImGui::Button("Connect"), "open the serial port, read each controller's firmware, set its serial timeout and zero the encoders") && !spec.motors.empty()) {
       // the session is made for the design's motors as they are now
-      motors_ = std::make_unique<MotorSession>(motors_from_robot(spec));
-      motors_revision_ = doc_.revision();
-      motors_->connect(motor_port_, motor_baud_, motor_dry_run_);
+      motors.session = std::make_unique<MotorSession>(motors_from_robot(spec));
+      motors.revision = doc.revision();
+      motors.session->connect(motors.port, motors.baud, motors.dry_run);
     }
-    probe_.item("hardware.connect");
+    probe.item("hardware.connect");
     tip("reads each controller's firmware, sets its serial timeout (the motors stop by themselves if Sinew goes "
         "silent) and zeroes the encoders: put the robot in its assembly pose first");
   } else {
-    if (tipped(ImGui::Button("Disconnect"), "stop every motor and close the serial port")) motors_->disconnect();
+    if (tipped(ImGui::Button("Disconnect"), "stop every motor and close the serial port")) motors.session->disconnect();
   }
   ImGui::SameLine();
   ImGui::Text("%s %s", state_name(snap.state), snap.port.c_str());
   if (!snap.last_error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", snap.last_error.c_str());
-  if (connected && motors_revision_ != doc_.revision())
+  if (connected && motors.revision != doc.revision())
     ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "the design changed since connecting: reconnect to use its wiring");
   for (const auto& c : snap.controllers) ImGui::TextDisabled("0x%02X: %s", c.address, c.firmware.c_str());
 
   // per motor: wiring, encoder, jog; the set-point of the shown step
-  const auto hw = motors_ ? motors_->motors() : motors_from_robot(spec);
+  const auto hw = motors.session ? motors.session->motors() : motors_from_robot(spec);
   const ResultRecord* rec = shown && shown->result ? shown->result.get() : nullptr;
-  const int k = rec ? std::clamp(frame_ - 1, 0, static_cast<int>(rec->controls_post.rows()) - 1) : 0;
+  const int k = rec ? std::clamp(frame - 1, 0, static_cast<int>(rec->controls_post.rows()) - 1) : 0;
   if (ImGui::BeginTable("motors", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
     for (const char* h : {"motor", "controller", "encoder", "jog", "u_post [mm]", "set-point"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
@@ -101,9 +97,9 @@ void Editor::draw_hardware_panel() {
       else ImGui::TextDisabled("-");
       ImGui::TableNextColumn();
       ImGui::BeginDisabled(snap.state != MotorSnapshot::State::kIdle);
-      if (tipped(ImGui::SmallButton("-1 mm"), "let out 1 mm of this motor's cable")) motors_->jog(m, -0.001);
+      if (tipped(ImGui::SmallButton("-1 mm"), "let out 1 mm of this motor's cable")) motors.session->jog(m, -0.001);
       ImGui::SameLine();
-      if (tipped(ImGui::SmallButton("+1 mm"), "pull in 1 mm of this motor's cable")) motors_->jog(m, 0.001);
+      if (tipped(ImGui::SmallButton("+1 mm"), "pull in 1 mm of this motor's cable")) motors.session->jog(m, 0.001);
       ImGui::EndDisabled();
       ImGui::TableNextColumn();
       if (rec && m < rec->controls_post.cols()) {
@@ -126,27 +122,27 @@ void Editor::draw_hardware_panel() {
   // play the shown result on the robot
   section("play");
   ImGui::SetNextItemWidth(100);
-  ImGui::InputInt("cycles", &motor_cycles_);
-  motor_cycles_ = std::clamp(motor_cycles_, 1, 1000);
+  ImGui::InputInt("cycles", &motors.cycles);
+  motors.cycles = std::clamp(motors.cycles, 1, 1000);
   tip("the preparatory phase once, then the cyclic phase this many times");
   ImGui::SameLine();
   ImGui::BeginDisabled(!rec || snap.state != MotorSnapshot::State::kIdle);
   if (tipped(ImGui::Button("Play on the robot"), "send the shown result to the motors, step by step (u_post: the zero-slack controls); STOP or Esc stops it")) {
     auto traj = trajectory_from_result(*rec);
     if (!traj) {
-      log("cannot play: " + traj.error().message, true);
+      log.add("cannot play: " + traj.error().message, true);
     } else {
       PlaybackPlanOptions po;
-      po.cycles = motor_cycles_;
-      auto plan = make_playback_plan(*traj, motors_->motors(), po);
-      if (!plan) log("not played (nothing was sent): " + plan.error().message, true);
+      po.cycles = motors.cycles;
+      auto plan = make_playback_plan(*traj, motors.session->motors(), po);
+      if (!plan) log.add("not played (nothing was sent): " + plan.error().message, true);
       else {
-        motors_->play(std::move(*plan));
-        log("playing '" + rec->gait_name + "' on the motors");
+        motors.session->play(std::move(*plan));
+        log.add("playing '" + rec->gait_name + "' on the motors");
       }
     }
   }
-  probe_.item("hardware.play");
+  probe.item("hardware.play");
   ImGui::EndDisabled();
   if (!rec) ImGui::TextDisabled("no finished result to play: optimize a gait or open a result");
   if (snap.state == MotorSnapshot::State::kPlaying && snap.steps > 0)

@@ -8,35 +8,34 @@
 
 #include <imgui.h>
 
-#include "ui/editor.hpp"
+#include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
 
-void Editor::draw_optimize_panel() {
-  if (!begin_panel("Optimize", &show_optimize_, 0, 237, 350, 330, true)) return end_panel();
-  const OptimizationSnapshot& s = *snapshot_;
-  const bool busy = job_.busy();
-  ImGui::Text("gait '%s'", selected_gait_name().c_str());
+void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& s,
+                       bool busy, bool* show_gait, Probe& probe, Commands& commands) {
+  if (!begin_panel("Optimize", open, 0, 237, 350, 330, true)) return end_panel();
+  ImGui::Text("gait '%s'", selected_gait_name(doc, selection).c_str());
   ImGui::SameLine();
-  if (tipped(ImGui::SmallButton("settings..."), "open the gait settings: phases, keyframes, symmetry, weights, iterations")) show_gait_ = true;
-  probe_.item("optimize.settings");
-  ImGui::BeginDisabled(busy || !doc_.mesh());
-  if (ImGui::Button("Start")) start_optimization(false);
-  probe_.item("optimize.start");
+  if (tipped(ImGui::SmallButton("settings..."), "open the gait settings: phases, keyframes, symmetry, weights, iterations")) *show_gait = true;
+  probe.item("optimize.settings");
+  ImGui::BeginDisabled(busy || !doc.mesh());
+  if (ImGui::Button("Start")) commands.push_back({Command::Kind::kStartOptimization, ""});
+  probe.item("optimize.start");
   tip("optimize the motor signals so the COM follows the target path (F5); runs in the background");
   ImGui::SameLine();
-  const bool can_continue = s.result && s.design_revision == doc_.revision();
+  const bool can_continue = s.result && s.design_revision == doc.revision();
   ImGui::BeginDisabled(!can_continue);
-  if (ImGui::Button("Continue")) start_optimization(true);
-  probe_.item("optimize.continue");
+  if (ImGui::Button("Continue")) commands.push_back({Command::Kind::kContinueOptimization, ""});
+  probe.item("optimize.continue");
   tip("start again from the current result (warm start)");
   ImGui::EndDisabled();
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::BeginDisabled(!busy);
-  if (ImGui::Button("Cancel")) job_.cancel();
-  probe_.item("optimize.cancel");
+  if (ImGui::Button("Cancel")) commands.push_back({Command::Kind::kCancelOptimization, ""});
+  probe.item("optimize.cancel");
   tip("stop after the current time step; the best motion so far is kept (Shift+F5)");
   ImGui::EndDisabled();
 
@@ -45,7 +44,7 @@ void Editor::draw_optimize_panel() {
                        : busy                       ? ImVec4(0.5f, 0.9f, 1, 1)
                                                     : ImVec4(0.6f, 1, 0.6f, 1);
     ImGui::TextColored(col, "%s: %s", to_string(s.state), s.message.c_str());
-    if (s.design_revision != doc_.revision())
+    if (s.design_revision != doc.revision())
       ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1),
                          "stale: the design changed since this run started;\nit keeps working on its own copy");
   }
@@ -56,7 +55,7 @@ void Editor::draw_optimize_panel() {
     const auto& last = s.iterations.back();
     ImGui::Text("iteration %d: objective %.4g (COM %.3g, slack %.3g)", last.iteration, last.objective, last.com, last.slack);
     ImGui::PlotLines("log10 objective", obj.data(), static_cast<int>(obj.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 60));
-    probe_.item("optimize.objective_plot");
+    probe.item("optimize.objective_plot");
     if (!speed.empty()) {
       ImGui::PlotLines("speed [BL/min]", speed.data(), static_cast<int>(speed.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 40));
       ImGui::Text("speed %.2f body lengths per minute", s.speeds.back());
@@ -76,9 +75,9 @@ void Editor::draw_optimize_panel() {
   end_panel();
 }
 
-void Editor::draw_playback_panel() {
-  if (!begin_panel("Playback", &show_playback_, 0, 569, 350, 207, true)) return end_panel();
-  const OptimizationSnapshot* s = shown_result();
+void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* s,
+                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log) {
+  if (!begin_panel("Playback", open, 0, 569, 350, 207, true)) return end_panel();
   if (!s) {
     ImGui::TextWrapped("No motion yet: start an optimization, or File > Open result.");
     end_panel();
@@ -86,50 +85,50 @@ void Editor::draw_playback_panel() {
   }
   const int frames = static_cast<int>(s->best->states.size());
   const double dt = s->model->time_step;
-  if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
-  probe_.item("playback.play");
+  if (ImGui::Button(playback.playing ? "Pause" : "Play")) playback.playing = !playback.playing;
+  probe.item("playback.play");
   tip("Space");
   ImGui::SameLine();
-  tipped(ImGui::Checkbox("loop", &loop_), "start the motion again when it ends");
+  tipped(ImGui::Checkbox("loop", &playback.loop), "start the motion again when it ends");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
-  float sp = static_cast<float>(play_speed_);
-  if (ImGui::SliderFloat("speed", &sp, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) play_speed_ = sp;
+  float sp = static_cast<float>(playback.speed);
+  if (ImGui::SliderFloat("speed", &sp, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) playback.speed = sp;
   tip("playback speed relative to real time");
   ImGui::SetNextItemWidth(-1);
-  if (tipped(ImGui::SliderInt("##frame", &frame_, 0, frames - 1, "step %d"), "scrub through the motion, one simulation step at a time")) playing_ = false;
-  probe_.item("playback.timeline");
-  ImGui::Text("t = %.2f s of %.2f s", frame_ * dt, (frames - 1) * dt);
+  if (tipped(ImGui::SliderInt("##frame", &playback.frame, 0, frames - 1, "step %d"), "scrub through the motion, one simulation step at a time")) playback.playing = false;
+  probe.item("playback.timeline");
+  ImGui::Text("t = %.2f s of %.2f s", playback.frame * dt, (frames - 1) * dt);
   if (!s->speeds.empty()) ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
-  int c = static_cast<int>(coloring_);
+  int c = static_cast<int>(view.coloring);
   static const char* colorings[] = {"plain", "strain"};
   ImGui::SetNextItemWidth(100);
-  if (ImGui::Combo("body", &c, colorings, 2)) coloring_ = static_cast<BodyColoring>(c);
+  if (ImGui::Combo("body", &c, colorings, 2)) view.coloring = static_cast<BodyColoring>(c);
   tip("colour the body by Green strain |E| (white: none, red: 15% and more)");
   ImGui::SameLine();
-  ImGui::Checkbox("cable tension", &color_cables_by_tension_);
+  ImGui::Checkbox("cable tension", &view.color_cables_by_tension);
   tip("taut cables glow brighter with tension; slack cables are pale blue");
-  if (s->design_revision != doc_.revision()) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "computed for an earlier version of the design");
+  if (s->design_revision != doc.revision()) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "computed for an earlier version of the design");
   if (s->result) {
-    if (tipped(ImGui::Button("Save result..."), "save the shown result (controls, motion figures, iterations) as JSON")) dialog_.open(FileDialog::Mode::kSave, "save-result", "Save result", {".json"}, "", selected_gait_name() + "_result.json");
-    probe_.item("playback.save_result");
+    if (tipped(ImGui::Button("Save result..."), "save the shown result (controls, motion figures, iterations) as JSON")) dialog.open(FileDialog::Mode::kSave, FilePurpose::kSaveResult, "Save result", {".json"}, "", selected_gait_name(doc, selection) + "_result.json");
+    probe.item("playback.save_result");
     ImGui::SameLine();
-    if (ImGui::Button("CSV...")) dialog_.open(FileDialog::Mode::kSave, "export-csv", "Export motor trajectories", {".csv"}, "", selected_gait_name() + ".csv");
+    if (ImGui::Button("CSV...")) dialog.open(FileDialog::Mode::kSave, FilePurpose::kExportCsv, "Export motor trajectories", {".csv"}, "", selected_gait_name(doc, selection) + ".csv");
     tip("motor trajectories u and zero-slack u_post per step");
     ImGui::SameLine();
   }
-  if (ImGui::Button("VTU...")) dialog_.open(FileDialog::Mode::kFolder, "export-vtu", "Export motion to folder", {}, "");
+  if (ImGui::Button("VTU...")) dialog.open(FileDialog::Mode::kFolder, FilePurpose::kExportVtu, "Export motion to folder", {}, "");
   tip("the motion as a ParaView animation (motion.pvd)");
-  if (s->result && s->design_revision == doc_.revision() && s->state == JobState::kFinished) {
+  if (s->result && s->design_revision == doc.revision() && s->state == JobState::kFinished) {
     if (tipped(ImGui::Button("Use as the gait's initial guess"), "store this result's keyframes in the gait: later optimizations start from them")) {
-      GaitSettings g = selected_gait();
+      GaitSettings g = selected_gait(doc, selection);
       g.initial_keyframes.clear();
       for (int m = 0; m < static_cast<int>(s->result->motor_names.size()); ++m) {
         std::vector<double> kf(s->result->keyframes.cols());
         for (Eigen::Index j = 0; j < s->result->keyframes.cols(); ++j) kf[j] = s->result->keyframes(m, j);
         g.initial_keyframes[s->result->motor_names[m]] = kf;
       }
-      if (auto st = doc_.set_gait(g, "Initial guess from result"); !st) log(st.error().message, true);
+      if (auto st = doc.set_gait(g, "Initial guess from result"); !st) log.add(st.error().message, true);
     }
     tip("store this result's keyframes in the gait, so the next optimization (and the robot file) starts from it");
   }

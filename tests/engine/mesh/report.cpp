@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <numbers>
+#include <vector>
 
 #include "mesh/mesh_io.hpp"
 #include "test_meshes.hpp"
@@ -68,6 +71,22 @@ TEST(AnalyzeSurface, NonManifoldEdgeDetected) {
   EXPECT_EQ(r.open_edges, 2);
   EXPECT_FALSE(r.closed);
   EXPECT_NE(r.summary().find("non-manifold"), std::string::npos);
+}
+
+// the report lists the open and non-manifold edges it counts (the editor draws them)
+TEST(AnalyzeSurface, ProblemEdgesAreListed) {
+  EXPECT_TRUE(analyze_surface(box_surface()).problem_edges.empty());
+  auto s = box_surface();
+  s.vertices.conservativeResize(9, 3);
+  s.vertices.row(8) << 0.5, -1.0, -1.0;
+  s.triangles.conservativeResize(13, 3);
+  s.triangles.row(12) << 0, 1, 8;
+  const auto r = analyze_surface(s);
+  ASSERT_EQ(static_cast<int>(r.problem_edges.size()), r.open_edges + r.non_manifold_edges);
+  // the fin's edge 0-1 (three triangles) and its two free edges 0-8 and 1-8
+  std::vector<std::array<int, 2>> edges = r.problem_edges;
+  std::sort(edges.begin(), edges.end());
+  EXPECT_EQ(edges, (std::vector<std::array<int, 2>>{{0, 1}, {0, 8}, {1, 8}}));
 }
 
 TEST(AnalyzeSurface, InsideOutDetected) {

@@ -1,0 +1,71 @@
+#pragma once
+// The panels, one free function each (Dear ImGui's ShowExampleAppX(bool* p_open)
+// shape): each gets the state and services it reads or edits, and nothing else.
+// What only the editor can do (open a file over unsaved work, quit, frame the
+// camera) a panel asks for with a Command, run after the panels.
+#include <string>
+#include <vector>
+
+#include "job/optimization_job.hpp"
+#include "ui/document.hpp"
+#include "ui/editor_state.hpp"
+#include "ui/file_dialog.hpp"
+#include "ui/probe.hpp"
+#include "ui/services.hpp"
+#include "ui/settings.hpp"
+
+namespace sinew::ui {
+
+struct Command {
+  enum class Kind {
+    kNew, kOpenRobot, kSave, kSaveAs, kQuit, kUndo, kRedo, kFrameRobot,
+    kStartOptimization, kContinueOptimization, kCancelOptimization,
+  };
+  Kind kind;
+  std::string path;  // kOpenRobot
+};
+using Commands = std::vector<Command>;
+
+// the gait the panels work on: the selected one, else "walk", else the first
+std::string selected_gait_name(const Document& doc, const Selection& selection);
+GaitSettings selected_gait(const Document& doc, const Selection& selection);
+
+// [SECTION] ui/panels/menu_bar.cpp
+struct MenuBarInput {
+  const Document& doc;
+  const Settings& settings;
+  const Selection& selection;
+  const OptimizationSnapshot* shown;
+  bool optimizing;
+};
+void ShowMenuBar(const MenuBarInput& in, Tool& tool, PanelVisibility& panels, FileDialog& dialog, Probe& probe,
+                 Commands& commands);
+void ShowStatusBar(Tool tool, const Log& log, const OptimizationSnapshot& snapshot, bool optimizing,
+                   const Document& doc, const std::string& design_problem, bool* show_log);
+void ShowLogPanel(bool* open, Log& log);
+void ShowHelpWindow(bool* open);
+
+// [SECTION] ui/panels/body_panel.cpp
+void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOptions& view, FileDialog& dialog,
+                   Probe& probe, Log& log);
+void ShowMaterialPanel(bool* open, Document& doc, Tool& tool, const Model* design_model);
+
+// [SECTION] ui/panels/cables_panel.cpp, ui/panels/motors_panel.cpp
+void ShowCablesPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe);
+void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& probe);
+
+// [SECTION] ui/panels/gait_panel.cpp
+void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log);
+void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& log);
+
+// [SECTION] ui/panels/optimize_panel.cpp
+void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& snapshot,
+                       bool optimizing, bool* show_gait, Probe& probe, Commands& commands);
+void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* shown,
+                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log);
+
+// [SECTION] ui/panels/hardware_panel.cpp
+void ShowHardwarePanel(bool* open, const Document& doc, const OptimizationSnapshot* shown, int frame, Motors& motors,
+                       Probe& probe, Log& log);
+
+}  // namespace sinew::ui

@@ -1,0 +1,42 @@
+#pragma once
+// The viewport: the scene it draws (ui/scene.cpp: ground, body, cables, paths,
+// handles) and the mouse (ui/viewport.cpp: the camera, and the tools' clicks:
+// route a cable on the surface, draw the target path on the ground, box-select
+// the motor nodes). Free functions of what they are given.
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "job/optimization_job.hpp"
+#include "mesh/mesh_io.hpp"
+#include "ui/camera.hpp"
+#include "ui/document.hpp"
+#include "ui/editor_state.hpp"
+#include "ui/probe.hpp"
+#include "ui/renderer.hpp"
+#include "ui/services.hpp"
+
+namespace sinew::ui {
+
+// the robot's frame in the world: an incline (gravity rotated about +z) shown as the ground tilted
+Eigen::Matrix4d world_transform(const Document& doc, const Selection& selection, const OptimizationSnapshot* shown);
+
+// points the camera at the body (or the imported surface), with room for the path ahead
+void frame_robot(Camera& camera, const Document& doc, const SurfaceMesh* imported);
+
+// what the viewport's scene is made of
+struct SceneInput {
+  const Document& doc;
+  const EditorState& state;
+  const Model* design_model;            // the design compiled, if it compiles
+  const OptimizationSnapshot* shown;    // the motion shown, if any
+  const SurfaceMesh* imported;          // a surface imported but not meshed yet
+  const SurfaceReport* imported_report; // its report (open and non-manifold edges)
+};
+void build_scene(DrawList& list, const SceneInput& in);
+
+// the camera's mouse controls and the tools' clicks and drags, for this frame
+void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, const Model* design_model,
+                           const Eigen::Matrix4d& world, Probe& probe, Log& log);
+
+}  // namespace sinew::ui
