@@ -51,6 +51,7 @@ Editor::Editor(EditorOptions options)
     if (const char* p = std::getenv("SINEW_UI_PROBE")) probe_ = Probe(p);
   // a design left unsaved by a crash comes first: offer it back
   offer_recovery_ = autosave_.exists();
+  if (offer_recovery_) recovery_original_ = autosave_.original_path();
   std::string path = options_.robot_path;
   if (path.empty()) {
     std::error_code ec;
@@ -232,9 +233,9 @@ void Editor::on_file_chosen(FilePurpose purpose, const std::string& p) {
 
 void Editor::draw_lifetime_modals() {
   if (offer_recovery_) {
-    const RecoveryChoice choice = ShowRecoveryModal(autosave_.original_path(), probe_);
+    const RecoveryChoice choice = ShowRecoveryModal(recovery_original_, probe_);
     if (choice == RecoveryChoice::kRecover) {
-      const std::string original = autosave_.original_path();
+      const std::string original = recovery_original_;
       auto d = Document::open_draft(autosave_.dir() + "/robot.json");
       if (!d) {
         log_.add("the autosave could not be read (" + d.error().message + "); it is kept in " + autosave_.dir(), true);

@@ -122,6 +122,7 @@ class Editor {
 
   // lifetime
   bool offer_recovery_ = false;
+  std::string recovery_original_;        // where the autosaved design was last saved ("" if never)
   std::function<void()> after_unsaved_;  // waits for the unsaved-changes question while set
   bool quit_confirmed_ = false;
 
