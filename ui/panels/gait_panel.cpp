@@ -103,11 +103,14 @@ void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& l
     g.mode = mode == 0 ? ControlMode::kContraction : ControlMode::kTension;
     changed = true;
   }
-  changed |= edit_number("COM weight", g.com_weight, 1.0, 0.0, 100.0, "%.3f", "weight of tracking the target path");
+  changed |= edit_number("COM weight", g.com_weight, 1.0, 0.0, 100.0, "%.3f", "weight of tracking the target path (horizontal position)");
+  changed |= edit_number("COM height weight", g.com_height_weight, 1.0, 0.0, 100.0, "%.3f", "weight of the COM's height error (0: height is free, as in the paper)");
   changed |= edit_number("slack weight", g.slack_weight, 1.0, 0.0, 10.0, "%.4f", "weight of the slack-eating regularizer (keeps cables taut)");
   changed |= edit_number("slack epsilon [mm]", g.slack_epsilon, 1e3, 0.0, 10.0, "%.2f", "the regularizer pulls cables to at least this much stretch");
   changed |= edit_number("initial value [mm]", g.initial_value, 1e3, -10.0, 50.0, "%.2f", "starting keyframe value for motors without an initial guess");
   changed |= edit_int("iterations", g.iterations, 0, 500, "Gauss-Newton iteration cap");
+  changed |= edit_int("search seed", g.search_seed, 0, 1000000, "gait discovery's random seed (runs when there is no warm start and no initial guess)");
+  changed |= edit_int("search generations", g.search_generations, 0, 100, "CMA-ES generations of gait discovery at most (0: the structured seeds only)");
   if (!g.initial_keyframes.empty()) {
     ImGui::TextDisabled("initial guess for %d motors", static_cast<int>(g.initial_keyframes.size()));
     ImGui::SameLine();
