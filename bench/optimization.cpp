@@ -49,10 +49,13 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   }
   const Eigen::VectorXd z0 = *initial;
 
-  // a few Gauss-Newton iterations
+  // a few Gauss-Newton iterations from a walking start: gait discovery's structured seeds
+  // (no CMA-ES generations; the default start alone does not move, so its steps cost nothing)
   OptimizerOptions opt;
   opt.max_iterations = quick ? 1 : 3;
   opt.relative_tolerance = 0;
+  opt.discover = true;
+  opt.discovery.generations = 0;
   auto res = optimize(*problem, param, z0, opt);
   if (!res) {
     std::printf("  %s\n", res.error().message.c_str());
@@ -83,6 +86,10 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick) {
   const int its = static_cast<int>(res->iterations.size()) - 1;
   std::printf("  %d nodes, %d parameters (%s), %d steps\n", (*model)->num_nodes(), P,
               gait.symmetric ? "symmetric" : "asymmetric", gait.timing.total_steps());
+  if (res->discovery)
+    std::printf("  %-46s %8.2f s   (%d rollouts; start: %s, %.2f BL/min)\n", "structured seeds of gait discovery",
+                res->discovery->seconds, res->discovery->evaluations, res->discovery->best_origin.c_str(),
+                res->discovery->speed);
   std::printf("  %-46s %8.2f s   (target <= 6 s; the paper: about 120 s)\n", "seconds per Gauss-Newton iteration",
               res->mean_iteration_seconds);
   std::printf("  %-46s %8.3f s\n", "rollout", rollout_s);
