@@ -12,11 +12,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using roboclaw::PositionCommand;
 
-std::string hex(std::uint8_t v) {
-  char s[8];
-  std::snprintf(s, sizeof s, "0x%02X", v);
-  return s;
-}
+using roboclaw::hex_byte;
 
 // speed and acceleration that take a motor `distance` counts in `time` seconds
 // from rest (trapezoid: distance / v + v / a = time), within its limits
@@ -92,7 +88,7 @@ Result<PlaybackPlan> make_playback_plan(const MotorTrajectory& t, const std::vec
     for (size_t j = 0; j < i; ++j)
       if (motors[i].address == motors[j].address && motors[i].channel == motors[j].channel)
         return Error::invalid("motors " + motors[j].name + " and " + motors[i].name + " are both on controller " +
-                              hex(motors[i].address) + " channel " + std::to_string(motors[i].channel));
+                              hex_byte(motors[i].address) + " channel " + std::to_string(motors[i].channel));
 
   // the played rows: prep once, then the cycle; cycle 1 and 2 come from the
   // trajectory's own two cycles (u_post differs between them), later ones repeat the second
@@ -178,7 +174,7 @@ Result<std::vector<ControllerInfo>> connect_controllers(RoboclawClient& client, 
         info->encoder[0] = enc->first;
         info->encoder[1] = enc->second;
         if (enc->first != want[0] || enc->second != want[1])
-          return Error::io("controller " + hex(a) + ": encoders read " + std::to_string(enc->first) + ", " +
+          return Error::io("controller " + hex_byte(a) + ": encoders read " + std::to_string(enc->first) + ", " +
                            std::to_string(enc->second) + " after setting them to " + std::to_string(want[0]) + ", " +
                            std::to_string(want[1]));
       } else {

@@ -6,12 +6,7 @@ namespace sinew {
 namespace {
 
 using roboclaw::Bytes;
-
-std::string hex(std::uint8_t v) {
-  char s[8];
-  std::snprintf(s, sizeof s, "0x%02X", v);
-  return s;
-}
+using roboclaw::hex_byte;
 
 }  // namespace
 
@@ -76,28 +71,9 @@ Result<Bytes> RoboclawClient::receive(std::size_t n, bool until_nul, std::chrono
   }
 }
 
-Status RoboclawClient::write_transaction(const Bytes& packet) {
+Result<Bytes> RoboclawClient::transact(const Bytes& packet, std::size_t size,
+                                       const std::function<std::string(const Bytes&)>& judge) {
   const std::uint8_t address = packet[0], command = packet[1];
-  std::string last = "no reply";
-  for (int attempt = 0; attempt <= options_.retries; ++attempt) {
-    if (attempt > 0) ++retries_used_;
-    line_.flush_input();
-    log(true, address, command, packet);
-    if (Status w = line_.write(packet.data(), packet.size()); !w) return w.error();
-    if (options_.dry_run) return ok_status();
-    auto reply = receive(1, false, std::chrono::steady_clock::now() + options_.reply_timeout);
-    if (!reply) return reply.error();
-    if (!reply->empty()) log(false, address, command, *reply);
-    if (reply->size() == 1 && (*reply)[0] == 0xFF) return ok_status();
-    last = reply->empty() ? "no reply" : "a reply that is not the 0xFF acknowledgement";
-  }
-  return Error::io("controller " + hex(address) + ": " + last + " to " + roboclaw::describe_packet(packet).substr(17) +
-                   " after " + std::to_string(options_.retries + 1) +
-                   " attempts (is it powered, at this address, in packet-serial mode, at this baud rate?)");
-}
-
-Result<Bytes> RoboclawClient::read_transaction(std::uint8_t address, roboclaw::Command command, std::size_t size) {
-  const Bytes packet = roboclaw::read_command(address, command);
   std::string last = "no reply";
   for (int attempt = 0; attempt <= options_.retries; ++attempt) {
     if (attempt > 0) ++retries_used_;
@@ -107,18 +83,34 @@ Result<Bytes> RoboclawClient::read_transaction(std::uint8_t address, roboclaw::C
     auto reply = receive(size, size == 0, std::chrono::steady_clock::now() + options_.reply_timeout);
     if (!reply) return reply.error();
     if (!reply->empty()) log(false, address, command, *reply);
-    const bool complete = size == 0 ? reply->size() >= 3 && (*reply)[reply->size() - 3] == 0 : reply->size() == size;
-    if (complete) {
-      auto data = roboclaw::check_read_reply(address, command, *reply);
-      if (data) return *reply;
-      last = "a reply with a bad CRC";
-    } else {
-      last = reply->empty() ? "no reply" : "an incomplete reply (" + std::to_string(reply->size()) + " bytes)";
-    }
+    last = judge(*reply);
+    if (last.empty()) return *reply;
   }
-  return Error::io("controller " + hex(address) + ": " + last + " to " + roboclaw::describe_packet(packet).substr(17) +
+  return Error::io("controller " + hex_byte(address) + ": " + last + " to " + roboclaw::describe_packet(packet).substr(17) +
                    " after " + std::to_string(options_.retries + 1) +
                    " attempts (is it powered, at this address, in packet-serial mode, at this baud rate?)");
+}
+
+Status RoboclawClient::write_transaction(const Bytes& packet) {
+  if (options_.dry_run) {  // sent and logged; nothing on the line answers
+    line_.flush_input();
+    log(true, packet[0], packet[1], packet);
+    return line_.write(packet.data(), packet.size());
+  }
+  auto r = transact(packet, 1, [](const Bytes& reply) -> std::string {
+    if (reply.size() == 1 && reply[0] == 0xFF) return "";
+    return reply.empty() ? "no reply" : "a reply that is not the 0xFF acknowledgement";
+  });
+  if (!r) return r.error();
+  return ok_status();
+}
+
+Result<Bytes> RoboclawClient::read_transaction(std::uint8_t address, roboclaw::Command command, std::size_t size) {
+  return transact(roboclaw::read_command(address, command), size, [&](const Bytes& reply) -> std::string {
+    const bool complete = size == 0 ? reply.size() >= 3 && reply[reply.size() - 3] == 0 : reply.size() == size;
+    if (!complete) return reply.empty() ? "no reply" : "an incomplete reply (" + std::to_string(reply.size()) + " bytes)";
+    return roboclaw::check_read_reply(address, command, reply) ? "" : "a reply with a bad CRC";
+  });
 }
 
 Result<std::string> RoboclawClient::read_firmware(std::uint8_t address) {

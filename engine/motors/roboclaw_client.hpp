@@ -71,6 +71,10 @@ class RoboclawClient {
   Result<roboclaw::Bytes> read_transaction(std::uint8_t address, roboclaw::Command command, std::size_t size);
   // reads exactly n bytes (or, with until_nul, up to and including a NUL plus 2 more) before the deadline
   Result<roboclaw::Bytes> receive(std::size_t n, bool until_nul, std::chrono::steady_clock::time_point deadline);
+  // the one request-reply loop both transactions use: send, read a reply of `size` bytes (0:
+  // up to a NUL and a CRC), and retry while `judge` names what is wrong with it ("" accepts it)
+  Result<roboclaw::Bytes> transact(const roboclaw::Bytes& packet, std::size_t size,
+                                   const std::function<std::string(const roboclaw::Bytes&)>& judge);
   void log(bool sent, std::uint8_t address, std::uint8_t command, const roboclaw::Bytes& bytes);
 
   SerialLine& line_;

@@ -22,13 +22,13 @@ void put_position(Bytes& b, const PositionCommand& c) {
   put_u32(b, static_cast<std::uint32_t>(c.position));
 }
 
-std::string hex(std::uint8_t v) {
+}  // namespace
+
+std::string hex_byte(std::uint8_t v) {
   char s[8];
   std::snprintf(s, sizeof s, "0x%02X", v);
   return s;
 }
-
-}  // namespace
 
 std::uint16_t crc16(const std::uint8_t* data, std::size_t size, std::uint16_t crc) {
   for (std::size_t i = 0; i < size; ++i) {
@@ -82,7 +82,7 @@ Bytes drive_both_to_position(std::uint8_t address, const PositionCommand& m1, co
 
 Result<Bytes> check_read_reply(std::uint8_t address, Command command, const Bytes& reply) {
   if (reply.size() < 2)
-    return Error::io("controller " + hex(address) + ": reply to command " + std::to_string(command) + " is " +
+    return Error::io("controller " + hex_byte(address) + ": reply to command " + std::to_string(command) + " is " +
                      std::to_string(reply.size()) + " bytes, too short for a CRC (check the wiring and the baud rate)");
   std::uint16_t crc = crc16(&address, 1);
   const std::uint8_t cmd = command;
@@ -90,7 +90,7 @@ Result<Bytes> check_read_reply(std::uint8_t address, Command command, const Byte
   crc = crc16(reply.data(), reply.size() - 2, crc);
   const std::uint16_t got = static_cast<std::uint16_t>((reply[reply.size() - 2] << 8) | reply[reply.size() - 1]);
   if (crc != got)
-    return Error::io("controller " + hex(address) + ": bad CRC on the reply to command " + std::to_string(command) +
+    return Error::io("controller " + hex_byte(address) + ": bad CRC on the reply to command " + std::to_string(command) +
                      " (line noise or a wrong baud rate)");
   return Bytes(reply.begin(), reply.end() - 2);
 }
@@ -99,7 +99,7 @@ Result<EncoderReading> parse_encoder_reply(std::uint8_t address, Command command
   auto data = check_read_reply(address, command, reply);
   if (!data) return data.error();
   if (data->size() != 5)
-    return Error::io("controller " + hex(address) + ": encoder reply has " + std::to_string(data->size()) +
+    return Error::io("controller " + hex_byte(address) + ": encoder reply has " + std::to_string(data->size()) +
                      " data bytes, expected 5");
   return EncoderReading{static_cast<std::int32_t>(get_u32(data->data())), (*data)[4]};
 }
@@ -108,7 +108,7 @@ Result<std::pair<std::int32_t, std::int32_t>> parse_both_encoders_reply(std::uin
   auto data = check_read_reply(address, kReadBothEncoders, reply);
   if (!data) return data.error();
   if (data->size() != 8)
-    return Error::io("controller " + hex(address) + ": both-encoders reply has " + std::to_string(data->size()) +
+    return Error::io("controller " + hex_byte(address) + ": both-encoders reply has " + std::to_string(data->size()) +
                      " data bytes, expected 8");
   return std::make_pair(static_cast<std::int32_t>(get_u32(data->data())),
                         static_cast<std::int32_t>(get_u32(data->data() + 4)));
@@ -118,7 +118,7 @@ Result<std::string> parse_firmware_reply(std::uint8_t address, const Bytes& repl
   auto data = check_read_reply(address, kReadFirmwareVersion, reply);
   if (!data) return data.error();
   if (data->empty() || data->back() != 0)
-    return Error::io("controller " + hex(address) + ": firmware reply does not end in NUL");
+    return Error::io("controller " + hex_byte(address) + ": firmware reply does not end in NUL");
   std::string text(data->begin(), data->end() - 1);
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   return text;
@@ -167,7 +167,7 @@ std::string position_text(const std::uint8_t* p) {
 std::string describe_packet(const Bytes& p) {
   if (p.size() < 2) return "incomplete packet";
   const std::uint8_t c = p[1];
-  const std::string to = "controller " + hex(p[0]) + ": ";
+  const std::string to = "controller " + hex_byte(p[0]) + ": ";
   const std::size_t n = p.size() - 2;  // bytes after address and command
   switch (c) {
     case kReadEncoderM1: return to + "read encoder M1";

@@ -84,6 +84,7 @@ std::optional<std::size_t> write_data_size(std::uint8_t command);
 std::string describe_packet(const Bytes& packet);
 std::string describe_reply(std::uint8_t address, std::uint8_t command, const Bytes& reply);
 std::string to_hex(const Bytes& b);
+std::string hex_byte(std::uint8_t v);  // "0x80"
 
 // big-endian helpers
 void put_u32(Bytes& b, std::uint32_t v);
