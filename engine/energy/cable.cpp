@@ -6,15 +6,6 @@
 namespace sinew {
 namespace {
 
-// positions of a cable's points
-std::vector<Eigen::Vector3d> point_positions(const CableModel& c, const Eigen::VectorXd& x) {
-  std::vector<Eigen::Vector3d> p(c.point_nodes.size());
-  for (size_t j = 0; j < p.size(); ++j) {
-    p[j].setZero();
-    for (int a = 0; a < 3; ++a) p[j] += c.point_weights[j][a] * x.segment<3>(3 * c.point_nodes[j][a]);
-  }
-  return p;
-}
 
 // gradient of L with respect to the point positions (#P by 3) and, if asked,
 // its Hessian as per-segment 3x3 blocks (I - d d^T) / |s|
@@ -24,8 +15,9 @@ struct LengthDerivatives {
   std::vector<Eigen::Matrix3d> segment_hessian;  // segment j couples points j and j+1
 };
 
-LengthDerivatives length_derivatives(const CableModel& c, const Eigen::VectorXd& x, bool want_hessian) {
-  const auto p = point_positions(c, x);
+LengthDerivatives length_derivatives(const Model& model, int cable, const Eigen::VectorXd& x, bool want_hessian) {
+  const CableModel& c = model.cables[cable];
+  const auto p = cable_point_positions(model, cable, x);
   LengthDerivatives d;
   d.dL_dp.assign(p.size(), Eigen::Vector3d::Zero());
   if (want_hessian) d.segment_hessian.resize(p.size() > 0 ? p.size() - 1 : 0);
@@ -99,7 +91,7 @@ void add_cable_hessian(const CableModel& c, const LengthDerivatives& d, double q
 }  // namespace
 
 double cable_length(const Model& model, int cable, const Eigen::VectorXd& x) {
-  const auto p = point_positions(model.cables[cable], x);
+  const auto p = cable_point_positions(model, cable, x);
   double L = 0;
   const double eps = model.cables[cable].segment_smoothing;
   for (size_t j = 0; j + 1 < p.size(); ++j) L += std::sqrt((p[j + 1] - p[j]).squaredNorm() + eps * eps) - eps;
@@ -115,7 +107,7 @@ double cable_energy(const Model& model, const Eigen::VectorXd& x, const Eigen::V
   double energy = 0;
   for (int ci = 0; ci < static_cast<int>(model.cables.size()); ++ci) {
     const CableModel& c = model.cables[ci];
-    const LengthDerivatives d = length_derivatives(c, x, hess != nullptr);
+    const LengthDerivatives d = length_derivatives(model, ci, x, hess != nullptr);
     const double gamma = d.length - (c.assembly_length - contraction[ci]);
     energy += c.spring.value(gamma);
     const double q1 = c.spring.first(gamma);
@@ -132,7 +124,7 @@ void cable_gradient_contraction_derivative(const Model& model, const Eigen::Vect
   out.setZero(x.size(), static_cast<Eigen::Index>(model.cables.size()));
   for (int ci = 0; ci < static_cast<int>(model.cables.size()); ++ci) {
     const CableModel& c = model.cables[ci];
-    const LengthDerivatives d = length_derivatives(c, x, false);
+    const LengthDerivatives d = length_derivatives(model, ci, x, false);
     const double gamma = d.length - (c.assembly_length - contraction[ci]);
     const double q2 = c.spring.second(gamma);
     if (q2 == 0) continue;
@@ -149,7 +141,7 @@ double cable_tension_energy(const Model& model, const Eigen::VectorXd& x, const 
     const CableModel& c = model.cables[ci];
     const double tau = tension[ci];
     if (tau == 0) continue;
-    const LengthDerivatives d = length_derivatives(c, x, hess != nullptr);
+    const LengthDerivatives d = length_derivatives(model, ci, x, hess != nullptr);
     energy += tau * d.length;
     if (grad) scatter_gradient(c, d.dL_dp, tau, *grad);
     if (hess) add_cable_hessian(c, d, tau, 0.0, *hess);
@@ -160,7 +152,7 @@ double cable_tension_energy(const Model& model, const Eigen::VectorXd& x, const 
 void cable_gradient_tension_derivative(const Model& model, const Eigen::VectorXd& x, Eigen::MatrixXd& out) {
   out.setZero(x.size(), static_cast<Eigen::Index>(model.cables.size()));
   for (int ci = 0; ci < static_cast<int>(model.cables.size()); ++ci) {
-    const LengthDerivatives d = length_derivatives(model.cables[ci], x, false);
+    const LengthDerivatives d = length_derivatives(model, ci, x, false);
     Eigen::VectorXd col = Eigen::VectorXd::Zero(x.size());
     scatter_gradient(model.cables[ci], d.dL_dp, 1.0, col);
     out.col(ci) = col;

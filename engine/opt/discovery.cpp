@@ -68,14 +68,7 @@ class Evaluator {
       const Trajectory tr = rollout(sim, prob_.rest_state, prob_.rest_state, u, ro, prob_.gait.mode);
       if (!tr.ok()) return;
       c.objective = evaluate_objective(*prob_.model, tr, prob_.targets, prob_.gait).total;
-      const Model& m = *prob_.model;
-      const int prep = param_.timing().prep_steps;
-      const Eigen::Vector3d a = center_of_mass(m, tr.states[prep]), b = center_of_mass(m, tr.states[steps_]);
-      const double h = prob_.gait.target.kind == TargetPath::Kind::kLine ? prob_.gait.target.heading_deg * M_PI / 180 : 0;
-      const double dist = prob_.gait.target.kind == TargetPath::Kind::kLine
-                              ? (b.x() - a.x()) * std::cos(h) + (b.z() - a.z()) * std::sin(h)
-                              : std::hypot(b.x() - a.x(), b.z() - a.z());
-      c.speed = dist / m.body_length / ((steps_ - prep) * m.time_step) * 60.0;
+      c.speed = speed_over_cycles(*prob_.model, tr, param_.timing(), 1, cycles_, &prob_.gait.target);
     } catch (const std::exception&) {  // an allocation failure in one candidate is that candidate's failure
       c.objective = kInf;
     }

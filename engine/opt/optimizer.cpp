@@ -49,15 +49,7 @@ double yaw_angle(const Model& m, const Eigen::VectorXd& x) {
 
 double speed_body_lengths_per_minute(const Model& m, const Trajectory& tr, const GaitTiming& t,
                                      const TargetPath* target) {
-  if (tr.steps() < t.total_steps()) return 0;
-  const Eigen::Vector3d a = center_of_mass(m, tr.states[t.prep_steps]), b = center_of_mass(m, tr.states[t.total_steps()]);
-  double dist = std::hypot(b.x() - a.x(), b.z() - a.z());
-  if (target && target->kind == TargetPath::Kind::kLine) {
-    const double h = target->heading_deg * M_PI / 180;
-    dist = (b.x() - a.x()) * std::cos(h) + (b.z() - a.z()) * std::sin(h);
-  }
-  const double seconds = 2.0 * t.cycle_steps * m.time_step;
-  return dist / m.body_length / seconds * 60.0;
+  return speed_over_cycles(m, tr, t, 1, 2, target);
 }
 
 Eigen::MatrixXd repeat_cycles(const Eigen::MatrixXd& u, const GaitTiming& t, int cycles) {
