@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -12,6 +16,10 @@ namespace sinew {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Levenberg-Marquardt dampings tried at once (one rollout worker each); fixed, so that the
+// result does not depend on the number of threads
+constexpr int kTrialBatch = 2;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 }  // namespace
@@ -146,21 +154,50 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   if (!z0.allFinite()) return Error::invalid("initial parameters are not finite");
   const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
 
-  Simulator sim(prob.model);
-  sim.options().cancel = opt.cancel;  // a cancel also ends the step being solved
+  // one simulator per trial worker; every rollout starts from an exact Hessian
+  // (reset_warm_start), so a rollout depends only on its controls, not on which worker ran
+  // it or what that worker solved before
+  std::vector<std::unique_ptr<Simulator>> sims;
+  for (int i = 0; i < std::max(1, std::min(opt.sensitivity_threads, kTrialBatch)); ++i) {
+    sims.push_back(std::make_unique<Simulator>(prob.model));
+    sims.back()->options().cancel = opt.cancel;  // a cancel also ends the step being solved
+  }
+  std::mutex time_mutex;
   double rollout_time = 0;
   int rollouts = 0;
-  auto simulate_controls = [&](const Eigen::MatrixXd& controls) {
+  auto simulate_on = [&](Simulator& sim, const Eigen::MatrixXd& controls) {
     const auto t0 = Clock::now();
     // a cancel request ends the rollout within one time step (it then counts as failed)
     RolloutOptions ro;
     if (opt.cancel) ro.on_step = [&](int, const StepReport&) { return !opt.cancel->load(); };
+    sim.reset_warm_start();
     Trajectory tr = rollout(sim, prob.rest_state, prob.rest_state, controls, ro, g.mode);
+    std::lock_guard<std::mutex> lock(time_mutex);
     rollout_time += since(t0);
     ++rollouts;
     return tr;
   };
+  auto simulate_controls = [&](const Eigen::MatrixXd& controls) { return simulate_on(*sims[0], controls); };
   auto simulate = [&](const Eigen::VectorXd& z) { return simulate_controls(param.controls(z)); };
+  // rollouts of several parameter vectors at once, one worker each
+  auto simulate_batch = [&](const std::vector<Eigen::VectorXd>& zs) {
+    std::vector<Trajectory> out(zs.size());
+    const int n = static_cast<int>(zs.size()), T = std::min<int>(static_cast<int>(sims.size()), n);
+    auto work = [&](int t) {
+      for (int i = t; i < n; i += T) {
+        try {
+          out[i] = simulate_on(*sims[t], param.controls(zs[i]));
+        } catch (const std::exception&) {  // an allocation failure is this trial's failure
+          out[i] = Trajectory{};
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < T; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+    return out;
+  };
   auto cancelled = [&] { return opt.cancel && opt.cancel->load(); };
 
   OptimizationResult res;
@@ -328,40 +365,57 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         gf[a] = grad[free[a]];
         for (int b = 0; b < F; ++b) Hf(a, b) = H(free[a], free[b]);
       }
-      if (lambda < 0) lambda = 1e-4 * std::max(Hf.diagonal().mean(), 1e-12);
-
-      // damped GN steps with a projected line search: each damping is tried at full and
-      // half length, then the damping grows tenfold (towards a short gradient step)
-      Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
-      for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial) {
-        const bool halve = trial % 2 == 1;
-        if (!halve) {
+      // Levenberg-Marquardt (Madsen, Nielsen, Tingleff, "Methods for non-linear least squares
+      // problems", 2004, sec. 3.2): the first damping is tau * max diag(J^T J); each round tries
+      // kTrialBatch dampings at once (lambda, 10 lambda, ...) on parallel workers; the best
+      // decrease is taken and the damping follows the gain ratio (actual / predicted decrease);
+      // a round without decrease raises the damping a hundredfold (towards a short gradient step)
+      if (lambda < 0) lambda = 1e-3 * std::max(Hf.diagonal().maxCoeff(), 1e-12);
+      const Eigen::MatrixXd Hfull = H;
+      for (int round = 0; rep.line_search_trials < opt.max_line_search && !accepted && !cancelled(); ++round) {
+        std::vector<Eigen::VectorXd> trials;
+        std::vector<double> dampings;
+        for (int b = 0; b < kTrialBatch; ++b) {
+          const double damping = lambda * std::pow(10.0, b);
           Eigen::MatrixXd A = Hf;
-          A.diagonal().array() += lambda;
+          A.diagonal().array() += damping;
           const Eigen::VectorXd df = -A.ldlt().solve(gf);
-          step.setZero();
+          if (!df.allFinite()) continue;
+          Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
           for (int a = 0; a < F; ++a) step[free[a]] = df[a];
-          if (!step.allFinite()) {
-            lambda *= 10;
-            continue;
+          const Eigen::VectorXd z_try = (res.z + step).cwiseMax(lo).cwiseMin(hi);
+          if ((z_try - res.z).norm() == 0) continue;
+          trials.push_back(z_try);
+          dampings.push_back(damping);
+        }
+        if (trials.empty()) break;
+        rep.line_search_trials += static_cast<int>(trials.size());
+        std::vector<Trajectory> trs = simulate_batch(trials);
+        int best = -1;
+        ObjectiveValue best_v;
+        for (size_t i = 0; i < trials.size(); ++i) {
+          const ObjectiveValue v = trs[i].states.empty() ? ObjectiveValue{kInf, {}, kInf, kInf}
+                                                         : evaluate_objective(m, trs[i], prob.targets, g);
+          note_failure(trs[i], v);
+          // the best decrease; on a tie the smaller damping (the earlier trial)
+          if (std::isfinite(v.total) && v.total < res.objective.total && (best < 0 || v.total < best_v.total)) {
+            best = static_cast<int>(i);
+            best_v = v;
           }
         }
-        const Eigen::VectorXd z_try = (res.z + (halve ? 0.5 : 1.0) * step).cwiseMax(lo).cwiseMin(hi);
-        if ((z_try - res.z).norm() == 0) break;
-        ++rep.line_search_trials;
-        Trajectory tr = simulate(z_try);
-        const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
-        note_failure(tr, v);
-        if (std::isfinite(v.total) && v.total < res.objective.total) {
-          rep.step_norm = (z_try - res.z).norm();
-          res.z = z_try;
-          res.trajectory = std::move(tr);
-          res.objective = v;
-          accepted = true;
-          lambda = std::max(halve ? lambda : lambda / 3, 1e-12);
-        } else if (halve) {
-          lambda *= 10;
+        if (best < 0) {
+          lambda *= std::pow(10.0, kTrialBatch);
+          continue;
         }
+        const Eigen::VectorXd s_acc = trials[best] - res.z;
+        const double predicted = -(grad.dot(s_acc) + 0.5 * s_acc.dot(Hfull * s_acc));
+        const double rho = predicted > 0 ? (res.objective.total - best_v.total) / predicted : 0;
+        lambda = std::max(dampings[best] * std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3)), 1e-12);
+        rep.step_norm = s_acc.norm();
+        res.z = trials[best];
+        res.trajectory = std::move(trs[best]);
+        res.objective = best_v;
+        accepted = true;
       }
     }
     rep.accepted = accepted;

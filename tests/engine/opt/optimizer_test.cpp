@@ -97,6 +97,30 @@ TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
   EXPECT_TRUE((res->controls_post.array() >= res->controls.array() - 1e-15).all());
 }
 
+// Levenberg-Marquardt tries its dampings two at a time; every trial rollout starts from an
+// exact Hessian, so the path taken does not depend on how many workers ran them
+TEST(Optimizer, GaussNewtonGivesTheSameResultOnOneAndTwoWorkers) {
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  const ControlParameterization& param = t.param;
+  std::vector<OptimizationResult> runs;
+  for (int threads : {1, 2}) {
+    OptimizerOptions opt;
+    opt.max_iterations = 2;
+    opt.sensitivity_threads = threads;
+    auto res = optimize(*t.problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
+    ASSERT_TRUE(res.ok()) << res.error().message;
+    expect_descent_within_bounds(*res, param);
+    runs.push_back(*res);
+  }
+  ASSERT_EQ(runs[0].iterations.size(), runs[1].iterations.size());
+  for (size_t i = 0; i < runs[0].iterations.size(); ++i) {
+    EXPECT_EQ(runs[0].iterations[i].objective, runs[1].iterations[i].objective) << "iteration " << i;
+    EXPECT_EQ(runs[0].iterations[i].line_search_trials, runs[1].iterations[i].line_search_trials) << "iteration " << i;
+  }
+  EXPECT_EQ(runs[0].z, runs[1].z);
+}
+
 TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
