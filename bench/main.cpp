@@ -5,7 +5,7 @@
 //   C) CHOLMOD factorization and solve times per case, and where a rollout's time goes
 //   D) motors: stop latency on a lost line, a silent controller and a user stop; the real-time loop
 //   E) Gauss-Newton on the Puppy walk; F) random in-bounds controls (only with --only robustness)
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|gaits] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -43,7 +43,7 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true, robustness = false;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, gaits = false;
   int trajectories = 1000;       // --only robustness: random trajectories per robot (a tenth on the fine Puppy)
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
@@ -52,7 +52,7 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|gaits] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
@@ -84,9 +84,12 @@ std::optional<Options> parse_args(int argc, char** argv) {
       else if (std::strcmp(v, "robustness") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.robustness = true;
+      } else if (std::strcmp(v, "gaits") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.gaits = true;
       }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors' or 'robustness', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness' or 'gaits', not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--trajectories") {
@@ -512,6 +515,7 @@ namespace sinew::bench {
 bool run_optimization_bench(const std::string& robots_dir, bool quick);
 bool run_motors_bench(const std::string& robots_dir, bool quick);
 bool run_robustness_bench(const std::string& robots_dir, int count);
+bool run_gaits_bench(const std::string& robots_dir);
 }
 
 int main(int argc, char** argv) {
@@ -562,6 +566,7 @@ int main(int argc, char** argv) {
   if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories)) failed = true;
+  if (opt->gaits && !run_gaits_bench(opt->robots_dir)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;

@@ -41,6 +41,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
   TrajectoryJacobians out;
   out.com.resize(K);
   out.gamma.resize(K);
+  out.heading.resize(K);
 
   // workers: each owns a Simulator (its own CHOLMOD factor); worker w factorizes
   // steps w, w + T, ... and solves them once the previous two steps are done
@@ -126,11 +127,13 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       if (tr.mode == ControlMode::kContraction)
         for (int c = 0; c < C; ++c)
           if (m.cables[c].motor >= 0) dgamma.row(c) += Sk.row(m.cables[c].motor);  // Gamma = L - alpha0 + u
+      Eigen::RowVectorXd dheading = heading_angle_gradient(m, tr.states[k]).transpose() * Xk;
       if (options.on_state) options.on_state(k, Xk);  // in order: k follows k-1
       {
         std::lock_guard<std::mutex> lock(mu);
         out.com[k - 1] = std::move(dcom);
         out.gamma[k - 1] = std::move(dgamma);
+        out.heading[k - 1] = std::move(dheading);
         X[k] = std::move(Xk);
         if (k >= 3) X[k - 2].resize(0, 0);  // no longer needed
         done = k;

@@ -67,6 +67,43 @@ Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x) {
   return m > 0 ? Eigen::Vector3d(c / m) : c;
 }
 
+namespace {
+// s and c of heading_angle, and the rest positions about the rest centre of mass
+void heading_sums(const Model& m, const Eigen::VectorXd& x, double& s, double& c, Eigen::VectorXd& p) {
+  p = m.rest_positions();
+  const Eigen::Vector3d c0 = center_of_mass(m, p), c1 = center_of_mass(m, x);
+  s = c = 0;
+  for (int i = 0; i < m.num_nodes(); ++i) {
+    p.segment<3>(3 * i) -= c0;
+    const Eigen::Vector3d pi = p.segment<3>(3 * i), q = x.segment<3>(3 * i) - c1;
+    s += m.node_mass[i] * (pi.x() * q.z() - pi.z() * q.x());
+    c += m.node_mass[i] * (pi.x() * q.x() + pi.z() * q.z());
+  }
+}
+}  // namespace
+
+double heading_angle(const Model& m, const Eigen::VectorXd& x) {
+  double s, c;
+  Eigen::VectorXd p;
+  heading_sums(m, x, s, c, p);
+  return std::atan2(s, c);
+}
+
+Eigen::VectorXd heading_angle_gradient(const Model& m, const Eigen::VectorXd& x) {
+  double s, c;
+  Eigen::VectorXd p;
+  heading_sums(m, x, s, c, p);
+  // q_i = x_i - COM(x), and sum_i m_i p_i = 0, so ds/dx_i = m_i (-p_z, 0, p_x), dc/dx_i = m_i (p_x, 0, p_z)
+  const double r2 = std::max(s * s + c * c, 1e-300);
+  Eigen::VectorXd g(x.size());
+  for (int i = 0; i < m.num_nodes(); ++i) {
+    const Eigen::Vector3d pi = p.segment<3>(3 * i);
+    const Eigen::Vector3d ds(-pi.z(), 0, pi.x()), dc(pi.x(), 0, pi.z());
+    g.segment<3>(3 * i) = m.node_mass[i] * (c * ds - s * dc) / r2;
+  }
+  return g;
+}
+
 Result<TetMesh> load_body_mesh(const RobotSpec& spec) {
   if (!spec.body.tet_mesh_path.empty()) {
     auto mesh = read_medit(resolve(spec, spec.body.tet_mesh_path));

@@ -87,6 +87,15 @@ struct Model {
 // centre of mass of positions x (3N) under the model's masses
 Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x);
 
+// the body's heading at x [rad]: the rotation about +y that best maps the rest shape onto x
+// (mass-weighted, both about their centres of mass), positive to the left (from +x towards
+// +z), 0 in the rest orientation, in (-pi, pi]. psi = atan2(s, c) with
+// s = sum_i m_i (p_i.x q_i.z - p_i.z q_i.x), c = sum_i m_i (p_i.x q_i.x + p_i.z q_i.z),
+// p the rest and q the current positions about their centres.
+double heading_angle(const Model& model, const Eigen::VectorXd& x);
+// d psi / dx (3N)
+Eigen::VectorXd heading_angle_gradient(const Model& model, const Eigen::VectorXd& x);
+
 // current length L(x) of a cable polyline
 double cable_length(const Model& model, int cable, const Eigen::VectorXd& x);
 // the positions of a cable's points at x (3N): #P points, each the barycentric mix of its three nodes [m]

@@ -48,6 +48,46 @@ class ComTracking final : public ObjectiveTerm {
   }
 };
 
+// heading tracking: O_k = w_heading e_k^2, e_k = psi_k - psi^_k wrapped to (-pi, pi], with
+// psi the body's heading (heading_angle, model.hpp) and psi^ the direction of the target
+// path's tangent (0, the rest orientation, until the target first moves). The COM term
+// alone lets a robot crab along a curved path without turning; this one asks it to face
+// where it goes. Off by default (the paper tracks the COM only).
+class HeadingTracking final : public ObjectiveTerm {
+ public:
+  const char* name() const override { return "heading"; }
+  bool active(const GaitSettings& g) const override { return g.heading_weight > 0; }
+  double value(const ObjectiveInputs& in, int k) const override {
+    const double e = error(in, k, heading_angle(in.model, in.trajectory.states[k]));
+    return in.gait.heading_weight * e * e;
+  }
+  void add_gauss_newton(const ObjectiveInputs& in, int k, const TrajectoryJacobians& jac, Eigen::VectorXd& grad,
+                        Eigen::MatrixXd& H) const override {
+    const double w = 2 * in.gait.heading_weight;
+    const Eigen::RowVectorXd& J = jac.heading[k - 1];
+    grad.noalias() += w * error(in, k, heading_angle(in.model, in.trajectory.states[k])) * J.transpose();
+    H.noalias() += w * J.transpose() * J;
+  }
+  void add_partials(const ObjectiveInputs& in, int k, Eigen::VectorXd& dx, Eigen::VectorXd&) const override {
+    const Eigen::VectorXd& x = in.trajectory.states[k];
+    dx.noalias() += 2 * in.gait.heading_weight * error(in, k, heading_angle(in.model, x)) * heading_angle_gradient(in.model, x);
+  }
+
+  // the target path's direction at step k: its last move up to k (0 before it moves)
+  static double target_heading(const std::vector<Eigen::Vector3d>& targets, int k) {
+    for (int j = k - 1; j >= 1; --j) {
+      const Eigen::Vector3d d = targets[j] - targets[j - 1];
+      if (std::hypot(d.x(), d.z()) > 1e-12) return std::atan2(d.z(), d.x());
+    }
+    return 0;
+  }
+
+ private:
+  static double error(const ObjectiveInputs& in, int k, double psi) {
+    return std::remainder(psi - target_heading(in.targets, k), 2 * M_PI);
+  }
+};
+
 // the slack-eating regularizer (Eq. 13): O_k = w sum_c Q(eps - Gamma_kc), with Q fully
 // engaged (stiffness 1/eps^2, scale-free) once the cable is eps slack
 class SlackRegularizer final : public ObjectiveTerm {
@@ -115,8 +155,9 @@ class SlackRegularizer final : public ObjectiveTerm {
 
 const std::vector<const ObjectiveTerm*>& objective_terms() {
   static const ComTracking com;
+  static const HeadingTracking heading;
   static const SlackRegularizer slack;
-  static const std::vector<const ObjectiveTerm*> terms = {&com, &slack};
+  static const std::vector<const ObjectiveTerm*> terms = {&com, &heading, &slack};
   return terms;
 }
 

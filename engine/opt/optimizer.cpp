@@ -41,19 +41,7 @@ std::string OptimizationResult::stop_message() const {
   return stop_detail.empty() ? std::string(to_string(stop)) : std::string(to_string(stop)) + ": " + stop_detail;
 }
 
-double yaw_angle(const Model& m, const Eigen::VectorXd& x) {
-  // best rotation about y mapping rest (x, z) to current (x, z), both about their mass centres
-  const Eigen::VectorXd X = m.rest_positions();
-  const Eigen::Vector3d c0 = center_of_mass(m, X), c1 = center_of_mass(m, x);
-  double s = 0, c = 0;
-  for (int i = 0; i < m.num_nodes(); ++i) {
-    const Eigen::Vector3d p = X.segment<3>(3 * i) - c0, q = x.segment<3>(3 * i) - c1;
-    // rotation by +angle about +y takes (x, z) to (x cos + z sin, -x sin + z cos)
-    c += m.node_mass[i] * (p.x() * q.x() + p.z() * q.z());
-    s += m.node_mass[i] * (p.z() * q.x() - p.x() * q.z());
-  }
-  return std::atan2(s, c);
-}
+double yaw_angle(const Model& m, const Eigen::VectorXd& x) { return -heading_angle(m, x); }
 
 double speed_body_lengths_per_minute(const Model& m, const Trajectory& tr, const GaitTiming& t,
                                      const TargetPath* target) {

@@ -50,6 +50,7 @@ struct GaitSpec {
   double incline_deg = 0;         // overrides the robot's ground incline for this gait
   double com_weight = 1.0;        // on the horizontal COM error sum_k |COM_k - target_k|^2 over (x, z) (scale-free: objective.hpp)
   double com_height_weight = 0;   // on the COM height error (y): free by default, as in the paper's top-down Fig. 3
+  double heading_weight = 0;      // on the heading error [rad^2]: the body facing along the target path's tangent
   double slack_weight = 1e-3;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13): takes in slack, small
                                   // enough that tracking the path dominates (at 1e-2 it was half the objective)
   double slack_epsilon = 1e-3;    // eps [m]
@@ -85,6 +86,7 @@ void visit_gait_fields(Visitor& v, Gait& g) {
   v("incline_deg", g.incline_deg, -60.0, 60.0);
   v("com_weight", g.com_weight, 0.0, 1e12);
   v("com_height_weight", g.com_height_weight, 0.0, 1e12);
+  v("heading_weight", g.heading_weight, 0.0, 1e12);
   v("slack_weight", g.slack_weight, 0.0, 1e12);
   v("slack_epsilon", g.slack_epsilon, 0.0, 1.0);
   v("initial_value", g.initial_value, -1.0, 10.0);

@@ -105,6 +105,7 @@ void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& l
   }
   changed |= edit_number("COM weight", g.com_weight, 1.0, 0.0, 100.0, "%.3f", "weight of tracking the target path (horizontal position)");
   changed |= edit_number("COM height weight", g.com_height_weight, 1.0, 0.0, 100.0, "%.3f", "weight of the COM's height error (0: height is free, as in the paper)");
+  changed |= edit_number("heading weight", g.heading_weight, 1.0, 0.0, 100.0, "%.3f", "weight of the body's heading error against the target path's direction [per rad^2] (0: only the COM is tracked, as in the paper)");
   changed |= edit_number("slack weight", g.slack_weight, 1.0, 0.0, 10.0, "%.4f", "weight of the slack-eating regularizer (keeps cables taut)");
   changed |= edit_number("slack epsilon [mm]", g.slack_epsilon, 1e3, 0.0, 10.0, "%.2f", "the regularizer pulls cables to at least this much stretch");
   changed |= edit_number("initial value [mm]", g.initial_value, 1e3, -10.0, 50.0, "%.2f", "starting keyframe value for motors without an initial guess");

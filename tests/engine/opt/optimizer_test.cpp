@@ -34,14 +34,23 @@ void expect_descent_within_bounds(const OptimizationResult& res, const ControlPa
 }
 
 // the objective's gradient (forward sensitivities and adjoint) against finite differences of
-// rollouts, with the COM height free (the default) or weighted too
-void check_objective_gradient(double com_height_weight) {
+// rollouts, with the COM height free (the default) or weighted too, and the heading term on
+// a turning target
+void check_objective_gradient(double com_height_weight, double heading_weight = 0) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
   [[maybe_unused]] const auto& model = t.model;
   GaitSettings g = t.gait;
   g.com_height_weight = com_height_weight;
-  const auto& problem = t.problem;
+  g.heading_weight = heading_weight;
+  Result<OptimizationProblem> problem = t.problem;
+  if (heading_weight > 0) {  // a tight left arc, so the target heading changes along the horizon
+    g.target.kind = TargetPath::Kind::kArc;
+    g.target.radius = 0.05;
+    g.target.turn_left = true;
+    problem = make_problem(model, g);
+    ASSERT_TRUE(problem.ok());
+  }
   const ControlParameterization& param = t.param;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> pick(0.0, 0.01);
@@ -76,6 +85,7 @@ void check_objective_gradient(double com_height_weight) {
 
 TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) { check_objective_gradient(0.0); }
 TEST(Optimizer, ObjectiveGradientWithHeightWeightMatchesFiniteDifferences) { check_objective_gradient(0.7); }
+TEST(Optimizer, ObjectiveGradientWithHeadingOnAnArcMatchesFiniteDifferences) { check_objective_gradient(0.0, 0.5); }
 
 TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
   const TripodSetup t;
