@@ -28,6 +28,17 @@ struct OptimizeOptions {
   std::string method = "gauss-newton";
 };
 
+// "com 1.2345e-01, slack 6.7e-02": the objective per term
+std::string term_list(const std::vector<ObjectiveTermValue>& terms) {
+  std::string s;
+  for (const ObjectiveTermValue& t : terms) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s%s %.4e", s.empty() ? "" : ", ", t.name.c_str(), t.value);
+    s += buf;
+  }
+  return s;
+}
+
 int run_optimize(const OptimizeOptions& o) {
   auto text = read_file(o.robot);
   if (!text) return report_error(kName, text.error());
@@ -77,8 +88,8 @@ int run_optimize(const OptimizeOptions& o) {
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
     const double speed = speed_body_lengths_per_minute(*model, tr, gait.timing, &gait.target);
-    std::printf("iteration %2d: objective %.5e (COM %.4e, slack %.4e)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n",
-                r.iteration, r.objective, r.com, r.slack, speed, r.step_norm, r.line_search_trials,
+    std::printf("iteration %2d: objective %.5e (%s)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n", r.iteration,
+                r.objective, term_list(r.terms).c_str(), speed, r.step_norm, r.line_search_trials,
                 r.line_search_trials == 1 ? "" : "s", r.seconds);
     std::fflush(stdout);
   };
@@ -93,10 +104,11 @@ int run_optimize(const OptimizeOptions& o) {
   const int its = static_cast<int>(res->iterations.size()) - 1;
   std::printf("\n%s after %d iteration%s (%s)\n", its > 0 ? "done" : "evaluated", its, its == 1 ? "" : "s",
               res->stop_message().c_str());
-  std::printf("  objective %.5e (COM %.4e, slack %.4e)\n", res->objective.total, res->objective.com, res->objective.slack);
+  std::printf("  objective %.5e (%s)\n", res->objective.total, term_list(res->objective.terms).c_str());
   std::printf("  speed over the cyclic phase: %.2f body lengths per minute (%.1f mm/s)\n", rec.speed_body_lengths_per_min,
               rec.speed_body_lengths_per_min * rec.body_length / 60 * 1e3);
   std::printf("  heading change: %.1f deg\n", rec.heading_change_deg);
+  std::printf("  %s\n", rec.verdict.c_str());
   std::printf("  seconds per iteration %.2f (rollout %.2f, sensitivity pass %.2f), total %.1f s\n",
               res->mean_iteration_seconds, res->mean_rollout_seconds, res->mean_sensitivity_seconds, res->total_seconds);
   std::printf("  wrote %s and %s\n", o.out.c_str(), csv_path.c_str());

@@ -50,6 +50,7 @@ void visit_report_fields(Visitor&& v, Record& r) {
   v("discovery_seconds", r.discovery_seconds);
   v("discovery_evaluations", r.discovery_evaluations);
   v("discovery_origin", r.discovery_origin);
+  v("verdict", r.verdict);
 }
 
 json column(const Eigen::MatrixXd& M, int c) {

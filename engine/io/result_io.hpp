@@ -47,6 +47,7 @@ struct ResultRecord {
   double discovery_seconds = 0;
   int discovery_evaluations = 0;
   std::string discovery_origin;          // which candidate started Gauss-Newton
+  std::string verdict;                   // in words: walks (how fast against the target), turns, or no gait found
 };
 
 std::string fnv1a_hex(const std::string& bytes);

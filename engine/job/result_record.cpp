@@ -46,6 +46,17 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
     rec.discovery_evaluations = result.discovery->evaluations;
     rec.discovery_origin = result.discovery->best_origin;
   }
+  GaitVerdictInputs vi;
+  vi.target_speed = gait.target.speed;
+  vi.speed = rec.speed_body_lengths_per_min * model.body_length / 60;
+  vi.target_heading_change_deg = rec.target_heading_change_deg;
+  vi.heading_change_deg = rec.heading_change_deg;
+  if (result.discovery) {
+    vi.discovery_evaluations = result.discovery->evaluations;
+    vi.discovery_origin = result.discovery->best_origin;
+    vi.discovery_speed = result.discovery->speed * model.body_length / 60;
+  }
+  rec.verdict = gait_verdict(vi);
   return rec;
 }
 

@@ -52,7 +52,8 @@ class ComTracking final : public ObjectiveTerm {
 // psi the body's heading (heading_angle, model.hpp) and psi^ the direction of the target
 // path's tangent (0, the rest orientation, until the target first moves). The COM term
 // alone lets a robot crab along a curved path without turning; this one asks it to face
-// where it goes. Off by default (the paper tracks the COM only).
+// where it goes. Weight 1 by default: an error of 1 rad counts as one body length of COM
+// error (0 gives the paper's objective, which tracks the COM only).
 class HeadingTracking final : public ObjectiveTerm {
  public:
   const char* name() const override { return "heading"; }

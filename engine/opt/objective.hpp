@@ -2,7 +2,7 @@
 // The gait objective as a list of terms, each a sum over the steps k = 1..K of a
 // trajectory (paper Eqs. 5 and 13):
 //   com:   (w_com |r_xz|^2 + w_height r_y^2) / L^2,  r = COM_k - target_k  (L the body length: scale-free)
-//   heading: w_heading (psi_k - psi^_k)^2  (the body facing along the target path; off by default)
+//   heading: w_heading (psi_k - psi^_k)^2  (the body facing along the target path; 0 in the paper)
 //   slack: w_slack sum_c Q(eps - Gamma_kc)   (the slack-eating regularizer)
 // Each term gives its value, its Gauss-Newton gradient and Hessian from the
 // forward sensitivities, and its partial derivatives for the adjoint gradient;

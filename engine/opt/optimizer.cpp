@@ -105,6 +105,38 @@ double heading_change_deg(const Model& m, const Trajectory& tr, const GaitTiming
   return -(yaw_angle(m, tr.states[t.total_steps()]) - yaw_angle(m, tr.states[0])) * 180.0 / M_PI;
 }
 
+std::string gait_verdict(const GaitVerdictInputs& in) {
+  char buf[640];
+  const double ratio = in.target_speed > 0 ? in.speed / in.target_speed : 0;
+  std::string s;
+  if (in.target_speed > 0 && ratio < 0.25) {
+    std::snprintf(buf, sizeof buf,
+                  "no gait found: the best controls move the robot %.1f mm/s along the target path against its %.1f "
+                  "mm/s (%.0f%%).",
+                  in.speed * 1e3, in.target_speed * 1e3, 100 * ratio);
+    s = buf;
+    if (in.discovery_evaluations > 0) {
+      std::snprintf(buf, sizeof buf, " Gait discovery tried %d candidate controls; the best (%s) moved it %.1f mm/s.",
+                    in.discovery_evaluations, in.discovery_origin.c_str(), in.discovery_speed * 1e3);
+      s += buf;
+    }
+    s += " These motors may not be able to make this design walk: check that the cables bend legs that touch the "
+         "ground, the motors' contraction bounds, and the material's stiffness against the robot's weight; a slower "
+         "target or another search seed may also help.";
+    return s;
+  }
+  std::snprintf(buf, sizeof buf, "walks at %.1f mm/s, %.0f%% of the target's %.1f mm/s", in.speed * 1e3, 100 * ratio,
+                in.target_speed * 1e3);
+  s = buf;
+  if (in.target_heading_change_deg != 0) {
+    std::snprintf(buf, sizeof buf, "; turns %.0f of the target's %.0f degrees (%s)", in.heading_change_deg,
+                  in.target_heading_change_deg,
+                  std::abs(in.heading_change_deg - in.target_heading_change_deg) <= 15 ? "within 15" : "more than 15 off");
+    s += buf;
+  }
+  return s;
+}
+
 Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, const GaitSettings& gait,
                                          const std::atomic<bool>* cancel) {
   OptimizationProblem p;
@@ -209,6 +241,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     IterationReport r0;
     r0.objective = res.objective.total;
     r0.com = res.objective.com;
+    r0.terms = res.objective.terms;
     r0.slack = res.objective.slack;
     r0.rollout_seconds = rollout_time;
     r0.seconds = since(t_start);
@@ -409,6 +442,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     rep.accepted = accepted;
     rep.objective = res.objective.total;
     rep.com = res.objective.com;
+    rep.terms = res.objective.terms;
     rep.slack = res.objective.slack;
     rep.seconds = since(t_it);
     rep.rollout_seconds = rollouts ? rollout_time / rollouts : 0;

@@ -30,6 +30,7 @@ namespace sinew {
 struct IterationReport {
   int iteration = 0;              // 0 is the initial guess
   double objective = 0, com = 0, slack = 0;
+  std::vector<ObjectiveTermValue> terms;  // every active objective term, in objective_terms() order
   double step_norm = 0;           // |z_new - z_old|
   double gradient_norm = 0;       // projected gradient
   int line_search_trials = 0;
@@ -132,5 +133,18 @@ double target_heading_change_deg(const TargetPath& target, const GaitTiming& tim
 double tilt_deg(const Model& model, const Eigen::VectorXd& x);
 // yaw of a state relative to the rest shape (mass-weighted 2D rotation fit in the ground plane) [rad]
 double yaw_angle(const Model& model, const Eigen::VectorXd& x);
+
+// what a designer is told about a result, in words: whether it walks along its target, how
+// fast against the target's speed, and whether a turn turned; when nothing moves the robot,
+// what the search tried and where to look
+struct GaitVerdictInputs {
+  double target_speed = 0;        // [m/s]
+  double speed = 0;               // achieved along the target over the cycles [m/s]
+  double target_heading_change_deg = 0, heading_change_deg = 0;
+  int discovery_evaluations = 0;  // 0 when discovery did not run
+  std::string discovery_origin;
+  double discovery_speed = 0;     // [m/s], the best candidate's
+};
+std::string gait_verdict(const GaitVerdictInputs& in);
 
 }  // namespace sinew

@@ -50,7 +50,9 @@ struct GaitSpec {
   double incline_deg = 0;         // overrides the robot's ground incline for this gait
   double com_weight = 1.0;        // on the horizontal COM error sum_k |COM_k - target_k|^2 over (x, z) (scale-free: objective.hpp)
   double com_height_weight = 0;   // on the COM height error (y): free by default, as in the paper's top-down Fig. 3
-  double heading_weight = 0;      // on the heading error [rad^2]: the body facing along the target path's tangent
+  double heading_weight = 1.0;    // on the heading error [rad^2]: the body facing along the target path's tangent;
+                                  // scale-free like the COM term, 1 rad counting as one body length of COM error
+                                  // (0: the paper's objective, COM only)
   double slack_weight = 1e-3;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13): takes in slack, small
                                   // enough that tracking the path dominates (at 1e-2 it was half the objective)
   double slack_epsilon = 1e-3;    // eps [m]

@@ -124,3 +124,36 @@ TEST(GaitMeasures, HeadingChangeAndTiltOfRigidRotations) {
 
 }  // namespace
 }  // namespace sinew
+
+namespace sinew {
+namespace {
+
+TEST(GaitVerdict, SaysWhenNothingWalksAndWhatTheSearchTried) {
+  GaitVerdictInputs in;
+  in.target_speed = 0.0186;
+  in.speed = 0.0012;  // 6% of the target
+  in.discovery_evaluations = 37;
+  in.discovery_origin = "seed: travelling wave, amplitude 100%";
+  in.discovery_speed = 0.0009;
+  const std::string v = gait_verdict(in);
+  EXPECT_EQ(v.rfind("no gait found", 0), 0u) << v;
+  EXPECT_NE(v.find("1.2 mm/s"), std::string::npos) << v;
+  EXPECT_NE(v.find("18.6 mm/s"), std::string::npos) << v;
+  EXPECT_NE(v.find("37 candidate"), std::string::npos) << v;
+  EXPECT_NE(v.find("travelling wave"), std::string::npos) << v;
+}
+
+TEST(GaitVerdict, WalksAndTurnsAgainstTheTarget) {
+  GaitVerdictInputs in;
+  in.target_speed = 0.0142;
+  in.speed = 0.0138;
+  EXPECT_EQ(gait_verdict(in), "walks at 13.8 mm/s, 97% of the target's 14.2 mm/s");
+  in.target_heading_change_deg = -90;
+  in.heading_change_deg = -80;
+  EXPECT_NE(gait_verdict(in).find("turns -80 of the target's -90 degrees (within 15)"), std::string::npos);
+  in.heading_change_deg = -60;
+  EXPECT_NE(gait_verdict(in).find("(more than 15 off)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sinew
