@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <algorithm>
 #include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
 #include <random>
 #include <string>
 
@@ -21,7 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-bool robustness_on(const std::string& path, int count, unsigned seed) {
+bool robustness_on(const std::string& path, int count, unsigned seed, int workers) {
   auto spec = load_robot(path);
   if (!spec) {
     std::printf("  %s\n", spec.error().message.c_str());
@@ -38,40 +41,53 @@ bool robustness_on(const std::string& path, int count, unsigned seed) {
     std::printf("  %s: does not settle (%s)\n", spec->name.c_str(), to_string(rest.status));
     return false;
   }
+  // the trajectories are drawn in order first, so the set does not depend on the number of workers
   std::mt19937 rng(seed);
+  std::vector<GaitTiming> timings(count);
+  std::vector<Eigen::VectorXd> zs(count);
+  for (int i = 0; i < count; ++i) {
+    timings[i].keyframes = (i % 2 == 0) ? 4 : 8;
+    const ControlParameterization param(**model, timings[i], false);
+    const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
+    zs[i].resize(param.num_parameters());
+    for (int p = 0; p < zs[i].size(); ++p) zs[i][p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
+  }
   int failures = 0;
   long steps = 0, iterations = 0, factorizations = 0;
   int max_iterations = 0;
   std::map<std::string, int> causes;
+  std::mutex mu;
   const auto t0 = Clock::now();
-  for (int i = 0; i < count; ++i) {
-    GaitTiming timing;
-    timing.keyframes = (i % 2 == 0) ? 4 : 8;
-    const ControlParameterization param(**model, timing, false);
-    const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
-    Eigen::VectorXd z(param.num_parameters());
-    for (int p = 0; p < z.size(); ++p) z[p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
-    const Trajectory tr = rollout(sim, rest.x, rest.x, param.controls(z));
-    for (const StepReport& r : tr.reports) {
-      ++steps;
-      iterations += r.iterations;
-      factorizations += r.factorizations;
-      max_iterations = std::max(max_iterations, r.iterations);
+  auto work = [&](int worker, int workers) {
+    Simulator sim(*model);
+    for (int i = worker; i < count; i += workers) {
+      const ControlParameterization param(**model, timings[i], false);
+      sim.reset_warm_start();
+      const Trajectory tr = rollout(sim, rest.x, rest.x, param.controls(zs[i]));
+      std::lock_guard<std::mutex> lock(mu);
+      for (const StepReport& r : tr.reports) {
+        ++steps;
+        iterations += r.iterations;
+        factorizations += r.factorizations;
+        max_iterations = std::max(max_iterations, r.iterations);
+      }
+      if (!tr.ok()) {
+        ++failures;
+        const StepReport& r = tr.reports.back();
+        ++causes[to_string(r.status)];
+        std::printf("  trajectory %d fails at step %d: %s (residual %.3g)\n", i, tr.steps(), to_string(r.status), r.residual);
+      }
     }
-    if (!tr.ok()) {
-      ++failures;
-      const StepReport& r = tr.reports.back();
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "%s (residual %.3g)", to_string(r.status), r.residual);
-      ++causes[to_string(r.status)];
-      std::printf("  trajectory %d fails at step %d: %s\n", i, tr.steps(), buf);
-    }
-  }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w, workers);
+  work(0, workers);
+  for (auto& t : pool) t.join();
   const double s = since(t0);
   std::printf("  %-12s %5d trajectories  %4d failures  %6.2f Newton it/step  %5.2f factorizations/step  "
-              "max %d it/step  %ld steps  %.1f s (%.2f s each)\n",
+              "max %d it/step  %ld steps  %.1f s on %d workers\n",
               spec->name.c_str(), count, failures, steps ? double(iterations) / steps : 0.0,
-              steps ? double(factorizations) / steps : 0.0, max_iterations, steps, s, count ? s / count : 0.0);
+              steps ? double(factorizations) / steps : 0.0, max_iterations, steps, s, workers);
   for (const auto& [cause, n] : causes) std::printf("    %d x %s\n", n, cause.c_str());
   return failures == 0;
 }
@@ -80,9 +96,11 @@ bool robustness_on(const std::string& path, int count, unsigned seed) {
 
 bool run_robustness_bench(const std::string& robots_dir, int count) {
   std::printf("\nF) Random smooth in-bounds controls (gait parameterization, keyframes uniform in bounds)\n");
-  bool ok = robustness_on(robots_dir + "/tripod.json", count, 1);
-  ok = robustness_on(robots_dir + "/puppy.json", count, 2) && ok;
-  ok = robustness_on(robots_dir + "/puppy_fine.json", std::max(1, count / 10), 3) && ok;
+  // one rollout per worker at a time; every rollout starts from an exact Hessian
+  const int workers = 2;
+  bool ok = robustness_on(robots_dir + "/tripod.json", count, 1, workers);
+  ok = robustness_on(robots_dir + "/puppy.json", count, 2, workers) && ok;
+  ok = robustness_on(robots_dir + "/puppy_fine.json", std::max(1, count / 10), 3, workers) && ok;
   return ok;
 }
 
