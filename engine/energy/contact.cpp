@@ -9,11 +9,52 @@ Eigen::VectorXd contact_normal_forces(const Model& model, const Eigen::VectorXd&
   return N;
 }
 
+namespace {
+
+// the friction of one contact node against its anchor: u the tangential (x, z) slip since
+// the anchor, n the lagged normal force; energy, gradient and Hessian in u
+struct NodeFriction {
+  double energy = 0;
+  Eigen::Vector2d grad = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d hess = Eigen::Matrix2d::Zero();
+};
+
+NodeFriction node_friction(const Model& m, double n, const Eigen::Vector2d& u) {
+  NodeFriction f;
+  if (!m.coulomb) {  // the paper's viscous law: mu n |u|^2
+    const double k = 2 * m.friction * n;
+    f.energy = m.friction * n * u.squaredNorm();
+    f.grad = k * u;
+    f.hess = k * Eigen::Matrix2d::Identity();
+    return f;
+  }
+  // smoothed Coulomb (Li et al., "Incremental Potential Contact", 2020, eq. 14-16): mu_c n F(|u|),
+  // F(y) = y^2/eps - y^3/(3 eps^2) + eps/3 below eps, y above; F' <= 1, so |force| <= mu_c n
+  const double c = m.coulomb_friction * n, eps = m.coulomb_slip, y = u.norm();
+  if (y < eps) {
+    const double s = 2 / eps - y / (eps * eps);  // F'(y) / y
+    f.energy = c * (y * y / eps - y * y * y / (3 * eps * eps) + eps / 3);
+    f.grad = c * s * u;
+    f.hess = c * s * Eigen::Matrix2d::Identity();
+    if (y > 0) f.hess -= (c / (eps * eps * y)) * u * u.transpose();  // (F'' - F'/y) / y^2 = -1 / (eps^2 y)
+  } else {
+    const Eigen::Vector2d t = u / y;
+    f.energy = c * y;
+    f.grad = c * t;
+    f.hess = (c / y) * (Eigen::Matrix2d::Identity() - t * t.transpose());
+  }
+  return f;
+}
+
+bool has_friction(const Model& m) { return m.coulomb ? m.coulomb_friction > 0 : m.friction > 0; }
+
+}  // namespace
+
 double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd* x_prev,
                       Eigen::VectorXd* grad, BlockMatrix* hess) {
   if (!model.ground) return 0;
   double energy = 0;
-  const double mu = model.friction;
+  const bool friction = x_prev && has_friction(model);
   for (int i : model.contact_nodes) {
     const double y = x[3 * i + 1];
     // normal: Q(-y); d/dy = -Q'(-y); d2/dy2 = Q''(-y)
@@ -21,19 +62,21 @@ double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen:
     if (grad) (*grad)[3 * i + 1] -= model.contact.first(-y);
     Eigen::Matrix3d blk = Eigen::Matrix3d::Zero();
     blk(1, 1) = model.contact.second(-y);
-    // friction: mu N_prev |t|^2, t the tangential (x, z) displacement since the previous step
-    if (x_prev && mu > 0) {
+    // friction on the tangential (x, z) slip since the anchor, with the anchor's normal force
+    if (friction) {
       const double n_prev = model.contact.first(-(*x_prev)[3 * i + 1]);
       if (n_prev > 0) {
-        const double dx = x[3 * i] - (*x_prev)[3 * i];
-        const double dz = x[3 * i + 2] - (*x_prev)[3 * i + 2];
-        energy += mu * n_prev * (dx * dx + dz * dz);
+        const Eigen::Vector2d u(x[3 * i] - (*x_prev)[3 * i], x[3 * i + 2] - (*x_prev)[3 * i + 2]);
+        const NodeFriction f = node_friction(model, n_prev, u);
+        energy += f.energy;
         if (grad) {
-          (*grad)[3 * i] += 2 * mu * n_prev * dx;
-          (*grad)[3 * i + 2] += 2 * mu * n_prev * dz;
+          (*grad)[3 * i] += f.grad[0];
+          (*grad)[3 * i + 2] += f.grad[1];
         }
-        blk(0, 0) += 2 * mu * n_prev;
-        blk(2, 2) += 2 * mu * n_prev;
+        blk(0, 0) += f.hess(0, 0);
+        blk(0, 2) += f.hess(0, 1);
+        blk(2, 0) += f.hess(1, 0);
+        blk(2, 2) += f.hess(1, 1);
       }
     }
     if (hess && blk.squaredNorm() > 0) hess->add(i, i, blk);
@@ -44,20 +87,22 @@ double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen:
 void contact_gradient_prev_derivative(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
                                       NodeBlocks& out) {
   out.assign(model.num_nodes(), Eigen::Matrix3d::Zero());
-  if (!model.ground || model.friction <= 0) return;
-  const double mu = model.friction;
+  if (!model.ground || !has_friction(model)) return;
   for (int i : model.contact_nodes) {
     const double y_prev = x_prev[3 * i + 1];
     const double n_prev = model.contact.first(-y_prev);
+    if (n_prev <= 0) continue;
     const double dn_dyprev = -model.contact.second(-y_prev);  // dN/dy_prev
-    const double dx = x[3 * i] - x_prev[3 * i];
-    const double dz = x[3 * i + 2] - x_prev[3 * i + 2];
-    // grad_x = 2 mu N dx, grad_z = 2 mu N dz
+    const Eigen::Vector2d u(x[3 * i] - x_prev[3 * i], x[3 * i + 2] - x_prev[3 * i + 2]);
+    const NodeFriction f = node_friction(model, n_prev, u);
+    // the gradient is f.grad(u) with u = x_t - x_prev_t, and linear in N_prev
     Eigen::Matrix3d& B = out[i];  // rows: gradient component, columns: x_prev component
-    B(0, 0) = -2 * mu * n_prev;
-    B(2, 2) = -2 * mu * n_prev;
-    B(0, 1) = 2 * mu * dn_dyprev * dx;
-    B(2, 1) = 2 * mu * dn_dyprev * dz;
+    B(0, 0) = -f.hess(0, 0);
+    B(0, 2) = -f.hess(0, 1);
+    B(2, 0) = -f.hess(1, 0);
+    B(2, 2) = -f.hess(1, 1);
+    B(0, 1) = dn_dyprev * f.grad[0] / n_prev;
+    B(2, 1) = dn_dyprev * f.grad[1] / n_prev;
   }
 }
 

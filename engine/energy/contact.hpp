@@ -1,7 +1,12 @@
 #pragma once
 // Ground contact (paper II-C) on the plane y = 0, for every contact node i:
 //   E_i = Q(-y_i) + mu * N_i^{k-1} * ((x_i - x_i^{k-1})^2 + (z_i - z_i^{k-1})^2)
-// with N^{k-1} = Q'(-y^{k-1}) the normal force magnitude at the previous step.
+// with N^{k-1} = Q'(-y^{k-1}) the normal force magnitude at the previous step (the paper's
+// viscous law), or, with ground.friction_model "coulomb", a smoothed Coulomb law with that
+// lagged normal force (Li et al., Incremental Potential Contact, 2020):
+//   E_i = Q(-y_i) + mu_c N_i^{k-1} F(|t_i|),  t_i = (x_i - x_i^{k-1}, z_i - z_i^{k-1}),
+//   F(y) = y^2/eps - y^3/(3 eps^2) + eps/3 for y < eps, y beyond (eps = slip speed * h),
+// whose force never exceeds mu_c N and holds a body still where gravity's pull is smaller.
 // An incline is modelled by rotating gravity, so the plane stays y = 0.
 #include <Eigen/Core>
 

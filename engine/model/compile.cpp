@@ -240,6 +240,9 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
   m.contact.stiffness = spec.ground.stiffness;
   m.contact.delta = 1e-3;
   m.friction = spec.ground.friction;
+  m.coulomb = spec.ground.friction_model == FrictionModel::kCoulomb;
+  m.coulomb_friction = spec.ground.coulomb_friction;
+  m.coulomb_slip = spec.ground.coulomb_slip_speed * spec.simulation.time_step;
 
   m.time_step = spec.simulation.time_step;
   m.default_steps = spec.simulation.steps;

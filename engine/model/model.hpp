@@ -68,7 +68,10 @@ struct Model {
   bool ground = true;                              // ground plane y = 0
   std::vector<int> contact_nodes;                  // boundary nodes that touch the ground
   OneSidedQuadratic contact;                       // Q(-y), stiffness [N/m], delta [m]
-  double friction = 0;                             // mu [1/m]
+  double friction = 0;                             // mu [1/m] (the paper's viscous law)
+  bool coulomb = false;                            // the smoothed Coulomb law instead (energy/contact.hpp)
+  double coulomb_friction = 0;                     // mu_c, dimensionless
+  double coulomb_slip = 1e-7;                      // eps_u = slip speed * h [m]: per-step slip below which it is smoothed
 
   // Dirichlet constraints: pinned degrees of freedom keep their value from the initial guess
   std::vector<char> pinned;                        // 3N flags (empty: none pinned)

@@ -549,9 +549,21 @@ RobotSpec parse_root(const Json& j) {
     for (size_t i = 0; i < motors.size(); ++i) spec.motors.push_back(parse_motor(motors[i], index_path("motors", i)));
   }
   if (root.has("ground")) {
-    const Section s(root.at("ground"), "ground", {"enabled", "friction", "stiffness", "incline_deg"});
+    const Section s(root.at("ground"), "ground",
+                    {"enabled", "friction_model", "friction", "coulomb_friction", "coulomb_slip_speed", "stiffness",
+                     "incline_deg"});
     s.read("enabled", spec.ground.enabled);
+    if (s.has("friction_model")) {
+      std::string law;
+      s.read("friction_model", law);
+      if (law == "paper") spec.ground.friction_model = FrictionModel::kPaper;
+      else if (law == "coulomb") spec.ground.friction_model = FrictionModel::kCoulomb;
+      else
+        fail("ground.friction_model", "expected \"paper\" (viscous, the paper's) or \"coulomb\", got \"" + law + "\"");
+    }
     s.read("friction", spec.ground.friction);
+    s.read("coulomb_friction", spec.ground.coulomb_friction);
+    s.read("coulomb_slip_speed", spec.ground.coulomb_slip_speed);
     s.read("stiffness", spec.ground.stiffness);
     s.read("incline_deg", spec.ground.incline_deg);
   }
@@ -676,7 +688,10 @@ std::string robot_to_json(const RobotSpec& spec) {
   j["motors"] = std::move(motors);
 
   j["ground"] = {{"enabled", spec.ground.enabled},
+                 {"friction_model", spec.ground.friction_model == FrictionModel::kCoulomb ? "coulomb" : "paper"},
                  {"friction", spec.ground.friction},
+                 {"coulomb_friction", spec.ground.coulomb_friction},
+                 {"coulomb_slip_speed", spec.ground.coulomb_slip_speed},
                  {"stiffness", spec.ground.stiffness},
                  {"incline_deg", spec.ground.incline_deg}};
   j["simulation"] = {{"time_step", spec.simulation.time_step},

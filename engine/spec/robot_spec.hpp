@@ -86,9 +86,22 @@ struct SerialSpec {
   bool operator==(const SerialSpec&) const = default;
 };
 
+// the ground's friction law (energy/contact.hpp)
+enum class FrictionModel {
+  kPaper,    // viscous: mu N_prev |dx_t|^2 (the paper's; nothing ever sticks)
+  kCoulomb,  // smoothed Coulomb with a lagged normal force (as in incremental potential contact): sticks below mu_c N
+};
+
 struct GroundSpec {
   bool enabled = true;
-  double friction = 50.0;          // mu [1/m]: tangential energy mu * N_prev * |dx_t|^2
+  FrictionModel friction_model = FrictionModel::kPaper;
+  double friction = 50.0;          // mu [1/m]: tangential energy mu * N_prev * |dx_t|^2 (the paper's law)
+  double coulomb_friction = 0.6;   // mu_c, dimensionless (the Coulomb law): |friction force| <= mu_c N
+  // [m/s] below which the Coulomb force is smoothed to zero at rest (IPC's eps_v): a body held
+  // by friction creeps at most about half of it; smaller holds tighter and costs Newton
+  // iterations (the Puppy's walk at 1e-5 needs ~200 per step, at 1e-4 it simulates in 3x its
+  // viscous time)
+  double coulomb_slip_speed = 1e-4;
   double stiffness = 2000.0;       // [N/m] of the one-sided normal penalty per node
   double incline_deg = 0.0;        // ground tilt, realized by rotating gravity about +z
 };

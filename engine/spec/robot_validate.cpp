@@ -259,6 +259,10 @@ Status validate_robot(const RobotSpec& spec) {
   // ground
   c.non_negative("ground.friction", spec.ground.friction);
   c.at_most("ground.friction", spec.ground.friction, 1e9, "check the unit, 1/m");
+  c.non_negative("ground.coulomb_friction", spec.ground.coulomb_friction);
+  c.at_most("ground.coulomb_friction", spec.ground.coulomb_friction, 100.0, "a dimensionless coefficient, typically 0.2-1.5");
+  c.positive("ground.coulomb_slip_speed", spec.ground.coulomb_slip_speed);
+  c.at_most("ground.coulomb_slip_speed", spec.ground.coulomb_slip_speed, 1.0, "check the unit, m/s");
   c.non_negative("ground.stiffness", spec.ground.stiffness);
   c.at_most("ground.stiffness", spec.ground.stiffness, 1e12, "check the unit, N/m");
   c.open_interval("ground.incline_deg", spec.ground.incline_deg, -90.0, 90.0);

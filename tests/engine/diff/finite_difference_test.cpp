@@ -47,6 +47,30 @@ TEST(FiniteDifference, AllTermsOnBoxRobot) {
   }
 }
 
+// the smoothed Coulomb friction law (energy/contact.hpp) in both of its regimes: every
+// contact node sliding (slip beyond eps) and every one in the smoothed stick zone
+TEST(FiniteDifference, CoulombFrictionSlidingAndSticking) {
+  for (double slip_speed : {1e-5, 1.0}) {
+    auto robot = testing::make_box_robot();
+    robot.spec.ground.friction_model = FrictionModel::kCoulomb;
+    robot.spec.ground.coulomb_friction = 0.6;
+    robot.spec.ground.coulomb_slip_speed = slip_speed;  // eps = 0.33 um or 3.3 cm per step
+    auto model = testing::compile_or_die(robot.spec, robot.mesh);
+    ASSERT_TRUE(model);
+    ASSERT_TRUE(model->coulomb);
+    DerivativeCheckOptions opt;
+    opt.max_columns = 1000;
+    const auto checks = check_all_derivatives(*model, opt);
+    bool saw_prev = false;
+    for (const auto& c : checks) {
+      if (c.term == "contact: d grad / d x_prev") saw_prev = true;
+      EXPECT_TRUE(c.passed()) << "slip speed " << slip_speed << ": " << c.term << ": relative error " << c.error << " > "
+                              << c.tolerance;
+    }
+    EXPECT_TRUE(saw_prev);
+  }
+}
+
 // the checker itself must catch a wrong derivative: perturb a stress formula
 TEST(FiniteDifference, NeoHookeanTangentMatchesStressDifferences) {
   Eigen::Matrix3d F;

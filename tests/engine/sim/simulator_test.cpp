@@ -39,9 +39,15 @@ TEST(Simulator, FreeFallMatchesExactDiscreteSolution) {
 
 // a block resting on a ground tilted by theta (gravity rotated about z): it first
 // settles on flat ground, so friction sees the normal force from the first step
-Trajectory slide(double incline_deg, double friction, int steps, std::shared_ptr<const Model>* model_out = nullptr) {
+Trajectory slide(double incline_deg, double friction, int steps, std::shared_ptr<const Model>* model_out = nullptr,
+                 double coulomb = -1, double slip_speed = 1e-4) {
   auto robot = testing::make_box_robot({0.04, 0.02, 0.02}, 4, 2, 2, false, 0.0);
   robot.spec.ground.friction = friction;
+  if (coulomb >= 0) {  // the smoothed Coulomb law with this coefficient instead
+    robot.spec.ground.friction_model = FrictionModel::kCoulomb;
+    robot.spec.ground.coulomb_friction = coulomb;
+    robot.spec.ground.coulomb_slip_speed = slip_speed;
+  }
   auto flat = testing::compile_or_die(robot.spec, robot.mesh);
   Simulator flat_sim(flat);
   const SettleResult rest = settle(flat_sim, flat->rest_positions());
@@ -82,6 +88,48 @@ TEST(Simulator, HighFrictionHoldsBlockOnIncline) {
   const double slid = std::abs(center_of_mass(*model, free.states[K])[0] - center_of_mass(*model, free.states[0])[0]);
   EXPECT_LT(moved, 1e-3);          // under a millimetre in 3.3 s
   EXPECT_LT(moved, 1e-3 * slid);   // while the frictionless block slides metres
+}
+
+// Coulomb's law: a block on an incline holds while tan(theta) < mu (smoothed: it creeps
+// below the slip speed, so under 0.1 mm in 3 s at a slip speed of 1e-5 m/s up to near the
+// limit angle, and at the default 1e-4 m/s on a 12 degree slope)
+TEST(Simulator, CoulombFrictionHoldsBlockBelowItsAngle) {
+  const double mu = 0.6;  // holds up to atan(0.6) = 31 degrees
+  const int K = 91;       // 3 s
+  for (double theta : {12.0, 20.0, 28.0}) {
+    std::shared_ptr<const Model> model;
+    const Trajectory tr = slide(theta, 0.0, K, &model, mu, 1e-5);
+    ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+    const double crept = (center_of_mass(*model, tr.states[K]) - center_of_mass(*model, tr.states[5])).norm();
+    EXPECT_LT(crept, 1e-4) << theta << " deg: crept " << crept * 1e3 << " mm in 3 s";
+  }
+  std::shared_ptr<const Model> model;
+  const Trajectory tr = slide(12.0, 0.0, K, &model, mu);
+  ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+  const double crept = (center_of_mass(*model, tr.states[K]) - center_of_mass(*model, tr.states[5])).norm();
+  EXPECT_LT(crept, 1e-4) << "default slip speed, 12 deg: crept " << crept * 1e3 << " mm in 3 s";
+  // the paper's viscous law at its default cannot hold it at all
+  const Trajectory viscous = slide(12.0, 50.0, K, &model);
+  ASSERT_TRUE(viscous.ok()) << testing::describe(viscous);
+  EXPECT_GT((center_of_mass(*model, viscous.states[K]) - center_of_mass(*model, viscous.states[5])).norm(), 10 * crept);
+}
+
+// ... and slides with acceleration g (sin(theta) - mu cos(theta)) beyond it
+TEST(Simulator, CoulombFrictionSlidesAtGSinMinusMuCos) {
+  for (double mu : {0.2, 0.4}) {
+    const double theta = 30.0;  // tan 30 = 0.577
+    std::shared_ptr<const Model> model;
+    const int K = 60, n = 20;
+    const Trajectory tr = slide(theta, 0.0, K, &model, mu);
+    ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+    const double h = model->time_step;
+    const double xa = center_of_mass(*model, tr.states[K])[0], xb = center_of_mass(*model, tr.states[K - n])[0],
+                 xc = center_of_mass(*model, tr.states[K - 2 * n])[0];
+    const double accel = (xa - 2 * xb + xc) / (n * h * n * h);
+    const double t = theta * M_PI / 180;
+    const double expected = -9.81 * (std::sin(t) - mu * std::cos(t));
+    EXPECT_NEAR(accel / expected, 1.0, 0.02) << "mu " << mu << ": accel " << accel << " expected " << expected;
+  }
 }
 
 // cantilever of length L, square section a, clamped at x = 0, sagging under gravity

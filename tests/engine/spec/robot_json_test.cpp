@@ -858,3 +858,34 @@ TEST(RobotFiles, SaveIntoMissingFolderFails) {
 
 }  // namespace
 }  // namespace sinew
+
+namespace sinew {
+namespace {
+
+TEST(RobotJson, GroundFrictionModelRoundTripsAndRefusesUnknownLaws) {
+  Json j = base_json();
+  j["ground"] = Json::parse(R"({"friction_model": "coulomb", "coulomb_friction": 0.45, "coulomb_slip_speed": 2e-5})");
+  Result<RobotSpec> r = parse_robot_json(j.dump());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->ground.friction_model, FrictionModel::kCoulomb);
+  EXPECT_EQ(r->ground.coulomb_friction, 0.45);
+  EXPECT_EQ(r->ground.coulomb_slip_speed, 2e-5);
+  Result<RobotSpec> again = parse_robot_json(robot_to_json(*r));
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->ground.friction_model, FrictionModel::kCoulomb);
+  EXPECT_EQ(again->ground.coulomb_friction, 0.45);
+  // the default is the paper's law
+  EXPECT_EQ(RobotSpec{}.ground.friction_model, FrictionModel::kPaper);
+  j["ground"] = Json::parse(R"({"friction_model": "stribeck"})");
+  Result<RobotSpec> bad = parse_robot_json(j.dump());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("ground.friction_model"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("coulomb"), std::string::npos) << bad.error().message;
+  j["ground"] = Json::parse(R"({"friction_model": "coulomb", "coulomb_friction": -1})");
+  Result<RobotSpec> negative = parse_robot_json(j.dump());
+  ASSERT_FALSE(negative.ok());
+  EXPECT_NE(negative.error().message.find("ground.coulomb_friction"), std::string::npos) << negative.error().message;
+}
+
+}  // namespace
+}  // namespace sinew
