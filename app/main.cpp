@@ -32,6 +32,11 @@ const Command kCommands[] = {
     {"plot", "draw a result: COM path against its target (top view), motor signals, objective", attach_plot},
     {"play", "play a result on the robot's RoboClaw motor controllers (or a dry run)", attach_play},
     {"motors", "list the motor controllers on a serial port: firmware and encoders", attach_motors},
+    {"sweep", "run a sweep (tasks over varied robot fields) as local processes, or write / submit it as a Slurm job array",
+     attach_sweep},
+    {"sweep-task", "run one task of a sweep folder (what each local process and Slurm array task runs)", attach_sweep_task},
+    {"sweep-status", "what is done, failed, running and queued in a sweep folder", attach_sweep_status},
+    {"sweep-collect", "write a sweep folder's table.csv (a row per task) and plots of its figures", attach_sweep_collect},
 };
 
 std::string command_list() {
@@ -54,6 +59,10 @@ std::string usage_examples() {
          "  sinew --headless plot RESULT.json --out DIR\n"
          "  sinew --headless play RESULT.json --port DEVICE [--baud N] [--cycles N] [--dry-run] [--log PACKETS.csv]\n"
          "  sinew --headless motors --port DEVICE [--robot ROBOT.json]\n"
+         "  sinew --headless sweep SWEEP.json --out DIR [--jobs N] [--slurm [--submit] [--partition P] [--time T]]\n"
+         "  sinew --headless sweep-task DIR --index I\n"
+         "  sinew --headless sweep-status DIR\n"
+         "  sinew --headless sweep-collect DIR\n"
          "Run 'sinew --headless <command> --help' for the options of a command.";
 }
 

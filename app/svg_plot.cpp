@@ -108,8 +108,13 @@ std::string render_svg(const PlotSpec& p) {
     std::string pts;
     for (size_t i = 0; i < se.x.size() && i < se.y.size(); ++i)
       if (std::isfinite(se.x[i]) && std::isfinite(se.y[i])) pts += num(X(se.x[i])) + "," + num(Y(se.y[i])) + " ";
-    s += "<polyline fill=\"none\" stroke=\"" + se.color + "\" stroke-width=\"1.8\"" +
-         (se.dashed ? std::string(" stroke-dasharray=\"6,4\"") : std::string()) + " points=\"" + pts + "\"/>\n";
+    if (!se.dots)
+      s += "<polyline fill=\"none\" stroke=\"" + se.color + "\" stroke-width=\"1.8\"" +
+           (se.dashed ? std::string(" stroke-dasharray=\"6,4\"") : std::string()) + " points=\"" + pts + "\"/>\n";
+    else
+      for (size_t i = 0; i < se.x.size() && i < se.y.size(); ++i)
+        if (std::isfinite(se.x[i]) && std::isfinite(se.y[i]))
+          s += "<circle cx=\"" + num(X(se.x[i])) + "\" cy=\"" + num(Y(se.y[i])) + "\" r=\"3\" fill=\"" + se.color + "\"/>\n";
     const double ly = T + 14 + 18 * k;
     s += "<line x1=\"" + num(L + W + 12) + "\" y1=\"" + num(ly) + "\" x2=\"" + num(L + W + 36) + "\" y2=\"" + num(ly) +
          "\" stroke=\"" + se.color + "\" stroke-width=\"2\"" +

@@ -11,6 +11,7 @@ struct Series {
   std::vector<double> x, y;
   std::string color = "#1f77b4";
   bool dashed = false;
+  bool dots = false;  // a dot at each point instead of a line (scatter plots)
 };
 
 struct PlotSpec {

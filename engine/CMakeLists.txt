@@ -34,5 +34,10 @@ file(GLOB SINEW_JOB_SOURCES CONFIGURE_DEPENDS job/*.cpp)
 add_library(sinew_job STATIC ${SINEW_JOB_SOURCES})
 target_link_libraries(sinew_job PUBLIC sinew_io sinew_physics)
 
+# sweeps: sweep files, designs, the sweep folder, tasks as local processes or a Slurm job array, the table
+file(GLOB SINEW_SWEEP_SOURCES CONFIGURE_DEPENDS sweep/*.cpp)
+add_library(sinew_sweep STATIC ${SINEW_SWEEP_SOURCES})
+target_link_libraries(sinew_sweep PUBLIC sinew_job sinew_io sinew_spec nlohmann_json::nlohmann_json)
+
 add_library(sinew_engine INTERFACE)
-target_link_libraries(sinew_engine INTERFACE sinew_job sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)
+target_link_libraries(sinew_engine INTERFACE sinew_sweep sinew_job sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)

@@ -12,6 +12,7 @@ packages=(
   libimgui-dev libstb-dev libglfw3-dev libgl1-mesa-dev
   xvfb xauth xdotool
   assimp-testmodels clang libclang-rt-14-dev
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

@@ -1,0 +1,73 @@
+#pragma once
+// A sweep's folder, DIR: everything a sweep writes is inside it, and everything
+// a task needs is in it too, so DIR can sit on a cluster's shared file system and
+// the nodes need nothing else (besides the sinew binary):
+//   DIR/sweep.json               the manifest: the sweep file (input paths made DIR's), the tasks and their values
+//   DIR/inputs/                  copies of the base robot, its mesh, a controls or warm-start file
+//   DIR/tasks/0007/robot.json    task 7's robot file (the base robot with task 7's values set)
+//   DIR/tasks/0007/result.json   its self-describing result (optimize: "sinew-result"; simulate:
+//                                "sinew-trajectory" in trajectory.json and a summary here), written atomically
+//   DIR/tasks/0007/status.json   running, done, failed (with the reason) or interrupted, written atomically
+//   DIR/tasks/0007/log.txt       what the task printed
+//   DIR/slurm/                   sweep.sbatch's output files and the job ids submitted
+// Task i is always the i-th point of expand_sweep(), on every machine.
+#include <string>
+#include <vector>
+
+#include "common/result.hpp"
+#include "sweep/sweep_spec.hpp"
+
+namespace sinew {
+
+inline constexpr int kSweepFolderVersion = 1;
+
+struct SweepFolder {
+  std::string dir;                          // absolute
+  SweepJson manifest;                       // DIR/sweep.json
+  SweepSpec spec;                           // the sweep, its inputs resolved inside DIR
+  std::vector<std::string> parameter_paths; // as written, in order
+  std::vector<SweepPoint> points;           // task i = points[i]
+  int size() const { return static_cast<int>(points.size()); }
+  std::string task_dir(int index) const;    // DIR/tasks/0007
+  std::string robot_file(int index) const;  // .../robot.json
+  std::string result_file(int index) const; // .../result.json
+  std::string status_file(int index) const; // .../status.json
+  std::string log_file(int index) const;    // .../log.txt
+  std::string name() const;                 // the folder's name
+};
+
+// checks every task of the sweep (its robot file through the strict reader) and then
+// writes DIR's manifest, inputs and task robot files; if DIR already holds this same
+// sweep it is reused as it is (so a sweep started again runs only what is missing), if
+// it holds a different one that is an error
+Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::string& dir);
+// reads DIR/sweep.json
+Result<SweepFolder> open_sweep_folder(const std::string& dir);
+
+enum class TaskState { kMissing, kRunning, kDone, kFailed, kInterrupted };
+const char* to_string(TaskState state);
+
+struct TaskStatus {
+  TaskState state = TaskState::kMissing;
+  std::string reason;      // failed / interrupted: why
+  int exit_code = 0;       // of the task's worker process
+  double seconds = 0;      // the task's own wall time (worker start to end)
+  std::string host;        // where it ran
+  long pid = 0;            // running: the supervising process
+  std::string started, finished;  // UTC, ISO 8601
+  std::string runner;      // "local" or "slurm <job>_<index>"
+};
+
+Status write_task_status(const SweepFolder& folder, int index, const TaskStatus& status);  // atomic
+TaskStatus read_task_status(const SweepFolder& folder, int index);  // kMissing if absent or unreadable
+
+// whether a task still needs to run: not done and (unless retry_failed) not failed. A
+// "running" task whose process is gone (this host, pid dead) counts as missing
+bool task_needs_run(const TaskStatus& status, bool retry_failed);
+// a running status on this host whose process has died
+bool running_task_is_dead(const TaskStatus& status);
+
+std::string utc_now_iso();
+std::string host_name();
+
+}  // namespace sinew
