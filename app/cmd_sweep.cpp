@@ -257,7 +257,9 @@ int run_sweep_task_command(const TaskOptions& o) {
   if (o.worker) {
     Status st = run_sweep_task(*folder, o.index);
     if (st) return kExitOk;
-    write_file_atomic(task_error_file(*folder, o.index), st.error().message);
+    // the reason, for the supervisor's record (stderr goes to the task's log as well)
+    if (Status w = write_file_atomic(task_error_file(*folder, o.index), st.error().message); !w)
+      report_error(kName, w.error());
     return report_error(kName, st.error());
   }
   const TaskStatus before = read_task_status(*folder, o.index);
@@ -333,7 +335,7 @@ std::function<int()> attach_sweep(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   app.add_option("--mem", o->slurm_options.memory, "with --slurm: #SBATCH --mem (e.g. 2G)");
   app.add_option("--sbatch-line", o->slurm_options.extra, "with --slurm: another #SBATCH line (repeatable), e.g. --sbatch-line='--account=lab'");
-  return [o] {
+  return [o]() -> int {
     if (!o->check && o->out.empty()) return report_error("sweep", "--out DIR is required (the sweep's folder)", kExitBadInput);
     if (o->submit && !o->slurm) return report_error("sweep", "--submit goes with --slurm", kExitBadInput);
     return run_sweep(*o);
@@ -360,7 +362,7 @@ std::function<int()> attach_sweep_collect(CLI::App& app) {
   auto no_plots = std::make_shared<bool>(false);
   app.add_option("DIR", *dir, "the sweep's folder")->required();
   app.add_flag("--no-plots", *no_plots, "only the table");
-  return [dir, no_plots] {
+  return [dir, no_plots]() -> int {
     auto folder = open_sweep_folder(*dir);
     if (!folder) return report_error("sweep-collect", folder.error());
     auto t = collect(*folder, !*no_plots);

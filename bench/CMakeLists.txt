@@ -5,6 +5,10 @@ if(SINEW_BENCH_SOURCES)
   # the default --robots directory is the source tree's robots/
   target_compile_definitions(sinew_bench PRIVATE SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # --only motors plays against the test suite's RoboClaw emulator
+  # --only sweep runs the sinew binary
+  if(TARGET sinew)
+    target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_SINEW="$<TARGET_FILE:sinew>")
+  endif()
   if(TARGET sinew_roboclaw_emulator)
     target_link_libraries(sinew_bench PRIVATE sinew_roboclaw_emulator)
     target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_HAS_EMULATOR)

@@ -5,7 +5,8 @@
 //   C) CHOLMOD factorization and solve times per case, and where a rollout's time goes
 //   D) motors: stop latency on a lost line, a silent controller and a user stop; the real-time loop
 //   E) Gauss-Newton on the Puppy walk; F) random in-bounds controls (only with --only robustness)
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
+//   G) sweeps: a 16-task Tripod sweep's speedup on local processes, Slurm's overhead per task (only with --only sweep)
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|sweep] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -43,7 +44,12 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true, robustness = false;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, sweep = false;
+#ifdef SINEW_BENCH_SINEW
+  std::string sinew = SINEW_BENCH_SINEW;  // --only sweep runs it
+#else
+  std::string sinew;
+#endif
   int trajectories = 1000;       // --only robustness: random trajectories per robot (a tenth on the fine Puppy)
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
@@ -52,9 +58,10 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|sweep] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
+      "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
       "  --json FILE     also write the figures as JSON\n"
@@ -81,12 +88,15 @@ std::optional<Options> parse_args(int argc, char** argv) {
       else if (std::strcmp(v, "beams") == 0) o.robots = o.optimization = o.motors = false;
       else if (std::strcmp(v, "optimization") == 0) o.robots = o.beams = o.motors = false;
       else if (std::strcmp(v, "motors") == 0) o.robots = o.beams = o.optimization = false;
-      else if (std::strcmp(v, "robustness") == 0) {
+      else if (std::strcmp(v, "sweep") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.sweep = true;
+      } else if (std::strcmp(v, "robustness") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.robustness = true;
       }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors' or 'robustness', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness' or 'sweep', not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--trajectories") {
@@ -97,6 +107,10 @@ std::optional<Options> parse_args(int argc, char** argv) {
         std::fprintf(stderr, "--trajectories needs a positive count, not '%s'\n", v);
         return std::nullopt;
       }
+    } else if (a == "--sinew") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.sinew = v;
     } else if (a == "--robots") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -512,6 +526,7 @@ namespace sinew::bench {
 bool run_optimization_bench(const std::string& robots_dir, bool quick);
 bool run_motors_bench(const std::string& robots_dir, bool quick);
 bool run_robustness_bench(const std::string& robots_dir, int count);
+bool run_sweep_bench(const std::string& robots_dir, const std::string& sinew, bool quick);
 }
 
 int main(int argc, char** argv) {
@@ -562,6 +577,7 @@ int main(int argc, char** argv) {
   if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories)) failed = true;
+  if (opt->sweep && !run_sweep_bench(opt->robots_dir, opt->sinew, opt->quick)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;

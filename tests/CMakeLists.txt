@@ -27,6 +27,16 @@ if(IO_TESTS)
   sinew_test(test_io SOURCES ${IO_TESTS} LIBS sinew_engine nlohmann_json::nlohmann_json)
 endif()
 
+# sweeps: sweep files, the folder, the supervisor and the local pool with stand-in processes
+file(GLOB SWEEP_TESTS CONFIGURE_DEPENDS engine/sweep/*.cpp)
+if(SWEEP_TESTS)
+  add_executable(sweep_test_supervisor engine/sweep/tools/supervisor_main.cpp)
+  target_link_libraries(sweep_test_supervisor PRIVATE sinew_sweep)
+  sinew_test(test_sweep SOURCES ${SWEEP_TESTS} LIBS sinew_sweep)
+  add_dependencies(test_sweep sweep_test_supervisor)
+  target_compile_definitions(test_sweep PRIVATE SWEEP_TEST_SUPERVISOR="$<TARGET_FILE:sweep_test_supervisor>")
+endif()
+
 # a RoboClaw emulated on a pseudo-terminal (test_motors, test_cli and sinew_bench --only motors)
 add_library(sinew_roboclaw_emulator STATIC engine/motors/emulator/roboclaw_emulator.cpp)
 target_include_directories(sinew_roboclaw_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/motors)

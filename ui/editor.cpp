@@ -198,6 +198,7 @@ void Editor::draw_panels(Commands& commands) {
   if (open.hardware) ShowHardwarePanel(&open.hardware, doc_, shown, s.playback.frame, motors_, probe_, log_);
   if (open.log) ShowLogPanel(&open.log, log_);
   if (open.help) ShowHelpWindow(&open.help);
+  if (sweep_.open) ShowSweepPanel(sweep_, dialog_, probe_, commands);
   ShowStatusBar(s.tool, log_, *optimization_.snapshot, busy, doc_, compiler_.problem, &open.log);
 }
 
@@ -215,6 +216,7 @@ void Editor::run(const Command& c) {
     case K::kStartOptimization: start_optimization(false); break;
     case K::kContinueOptimization: start_optimization(true); break;
     case K::kCancelOptimization: optimization_.job.cancel(); break;
+    case K::kOpenSweepTask: open_robot(c.path, fs::path(c.path).parent_path().string() + "/result.json"); break;
   }
 }
 
@@ -228,6 +230,7 @@ void Editor::on_file_chosen(FilePurpose purpose, const std::string& p) {
     case FilePurpose::kExportCsv: export_csv(p); break;
     case FilePurpose::kScreenshot: screenshot_path_ = p; break;
     case FilePurpose::kSaveResult: save_shown_result(p); break;
+    case FilePurpose::kOpenSweep: sweep_.load(p); break;
   }
 }
 

@@ -83,7 +83,8 @@ class Editor {
 
   // [SECTION] actions (ui/editor_actions.cpp)
   void new_design();
-  void open_robot(const std::string& path);
+  // then_result: a result file to open once the robot is open (a sweep task's), if it exists
+  void open_robot(const std::string& path, const std::string& then_result = "");
   void open_result(const std::string& path);
   bool save(bool ask_path);
   void save_to(const std::string& path);
@@ -107,6 +108,7 @@ class Editor {
   Optimization optimization_;
   Motors motors_;
   Autosave autosave_;
+  SweepView sweep_;  // the sweep panel's folder and table
 
   // the window
   Camera camera_;

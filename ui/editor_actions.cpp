@@ -29,8 +29,8 @@ void Editor::new_design() {
   });
 }
 
-void Editor::open_robot(const std::string& path) {
-  after_unsaved_changes([this, path] {
+void Editor::open_robot(const std::string& path, const std::string& then_result) {
+  after_unsaved_changes([this, path, then_result] {
     auto d = Document::open(path);
     if (!d) {
       log_.add("could not open " + path + ": " + d.error().message, true);
@@ -41,6 +41,8 @@ void Editor::open_robot(const std::string& path) {
     settings_.add_recent(path);
     log_.add("opened " + path);
     frame_robot();
+    std::error_code ec;
+    if (!then_result.empty() && fs::exists(then_result, ec)) open_result(then_result);
   });
 }
 

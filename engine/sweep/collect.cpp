@@ -1,6 +1,7 @@
 #include "sweep/collect.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -84,19 +85,88 @@ SweepTable collect_sweep(const SweepFolder& folder) {
   return t;
 }
 
+int sweep_column_count(const SweepTable& t) {
+  return 3 + static_cast<int>(t.parameter_paths.size() + t.figure_names.size());
+}
+
+std::string sweep_column_name(const SweepTable& t, int c) {
+  const int np = static_cast<int>(t.parameter_paths.size()), nf = static_cast<int>(t.figure_names.size());
+  if (c == 0) return "index";
+  if (c <= np) return t.parameter_paths[static_cast<size_t>(c - 1)];
+  if (c == np + 1) return "status";
+  if (c <= np + 1 + nf) return t.figure_names[static_cast<size_t>(c - np - 2)];
+  return "reason";
+}
+
+namespace {
+
+// a cell as a number where it is one
+std::optional<double> cell_number(const SweepTable& t, const SweepRow& r, int c) {
+  const int np = static_cast<int>(t.parameter_paths.size()), nf = static_cast<int>(t.figure_names.size());
+  if (c == 0) return r.index;
+  if (c <= np) {
+    const SweepJson& v = r.values[static_cast<size_t>(c - 1)];
+    if (v.is_number()) return v.get<double>();
+    return std::nullopt;
+  }
+  if (c > np + 1 && c <= np + 1 + nf) return r.figures[static_cast<size_t>(c - np - 2)];
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string sweep_cell_text(const SweepTable& t, const SweepRow& r, int c) {
+  const int np = static_cast<int>(t.parameter_paths.size()), nf = static_cast<int>(t.figure_names.size());
+  if (c == 0) return std::to_string(r.index);
+  if (c <= np) return sweep_value_text(r.values[static_cast<size_t>(c - 1)]);
+  if (c == np + 1) return to_string(r.state);
+  if (c <= np + 1 + nf) {
+    const auto& f = r.figures[static_cast<size_t>(c - np - 2)];
+    return f ? number_cell(*f) : std::string();
+  }
+  return r.reason;
+}
+
+std::vector<int> sorted_sweep_rows(const SweepTable& t, int column, bool descending) {
+  std::vector<int> order(t.rows.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  const auto key = [&](int i) { return cell_number(t, t.rows[static_cast<size_t>(i)], column); };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const auto ka = key(a), kb = key(b);
+    const bool numeric = ka || kb || column == 0;
+    if (numeric) {
+      if (!ka || !kb) return ka.has_value() && !kb.has_value();  // empty cells last
+      if (*ka != *kb) return descending ? *ka > *kb : *ka < *kb;
+      return false;
+    }
+    const std::string sa = sweep_cell_text(t, t.rows[static_cast<size_t>(a)], column);
+    const std::string sb = sweep_cell_text(t, t.rows[static_cast<size_t>(b)], column);
+    if (sa.empty() != sb.empty()) return !sa.empty();
+    if (sa != sb) return descending ? sa > sb : sa < sb;
+    return false;
+  });
+  return order;
+}
+
 std::string sweep_table_csv(const SweepTable& t) {
+  // cell by cell with += (GCC 12 warns falsely about "," + std::string, -Wrestrict)
   std::string s = "index";
-  for (const auto& p : t.parameter_paths) s += "," + csv_cell(p);
-  s += ",status";
-  for (const auto& f : t.figure_names) s += "," + csv_cell(f);
-  s += ",reason\n";
+  const auto cell = [&s](const std::string& text) {
+    s += ',';
+    s += csv_cell(text);
+  };
+  for (const auto& p : t.parameter_paths) cell(p);
+  cell("status");
+  for (const auto& f : t.figure_names) cell(f);
+  cell("reason");
+  s += '\n';
   for (const SweepRow& r : t.rows) {
     s += std::to_string(r.index);
-    for (const auto& v : r.values) s += "," + csv_cell(sweep_value_text(v));
-    s += ",";
-    s += to_string(r.state);
-    for (const auto& f : r.figures) s += "," + (f ? number_cell(*f) : std::string());
-    s += "," + csv_cell(r.reason) + "\n";
+    for (const auto& v : r.values) cell(sweep_value_text(v));
+    cell(to_string(r.state));
+    for (const auto& f : r.figures) cell(f ? number_cell(*f) : std::string());
+    cell(r.reason);
+    s += '\n';
   }
   return s;
 }

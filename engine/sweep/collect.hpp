@@ -33,6 +33,13 @@ const std::vector<std::string>& sweep_figure_names();
 
 SweepTable collect_sweep(const SweepFolder& folder);
 
+// the table's columns: index, the parameters, status, the figures, reason
+int sweep_column_count(const SweepTable& table);
+std::string sweep_column_name(const SweepTable& table, int column);
+std::string sweep_cell_text(const SweepTable& table, const SweepRow& row, int column);
+// the rows in the order of one column (numbers as numbers; empty cells last either way), ties by index
+std::vector<int> sorted_sweep_rows(const SweepTable& table, int column, bool descending);
+
 // index,<parameter paths>,status,<figures>,reason (RFC 4180 quoting where needed)
 std::string sweep_table_csv(const SweepTable& table);
 

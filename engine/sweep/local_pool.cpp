@@ -7,12 +7,23 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <thread>
 
 #include "sweep/process.hpp"
 
 namespace sinew {
+
+namespace {
+
+// a status the pool writes itself; a folder that cannot be written to is reported, the sweep goes on
+void record(const SweepFolder& folder, int index, const TaskStatus& s) {
+  if (Status st = write_task_status(folder, index, s); !st)
+    std::fprintf(stderr, "sweep: task %d: %s\n", index, st.error().message.c_str());
+}
+
+}  // namespace
 
 std::vector<int> tasks_to_run(const SweepFolder& folder, bool retry_failed) {
   std::vector<int> out;
@@ -79,7 +90,7 @@ LocalSweepSummary run_sweep_locally(const SweepFolder& folder, const LocalSweepO
         s.host = host_name();
         s.started = s.finished = utc_now_iso();
         s.runner = "local";
-        write_task_status(folder, index, s);
+        record(folder, index, s);
         ++progress.failed;
         ++summary.failed;
         report(index, s);
@@ -108,7 +119,7 @@ LocalSweepSummary run_sweep_locally(const SweepFolder& folder, const LocalSweepO
         s.reason = "sweep-task ended with " + describe(e) + " before recording the task";
         s.finished = utc_now_iso();
         s.pid = 0;
-        write_task_status(folder, index, s);
+        record(folder, index, s);
       }
       summary.task_seconds += s.seconds;
       switch (s.state) {

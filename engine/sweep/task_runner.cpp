@@ -138,7 +138,7 @@ Status run_simulate_task(const SweepFolder& folder, int index, const RobotSpec& 
 std::atomic<int> g_signal{0};
 std::atomic<pid_t> g_worker{0};
 
-extern "C" void on_stop_signal(int sig) {
+extern "C" void sweep_task_on_signal(int sig) {
   g_signal.store(sig);
   const pid_t w = g_worker.load();
   if (w > 0) kill(w, sig);
@@ -176,10 +176,11 @@ TaskStatus supervise_sweep_task(const SweepFolder& folder, int index, const Supe
                                fs::path(folder.result_file(index)).replace_extension(".csv").string(),
                                folder.task_dir(index) + "/trajectory.json"})
     fs::remove(f, ec);
-  write_task_status(folder, index, status);
+  if (Status st = write_task_status(folder, index, status); !st)
+    std::fprintf(stderr, "sweep-task %d: %s\n", index, st.error().message.c_str());
 
   struct sigaction sa{}, old_int{}, old_term{};
-  sa.sa_handler = on_stop_signal;
+  sa.sa_handler = sweep_task_on_signal;
   sigemptyset(&sa.sa_mask);
   g_signal.store(0);
   sigaction(SIGINT, &sa, &old_int);
@@ -223,7 +224,11 @@ TaskStatus supervise_sweep_task(const SweepFolder& folder, int index, const Supe
     else
       status.reason = "the worker ended with " + describe(exit) + " without a result; see " + folder.log_file(index);
   }
-  write_task_status(folder, index, status);
+  if (Status st = write_task_status(folder, index, status); !st) {
+    std::fprintf(stderr, "sweep-task %d: %s\n", index, st.error().message.c_str());
+    status.state = TaskState::kFailed;
+    status.reason = "its status could not be written: " + st.error().message;
+  }
   return status;
 }
 

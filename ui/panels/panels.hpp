@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "job/optimization_job.hpp"
+#include "sweep/collect.hpp"
 #include "ui/document.hpp"
 #include "ui/editor_state.hpp"
 #include "ui/file_dialog.hpp"
@@ -20,9 +21,10 @@ struct Command {
   enum class Kind {
     kNew, kOpenRobot, kSave, kSaveAs, kQuit, kUndo, kRedo, kFrameRobot,
     kStartOptimization, kContinueOptimization, kCancelOptimization,
+    kOpenSweepTask,
   };
   Kind kind;
-  std::string path;  // kOpenRobot
+  std::string path;  // kOpenRobot; kOpenSweepTask: the task's robot file (its result.json beside it)
 };
 using Commands = std::vector<Command>;
 
@@ -67,5 +69,20 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
 // [SECTION] ui/panels/hardware_panel.cpp
 void ShowHardwarePanel(bool* open, const Document& doc, const OptimizationSnapshot* shown, int frame, Motors& motors,
                        Probe& probe, Log& log);
+
+// [SECTION] ui/panels/sweep_panel.cpp
+// a sweep folder shown as a table (its own open flag: opened by File > Open sweep folder)
+struct SweepView {
+  bool open = false;
+  std::string dir;
+  std::string error;
+  std::shared_ptr<const SweepTable> table;
+  std::vector<int> order;  // rows as sorted
+  int sort_column = 0;
+  bool sort_descending = false;
+  int selected = -1;       // row
+  void load(const std::string& folder_dir);
+};
+void ShowSweepPanel(SweepView& view, FileDialog& dialog, Probe& probe, Commands& commands);
 
 }  // namespace sinew::ui
