@@ -53,7 +53,10 @@ std::string slurm_array_ranges(const std::vector<int>& indices) {
     while (j + 1 < indices.size() && indices[j + 1] == indices[j] + 1) ++j;
     if (!s.empty()) s += ",";
     s += std::to_string(indices[i]);
-    if (j > i) s += "-" + std::to_string(indices[j]);
+    if (j > i) {
+      s += '-';
+      s += std::to_string(indices[j]);
+    }
     i = j + 1;
   }
   return s;
@@ -64,7 +67,10 @@ std::string sbatch_path(const SweepFolder& folder) { return folder.dir + "/sweep
 std::string sbatch_script(const SweepFolder& folder, const std::vector<int>& indices, const SlurmOptions& o) {
   std::ostringstream s;
   std::string array = slurm_array_ranges(indices);
-  if (o.throttle > 0) array += "%" + std::to_string(o.throttle);
+  if (o.throttle > 0) {
+    array += '%';
+    array += std::to_string(o.throttle);
+  }
   std::string name;
   for (char c : "sinew-" + folder.name()) name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   s << "#!/bin/bash\n"

@@ -275,15 +275,31 @@ TaskStatus read_task_status(const SweepFolder& folder, int index) {
   return s;
 }
 
+namespace {
+
+// whether a process of this host is alive: it exists and is not a zombie (a supervisor
+// killed with its parent is a zombie until something reaps it; a container's init may never)
+bool process_alive(long pid) {
+  if (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return false;
+  auto stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+  if (!stat) return true;  // no /proc: trust kill()
+  const size_t paren = stat->rfind(')');
+  return !(paren != std::string::npos && paren + 2 < stat->size() && (*stat)[paren + 2] == 'Z');
+}
+
+}  // namespace
+
 bool running_task_is_dead(const TaskStatus& s) {
   if (s.state != TaskState::kRunning || s.host != host_name() || s.pid <= 0) return false;
-  return kill(static_cast<pid_t>(s.pid), 0) != 0 && errno == ESRCH;
+  return !process_alive(s.pid);
 }
 
 bool task_needs_run(const TaskStatus& s, bool retry_failed) {
   switch (s.state) {
     case TaskState::kDone: return false;
     case TaskState::kFailed: return retry_failed;
+    // running here under a live process: someone else runs it (on another host it cannot be told)
+    case TaskState::kRunning: return s.host != host_name() || s.pid <= 0 || !process_alive(s.pid);
     default: return true;
   }
 }

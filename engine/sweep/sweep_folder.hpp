@@ -62,7 +62,8 @@ Status write_task_status(const SweepFolder& folder, int index, const TaskStatus&
 TaskStatus read_task_status(const SweepFolder& folder, int index);  // kMissing if absent or unreadable
 
 // whether a task still needs to run: not done and (unless retry_failed) not failed. A
-// "running" task whose process is gone (this host, pid dead) counts as missing
+// "running" task counts as missing unless its process is alive on this host (then another
+// sweep of the same folder runs it)
 bool task_needs_run(const TaskStatus& status, bool retry_failed);
 // a running status on this host whose process has died
 bool running_task_is_dead(const TaskStatus& status);

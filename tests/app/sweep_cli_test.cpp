@@ -2,6 +2,7 @@
 // failures, a sweep killed and started again), refusal of invalid sweeps, the
 // Slurm script, and a real one-node Slurm (scripts/slurm_local.sh) running the
 // issue's six-task sweep as a job array, compared with the same sweep run locally.
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -219,9 +220,13 @@ TEST_F(SweepCliTest, ASweepKilledMidwayRunsOnlyWhatIsMissingWhenStartedAgain) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, SINEW_BINARY, nullptr, &attr, argv.data(), environ), 0);
+  ASSERT_EQ(posix_spawn(&pid, SINEW_BINARY, &quiet, &attr, argv.data(), environ), 0);
   posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&quiet);
 
   // wait for a task to be done and the next to be running, then kill everything
   const auto t0 = Clock::now();

@@ -159,9 +159,28 @@ TEST_F(SweepFolderTest, StatusFilesRoundTripAndDeadRunnersCountAsMissing) {
   ASSERT_TRUE(write_task_status(f, 4, s).ok());
   EXPECT_TRUE(running_task_is_dead(read_task_status(f, 4)));
   EXPECT_TRUE(task_needs_run(read_task_status(f, 4), false));
+  // exited but not reaped (its parent killed too, and a container's init that never reaps): dead as well
+  pid_t zombie = fork();
+  if (zombie == 0) _exit(0);
+  for (int k = 0; k < 200; ++k) {
+    auto stat = read_file("/proc/" + std::to_string(zombie) + "/stat");
+    if (stat && stat->find(") Z") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  s.pid = zombie;
+  ASSERT_TRUE(write_task_status(f, 4, s).ok());
+  EXPECT_TRUE(running_task_is_dead(read_task_status(f, 4)));
+  EXPECT_TRUE(task_needs_run(read_task_status(f, 4), false));
+  wait_process(zombie);
+  // alive on this host: another sweep of the folder runs it
   s.pid = getpid();
   ASSERT_TRUE(write_task_status(f, 4, s).ok());
   EXPECT_FALSE(running_task_is_dead(read_task_status(f, 4)));
+  EXPECT_FALSE(task_needs_run(read_task_status(f, 4), false));
+  // on another host it cannot be told: it runs
+  s.host = "elsewhere";
+  ASSERT_TRUE(write_task_status(f, 4, s).ok());
+  EXPECT_TRUE(task_needs_run(read_task_status(f, 4), false));
 }
 
 TEST_F(SweepFolderTest, TheSupervisorRecordsSuccessFailureCrashAndInterruption) {
@@ -228,17 +247,15 @@ echo "{\"format\": \"sinew-sweep-task-status\", \"index\": $5, \"state\": \"done
   LocalSweepOptions o;
   o.jobs = 3;
   o.executable = task;
-  int progress_calls = 0;
+  int progress_calls = 0, most_running = 0;
   o.on_progress = [&](const LocalSweepProgress& p) {
     ++progress_calls;
-    EXPECT_LE(p.running, 3);
+    most_running = std::max(most_running, p.running);
   };
-  const auto t0 = std::chrono::steady_clock::now();
   LocalSweepSummary s = run_sweep_locally(f, o);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(s.done, 5);
   EXPECT_EQ(s.failed, 1);
-  EXPECT_LT(wall, 5 * 0.2);  // three at a time, not one after another
+  EXPECT_EQ(most_running, 3);  // three at a time (each takes 0.2 s), never more
   EXPECT_GT(progress_calls, 6);
   const TaskStatus crashed = read_task_status(f, 1);
   EXPECT_EQ(crashed.state, TaskState::kFailed);
