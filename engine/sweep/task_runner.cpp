@@ -129,7 +129,6 @@ Status run_simulate_task(const SweepFolder& folder, int index, const RobotSpec& 
   j["com_start"] = {c0.x(), c0.y(), c0.z()};
   j["com_end"] = {c1.x(), c1.y(), c1.z()};
   j["speed_body_lengths_per_min"] = distance / model->body_length / duration * 60.0;
-  j["heading_change_deg"] = 0.0;
   j["timing"] = {{"total", seconds_since(t0)}};
   return write_file_atomic(folder.result_file(index), j.dump(1) + "\n");
 }

@@ -285,6 +285,17 @@ echo "{\"format\": \"sinew-sweep-task-status\", \"index\": $5, \"state\": \"done
   EXPECT_EQ(row0, "0,20000,0.004,done,2.5,0.125,-1,,4,0.25,");
   EXPECT_TRUE(contains(row1, "1,20000,0.005,failed,,,,,,")) << row1;
   EXPECT_TRUE(contains(row1, "killed by signal 9")) << row1;
+
+  // the editor's table: sorted by a column, numbers as numbers, empty cells last either way
+  ASSERT_EQ(sweep_column_count(t), 11);
+  EXPECT_EQ(sweep_column_name(t, 2), "motors[*].spool_radius");
+  EXPECT_EQ(sweep_column_name(t, 5), "objective");
+  EXPECT_EQ(sweep_cell_text(t, t.rows[4], 2), "0.005");
+  EXPECT_EQ(sorted_sweep_rows(t, 2, true), (std::vector<int>{2, 5, 1, 4, 0, 3}));  // spool radius, largest first
+  const std::vector<int> by_objective = sorted_sweep_rows(t, 5, false);
+  EXPECT_EQ(by_objective.back(), 1);  // the failed task has none
+  EXPECT_EQ(sorted_sweep_rows(t, 5, true).back(), 1);
+  EXPECT_EQ(sorted_sweep_rows(t, 3, false).back(), 1);  // "done" < "failed"
 }
 
 TEST_F(SweepFolderTest, AStoppedPoolInterruptsItsTasksAndTheyRunAgain) {
