@@ -159,9 +159,14 @@ int run_sweep(const SweepOptions& o) {
   }
   auto folder = prepare_sweep_folder(*spec, o.out);
   if (!folder) return report_error(kName, folder.error());
-  const std::vector<int> todo = tasks_to_run(*folder, o.retry_failed);
-  std::printf("sweep %s: %d tasks in %s, %d to run\n", o.sweep.c_str(), folder->size(), folder->dir.c_str(),
-              static_cast<int>(todo.size()));
+  // tasks Slurm still has (a submission of this folder) are neither run here nor submitted again
+  const std::vector<int> in_slurm = tasks_in_slurm(query_slurm(*folder));
+  std::vector<int> todo;
+  for (int i : tasks_to_run(*folder, o.retry_failed))
+    if (std::find(in_slurm.begin(), in_slurm.end(), i) == in_slurm.end()) todo.push_back(i);
+  std::printf("sweep %s: %d tasks in %s, %d to run%s\n", o.sweep.c_str(), folder->size(), folder->dir.c_str(),
+              static_cast<int>(todo.size()),
+              in_slurm.empty() ? "" : format(" (%d queued or running in Slurm)", static_cast<int>(in_slurm.size())).c_str());
   std::fflush(stdout);
 
   if (o.slurm) {
@@ -196,6 +201,7 @@ int run_sweep(const SweepOptions& o) {
   LocalSweepOptions lo;
   lo.jobs = o.jobs;
   lo.retry_failed = o.retry_failed;
+  lo.exclude = in_slurm;
   lo.executable = self_executable();
   lo.stop = &g_stop;
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

@@ -41,7 +41,9 @@ LocalSweepSummary run_sweep_locally(const SweepFolder& folder, const LocalSweepO
 
   LocalSweepSummary summary;
   summary.total = folder.size();
-  const std::vector<int> todo = tasks_to_run(folder, options.retry_failed);
+  std::vector<int> todo;
+  for (int i : tasks_to_run(folder, options.retry_failed))
+    if (std::find(options.exclude.begin(), options.exclude.end(), i) == options.exclude.end()) todo.push_back(i);
   summary.skipped = summary.total - static_cast<int>(todo.size());
   std::deque<int> pending(todo.begin(), todo.end());
 

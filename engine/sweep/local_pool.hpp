@@ -26,6 +26,7 @@ struct LocalSweepProgress {
 struct LocalSweepOptions {
   int jobs = 0;                 // processes at once; 0: the number of cores
   bool retry_failed = false;    // run failed tasks again too
+  std::vector<int> exclude;     // tasks not to run here (queued or running in Slurm)
   std::string executable;       // sinew
   std::function<void(const LocalSweepProgress&)> on_progress;
   const std::atomic<bool>* stop = nullptr;  // set to stop (e.g. from a SIGINT handler)

@@ -130,6 +130,14 @@ std::vector<std::string> submitted_jobs(const SweepFolder& folder) {
   return jobs;
 }
 
+std::vector<int> tasks_in_slurm(const SlurmView& view) {
+  std::vector<int> out;
+  for (const auto& [index, state] : view.states)
+    for (const char* live : {"PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "SUSPENDED", "REQUEUED", "RESIZING"})
+      if (state == live) out.push_back(index);
+  return out;
+}
+
 SlurmView query_slurm(const SweepFolder& folder) {
   SlurmView v;
   const std::vector<std::string> jobs = submitted_jobs(folder);

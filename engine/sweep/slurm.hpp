@@ -44,5 +44,7 @@ struct SlurmView {
   std::string note;
 };
 SlurmView query_slurm(const SweepFolder& folder);
+// the tasks Slurm still has (pending, running, ...): not to be run or submitted again
+std::vector<int> tasks_in_slurm(const SlurmView& view);
 
 }  // namespace sinew

@@ -362,6 +362,11 @@ TEST_F(SweepCliTest, SlurmRunsTheSweepAsAJobArrayWithTheSameFiguresAsLocally) {
   ASSERT_TRUE(contains(r.out, "submitted job ")) << r.out;
   auto folder = open_sweep_folder(file("cluster"));
   ASSERT_TRUE(folder.ok());
+  // submitted again at once: what Slurm has (queued, or running here) is not submitted twice
+  const auto again = sinew({"sweep", sweep, "--out", file("cluster"), "--slurm", "--submit"});
+  EXPECT_EXIT_CODE(again, 0);
+  EXPECT_TRUE(contains(again.out, ", 0 to run")) << again.out;
+  EXPECT_FALSE(contains(again.out, "submitted job")) << again.out;
   // wait for every task to be recorded
   bool finished = false;
   while (!finished && Clock::now() - t0 < std::chrono::seconds(150)) {
