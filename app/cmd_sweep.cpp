@@ -66,9 +66,13 @@ int write_plots(const SweepFolder& folder, const SweepTable& t) {
   fs::create_directories(dir, ec);
   int written = 0;
   for (size_t p = 0; p < t.parameter_paths.size(); ++p) {
-    bool numeric = true;
-    for (const auto& r : t.rows) numeric = numeric && r.values[p].is_number();
-    if (!numeric) continue;
+    // numeric parameters that vary (a one-value parameter fixes a field: nothing to plot against)
+    bool numeric = true, varies = false;
+    for (const auto& r : t.rows) {
+      numeric = numeric && r.values[p].is_number();
+      varies = varies || r.values[p] != t.rows.front().values[p];
+    }
+    if (!numeric || !varies) continue;
     for (size_t f = 0; f < t.figure_names.size(); ++f) {
       std::map<std::string, Series> groups;
       for (const auto& r : t.rows) {

@@ -37,6 +37,7 @@ void ShowMenuBar(const MenuBarInput& in, Tool& tool, PanelVisibility& panels, Fi
     tip("a result file written by the optimizer (sinew --headless optimize or Save result); it is simulated and shown");
     if (ImGui::MenuItem("Open sweep folder...", nullptr))
       dialog.open(FileDialog::Mode::kFolder, P::kOpenSweep, "Open sweep folder", {}, here);
+    probe.item("menu.file.open_sweep");
     tip("a sweep's folder (sinew --headless sweep ... --out DIR): its tasks as a sortable table");
     if (ImGui::MenuItem("Save result as...", nullptr, false, has_result))
       dialog.open(FileDialog::Mode::kSave, P::kSaveResult, "Save result", {".json"}, here, gait + "_result.json");

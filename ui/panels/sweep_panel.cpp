@@ -78,6 +78,7 @@ void ShowSweepPanel(SweepView& view, FileDialog& dialog, Probe& probe, Commands&
             view.selected = i;
             if (ImGui::IsMouseDoubleClicked(0)) commands.push_back({Command::Kind::kOpenSweepTask, row.robot_file});
           }
+          if (probe.enabled()) probe.item("sweep.row." + std::to_string(row.index));
         } else if (sweep_column_name(t, c) == "status" && row.state == TaskState::kFailed) {
           ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", text.c_str());
         } else {
