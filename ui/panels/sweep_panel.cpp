@@ -30,7 +30,7 @@ void SweepView::load(const std::string& folder_dir) {
 }
 
 void ShowSweepPanel(SweepView& view, FileDialog& dialog, Probe& probe, Commands& commands) {
-  if (!begin_panel("Sweep", &view.open, 360, 237, 760, 380, false)) return end_panel();
+  if (!begin_panel("Sweep", &view.open, 332, 420, 596, 355, false)) return end_panel();
   if (tipped(ImGui::Button("Open folder..."), "a sweep's folder (sinew --headless sweep SWEEP.json --out DIR)"))
     dialog.open(FileDialog::Mode::kFolder, FilePurpose::kOpenSweep, "Open sweep folder", {}, view.dir);
   probe.item("sweep.open");
