@@ -195,7 +195,10 @@ int run_sweep(const SweepOptions& o) {
     return kExitOk;
   }
 
-  // local processes: Ctrl-C stops the running tasks (they run again next time)
+  // local processes, each single-threaded (as the sbatch script has it: OpenMP and OpenBLAS
+  // below CHOLMOD too); Ctrl-C stops the running tasks (they run again next time)
+  setenv("OMP_NUM_THREADS", "1", 1);
+  setenv("OPENBLAS_NUM_THREADS", "1", 1);
   struct sigaction sa{}, old_int{}, old_term{};
   sa.sa_handler = on_sweep_signal;
   sigemptyset(&sa.sa_mask);

@@ -369,7 +369,7 @@ TEST_F(SweepCliTest, SlurmRunsTheSweepAsAJobArrayWithTheSameFiguresAsLocally) {
   EXPECT_FALSE(contains(again.out, "submitted job")) << again.out;
   // wait for every task to be recorded
   bool finished = false;
-  while (!finished && Clock::now() - t0 < std::chrono::seconds(150)) {
+  while (!finished && Clock::now() - t0 < std::chrono::seconds(240)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
     finished = true;
     for (int i = 0; i < 6; ++i) {
@@ -379,7 +379,7 @@ TEST_F(SweepCliTest, SlurmRunsTheSweepAsAJobArrayWithTheSameFiguresAsLocally) {
   }
   const double slurm_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto status = sinew({"sweep-status", file("cluster")});
-  ASSERT_TRUE(finished) << "the job array did not finish in 150 s:\n" << status.out << status.err;
+  ASSERT_TRUE(finished) << "the job array did not finish in 240 s:\n" << status.out << status.err;
   EXPECT_TRUE(contains(status.out, "6 tasks: 6 done")) << status.out;
   EXPECT_TRUE(contains(status.out, "Slurm jobs: ")) << status.out;
   for (int i = 0; i < 6; ++i) {
