@@ -89,7 +89,8 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec) {
 }
 
 Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const TetMesh& mesh) {
-  if (auto st = validate_robot(spec); !st) return st.error();
+  // the mesh is given: the spec need not name its file (a design meshed in the editor, unsaved)
+  if (auto st = validate_robot(spec, BodySource::kGiven); !st) return st.error();
   auto model = std::make_shared<Model>();
   Model& m = *model;
   m.name = spec.name;

@@ -136,8 +136,12 @@ std::string robot_to_json(const RobotSpec& spec);
 Result<RobotSpec> load_robot(const std::string& path);                  // read + parse + validate
 Status save_robot(const std::string& path, const RobotSpec& spec);      // atomic
 
-// checks ranges and cross references that do not need the mesh (names the field on error)
-Status validate_robot(const RobotSpec& spec);
+// where the body's tet mesh comes from: the files the spec names, or the caller (a mesh
+// made in the editor and not yet saved, handed to compile_model with the spec)
+enum class BodySource { kFiles, kGiven };
+// checks ranges and cross references that do not need the mesh (names the field on error);
+// with BodySource::kGiven the spec need not name a mesh file
+Status validate_robot(const RobotSpec& spec, BodySource body = BodySource::kFiles);
 // the gait part of validate_robot: each gait's ranges, names and warm_start references
 Status validate_gaits(const std::map<std::string, GaitSpec>& gaits);
 // one gait's ranges; `path` names it in messages ("gaits.walk")

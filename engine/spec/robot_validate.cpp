@@ -69,7 +69,7 @@ class Checker {
 
 }  // namespace
 
-Status validate_robot(const RobotSpec& spec) {
+Status validate_robot(const RobotSpec& spec, BodySource body) {
   Checker c;
 
   if (spec.version > kRobotFileVersion) {
@@ -85,7 +85,7 @@ Status validate_robot(const RobotSpec& spec) {
   const bool has_tet = !b.tet_mesh_path.empty(), has_surface = !b.surface_mesh_path.empty();
   if (has_tet && has_surface) {
     c.fail("body", "expected exactly one of tet_mesh or surface_mesh, got both");
-  } else if (!has_tet && !has_surface) {
+  } else if (!has_tet && !has_surface && body == BodySource::kFiles) {
     c.fail("body", "expected exactly one of tet_mesh or surface_mesh, got neither");
   }
   if (has_surface) {

@@ -116,6 +116,32 @@ TEST(OptimizationJob, InvalidDesignEndsInAFailedStateWithTheReason) {
   EXPECT_NE(s->message.find("oisson"), std::string::npos) << s->message;
 }
 
+// a design meshed in the editor and never saved names no mesh file: the job is given
+// the mesh it is shown, and optimizes it (it once failed with "got neither")
+TEST(OptimizationJob, AnUnsavedDesignWithItsMeshInMemoryOptimizes) {
+  auto req = tripod_request(1, 5);
+  auto tets = load_body_mesh(req.spec);
+  ASSERT_TRUE(tets.ok()) << tets.error().message;
+  req.spec.body.tet_mesh_path.clear();
+  req.spec.body.surface_mesh_path.clear();
+  req.spec.base_dir.clear();
+  req.mesh = std::make_shared<const TetMesh>(*tets);
+  req.source = {"", "unsaved tripod bytes"};
+  OptimizationJob job;
+  ASSERT_TRUE(job.start(std::move(req)).ok());
+  auto s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  ASSERT_EQ(s->state, JobState::kFinished) << s->message;
+  ASSERT_TRUE(s->result);
+  EXPECT_EQ(s->result->robot_path, "");
+  // without the mesh the same spec is refused with the reason, not a crash
+  auto bare = tripod_request(1, 6);
+  bare.spec.body.tet_mesh_path.clear();
+  ASSERT_TRUE(job.start(std::move(bare)).ok());
+  s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  EXPECT_EQ(s->state, JobState::kFailed);
+  EXPECT_NE(s->message.find("tet_mesh"), std::string::npos) << s->message;
+}
+
 TEST(OptimizationJob, DestroyingARunningJobCancelsIt) {
   const auto t0 = Clock::now();
   {
