@@ -1,4 +1,4 @@
-// sinew --headless mesh INPUT [--out OUT] [--scale S] [--up y|z|x] [--quality Q] [--max-volume V] [--keep-surface]
+// sinew --headless mesh INPUT [--out OUT] [--scale S | --fit-length L] [--on-ground] [--up y|z|x] [--quality Q] [--max-volume V] [--keep-surface] [--max-nodes N]
 //                       [--repair]
 #include <cstdio>
 #include <filesystem>
@@ -20,10 +20,13 @@ struct MeshOptions {
   std::string input;
   std::string out;
   double scale = 1.0;
+  double fit_length = 0.0;  // [m]; > 0 overrides scale
+  bool on_ground = false;
   std::string up = "y";
   double quality = TetrahedralizeOptions{}.max_radius_edge_ratio;
   double max_volume = 0.0;
   bool keep_surface = false;
+  int max_nodes = 0;  // a node budget (0: none)
   bool repair = false;
   double weld_tolerance = 1e-7;  // relative to the bounding box diagonal: float round-off, as in STL files
 };
@@ -78,6 +81,8 @@ int run_mesh(const MeshOptions& o) {
 
   ImportOptions import;
   import.unit_scale = o.scale;
+  import.fit_length = o.fit_length;
+  import.on_ground = o.on_ground;
   import.up_axis = o.up == "z" ? UpAxis::kZ : o.up == "x" ? UpAxis::kX : UpAxis::kY;
   Result<SurfaceMesh> surface = import_surface(o.input, import);
   if (!surface) return report_error(kName, surface.error());
@@ -97,8 +102,10 @@ int run_mesh(const MeshOptions& o) {
   topt.max_radius_edge_ratio = o.quality;
   topt.max_volume = o.max_volume;
   topt.keep_surface = o.keep_surface;
+  topt.max_nodes = o.max_nodes;
   const Stopwatch t;
-  Result<TetMesh> tets = tetrahedralize(*surface, topt);
+  TetrahedralizeReport treport;
+  Result<TetMesh> tets = tetrahedralize(*surface, topt, &treport);
   if (!tets) {
     // the engine's message says what to repair; some of it this command can do
     Error e = tets.error();
@@ -106,8 +113,8 @@ int run_mesh(const MeshOptions& o) {
       e.message += "\n(--repair applies the safe repairs first: welding, degenerate and repeated triangles, orientation)";
     return report_error(kName, e);
   }
-  std::printf("tetrahedralized in %.2f s: %d nodes, %d tets\n", t.seconds(), static_cast<int>(tets->nodes.rows()),
-              static_cast<int>(tets->tets.rows()));
+  std::printf("tetrahedralized in %.2f s: %d nodes, %d tets (%s)\n", t.seconds(), static_cast<int>(tets->nodes.rows()),
+              static_cast<int>(tets->tets.rows()), treport.summary().c_str());
   std::printf("%s\n", trimmed(analyze_tets(*tets).summary()).c_str());
 
   Status written = ok_status();
@@ -135,6 +142,12 @@ std::function<int()> attach_mesh(CLI::App& app) {
   app.add_option("--scale", o->scale, "multiply file coordinates by S to get metres (0.001 for files in mm)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--fit-length", o->fit_length,
+                 "scale the surface so its longest horizontal extent is L metres instead (for unit-less files; "
+                 "the shipped robots are about 0.13)")
+      ->check(CLI::PositiveNumber)
+      ->excludes("--scale");
+  app.add_flag("--on-ground", o->on_ground, "move the body onto the ground (lowest point at y = 0), centred over x = z = 0");
   app.add_option("--up", o->up, "the file's up axis (the engine's up is +y)")
       ->capture_default_str()
       ->check(CLI::IsMember({"x", "y", "z"}));
@@ -145,6 +158,11 @@ std::function<int()> attach_mesh(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--keep-surface", o->keep_surface, "do not split the surface triangles (TetGen -Y)");
+  app.add_option("--max-nodes", o->max_nodes,
+                 "a node budget: coarsen the mesh (and simplify the surface first if it has more vertices than about "
+                 "half of it) until it has at most N nodes; the shipped robots have 400-800 (0: no budget)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--repair", o->repair,
                "apply the safe repairs first: weld duplicate vertices, remove degenerate and repeated triangles, "
                "orient every part consistently and outward");

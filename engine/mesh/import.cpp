@@ -279,6 +279,15 @@ Result<SurfaceMesh> import_scene(const std::string& path, const void* memory, si
   for (size_t f = 0; f < raw.triangles.size(); ++f) {
     for (int k = 0; k < 3; ++k) surface.triangles(static_cast<Eigen::Index>(f), k) = remap[raw.triangles[f][k]];
   }
+  // fit to a length (over the unit scale), then onto the ground
+  double fit = 1.0;
+  if (options.fit_length > 0) {
+    fit = fit_scale(surface, options.fit_length);
+    if (!(fit > 0) || !std::isfinite(fit))
+      return Error::invalid("importing '" + path + "': the surface has no horizontal extent to fit to " +
+                            std::to_string(options.fit_length) + " m; give a unit scale instead");
+  }
+  if (fit != 1.0 || options.on_ground) surface = placed(surface, place_surface(surface, fit, options.on_ground));
   return surface;
 }
 
@@ -378,6 +387,37 @@ Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, co
     return Error::invalid("importing '" + name + "': " + std::to_string(size) + " bytes is over the size limit");
   // the child is a fork: it reads the caller's bytes where they are
   return guarded(name, options, [&] { return import_scene(name, data, size, format_hint, options); });
+}
+
+// ---------------------------------------------------------------- scale and placement
+
+double horizontal_extent(const SurfaceMesh& surface) {
+  if (surface.vertices.rows() == 0) return 0.0;
+  const Eigen::RowVector3d size = surface.vertices.colwise().maxCoeff() - surface.vertices.colwise().minCoeff();
+  return std::max(size.x(), size.z());
+}
+
+double fit_scale(const SurfaceMesh& surface, double length) {
+  const double extent = horizontal_extent(surface);
+  return extent > 0 && length > 0 ? length / extent : 0.0;
+}
+
+SurfacePlacement place_surface(const SurfaceMesh& surface, double scale, bool on_ground) {
+  SurfacePlacement p;
+  p.scale = scale;
+  if (on_ground && surface.vertices.rows() > 0) {
+    const Eigen::Vector3d lo = scale * surface.vertices.colwise().minCoeff().transpose(),
+                          hi = scale * surface.vertices.colwise().maxCoeff().transpose();
+    p.offset = Eigen::Vector3d(-0.5 * (lo.x() + hi.x()), -lo.y(), -0.5 * (lo.z() + hi.z()));
+  }
+  return p;
+}
+
+SurfaceMesh placed(const SurfaceMesh& surface, const SurfacePlacement& placement) {
+  SurfaceMesh out = surface;
+  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
+    out.vertices.row(i) = placement.apply(surface.vertices.row(i).transpose()).transpose();
+  return out;
 }
 
 }  // namespace sinew

@@ -17,6 +17,10 @@ enum class UpAxis { kY, kZ, kX };
 struct ImportOptions {
   double unit_scale = 1.0;   // multiply file coordinates by this to get metres (0.001 for mm files)
   UpAxis up_axis = UpAxis::kY;  // which file axis points up; the engine's up is +y
+  // > 0: scale the surface instead so that its longest horizontal extent (x or z, once
+  // turned upright) is this long [m] (unit_scale is then ignored): for unit-less files
+  double fit_length = 0.0;
+  bool on_ground = false;    // move it so its lowest point is on the ground (y = 0), centred over x = z = 0
   // limits, checked before the heavy work: file size before parsing, faces before welding
   int max_faces = 200000;                    // more faces are refused: decimate the mesh first
   long long max_file_bytes = 256ll << 20;    // larger files are refused before they are read
@@ -34,6 +38,22 @@ Result<SurfaceMesh> import_surface(const std::string& path, const ImportOptions&
 // is the file extension without the dot ("obj", "stl", "ply", "off")
 Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, const std::string& format_hint,
                                                const ImportOptions& options = {});
+
+// a surface's longest horizontal extent: the larger of its x and z sizes [m]
+double horizontal_extent(const SurfaceMesh& surface);
+// the scale that makes a surface's longest horizontal extent `length` (0 if it has none)
+double fit_scale(const SurfaceMesh& surface, double length);
+// where a surface goes: p' = scale * p + offset
+struct SurfacePlacement {
+  double scale = 1.0;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // [m]
+  Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return scale * p + offset; }
+  Eigen::Vector3d invert(const Eigen::Vector3d& p) const { return (p - offset) / scale; }
+};
+// scaled by `scale` and, with on_ground, moved so its lowest point is at y = 0 and its
+// bounding box centred over x = z = 0
+SurfacePlacement place_surface(const SurfaceMesh& surface, double scale, bool on_ground);
+SurfaceMesh placed(const SurfaceMesh& surface, const SurfacePlacement& placement);
 
 struct SurfaceReport {
   int vertices = 0;
@@ -100,12 +120,35 @@ struct TetrahedralizeOptions {
   double time_limit_s = 60.0;                 // wall-clock cap [s]; 0 means none
   const std::atomic<bool>* cancel = nullptr;  // set to true from another thread to stop meshing (kCancelled)
   int max_faces = 200000;                     // larger surfaces are refused before any work; decimate them first
+  // > 0: a node budget. Settings are coarsened (a larger volume bound, then keeping the
+  // surface triangles, then a looser quality bound) until the mesh has at most this many
+  // nodes, and a surface with more vertices than about half of it is simplified first
+  // (simplify_surface). The shipped robots have 400-800 nodes.
+  int max_nodes = 0;
+};
+
+// what tetrahedralize did to meet a node budget
+struct TetrahedralizeReport {
+  int surface_vertices = 0;             // of the given surface
+  int simplified_vertices = 0;          // after simplification (= surface_vertices if none)
+  std::string switches;                 // TetGen's switches for the mesh returned
+  int attempts = 0;                     // TetGen runs
+  std::string summary() const;          // one line for a designer
 };
 
 // meshes the interior of a closed, outward surface. Never crashes the process on bad
 // input: TetGen's errors are caught and returned with a readable reason, and with
 // isolate (the default) a crash, abort or hang inside TetGen is an error too.
-Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options = {});
+Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options = {},
+                               TetrahedralizeReport* report = nullptr);
+
+// a closed surface with at most max_vertices vertices: edges collapsed by quadric error
+// (Garland-Heckbert), never one that would open, fold or turn over the surface, so it may
+// stop above max_vertices. A surface that is not clean and closed is returned unchanged.
+struct SimplifyReport {
+  int vertices_before = 0, vertices_after = 0;
+};
+SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, SimplifyReport* report = nullptr);
 
 // the boundary faces of a tet mesh, oriented outward, in a deterministic order
 // (sorted by their sorted node triple); indices are node indices of the tet mesh.

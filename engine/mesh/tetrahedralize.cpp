@@ -334,8 +334,90 @@ Result<TetMesh> tetrahedralize_with_child(const SurfaceMesh& surface, const Tetr
 
 }  // namespace detail
 
-Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options) {
-  return tetrahedralize_impl(surface, options, nullptr);
+std::string TetrahedralizeReport::summary() const {
+  std::string s;
+  if (simplified_vertices != surface_vertices)
+    s += "surface simplified from " + std::to_string(surface_vertices) + " to " + std::to_string(simplified_vertices) +
+         " vertices; ";
+  s += "TetGen -" + switches;
+  if (attempts > 1) s += " (" + std::to_string(attempts) + " tries to meet the node budget)";
+  return s;
+}
+
+namespace {
+
+std::string switches_of(const TetrahedralizeOptions& o) {
+  std::string s("pzq");
+  s += number(o.max_radius_edge_ratio);
+  if (o.max_volume > 0.0) s.append("a").append(number(o.max_volume));
+  if (o.keep_surface) s += 'Y';
+  s += 'Q';
+  return s;
+}
+
+}  // namespace
+
+Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options,
+                               TetrahedralizeReport* report) {
+  TetrahedralizeReport rep;
+  rep.surface_vertices = rep.simplified_vertices = static_cast<int>(surface.vertices.rows());
+  auto done = [&](Result<TetMesh> r, const TetrahedralizeOptions& used) {
+    rep.switches = switches_of(used);
+    if (report) *report = rep;
+    return r;
+  };
+  if (options.max_nodes <= 0) {
+    rep.attempts = 1;
+    return done(tetrahedralize_impl(surface, options, nullptr), options);
+  }
+  if (options.max_nodes < 8)
+    return Error::invalid("tetrahedralize: a node budget of " + std::to_string(options.max_nodes) +
+                          " is too small for a body; give at least a few hundred");
+  // a surface with more vertices than about half the budget leaves no room for the inside
+  const int surface_budget = std::max(8, options.max_nodes / 2);
+  SurfaceMesh input = surface;
+  if (surface.vertices.rows() > surface_budget) {
+    if (options.cancel && options.cancel->load()) return Error{ErrorCode::kCancelled, "tetrahedralize: cancelled"};
+    SimplifyReport simp;
+    input = simplify_surface(surface, surface_budget, &simp);
+    rep.simplified_vertices = simp.vertices_after;
+  }
+  // the volume bound that asks for about the budget: TetGen makes about 3 tets a node,
+  // mostly under half the bound
+  const SurfaceReport sr = analyze_surface(input, SurfaceCheckOptions{false});
+  const double volume = std::abs(sr.signed_volume);
+  TetrahedralizeOptions o = options;
+  o.max_nodes = 0;
+  if (o.max_volume <= 0.0 && volume > 0) o.max_volume = volume / (1.5 * options.max_nodes);
+  // coarser and coarser: first the volume bound, then the surface kept, then the quality bound
+  Result<TetMesh> best = Error::meshing("tetrahedralize: no attempt");
+  TetrahedralizeOptions best_options = o;
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    ++rep.attempts;
+    Result<TetMesh> r = tetrahedralize_impl(input, o, nullptr);
+    if (!r) return done(r, o);  // an input error, a cancel or a time-out: coarser settings will not help
+    const int nodes = static_cast<int>(r->nodes.rows());
+    if (nodes <= options.max_nodes) return done(std::move(r), o);
+    best = std::move(r);
+    best_options = o;
+    const double over = double(nodes) / options.max_nodes;
+    if (attempt < 3 && o.max_volume > 0) {
+      o.max_volume *= std::max(2.0, 1.5 * over);
+    } else if (!o.keep_surface) {
+      o.keep_surface = true;
+    } else if (o.max_radius_edge_ratio < 4.0) {
+      o.max_radius_edge_ratio = std::min(4.0, o.max_radius_edge_ratio * 1.5);
+      o.max_volume = 0.0;
+    } else {
+      break;
+    }
+  }
+  const int nodes = static_cast<int>(best->nodes.rows());
+  return done(Error::meshing("tetrahedralize: the coarsest mesh of this surface has " + std::to_string(nodes) +
+                                 " nodes, more than the budget of " + std::to_string(options.max_nodes) + " (its surface has " +
+                                 std::to_string(input.vertices.rows()) +
+                                 " vertices); raise the budget or simplify the surface in a mesh tool"),
+              best_options);
 }
 
 }  // namespace sinew

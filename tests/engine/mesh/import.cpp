@@ -21,6 +21,30 @@ TEST(ImportSurface, ObjCubeCountsAndVolume) {
   EXPECT_NEAR(r.signed_volume, 1.0, 1e-12);
 }
 
+// a unit-less file fitted to a length and put on the ground (the editor's import, mesh --fit-length)
+TEST(ImportSurface, FitToLengthScalesTheLongestHorizontalExtentAndOnGroundPlacesIt) {
+  TempDir dir;
+  const std::string path = dir.write("long.obj", test::to_obj(box_surface(Eigen::Vector3d(-1, -0.5, 0), Eigen::Vector3d(1, 0.5, 3))));
+  ImportOptions o;
+  o.unit_scale = 0.001;  // ignored with fit_length
+  o.fit_length = 0.13;
+  o.on_ground = true;
+  auto s = import_surface(path, o);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  const Eigen::RowVector3d lo = s->vertices.colwise().minCoeff(), hi = s->vertices.colwise().maxCoeff();
+  EXPECT_NEAR(hi.z() - lo.z(), 0.13, 1e-12) << "z is the longest horizontal axis";
+  EXPECT_NEAR(hi.x() - lo.x(), 0.13 * 2 / 3, 1e-12);
+  EXPECT_NEAR(lo.y(), 0.0, 1e-12);
+  EXPECT_NEAR(hi.y(), 0.13 / 3, 1e-12);
+  EXPECT_NEAR(lo.x() + hi.x(), 0.0, 1e-12);
+  EXPECT_NEAR(lo.z() + hi.z(), 0.0, 1e-12);
+  EXPECT_NEAR(horizontal_extent(*s), 0.13, 1e-12);
+  // the placement maps file points and back
+  const SurfacePlacement p = place_surface(box_surface(), 2.0, true);
+  EXPECT_NEAR((p.invert(p.apply(Eigen::Vector3d(0.3, 0.2, 0.1))) - Eigen::Vector3d(0.3, 0.2, 0.1)).norm(), 0, 1e-15);
+  EXPECT_NEAR(p.apply(Eigen::Vector3d(0, 0, 0)).y(), 0.0, 1e-15);
+}
+
 TEST(ImportSurface, ObjQuadsWithTexcoordsAndNormalsAreTriangulatedAndWelded) {
   // every corner has its own texture coordinate and normal, which would split vertices
   std::string obj;

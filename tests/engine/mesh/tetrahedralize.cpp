@@ -60,6 +60,42 @@ TEST(Tetrahedralize, MaxVolumeIncreasesTetCount) {
   expect_valid_mesh(*fine, analyze_surface(sphere).signed_volume);
 }
 
+// the node budget: a fine surface is simplified and meshed within it, a coarse one is
+// filled up towards it (the volume bound), and the report says what was done
+TEST(Tetrahedralize, NodeBudgetIsMetOnAFineSurface) {
+  const auto sphere = test::icosphere(4, 0.05);  // 2,562 surface vertices: unbounded it is far over 600
+  TetrahedralizeOptions o;
+  auto unbounded = tetrahedralize(sphere, o);
+  ASSERT_TRUE(unbounded.ok()) << unbounded.error().message;
+  ASSERT_GT(unbounded->nodes.rows(), 2000);
+  o.max_nodes = 600;
+  TetrahedralizeReport rep;
+  auto m = tetrahedralize(sphere, o, &rep);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_LE(m->nodes.rows(), 600);
+  EXPECT_GE(m->nodes.rows(), 300) << "within the budget, not far below it";
+  EXPECT_EQ(rep.surface_vertices, 2562);
+  EXPECT_LE(rep.simplified_vertices, 300);
+  EXPECT_NE(rep.summary().find("simplified"), std::string::npos) << rep.summary();
+  const double volume = analyze_surface(sphere).signed_volume;
+  EXPECT_NEAR(analyze_tets(*m).total_volume, volume, 0.03 * volume);
+  EXPECT_EQ(analyze_tets(*m).inverted_or_flat, 0);
+  std::printf("budget 600: %d nodes, %d tets; %s\n", int(m->nodes.rows()), int(m->tets.rows()), rep.summary().c_str());
+}
+
+TEST(Tetrahedralize, NodeBudgetFillsACoarseSurface) {
+  TetrahedralizeOptions o;
+  o.max_nodes = 500;
+  TetrahedralizeReport rep;
+  auto m = tetrahedralize(test::icosphere(2, 0.05), o, &rep);  // 162 surface vertices
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_LE(m->nodes.rows(), 500);
+  EXPECT_GE(m->nodes.rows(), 200);
+  EXPECT_EQ(rep.simplified_vertices, rep.surface_vertices);
+  o.max_nodes = 3;
+  EXPECT_FALSE(tetrahedralize(test::icosphere(2, 0.05), o).ok());
+}
+
 TEST(Tetrahedralize, ScientificNotationVolumeBoundWorks) {
   // a tiny part in metres: the bound is far below 1e-4 and must still reach TetGen
   const auto cube = box_surface(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.01));

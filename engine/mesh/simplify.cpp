@@ -1,0 +1,219 @@
+// Surface simplification by edge collapse with quadric error metrics (Garland and
+// Heckbert 1997): each vertex carries the sum of its faces' plane quadrics, the edge
+// whose collapse moves the surface least goes first. A collapse is refused when it
+// would break the closed manifold (the link condition; a neighbour left with two
+// faces) or turn a face over, so a clean closed solid stays one.
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <limits>
+#include <queue>
+#include <set>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mesh/mesh_io.hpp"
+
+namespace sinew {
+namespace {
+
+using Quadric = Eigen::Matrix4d;
+
+struct Candidate {
+  double cost;
+  int u, v;
+  unsigned stamp_u, stamp_v;
+  Eigen::Vector3d position;
+  bool operator<(const Candidate& o) const { return cost > o.cost; }  // a min-heap
+};
+
+class Simplifier {
+ public:
+  explicit Simplifier(const SurfaceMesh& s) {
+    const int n = static_cast<int>(s.vertices.rows());
+    pos_.resize(n);
+    for (int i = 0; i < n; ++i) pos_[i] = s.vertices.row(i).transpose();
+    faces_.resize(s.triangles.rows());
+    for (Eigen::Index f = 0; f < s.triangles.rows(); ++f)
+      faces_[f] = {s.triangles(f, 0), s.triangles(f, 1), s.triangles(f, 2)};
+    face_alive_.assign(faces_.size(), true);
+    vertex_faces_.resize(n);
+    for (size_t f = 0; f < faces_.size(); ++f)
+      for (int v : faces_[f]) vertex_faces_[v].push_back(static_cast<int>(f));
+    alive_.assign(n, true);
+    stamp_.assign(n, 0);
+    alive_count_ = n;
+    // each vertex: the area-weighted quadrics of its faces' planes
+    quadric_.assign(n, Quadric::Zero());
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      const Eigen::Vector3d a = pos_[faces_[f][0]], b = pos_[faces_[f][1]], c = pos_[faces_[f][2]];
+      Eigen::Vector3d nrm = (b - a).cross(c - a);
+      const double area2 = nrm.norm();
+      if (!(area2 > 0)) continue;
+      nrm /= area2;
+      const Eigen::Vector4d plane(nrm.x(), nrm.y(), nrm.z(), -nrm.dot(a));
+      const Quadric q = 0.5 * area2 * plane * plane.transpose();
+      for (int v : faces_[f]) quadric_[v] += q;
+    }
+    for (int u = 0; u < n; ++u)
+      for (int v : neighbours(u))
+        if (u < v) push(u, v);
+  }
+
+  int alive_vertices() const { return alive_count_; }
+
+  // collapses edges, cheapest first, until `target` vertices are left or none can go
+  void run(int target) {
+    while (alive_count_ > target && !heap_.empty()) {
+      const Candidate c = heap_.top();
+      heap_.pop();
+      if (!alive_[c.u] || !alive_[c.v] || stamp_[c.u] != c.stamp_u || stamp_[c.v] != c.stamp_v) continue;
+      collapse(c.u, c.v, c.position);
+    }
+  }
+
+  SurfaceMesh result() const {
+    std::vector<int> index(pos_.size(), -1);
+    int n = 0;
+    for (size_t i = 0; i < pos_.size(); ++i)
+      if (alive_[i]) index[i] = n++;
+    SurfaceMesh out;
+    out.vertices.resize(n, 3);
+    for (size_t i = 0; i < pos_.size(); ++i)
+      if (alive_[i]) out.vertices.row(index[i]) = pos_[i].transpose();
+    int m = 0;
+    for (size_t f = 0; f < faces_.size(); ++f) m += face_alive_[f];
+    out.triangles.resize(m, 3);
+    m = 0;
+    for (size_t f = 0; f < faces_.size(); ++f)
+      if (face_alive_[f]) {
+        for (int k = 0; k < 3; ++k) out.triangles(m, k) = index[faces_[f][k]];
+        ++m;
+      }
+    return out;
+  }
+
+ private:
+  std::set<int> neighbours(int u) const {
+    std::set<int> out;
+    for (int f : vertex_faces_[u])
+      for (int w : faces_[f])
+        if (w != u) out.insert(w);
+    return out;
+  }
+
+  double error(const Quadric& q, const Eigen::Vector3d& p) const {
+    const Eigen::Vector4d h(p.x(), p.y(), p.z(), 1.0);
+    return std::max(0.0, h.dot(q * h));
+  }
+
+  void push(int u, int v) {
+    const Quadric q = quadric_[u] + quadric_[v];
+    const Eigen::Vector3d a = pos_[u], b = pos_[v];
+    // the best of the endpoints, the midpoint and (when it lies near the edge) the quadric's minimum
+    std::vector<Eigen::Vector3d> tries = {a, b, 0.5 * (a + b)};
+    const Eigen::Matrix3d A = q.topLeftCorner<3, 3>();
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+    if (lu.rank() == 3) {
+      const Eigen::Vector3d opt = lu.solve(-q.topRightCorner<3, 1>());
+      if (opt.allFinite() && (opt - 0.5 * (a + b)).norm() <= (a - b).norm()) tries.push_back(opt);
+    }
+    Candidate c{std::numeric_limits<double>::infinity(), u, v, stamp_[u], stamp_[v], a};
+    for (const auto& p : tries)
+      if (const double e = error(q, p); e < c.cost) c.cost = e, c.position = p;
+    heap_.push(c);
+  }
+
+  Eigen::Vector3d normal(const std::array<int, 3>& f, int moved, const Eigen::Vector3d& to) const {
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k) p[k] = f[k] == moved ? to : pos_[f[k]];
+    return (p[1] - p[0]).cross(p[2] - p[0]);
+  }
+
+  bool collapse(int u, int v, const Eigen::Vector3d& p) {
+    // the faces on the edge, and the vertices opposite it
+    std::vector<int> shared, opposite;
+    for (int f : vertex_faces_[u])
+      if (std::find(faces_[f].begin(), faces_[f].end(), v) != faces_[f].end()) {
+        shared.push_back(f);
+        for (int w : faces_[f])
+          if (w != u && w != v) opposite.push_back(w);
+      }
+    if (shared.size() != 2) return false;  // not a manifold edge
+    // the link condition: u and v have no common neighbour but the two opposite vertices
+    const std::set<int> nu = neighbours(u), nv = neighbours(v);
+    int common = 0;
+    for (int w : nu) common += nv.count(w) > 0;
+    if (common != 2) return false;
+    // an opposite vertex left on two faces would be a fold (a tetrahedron collapses flat)
+    for (int w : opposite)
+      if (vertex_faces_[w].size() <= 3) return false;
+    // no face around u or v turns over or collapses
+    for (int moved : {u, v})
+      for (int f : vertex_faces_[moved]) {
+        if (std::find(shared.begin(), shared.end(), f) != shared.end()) continue;
+        const Eigen::Vector3d before = normal(faces_[f], moved, pos_[moved]), after = normal(faces_[f], moved, p);
+        if (!(after.norm() > 1e-3 * before.norm()) || after.dot(before) < 0.2 * after.norm() * before.norm()) return false;
+      }
+    // collapse v into u at p
+    for (int f : shared) face_alive_[f] = false;
+    for (int w : opposite) {
+      auto& fw = vertex_faces_[w];
+      fw.erase(std::remove_if(fw.begin(), fw.end(), [&](int f) { return !face_alive_[f]; }), fw.end());
+    }
+    std::vector<int> merged;
+    for (int f : vertex_faces_[u])
+      if (face_alive_[f]) merged.push_back(f);
+    for (int f : vertex_faces_[v])
+      if (face_alive_[f]) {
+        for (int& w : faces_[f])
+          if (w == v) w = u;
+        merged.push_back(f);
+      }
+    vertex_faces_[u] = std::move(merged);
+    vertex_faces_[v].clear();
+    alive_[v] = false;
+    --alive_count_;
+    pos_[u] = p;
+    quadric_[u] += quadric_[v];
+    ++stamp_[u];
+    for (int w : neighbours(u)) {
+      ++stamp_[w];  // its edges' costs changed with u's position
+      for (int x : neighbours(w)) push(std::min(w, x), std::max(w, x));
+    }
+    return true;
+  }
+
+  std::vector<Eigen::Vector3d> pos_;
+  std::vector<std::array<int, 3>> faces_;
+  std::vector<bool> face_alive_, alive_;
+  std::vector<std::vector<int>> vertex_faces_;
+  std::vector<unsigned> stamp_;
+  std::vector<Quadric> quadric_;
+  std::priority_queue<Candidate> heap_;
+  int alive_count_ = 0;
+};
+
+}  // namespace
+
+SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, SimplifyReport* report) {
+  SimplifyReport rep;
+  rep.vertices_before = static_cast<int>(surface.vertices.rows());
+  rep.vertices_after = rep.vertices_before;
+  const SurfaceReport check = analyze_surface(surface, SurfaceCheckOptions{false});
+  if (rep.vertices_before <= max_vertices || !check.closed || check.degenerate_triangles > 0 ||
+      check.inconsistent_edges > 0) {
+    // nothing to do, or not a clean closed surface (the mesher says what is wrong with it)
+    if (report) *report = rep;
+    return surface;
+  }
+  Simplifier s(surface);
+  s.run(std::max(max_vertices, 4));
+  SurfaceMesh out = s.result();
+  rep.vertices_after = static_cast<int>(out.vertices.rows());
+  if (report) *report = rep;
+  return out;
+}
+
+}  // namespace sinew

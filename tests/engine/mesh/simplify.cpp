@@ -1,0 +1,56 @@
+// Surface simplification (mesh/simplify.cpp): closed stays closed, the shape is kept.
+#include <gtest/gtest.h>
+
+#include "mesh/mesh_io.hpp"
+#include "test_meshes.hpp"
+
+namespace sinew {
+namespace {
+
+TEST(SimplifySurface, AFineSphereKeepsItsShapeAndStaysAClosedSolid) {
+  const SurfaceMesh sphere = test::icosphere(4, 0.05);  // 2,562 vertices
+  const double volume = analyze_surface(sphere).signed_volume;
+  SimplifyReport rep;
+  const SurfaceMesh s = simplify_surface(sphere, 300, &rep);
+  EXPECT_EQ(rep.vertices_before, 2562);
+  EXPECT_EQ(rep.vertices_after, s.vertices.rows());
+  EXPECT_LE(s.vertices.rows(), 300);
+  EXPECT_GT(s.vertices.rows(), 250) << "it stops at the target";
+  const SurfaceReport r = analyze_surface(s);
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.outward);
+  EXPECT_EQ(r.inconsistent_edges, 0);
+  EXPECT_EQ(r.degenerate_triangles, 0);
+  EXPECT_EQ(r.self_intersections, 0);
+  EXPECT_EQ(r.components, 1);
+  EXPECT_EQ(2 * s.vertices.rows() - 4, s.triangles.rows()) << "a closed genus-0 surface: F = 2V - 4";
+  EXPECT_NEAR(r.signed_volume, volume, 0.03 * volume);
+  for (Eigen::Index i = 0; i < s.vertices.rows(); ++i)
+    EXPECT_NEAR(s.vertices.row(i).norm(), 0.05, 0.05 * 0.02) << "vertex " << i << " left the sphere";
+  // and it meshes
+  auto tets = tetrahedralize(s);
+  ASSERT_TRUE(tets.ok()) << tets.error().message;
+}
+
+TEST(SimplifySurface, AnOpenOrSmallSurfaceIsReturnedUnchanged) {
+  const SurfaceMesh sphere = test::icosphere(2, 1.0);
+  SurfaceMesh open = sphere;
+  open.triangles.conservativeResize(open.triangles.rows() - 1, 3);
+  EXPECT_EQ(simplify_surface(open, 20).triangles.rows(), open.triangles.rows());
+  EXPECT_EQ(simplify_surface(sphere, 1000).vertices.rows(), sphere.vertices.rows());
+}
+
+TEST(SimplifySurface, ATetrahedronCannotBeFoldedFlat) {
+  SurfaceMesh t;
+  t.vertices.resize(4, 3);
+  t.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  t.triangles.resize(4, 3);
+  t.triangles << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  ASSERT_TRUE(analyze_surface(t).outward);
+  const SurfaceMesh s = simplify_surface(t, 1);
+  EXPECT_EQ(s.vertices.rows(), 4);
+  EXPECT_TRUE(analyze_surface(s).closed);
+}
+
+}  // namespace
+}  // namespace sinew
