@@ -1,5 +1,6 @@
 #include "ui/app_window.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -61,8 +62,43 @@ Key editor_key(int key) {
   }
 }
 
+// ImGui 1.86 reads the keys' state once a frame, not their events: a key pressed and
+// released between two frames (a quick tap, xdotool, a remote desktop) was never seen
+// down, so Escape did not close a menu and Ctrl+A did not select. Such a release is held
+// back for one frame.
+std::vector<int> g_pressed_since_frame, g_release_held;
+
+void set_modifiers(ImGuiIO& io) {
+  io.KeyCtrl = io.KeysDown[GLFW_KEY_LEFT_CONTROL] || io.KeysDown[GLFW_KEY_RIGHT_CONTROL];
+  io.KeyShift = io.KeysDown[GLFW_KEY_LEFT_SHIFT] || io.KeysDown[GLFW_KEY_RIGHT_SHIFT];
+  io.KeyAlt = io.KeysDown[GLFW_KEY_LEFT_ALT] || io.KeysDown[GLFW_KEY_RIGHT_ALT];
+  io.KeySuper = io.KeysDown[GLFW_KEY_LEFT_SUPER] || io.KeysDown[GLFW_KEY_RIGHT_SUPER];
+}
+
+// before the frame: the keys tapped since the last frame are down for this one
+void hold_tapped_keys() {
+  ImGuiIO& io = ImGui::GetIO();
+  for (int k : g_release_held)
+    if (k >= 0 && k < IM_ARRAYSIZE(io.KeysDown)) io.KeysDown[k] = true;
+  if (!g_release_held.empty()) set_modifiers(io);
+  g_pressed_since_frame.clear();
+}
+
+// after the frame: and released
+void release_tapped_keys() {
+  ImGuiIO& io = ImGui::GetIO();
+  for (int k : g_release_held)
+    if (k >= 0 && k < IM_ARRAYSIZE(io.KeysDown)) io.KeysDown[k] = false;
+  if (!g_release_held.empty()) set_modifiers(io);
+  g_release_held.clear();
+}
+
 void on_key(GLFWwindow*, int key, int, int action, int mods) {
   touched();
+  if (action == GLFW_PRESS) g_pressed_since_frame.push_back(key);
+  if (action == GLFW_RELEASE &&
+      std::find(g_pressed_since_frame.begin(), g_pressed_since_frame.end(), key) != g_pressed_since_frame.end())
+    g_release_held.push_back(key);
   const Key k = editor_key(key);
   if (g_editor && action == GLFW_PRESS && k != Key::kNone)
     g_editor->on_key({k, (mods & GLFW_MOD_CONTROL) != 0, (mods & GLFW_MOD_SHIFT) != 0});
@@ -154,6 +190,7 @@ int run_editor(const EditorOptions& options) {
         glfwPollEvents();
       }
       const auto t0 = clock::now();
+      hold_tapped_keys();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -162,6 +199,7 @@ int run_editor(const EditorOptions& options) {
       editor.frame(w, h);
       ImGui::Render();
       const auto t1 = clock::now();
+      release_tapped_keys();
       editor.render_viewport(w, h);
       const auto t2 = clock::now();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -1,9 +1,11 @@
 #include "ui/document.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
 #include "common/atomic_file.hpp"
+#include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
 
 namespace sinew::ui {
@@ -17,8 +19,10 @@ constexpr size_t kUndoDepth = 200;
 
 }  // namespace
 
-std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved) {
+std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved,
+                                               std::uint64_t source_id) {
   auto b = std::make_shared<BodyMesh>();
+  b->source_id = source_id;
   b->surface = boundary_triangles(tets);
   b->quality = analyze_tets(tets);
   if (imported) b->report = analyze_surface(*imported);
@@ -58,11 +62,42 @@ void Document::end_edit() {
   dirty_ = true;
 }
 
-void Document::set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label) {
+void Document::set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label, bool rebind) {
   begin_edit(label, 0);
+  const std::shared_ptr<const BodyMesh> old = std::move(mesh_);
   mesh_ = std::move(mesh);
-  // cables and explicit motor nodes refer to the old mesh's triangles and nodes
-  if (!spec_.cables.empty() || !spec_.motor_mass.nodes.empty()) {
+  if (rebind && old && mesh_) {
+    // old body -> new body: centre to centre, scaled by the ratio of the lengths
+    const auto box = [](const RowMatrixX3d& n, Eigen::Vector3d& centre) {
+      const Eigen::Vector3d lo = n.colwise().minCoeff().transpose(), hi = n.colwise().maxCoeff().transpose();
+      centre = 0.5 * (lo + hi);
+      return std::max(hi.x() - lo.x(), hi.z() - lo.z());
+    };
+    Eigen::Vector3d c_old, c_new;
+    const double l_old = box(old->tets.nodes, c_old), l_new = box(mesh_->tets.nodes, c_new);
+    const double ratio = l_old > 0 ? l_new / l_old : 1.0;
+    const auto map = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return c_new + ratio * (p - c_old); };
+    for (auto& c : spec_.cables)
+      for (auto& p : c.points) {
+        if (p.triangle < 0 || p.triangle >= old->surface.rows()) continue;
+        const Eigen::Vector3d at = surface_point_position(
+            old->surface, p.triangle, p.barycentric, Eigen::Map<const Eigen::VectorXd>(old->tets.nodes.data(), old->tets.nodes.size()));
+        const SurfacePoint s = closest_surface_point(mesh_->tets.nodes, mesh_->surface, map(at));
+        p.triangle = s.triangle;
+        p.barycentric = s.barycentric;
+      }
+    // motor nodes: the nearest new node of each (each once)
+    std::vector<int> nodes;
+    for (int n : spec_.motor_mass.nodes) {
+      if (n < 0 || n >= old->tets.nodes.rows()) continue;
+      const Eigen::Vector3d at = map(old->tets.nodes.row(n).transpose());
+      Eigen::Index best = 0;
+      (mesh_->tets.nodes.rowwise() - at.transpose()).rowwise().squaredNorm().minCoeff(&best);
+      if (std::find(nodes.begin(), nodes.end(), static_cast<int>(best)) == nodes.end()) nodes.push_back(static_cast<int>(best));
+    }
+    spec_.motor_mass.nodes = nodes;
+  } else if (!spec_.cables.empty() || !spec_.motor_mass.nodes.empty()) {
+    // cables and explicit motor nodes refer to the old mesh's triangles and nodes
     for (auto& c : spec_.cables) c.points.clear();
     spec_.motor_mass.nodes.clear();
   }

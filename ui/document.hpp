@@ -26,8 +26,10 @@ struct BodyMesh {
   SurfaceReport report;           // of the imported surface
   TetQuality quality;
   bool saved = false;             // exists on disk at spec.body.tet_mesh_path
+  std::uint64_t source_id = 0;    // the surface it was meshed from (Meshing::source_id), 0 if loaded
 };
-std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved);
+std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved,
+                                               std::uint64_t source_id = 0);
 
 class Document {
  public:
@@ -49,7 +51,11 @@ class Document {
     change(spec_);
     end_edit();
   }
-  void set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label);
+  // a new body. With `rebind` (the same surface meshed again, maybe rescaled) the cable
+  // points and motor nodes move with it: each is mapped by the bodies' bounding boxes
+  // (centre to centre, scaled by the ratio of their lengths) and bound to the closest
+  // point of the new surface; otherwise they refer to nothing on it and are cleared.
+  void set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label, bool rebind = false);
 
   bool can_undo() const { return !undo_.empty(); }
   bool can_redo() const { return !redo_.empty(); }

@@ -17,6 +17,7 @@
 #include "common/atomic_file.hpp"
 #include "motors/motor_session.hpp"
 #include "ui/viewport.hpp"
+#include "ui/widgets.hpp"
 
 namespace sinew::ui {
 namespace fs = std::filesystem;
@@ -107,17 +108,20 @@ void Editor::on_exit() {
 // ---------------------------------------------------------------- frame
 
 void Editor::poll_background() {
-  optimization_.poll();
+  optimization_.poll(log_);
   if (auto r = meshing_.import_task.poll()) {
     if (!*r) {
       log_.add("import failed: " + r->error().message, true);
     } else {
-      meshing_.imported = std::move(**r);
-      meshing_.imported_report = analyze_surface(*meshing_.imported);
+      meshing_.take_import(std::move(**r));
       const SurfaceReport& report = meshing_.imported_report;
+      const Eigen::Vector3d size = report.bbox_max - report.bbox_min;
       log_.add("imported " + meshing_.imported_path + std::string(": ") + std::to_string(report.vertices) +
-               " vertices, " + std::to_string(report.triangles) + " triangles" +
+               " vertices, " + std::to_string(report.triangles) + " triangles, scaled by " +
+               std::to_string(meshing_.placement.scale) + " to " + length_text(size.x()) + " x " +
+               length_text(size.y()) + " x " + length_text(size.z()) +
                (report.closed ? "" : " (not closed: see the Body panel)"));
+      settings_.add_recent(meshing_.imported_path);
       state_.panels.body = true;
       frame_robot();
     }
@@ -126,14 +130,27 @@ void Editor::poll_background() {
     if (!*r) {
       log_.add("tetrahedralization failed: " + r->error().message, true);
     } else {
-      auto body = make_body_mesh(std::move(**r), meshing_.imported, false);
-      log_.add(std::string("meshed: ") + std::to_string(body->tets.nodes.rows()) + std::string(" nodes, ") +
-               std::to_string(body->tets.tets.rows()) + " tets; " + body->quality.summary());
-      doc_.set_mesh(body, "Tetrahedralize");
-      meshing_.imported.reset();
+      auto body = make_body_mesh(std::move((**r).tets), meshing_.imported, false, meshing_.source_id);
+      meshing_.last_report = (**r).report;
+      const int nodes = static_cast<int>(body->tets.nodes.rows());
+      char cost[96];
+      std::snprintf(cost, sizeof cost, "; about %.1f s a rollout", estimated_rollout_seconds(nodes, 168));
+      log_.add(std::string("meshed: ") + std::to_string(nodes) + std::string(" nodes, ") +
+               std::to_string(body->tets.tets.rows()) + " tets (" + meshing_.last_report.summary() + ")" + cost + "; " +
+               body->quality.summary());
+      // the same surface again (maybe rescaled): the cables and motor nodes move with the body
+      const auto& old = doc_.mesh();
+      const bool rebind = old && ((old->source_id != 0 && old->source_id == meshing_.source_id) ||
+                                  (meshing_.adopted_from && meshing_.adopted_from == old.get()));
+      doc_.set_mesh(body, "Tetrahedralize", rebind);
+      meshing_.meshed_source_id = meshing_.source_id;
+      meshing_.meshed_placement = meshing_.placement;
+      meshing_.adopted_from = nullptr;
       frame_robot();
     }
   }
+  // an opened robot's own surface is the source for meshing it again (or at another scale)
+  if (doc_.mesh() && !meshing_.raw && !meshing_.busy()) meshing_.adopt_body(*doc_.mesh());
   compiler_.poll(doc_);
 }
 
@@ -191,7 +208,7 @@ void Editor::draw_panels(Commands& commands) {
   if (open.cables) ShowCablesPanel(&open.cables, doc_, s.selection, s.tool, probe_);
   if (open.motors) ShowMotorsPanel(&open.motors, doc_, s.selection, probe_);
   if (open.path) ShowPathPanel(&open.path, doc_, s.selection, s.tool, probe_, log_);
-  if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, log_);
+  if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, probe_, log_);
   if (open.optimize)
     ShowOptimizePanel(&open.optimize, doc_, s.selection, *optimization_.snapshot, busy, &open.gait, probe_, commands);
   if (open.playback) ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, s.playback, s.view, dialog_, probe_, log_);
@@ -205,7 +222,7 @@ void Editor::run(const Command& c) {
   using K = Command::Kind;
   switch (c.kind) {
     case K::kNew: new_design(); break;
-    case K::kOpenRobot: open_robot(c.path); break;
+    case K::kOpenRobot: on_drop({c.path}); break;  // a recent file may be a robot, a result or a mesh
     case K::kSave: save(false); break;
     case K::kSaveAs: save(true); break;
     case K::kQuit: request_quit(); break;
@@ -241,6 +258,7 @@ void Editor::draw_lifetime_modals() {
         log_.add("the autosave could not be read (" + d.error().message + "); it is kept in " + autosave_.dir(), true);
       } else {
         doc_ = std::move(*d);
+        forget_previous_design();
         doc_.mark_clean_as(original);
         doc_.edit("Recover", [](RobotSpec&) {});  // recovered work is unsaved work
         log_.add("recovered the unsaved design; save it to keep it");
@@ -323,6 +341,25 @@ void Editor::write_probe_state() {
   st["design_problem"] = compiler_.problem;
   st["meshing"] = meshing_.busy();
   st["has_mesh"] = doc_.mesh() != nullptr;
+  st["nodes"] = doc_.mesh() ? static_cast<int>(doc_.mesh()->tets.nodes.rows()) : 0;
+  st["tets"] = doc_.mesh() ? static_cast<int>(doc_.mesh()->tets.tets.rows()) : 0;
+  st["imported"] = meshing_.imported.has_value() && !meshing_.imported_path.empty();
+  if (meshing_.imported) {
+    const Eigen::Vector3d size = meshing_.imported_report.bbox_max - meshing_.imported_report.bbox_min;
+    st["imported_size"] = {size.x(), size.y(), size.z()};
+    st["imported_scale"] = meshing_.placement.scale;
+    st["scale_applied"] = meshing_.scale_applied();
+  }
+  st["tet_budget"] = meshing_.tet_options.max_nodes;
+  // the shown motion: its speed, and how far the COM went along x
+  if (shown && !shown->speeds.empty()) st["speed"] = shown->speeds.back();
+  if (shown && shown->result) st["result_speed"] = shown->result->speed_body_lengths_per_min;
+  if (shown && shown->best && shown->best->states.size() > 1) {
+    const Eigen::Vector3d a = center_of_mass(*shown->model, shown->best->states.front()),
+                          b = center_of_mass(*shown->model, shown->best->states.back());
+    st["com_dx"] = b.x() - a.x();
+    st["body_length"] = shown->model->body_length;
+  }
   const auto g = selected_gait(doc_, sel);
   st["gait"] = g.name;
   st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included

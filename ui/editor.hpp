@@ -92,6 +92,10 @@ class Editor {
   void export_csv(const std::string& path);
   void save_shown_result(const std::string& path);
   void frame_robot();
+  // the surface being meshed, while it differs from the body (imported, or rescaled): else null
+  const SurfaceMesh* pending_surface() const;
+  // a new or opened design: the previous one's surface, compiled model, run and selection go
+  void forget_previous_design();
   // runs `then` now, or after the user saved or discarded the unsaved changes
   void after_unsaved_changes(std::function<void()> then);
 

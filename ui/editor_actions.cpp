@@ -24,7 +24,7 @@ void Editor::after_unsaved_changes(std::function<void()> then) {
 void Editor::new_design() {
   after_unsaved_changes([this] {
     doc_ = Document::blank("untitled");
-    state_.selection.clear_design();
+    forget_previous_design();
     log_.add("new design: import a body mesh (File > Import mesh) to start");
   });
 }
@@ -37,7 +37,7 @@ void Editor::open_robot(const std::string& path) {
       return;
     }
     doc_ = std::move(*d);
-    state_.selection.clear_design();
+    forget_previous_design();
     settings_.add_recent(path);
     log_.add("opened " + path);
     frame_robot();
@@ -66,7 +66,22 @@ void Editor::save_to(const std::string& path) {
 }
 
 void Editor::frame_robot() {
-  ui::frame_robot(camera_, doc_, meshing_.imported ? &*meshing_.imported : nullptr);
+  ui::frame_robot(camera_, doc_, pending_surface());
+}
+
+const SurfaceMesh* Editor::pending_surface() const {
+  if (!meshing_.imported) return nullptr;
+  return !doc_.mesh() || !meshing_.scale_applied() ? &*meshing_.imported : nullptr;
+}
+
+void Editor::forget_previous_design() {
+  meshing_.clear();
+  compiler_.reset();
+  optimization_.forget();
+  state_.selection.clear_design();
+  state_.playback.frame = 0;
+  state_.playback.playing = false;
+  state_.drag = ViewportDrag{};
 }
 
 void Editor::start_optimization(bool warm_start) {
@@ -138,7 +153,7 @@ void Editor::render_viewport(int fb_w, int fb_h) {
   glClearColor(0.16f, 0.17f, 0.20f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const OptimizationSnapshot* shown = optimization_.shown();
-  const SurfaceMesh* imported = meshing_.imported ? &*meshing_.imported : nullptr;
+  const SurfaceMesh* imported = pending_surface();
   build_scene(scene_, {doc_, state_, compiler_.model.get(), shown, imported, imported ? &meshing_.imported_report : nullptr});
   const Eigen::Matrix4d vp = camera_.projection(double(fb_w) / std::max(fb_h, 1)) * camera_.view();
   renderer_.draw(scene_, vp, world_transform(doc_, state_.selection, shown));

@@ -19,7 +19,8 @@ void FileDialog::open(Mode mode, FilePurpose purpose, std::string title, std::ve
   title_ = std::move(title);
   extensions_ = std::move(extensions);
   std::error_code ec;
-  dir_ = start_dir.empty() ? fs::current_path(ec).string() : start_dir;
+  // the folder asked for (the design's), else the one used last, else the working folder
+  dir_ = !start_dir.empty() ? start_dir : !last_dir_.empty() ? last_dir_ : fs::current_path(ec).string();
   if (!fs::is_directory(dir_, ec)) dir_ = fs::current_path(ec).string();
   name_ = std::move(default_name);
   error_.clear();
@@ -102,8 +103,10 @@ bool FileDialog::draw(Probe& probe, const std::vector<std::string>& recent) {
     ImGui::EndChild();
     // a typed name may be a full path
     ImGui::SetNextItemWidth(-120);
+    // the name is selected when the field is clicked (and Ctrl+A selects it): typing replaces it
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     const bool enter = ImGui::InputText(mode_ == Mode::kFolder ? "folder name" : "file name", &name_,
-                                        ImGuiInputTextFlags_EnterReturnsTrue);
+                                        ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
     probe.item("dialog.name");
     if (!error_.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", error_.c_str());
     const char* ok_label = mode_ == Mode::kOpen ? "Open" : mode_ == Mode::kSave ? "Save" : "Choose";
@@ -131,7 +134,10 @@ bool FileDialog::draw(Probe& probe, const std::vector<std::string>& recent) {
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(100, 0))) open_ = false;
     probe.item("dialog.cancel");
-    if (confirmed) open_ = false;
+    if (confirmed) {
+      open_ = false;
+      last_dir_ = mode_ == Mode::kFolder ? chosen_ : fs::path(chosen_).parent_path().string();
+    }
     if (!open_) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }

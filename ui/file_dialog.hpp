@@ -16,7 +16,8 @@ enum class FilePurpose { kOpenRobot, kOpenResult, kSaveRobot, kImportMesh, kExpo
 class FileDialog {
  public:
   enum class Mode { kOpen, kSave, kFolder };
-  // `purpose` says what the path is for (the caller routes the answer by it)
+  // `purpose` says what the path is for (the caller routes the answer by it); an empty
+  // start_dir opens the folder used last
   void open(Mode mode, FilePurpose purpose, std::string title, std::vector<std::string> extensions,
             std::string start_dir, std::string default_name = "");
   // draws the dialog if open; returns true on the frame the user confirmed (path() holds the choice)
@@ -32,6 +33,7 @@ class FileDialog {
   bool open_ = false, just_opened_ = false;
   FilePurpose purpose_ = FilePurpose::kOpenRobot;
   std::string title_, dir_, name_, chosen_, error_;
+  std::string last_dir_;  // the folder of the last confirmed path
   std::vector<std::string> extensions_;
   struct Entry {
     std::string name;

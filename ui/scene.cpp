@@ -49,6 +49,14 @@ void build_scene(DrawList& L, const SceneInput& in) {
   // the motion is shown when there is one and no cable is being routed
   const bool show_motion = shown && state.tool != Tool::kRouteCable && state.tool != Tool::kSelectNodes;
 
+  // line widths follow the robot's size: they were chosen for the shipped robots' 13 cm,
+  // so a 1 cm body keeps its legs visible and a 70 cm one its path
+  double size = 0.13;
+  if (in.imported) size = horizontal_extent(*in.imported);
+  else if (doc.mesh()) size = std::max(doc.mesh()->tets.nodes.col(0).maxCoeff() - doc.mesh()->tets.nodes.col(0).minCoeff(),
+                                       doc.mesh()->tets.nodes.col(2).maxCoeff() - doc.mesh()->tets.nodes.col(2).minCoeff());
+  const double w = std::clamp(size / 0.13, 1e-3, 1e3);
+
   // ground: a grid in the robot's frame (tilted by the world transform)
   {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -84,12 +92,13 @@ void build_scene(DrawList& L, const SceneInput& in) {
       L.triangle(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose(), kImported);
     if (in.imported_report)
       for (const auto& e : in.imported_report->problem_edges)
-        L.tube({V.row(e[0]).transpose(), V.row(e[1]).transpose()}, 4e-4, {kProblem}, false);
+        L.tube({V.row(e[0]).transpose(), V.row(e[1]).transpose()}, 4e-4 * w, {kProblem}, false);
   }
 
   // body: the shown motion's frame, or the design at rest
   const Model* m = show_motion ? shown->model.get() : nullptr;
-  const BodyMesh* body = doc.mesh().get();
+  // a surface at a new scale is shown instead of the body until it is meshed
+  const BodyMesh* body = in.imported && !m ? nullptr : doc.mesh().get();
   Eigen::VectorXd x;
   RowMatrixX3i surface;
   if (m) {
@@ -157,7 +166,7 @@ void build_scene(DrawList& L, const SceneInput& in) {
           const double gamma = cable_deformation(*m, c, x, u);  // > 0 taut, < 0 slack
           col = gamma >= 0 ? sequential(0.35 + 0.65 * std::min(1.0, cm.spring.stiffness * gamma / 1.0)) : Color{0.4f, 0.6f, 1.0f, 1};
         }
-        L.tube(poly, 7e-4, {col});
+        L.tube(poly, 7e-4 * w, {col});
       }
     } else if (body) {
       for (int c = 0; c < static_cast<int>(doc.spec().cables.size()); ++c) {
@@ -167,7 +176,7 @@ void build_scene(DrawList& L, const SceneInput& in) {
           if (p.triangle >= 0 && p.triangle < surface.rows())
             poly.push_back(surface_point_position(surface, p.triangle, p.barycentric, x));
         const bool sel = c == state.selection.cable;
-        L.tube(poly, sel ? 9e-4 : 7e-4, {sel ? kCableSelected : kCable});
+        L.tube(poly, (sel ? 9e-4 : 7e-4) * w, {sel ? kCableSelected : kCable});
         if (sel)
           for (size_t i = 0; i < poly.size(); ++i)
             L.point(poly[i], static_cast<int>(i) == state.selection.point ? Color{1, 0.3f, 0.1f, 1} : Color{1, 1, 1, 1});
@@ -176,18 +185,18 @@ void build_scene(DrawList& L, const SceneInput& in) {
   }
 
   // the target path and the COM path
-  const auto lift = [](Eigen::Vector3d p) { p.y() = std::max(p.y(), 0.0) + 1e-4; return p; };
+  const auto lift = [w](Eigen::Vector3d p) { p.y() = std::max(p.y(), 0.0) + 1e-4 * w; return p; };
   if (shown && !shown->targets.empty()) {
     std::vector<Eigen::Vector3d> t;
     for (const auto& p : shown->targets) t.push_back(lift({p.x(), 0, p.z()}));
-    L.tube(t, 5e-4, {kTarget});
+    L.tube(t, 5e-4 * w, {kTarget});
     std::vector<Eigen::Vector3d> c;
     const int k = std::clamp<int>(frame, 0, static_cast<int>(shown->best->states.size()) - 1);
     for (int i = 0; i <= k; ++i) {
       const Eigen::Vector3d com = center_of_mass(*shown->model, shown->best->states[i]);
       c.push_back(lift({com.x(), 0, com.z()}));
     }
-    if (c.size() > 1) L.tube(c, 6e-4, {kCom});
+    if (c.size() > 1) L.tube(c, 6e-4 * w, {kCom});
   } else {
     const GaitSettings g = selected_gait(doc, state.selection);
     Eigen::Vector3d com = Eigen::Vector3d::Zero();
@@ -197,7 +206,7 @@ void build_scene(DrawList& L, const SceneInput& in) {
       const auto targets = target_com(g.target, com, g.timing, doc.spec().simulation.time_step);
       std::vector<Eigen::Vector3d> t{lift({com.x(), 0, com.z()})};
       for (const auto& p : targets) t.push_back(lift({p.x(), 0, p.z()}));
-      L.tube(t, 5e-4, {kTarget});
+      L.tube(t, 5e-4 * w, {kTarget});
       if (g.target.kind == TargetPath::Kind::kPolyline)
         for (const auto& p : g.target.polyline) L.point(lift({com.x() + p.x(), 0, com.z() + p.y()}), kTarget);
     }

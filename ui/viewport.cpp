@@ -32,12 +32,12 @@ Eigen::Matrix4d world_transform(const Document& doc, const Selection& selection,
 
 void frame_robot(Camera& camera, const Document& doc, const SurfaceMesh* imported) {
   Eigen::Vector3d lo, hi;
-  if (doc.mesh()) {
-    lo = doc.mesh()->tets.nodes.colwise().minCoeff();
-    hi = doc.mesh()->tets.nodes.colwise().maxCoeff();
-  } else if (imported) {
+  if (imported) {  // a surface not meshed yet (or at a new scale) is what is shown
     lo = imported->vertices.colwise().minCoeff();
     hi = imported->vertices.colwise().maxCoeff();
+  } else if (doc.mesh()) {
+    lo = doc.mesh()->tets.nodes.colwise().minCoeff();
+    hi = doc.mesh()->tets.nodes.colwise().maxCoeff();
   } else {
     return;
   }

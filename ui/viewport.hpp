@@ -30,7 +30,7 @@ struct SceneInput {
   const EditorState& state;
   const Model* design_model;            // the design compiled, if it compiles
   const OptimizationSnapshot* shown;    // the motion shown, if any
-  const SurfaceMesh* imported;          // a surface imported but not meshed yet
+  const SurfaceMesh* imported;          // a surface imported but not meshed yet (or rescaled): shown instead of the body
   const SurfaceReport* imported_report; // its report (open and non-manifold edges)
 };
 void build_scene(DrawList& list, const SceneInput& in);

@@ -1,6 +1,11 @@
 #pragma once
 // Small ImGui helpers shared by the panels: numbers stored in SI units and
 // shown in the units of their label, with a tooltip on every parameter.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 #include <imgui.h>
 
 namespace sinew::ui {
@@ -24,22 +29,48 @@ inline void section(const char* title) {
   ImGui::TextDisabled("%s", title);
 }
 
-// edits v (SI) shown as v * scale within [lo, hi] (in shown units); true when it changed
+// edits v (SI) shown as v * scale within [lo, hi] (in shown units); true when it changed.
+// A text field: one click and type (Enter or a click elsewhere ends it); each typed
+// value is applied as it is typed, clamped to the range.
 inline bool edit_number(const char* label, double& v, double scale, double lo, double hi, const char* format,
                         const char* tooltip) {
   double shown = v * scale;
-  const double speed = (hi - lo) / 400.0;
-  const bool changed = ImGui::DragScalar(label, ImGuiDataType_Double, &shown, static_cast<float>(speed), &lo, &hi, format,
-                                         ImGuiSliderFlags_AlwaysClamp);
+  const bool changed = ImGui::InputScalar(label, ImGuiDataType_Double, &shown, nullptr, nullptr, format);
   tip(tooltip);
-  if (changed) v = shown / scale;
-  return changed;
+  if (!changed || !std::isfinite(shown)) return false;
+  shown = std::clamp(shown, lo, hi);
+  if (shown == v * scale) return false;
+  v = shown / scale;
+  return true;
 }
 
 inline bool edit_int(const char* label, int& v, int lo, int hi, const char* tooltip) {
-  const bool changed = ImGui::DragInt(label, &v, 0.2f, lo, hi, "%d", ImGuiSliderFlags_AlwaysClamp);
+  int shown = v;
+  const bool changed = ImGui::InputScalar(label, ImGuiDataType_S32, &shown, nullptr, nullptr, "%d");
   tip(tooltip);
-  return changed;
+  if (!changed) return false;
+  shown = std::clamp(shown, lo, hi);
+  if (shown == v) return false;
+  v = shown;
+  return true;
+}
+
+// a length [m] or a volume [m^3] in the unit that reads best (mm, cm or m)
+inline std::string length_text(double metres) {
+  char b[48];
+  const double a = std::abs(metres);
+  if (a >= 1.0) std::snprintf(b, sizeof b, "%.3g m", metres);
+  else if (a >= 0.01) std::snprintf(b, sizeof b, "%.3g cm", metres * 100);
+  else std::snprintf(b, sizeof b, "%.3g mm", metres * 1000);
+  return b;
+}
+inline std::string volume_text(double cubic_metres) {
+  char b[48];
+  const double a = std::abs(cubic_metres);
+  if (a >= 1e-3) std::snprintf(b, sizeof b, "%.3g L", cubic_metres * 1e3);
+  else if (a >= 1e-6) std::snprintf(b, sizeof b, "%.3g cm^3", cubic_metres * 1e6);
+  else std::snprintf(b, sizeof b, "%.3g mm^3", cubic_metres * 1e9);
+  return b;
 }
 
 // the default placement of a panel at 1280 x 800 (the user's layout is kept in imgui.ini)

@@ -12,34 +12,26 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
                    Probe& probe, Log& log) {
   if (!begin_panel("Body", open, 0, 20, 330, 250)) return end_panel();
   if (ImGui::Button("Import mesh...")) {
-    dialog.open(FileDialog::Mode::kOpen, FilePurpose::kImportMesh, "Import body mesh", {".obj", ".stl", ".ply", ".off"}, "");
+    dialog.open(FileDialog::Mode::kOpen, FilePurpose::kImportMesh, "Import body mesh", {".obj", ".stl", ".ply", ".off"},
+                design_folder(doc));
   }
   probe.item("body.import");
   tip("a closed triangle surface: OBJ, STL, PLY or OFF (or drop the file on the window)");
   ImGui::SameLine();
   {
-    static const char* units[] = {"m", "cm", "mm"};
-    static const double scales[] = {1.0, 0.01, 0.001};
-    int u = meshing.import_options.unit_scale == 0.01 ? 1 : meshing.import_options.unit_scale == 0.001 ? 2 : 0;
-    ImGui::SetNextItemWidth(60);
-    if (ImGui::Combo("units", &u, units, 3)) meshing.import_options.unit_scale = scales[u];
-    tip("the unit of the file's coordinates");
-    ImGui::SameLine();
     static const char* axes[] = {"y up", "z up", "x up"};
-    int a = static_cast<int>(meshing.import_options.up_axis);
+    int a = static_cast<int>(meshing.up_axis);
     ImGui::SetNextItemWidth(70);
-    if (ImGui::Combo("##up", &a, axes, 3)) meshing.import_options.up_axis = static_cast<UpAxis>(a);
-    tip("which axis of the file points up (Sinew's up is +y)");
+    if (ImGui::Combo("##up", &a, axes, 3)) meshing.up_axis = static_cast<UpAxis>(a);
+    tip("which axis of the file points up (Sinew's up is +y); used by the next import");
   }
   if (meshing.import_task.busy()) ImGui::Text("importing ... %.1f s", meshing.import_task.seconds());
 
   if (meshing.imported) {
     const SurfaceReport& r = meshing.imported_report;
-    section("imported surface");
-    ImGui::TextWrapped("%s", meshing.imported_path.c_str());
-    ImGui::Text("%d vertices, %d triangles, volume %.1f cm^3", r.vertices, r.triangles, r.signed_volume * 1e6);
-    const Eigen::Vector3d size = r.bbox_max - r.bbox_min;
-    ImGui::Text("size %.1f x %.1f x %.1f cm", size.x() * 100, size.y() * 100, size.z() * 100);
+    section(meshing.imported_path.empty() ? "the body's surface" : "imported surface");
+    if (!meshing.imported_path.empty()) ImGui::TextWrapped("%s", meshing.imported_path.c_str());
+    ImGui::Text("%d vertices, %d triangles", r.vertices, r.triangles);
     auto problem = [](const char* what, int n) {
       if (n) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%d %s (shown red)", n, what);
     };
@@ -50,15 +42,59 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
     if (r.closed && !r.outward) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "inside out: it is flipped when meshed");
     if (!r.closed) ImGui::TextWrapped("This surface is not closed, so it has no inside to mesh. Repair it in a mesh tool (close the holes) and import it again.");
 
+    // the scale: shown at once, applied to the body by Tetrahedralize
+    section("scale");
+    ImportScale& sc = meshing.scale;
+    bool changed = false;
+    int mode = static_cast<int>(sc.mode);
+    changed |= ImGui::RadioButton("fit to length", &mode, 2);
+    probe.item("body.scale.fit");
+    tip("scale the surface so its longest horizontal side has this length (the shipped robots are 13-14 cm)");
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("units", &mode, 0);
+    tip("the file's coordinates are in these units");
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("factor", &mode, 1);
+    tip("metres per file unit, any number");
+    sc.mode = static_cast<ImportScale::Mode>(mode);
+    if (sc.mode == ImportScale::Mode::kFitLength) {
+      changed |= edit_number("length [cm]", sc.fit_length, 100, 0.1, 1000.0, "%.2f",
+                             "the body's longest horizontal extent after scaling");
+      probe.item("body.scale.length");
+    } else if (sc.mode == ImportScale::Mode::kUnits) {
+      static const char* units[] = {"m", "cm", "mm", "inch"};
+      static const double metres[] = {1.0, 0.01, 0.001, 0.0254};
+      int u = 0;
+      for (int i = 0; i < 4; ++i)
+        if (sc.unit == metres[i]) u = i;
+      ImGui::SetNextItemWidth(80);
+      if (ImGui::Combo("file units", &u, units, 4)) sc.unit = metres[u], changed = true;
+    } else {
+      changed |= edit_number("metres per unit", sc.factor, 1.0, 1e-6, 1e3, "%.6g", "file coordinates times this are metres");
+    }
+    if (changed) meshing.apply_scale();
+    const Eigen::Vector3d size = r.bbox_max - r.bbox_min;
+    ImGui::Text("size %s x %s x %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
+                length_text(size.z()).c_str());
+    ImGui::Text("volume %s (x %.4g per file unit)", volume_text(r.signed_volume).c_str(), meshing.placement.scale);
+    if (doc.mesh() && !meshing.scale_applied())
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "not applied yet: Tetrahedralize applies it");
+
     section("tetrahedralize");
+    edit_int("node budget", meshing.tet_options.max_nodes, 0, 100000,
+             "at most this many nodes (0: no budget). A finer surface is simplified and the tets coarsened to "
+             "fit; 400-800 nodes (the shipped robots) optimize in minutes, 3,000 takes ten times as long a rollout");
+    probe.item("body.budget");
+    ImGui::Text("a rollout of %d nodes: about %.1f s", meshing.tet_options.max_nodes,
+                estimated_rollout_seconds(meshing.tet_options.max_nodes, 168));
     edit_number("quality (radius/edge)", meshing.tet_options.max_radius_edge_ratio, 1.0, 1.1, 4.0, "%.3f",
                 "TetGen -q: the largest allowed radius-edge ratio; smaller makes better shaped but more tets");
     edit_number("max tet volume [cm^3]", meshing.tet_options.max_volume, 1e6, 0.0, 100.0, "%.4f",
-                "TetGen -a: 0 for no bound; smaller makes a finer mesh (slower simulation)");
+                "TetGen -a: 0 for no bound (with a node budget, one is chosen to fill it); smaller makes a finer mesh");
     ImGui::Checkbox("keep surface triangles", &meshing.tet_options.keep_surface);
     tip("TetGen -Y: do not split the input surface");
     ImGui::BeginDisabled(meshing.mesh_task.busy() || !r.closed);
-    if (tipped(ImGui::Button("Tetrahedralize"), "fill the surface with tetrahedra (TetGen, on a worker thread: the editor stays usable, Cancel stops it)")) meshing.start_tetrahedralize(log);
+    if (tipped(ImGui::Button("Tetrahedralize"), "fill the surface with tetrahedra at the scale above (TetGen, on a worker thread: the editor stays usable, Cancel stops it); cables and motor nodes move with the body")) meshing.start_tetrahedralize(log);
     probe.item("body.tetrahedralize");
     ImGui::EndDisabled();
   }
@@ -74,10 +110,17 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
   if (const auto& b = doc.mesh()) {
     section("body");
     const Eigen::Vector3d size = b->tets.nodes.colwise().maxCoeff() - b->tets.nodes.colwise().minCoeff();
-    ImGui::Text("%d nodes, %d tets, %d surface triangles", static_cast<int>(b->tets.nodes.rows()),
-                static_cast<int>(b->tets.tets.rows()), static_cast<int>(b->surface.rows()));
-    ImGui::Text("size %.1f x %.1f x %.1f cm, volume %.1f cm^3", size.x() * 100, size.y() * 100, size.z() * 100,
-                b->quality.total_volume * 1e6);
+    const int nodes = static_cast<int>(b->tets.nodes.rows());
+    ImGui::Text("%d nodes, %d tets, %d surface triangles", nodes, static_cast<int>(b->tets.tets.rows()),
+                static_cast<int>(b->surface.rows()));
+    probe.item("body.counts");
+    const double rollout = estimated_rollout_seconds(nodes, 168);
+    const ImVec4 cost_color = rollout > 10 ? ImVec4(1, 0.6f, 0.3f, 1) : ImGui::GetStyleColorVec4(ImGuiCol_Text);
+    ImGui::TextColored(cost_color, "about %.1f s a rollout of 168 steps", rollout);
+    tip("estimated for this machine kind (2 cores) from BENCHMARKS.md; an optimization runs 15-70 rollouts "
+        "for gait discovery, then about two per iteration");
+    ImGui::Text("size %s x %s x %s, volume %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
+                length_text(size.z()).c_str(), volume_text(b->quality.total_volume).c_str());
     ImGui::Text("dihedral angles %.1f .. %.1f deg", b->quality.min_dihedral_deg, b->quality.max_dihedral_deg);
     if (b->quality.inverted_or_flat) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%d flat or inverted tets", b->quality.inverted_or_flat);
     ImGui::Checkbox("wireframe", &view.show_tets);

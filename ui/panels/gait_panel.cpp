@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include <filesystem>
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -11,6 +13,10 @@
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
+
+std::string design_folder(const Document& doc) {
+  return doc.path().empty() ? std::string() : std::filesystem::path(doc.path()).parent_path().string();
+}
 
 std::string selected_gait_name(const Document& doc, const Selection& selection) {
   const auto& gaits = doc.gaits();
@@ -85,7 +91,7 @@ void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, 
   end_panel();
 }
 
-void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& log) {
+void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe& probe, Log& log) {
   if (!begin_panel("Gait", open, 355, 240, 350, 330, true)) return end_panel();
   GaitSettings g = selected_gait(doc, selection);
   ImGui::Text("gait '%s'", g.name.c_str());
@@ -109,8 +115,10 @@ void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& l
   changed |= edit_number("slack epsilon [mm]", g.slack_epsilon, 1e3, 0.0, 10.0, "%.2f", "the regularizer pulls cables to at least this much stretch");
   changed |= edit_number("initial value [mm]", g.initial_value, 1e3, -10.0, 50.0, "%.2f", "starting keyframe value for motors without an initial guess");
   changed |= edit_int("iterations", g.iterations, 0, 500, "Gauss-Newton iteration cap");
+  probe.item("gait.iterations");
   changed |= edit_int("search seed", g.search_seed, 0, 1000000, "gait discovery's random seed (runs when there is no warm start and no initial guess)");
   changed |= edit_int("search generations", g.search_generations, 0, 100, "CMA-ES generations of gait discovery at most (0: the structured seeds only)");
+  probe.item("gait.generations");
   if (!g.initial_keyframes.empty()) {
     ImGui::TextDisabled("initial guess for %d motors", static_cast<int>(g.initial_keyframes.size()));
     ImGui::SameLine();

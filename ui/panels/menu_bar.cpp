@@ -99,6 +99,15 @@ void ShowStatusBar(Tool tool, const Log& log, const OptimizationSnapshot& snapsh
   }
   if (log.status_is_error()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", log.status().c_str());
   else ImGui::TextUnformatted(log.status().c_str());
+  // one line here: the whole message on hover, and every message in the log
+  if (ImGui::IsItemHovered() && !log.status().empty()) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40);
+    ImGui::TextUnformatted(log.status().c_str());
+    ImGui::TextDisabled("click for the log");
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
   if (ImGui::IsItemClicked()) *show_log = true;
   ImGui::End();
 }
@@ -108,8 +117,9 @@ void ShowLogPanel(bool* open, Log& log) {
   if (tipped(ImGui::Button("Clear"), "empty the log")) log.clear();
   ImGui::BeginChild("log");
   for (const auto& [m, err] : log.lines()) {
-    if (err) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", m.c_str());
-    else ImGui::TextWrapped("%s", m.c_str());
+    if (err) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.45f, 0.4f, 1));
+    ImGui::TextWrapped("%s", m.c_str());  // in full, wrapped
+    if (err) ImGui::PopStyleColor();
   }
   if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
   ImGui::EndChild();

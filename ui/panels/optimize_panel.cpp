@@ -43,7 +43,12 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
     const ImVec4 col = s.state == JobState::kFailed ? ImVec4(1, 0.4f, 0.35f, 1)
                        : busy                       ? ImVec4(0.5f, 0.9f, 1, 1)
                                                     : ImVec4(0.6f, 1, 0.6f, 1);
-    ImGui::TextColored(col, "%s: %s", to_string(s.state), s.message.c_str());
+    // wrapped, never cut off; the log has every failure too
+    ImGui::PushStyleColor(ImGuiCol_Text, col);
+    ImGui::TextWrapped("%s: %s", to_string(s.state), s.message.c_str());
+    ImGui::PopStyleColor();
+    probe.item("optimize.message");
+    if (s.state == JobState::kFailed) tip("the whole message is in the log too (View > Log, or click the status bar)");
     if (s.design_revision != doc.revision())
       ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1),
                          "stale: the design changed since this run started;\nit keeps working on its own copy");
@@ -110,14 +115,14 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
   tip("taut cables glow brighter with tension; slack cables are pale blue");
   if (s->design_revision != doc.revision()) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "computed for an earlier version of the design");
   if (s->result) {
-    if (tipped(ImGui::Button("Save result..."), "save the shown result (controls, motion figures, iterations) as JSON")) dialog.open(FileDialog::Mode::kSave, FilePurpose::kSaveResult, "Save result", {".json"}, "", selected_gait_name(doc, selection) + "_result.json");
+    if (tipped(ImGui::Button("Save result..."), "save the shown result (controls, motion figures, iterations) as JSON")) dialog.open(FileDialog::Mode::kSave, FilePurpose::kSaveResult, "Save result", {".json"}, design_folder(doc), selected_gait_name(doc, selection) + "_result.json");
     probe.item("playback.save_result");
     ImGui::SameLine();
-    if (ImGui::Button("CSV...")) dialog.open(FileDialog::Mode::kSave, FilePurpose::kExportCsv, "Export motor trajectories", {".csv"}, "", selected_gait_name(doc, selection) + ".csv");
+    if (ImGui::Button("CSV...")) dialog.open(FileDialog::Mode::kSave, FilePurpose::kExportCsv, "Export motor trajectories", {".csv"}, design_folder(doc), selected_gait_name(doc, selection) + ".csv");
     tip("motor trajectories u and zero-slack u_post per step");
     ImGui::SameLine();
   }
-  if (ImGui::Button("VTU...")) dialog.open(FileDialog::Mode::kFolder, FilePurpose::kExportVtu, "Export motion to folder", {}, "");
+  if (ImGui::Button("VTU...")) dialog.open(FileDialog::Mode::kFolder, FilePurpose::kExportVtu, "Export motion to folder", {}, design_folder(doc));
   tip("the motion as a ParaView animation (motion.pvd)");
   if (s->result && s->design_revision == doc.revision() && s->state == JobState::kFinished) {
     if (tipped(ImGui::Button("Use as the gait's initial guess"), "store this result's keyframes in the gait: later optimizations start from them")) {

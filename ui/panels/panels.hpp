@@ -26,6 +26,9 @@ struct Command {
 };
 using Commands = std::vector<Command>;
 
+// the folder of the design's file, "" if it was never saved (file dialogs start there)
+std::string design_folder(const Document& doc);
+
 // the gait the panels work on: the selected one, else "walk", else the first
 std::string selected_gait_name(const Document& doc, const Selection& selection);
 GaitSettings selected_gait(const Document& doc, const Selection& selection);
@@ -56,7 +59,7 @@ void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& pro
 
 // [SECTION] ui/panels/gait_panel.cpp
 void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log);
-void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Log& log);
+void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/optimize_panel.cpp
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& snapshot,

@@ -1,0 +1,195 @@
+// The editor's services without a display: an imported surface scaled (fit to a
+// length, units, a factor) and placed on the ground before it is meshed, meshed
+// within a node budget and meshed again at another scale with the cables moving
+// along, an unsaved design optimized, failures logged in full, and nothing of a
+// previous design left after New.
+#include "ui/services.hpp"
+
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "mesh/surface_query.hpp"
+#include "model/compile.hpp"
+
+namespace sinew::ui {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// a closed box surface from lo to hi
+SurfaceMesh box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  SurfaceMesh s;
+  s.vertices.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    s.vertices.row(i) << ((i & 1) ? hi.x() : lo.x()), ((i & 2) ? hi.y() : lo.y()), ((i & 4) ? hi.z() : lo.z());
+  s.triangles.resize(12, 3);
+  s.triangles << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  return s;
+}
+
+template <class T>
+Result<T> wait(BackgroundTask<T>& task, double seconds = 60) {
+  const auto t0 = Clock::now();
+  while (std::chrono::duration<double>(Clock::now() - t0).count() < seconds) {
+    if (auto r = task.poll()) return std::move(*r);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return Error::invalid("timed out");
+}
+
+TEST(Meshing, AnImportIsScaledAndPutOnTheGroundBeforeItIsMeshed) {
+  Meshing m;
+  m.take_import(box({-1, -0.5, -0.2}, {1, 0.5, 0.2}));  // unit-less, centred on the origin
+  ASSERT_TRUE(m.imported);
+  // fit to 13 cm by default: the shipped robots' size
+  EXPECT_EQ(m.scale.mode, ImportScale::Mode::kFitLength);
+  Eigen::Vector3d size = m.imported_report.bbox_max - m.imported_report.bbox_min;
+  EXPECT_NEAR(size.x(), 0.13, 1e-12);
+  EXPECT_NEAR(size.y(), 0.065, 1e-12);
+  EXPECT_NEAR(m.imported_report.bbox_min.y(), 0.0, 1e-12) << "on the ground";
+  EXPECT_NEAR(m.imported->vertices.col(1).minCoeff(), 0.0, 1e-12);
+  EXPECT_NEAR(m.imported_report.signed_volume, 0.13 * 0.065 * 0.026, 1e-12);
+  // the unit and the factor, applied again to the same file without reading it
+  m.scale.mode = ImportScale::Mode::kUnits;
+  m.scale.unit = 0.01;
+  m.apply_scale();
+  size = m.imported_report.bbox_max - m.imported_report.bbox_min;
+  EXPECT_NEAR(size.x(), 0.02, 1e-12);
+  m.scale.mode = ImportScale::Mode::kFactor;
+  m.scale.factor = 0.5;
+  m.apply_scale();
+  EXPECT_NEAR(m.imported->vertices.col(0).maxCoeff() - m.imported->vertices.col(0).minCoeff(), 1.0, 1e-12);
+  EXPECT_FALSE(m.scale_applied()) << "nothing meshed yet";
+}
+
+TEST(Meshing, MeshingAgainAtAnotherScaleMovesTheCablesWithTheBody) {
+  Meshing m;
+  m.take_import(box({0, 0, 0}, {2, 1, 1}));
+  m.tet_options.max_nodes = 200;
+  Log log;
+  m.start_tetrahedralize(log);
+  auto first = wait(m.mesh_task);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_LE(first->tets.nodes.rows(), 200);
+  EXPECT_GE(first->tets.nodes.rows(), 50);
+  Document doc = Document::blank("box");
+  doc.set_mesh(make_body_mesh(first->tets, m.imported, false, m.source_id), "Tetrahedralize");
+  m.meshed_source_id = m.source_id;
+  m.meshed_placement = m.placement;
+  EXPECT_TRUE(m.scale_applied());
+  // a cable point on the top face, a quarter along
+  const auto& b0 = doc.mesh();
+  const Eigen::Vector3d on_top(0.25 * 0.13 - 0.065, 0.065, 0.0);
+  const SurfacePoint sp = closest_surface_point(b0->tets.nodes, b0->surface, on_top);
+  ASSERT_LT((sp.position - on_top).norm(), 1e-9);
+  doc.edit("New cable", [&](RobotSpec& s) {
+    CableSpec c;
+    c.name = "c";
+    c.points.push_back({sp.triangle, sp.barycentric});
+    s.cables.push_back(c);
+  });
+  // twice as long: the point moves to twice as far from the centre, still on the top face
+  m.scale.fit_length = 0.26;
+  m.apply_scale();
+  EXPECT_FALSE(m.scale_applied());
+  m.start_tetrahedralize(log);
+  auto second = wait(m.mesh_task);
+  ASSERT_TRUE(second.ok()) << second.error().message;
+  doc.set_mesh(make_body_mesh(second->tets, m.imported, false, m.source_id), "Tetrahedralize", true);
+  const auto& b1 = doc.mesh();
+  const auto& p = doc.spec().cables[0].points[0];
+  const Eigen::Vector3d moved = surface_point_position(b1->surface, p.triangle, p.barycentric,
+                                                       Eigen::Map<const Eigen::VectorXd>(b1->tets.nodes.data(), b1->tets.nodes.size()));
+  EXPECT_LT((moved - 2 * on_top).norm(), 1e-6) << moved.transpose();
+  // another surface: the points refer to nothing on it and go
+  doc.set_mesh(make_body_mesh(first->tets, std::nullopt, false, 0), "Tetrahedralize", false);
+  EXPECT_TRUE(doc.spec().cables[0].points.empty());
+  // undo brings the bound points back with their body
+  doc.undo();
+  EXPECT_EQ(doc.spec().cables[0].points.size(), 1u);
+}
+
+TEST(Optimization, AnUnsavedDesignMeshedInTheEditorStarts) {
+  // the Tripod as if made in the editor: its mesh in memory, no file named anywhere
+  auto tripod = Document::open(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
+  ASSERT_TRUE(tripod.ok()) << tripod.error().message;
+  Document doc = Document::blank("tripod copy");
+  doc.set_mesh(make_body_mesh(tripod->mesh()->tets, std::nullopt, false), "Tetrahedralize");
+  doc.edit("Cables", [&](RobotSpec& s) {
+    s.cables = tripod->spec().cables;
+    s.motors = tripod->spec().motors;
+    s.material = tripod->spec().material;
+    s.motor_mass = tripod->spec().motor_mass;
+  });
+  ASSERT_TRUE(doc.spec().body.tet_mesh_path.empty() && doc.spec().body.surface_mesh_path.empty());
+  ASSERT_TRUE(doc.path().empty());
+  GaitSettings g;
+  g.name = "walk";
+  g.iterations = 0;
+  g.timing.prep_steps = 4;
+  g.timing.cycle_steps = 10;
+  g.timing.keyframes = 4;
+  g.initial_keyframes = {{"front", {0.002, 0.002, 0.002, 0.002}}, {"back", {0.002, 0.002, 0.002, 0.002}}};
+  Optimization opt;
+  Log log;
+  ASSERT_TRUE(opt.start(doc, g, false, log)) << log.status();
+  const auto t0 = Clock::now();
+  while (opt.busy() && std::chrono::duration<double>(Clock::now() - t0).count() < 120)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  opt.poll(log);
+  ASSERT_EQ(opt.snapshot->state, JobState::kFinished) << opt.snapshot->message;
+  EXPECT_TRUE(opt.shown());
+  EXPECT_FALSE(log.status_is_error()) << log.status();
+  EXPECT_TRUE(doc.dirty()) << "still unsaved: nothing was written";
+  EXPECT_TRUE(doc.path().empty());
+
+  // a run that fails: its message goes to the log in full, once
+  Document bad = doc;
+  bad.edit("Poisson", [](RobotSpec& s) { s.material.poisson_ratio = 0.7; });
+  ASSERT_TRUE(opt.start(bad, g, false, log));
+  while (opt.busy()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  opt.poll(log);
+  opt.poll(log);
+  ASSERT_EQ(opt.snapshot->state, JobState::kFailed);
+  int failures = 0;
+  for (const auto& [line, error] : log.lines())
+    if (error && line.find("optimization failed: ") == 0) {
+      ++failures;
+      EXPECT_NE(line.find(opt.snapshot->message), std::string::npos) << "in full: " << line;
+    }
+  EXPECT_EQ(failures, 1);
+  // a new design: the old failure is no longer shown
+  opt.forget();
+  opt.poll(log);
+  EXPECT_EQ(opt.snapshot->state, JobState::kIdle);
+  EXPECT_FALSE(opt.shown());
+}
+
+TEST(DesignCompiler, ANewDesignShowsNothingOfThePreviousOne) {
+  auto tripod = Document::open(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
+  ASSERT_TRUE(tripod.ok());
+  DesignCompiler c;
+  const auto t0 = Clock::now();
+  while (!c.up_to_date(*tripod) && std::chrono::duration<double>(Clock::now() - t0).count() < 30) {
+    c.poll(*tripod);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(c.model) << c.problem;
+  EXPECT_FALSE(c.model->motor_nodes.empty());
+  Document blank = Document::blank("untitled");
+  c.reset();
+  c.poll(blank);
+  EXPECT_FALSE(c.model) << "the Material panel would show the Tripod's carrying nodes";
+  EXPECT_TRUE(c.problem.empty());
+}
+
+TEST(RolloutEstimate, MatchesTheBenchmarkedRobots) {
+  EXPECT_NEAR(estimated_rollout_seconds(626, 168), 2.64, 0.05);  // the Puppy: 2.66 s measured
+  EXPECT_NEAR(estimated_rollout_seconds(3324, 168), 32.2, 0.15 * 32.2);  // the fine Puppy: 32.2 s
+  EXPECT_GT(estimated_rollout_seconds(13367, 168), 200.0);  // the default mesh: minutes a rollout
+}
+
+}  // namespace
+}  // namespace sinew::ui
