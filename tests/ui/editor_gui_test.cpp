@@ -31,6 +31,7 @@
 #include "model/compile.hpp"
 #include "opt/gait.hpp"
 #include "spec/robot_spec.hpp"
+#include "quadruped_mesh.hpp"
 
 namespace sinew {
 namespace {
@@ -98,9 +99,12 @@ class EditorSession {
       waitpid(pid_, nullptr, 0);
     }
   }
+  // robot "" opens what the editor opens by itself (the last project, else the Puppy)
   void start(const std::string& robot) {
-    pid_ = spawn({SINEW_BINARY, robot, "--config-dir", (dir_ / "config").string(), "--screenshot-dir", dir_.string(),
-                  "--frame-stats", (dir_ / "frame_stats.json").string(), "--size", "1280", "800"},
+    std::vector<std::string> argv = {SINEW_BINARY, robot, "--config-dir", (dir_ / "config").string(), "--screenshot-dir", dir_.string(),
+                  "--frame-stats", (dir_ / "frame_stats.json").string(), "--size", "1280", "800"};
+    if (robot.empty()) argv.erase(argv.begin() + 1);
+    pid_ = spawn(argv,
                  {"DISPLAY=" + display_, "SINEW_UI_PROBE=" + (dir_ / "probe.json").string()}, (dir_ / "editor.log").string());
   }
   // the latest probe file
@@ -348,6 +352,192 @@ TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::printf("frame times: %s\n", ss.str().c_str());
+}
+
+// From a mesh that is none of the shipped robots, unit-less and about 1.1 units long, to
+// a walking robot, without saving first (issue 13): File > New, import the animal and fit
+// it to 12 cm, tetrahedralize it within a node budget typed into the Body panel, route a
+// cable down each left leg by clicking, a motor each, a short gait, Start (gait discovery,
+// then Gauss-Newton) on the unsaved design, then save, quit, and open the saved robot again.
+TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
+  ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
+  const auto t_start = Clock::now();
+  const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_quadruped";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Xvfb x(1280, 800);
+  ASSERT_FALSE(x.display.empty()) << "Xvfb did not start";
+
+  // the animal, as a user would get it: an OBJ in no particular unit
+  const fs::path obj = dir / "quadruped.obj";
+  int surface_vertices = 0, surface_triangles = 0;
+  std::ofstream(obj) << test::quadruped_obj(0.03, &surface_vertices, &surface_triangles);
+  const double fit_length = 0.12;  // [m], typed into the Body panel
+  const int budget = 400;          // nodes, typed into the Body panel
+  // the same surface fitted and placed as the editor does: where the test aims its clicks
+  ImportOptions io;
+  io.fit_length = fit_length;
+  io.on_ground = true;
+  auto placed_surface = import_surface(obj.string(), io);
+  ASSERT_TRUE(placed_surface.ok()) << placed_surface.error().message;
+  auto file_surface = import_surface(obj.string());
+  ASSERT_TRUE(file_surface.ok());
+  const SurfacePlacement place = place_surface(*file_surface, fit_scale(*file_surface, fit_length), true);
+  std::printf("quadruped: %d vertices, %d triangles, %.3f units long\n", surface_vertices, surface_triangles,
+              horizontal_extent(*file_surface));
+
+  EditorSession ed(x.display, dir);
+  ed.start("");
+  ed.wait_for("the editor to open", [](const Json& p) { return p["state"]["has_mesh"].get<bool>() && !p["camera"].is_null(); });
+  ed.key("ctrl+n");
+  ed.wait_for("a new design", [](const Json& p) { return !p["state"]["has_mesh"].get<bool>() && p["state"]["path"] == ""; });
+  ed.screenshot("1_new");
+
+  // import, fitted to the length typed in
+  ed.click("body.import");
+  ed.answer_dialog(obj.string());
+  ed.wait_for("the import", [](const Json& p) { return p["state"]["imported"].get<bool>(); });
+  ed.click("body.scale.length");
+  ed.type("12");
+  ed.hold("Return");
+  Json j = ed.wait_for("the fitted size", [&](const Json& p) {
+    return p["state"].contains("imported_size") && std::abs(p["state"]["imported_size"][0].get<double>() - fit_length) < 1e-6;
+  });
+  ASSERT_FALSE(j.empty());
+  EXPECT_NEAR(j["state"]["imported_scale"].get<double>(), place.scale, 1e-9 * place.scale);
+  ed.key("f");
+  ed.screenshot("2_imported");
+
+  // tetrahedralize within the budget
+  ed.click("body.budget");
+  ed.type(std::to_string(budget));
+  ed.hold("Return");
+  ed.wait_for("the budget", [&](const Json& p) { return p["state"]["tet_budget"].get<int>() == budget; });
+  ed.click("body.tetrahedralize");
+  j = ed.wait_for("the tet mesh", [](const Json& p) { return p["state"]["has_mesh"].get<bool>(); }, 120);
+  ASSERT_FALSE(j.empty());
+  const int nodes = j["state"]["nodes"].get<int>();
+  EXPECT_LE(nodes, budget);
+  EXPECT_GE(nodes, budget / 4) << "within the budget, not far below it";
+  std::printf("tet mesh: %d nodes, %d tets (budget %d)\n", nodes, j["state"]["tets"].get<int>(), budget);
+  ed.screenshot("3_meshed");
+
+  // a cable down each left leg (towards the camera): on its front half for the front leg,
+  // its back half for the hind leg, three points from hip to ankle
+  ed.click("cables.new");
+  j = ed.wait_for("the route tool", [](const Json& p) { return p["state"]["tool"] == "route-cable"; });
+  const ProbeCamera cam(j["camera"]);
+  std::vector<std::vector<Eigen::Vector3d>> clicked(2);
+  for (int leg = 0; leg < 2; ++leg) {
+    if (leg == 1) {
+      ed.click("cables.new");
+      ed.wait_for("the second cable", [](const Json& p) { return p["state"]["cables"].get<int>() == 2; });
+    }
+    const double sx = leg == 0 ? 1.0 : -1.0;  // front leg, hind leg
+    for (int i = 0; i < 3; ++i) {
+      // on the leg's axis (tests/ui/quadruped_mesh.hpp), then out to its surface
+      const double t = 0.2 + 0.3 * i;  // from the hip down
+      const Eigen::Vector3d hip(0.25 * sx, 0.42, 0.105), foot(0.25 * sx + 0.03, 0.09, 0.115);
+      const Eigen::Vector3d axis = hip + t * (foot - hip);
+      const Eigen::Vector3d out = Eigen::Vector3d(sx * 0.5, 0, 0.866) * 0.075;  // the front (or back) of its outer side
+      const Eigen::Vector3d aim = place.apply(axis + out);
+      const Eigen::Vector2d px = cam.pixel(aim);
+      Eigen::Vector3d o, d;
+      cam.ray(px.x(), px.y(), o, d);
+      auto hit = ray_cast_surface(placed_surface->vertices, placed_surface->triangles, o, d);
+      ASSERT_TRUE(hit) << "leg " << leg << " point " << i << ": no surface under pixel " << px.transpose();
+      ASSERT_LT((hit->position - aim).norm(), 0.2 * 0.075 * place.scale)
+          << "leg " << leg << " point " << i << " is hidden from the camera (hit " << hit->position.transpose() << ", aimed at "
+          << aim.transpose() << ")";
+      ASSERT_TRUE(px.x() > 340 && px.x() < 920 && px.y() > 40 && px.y() < 760) << "off the free viewport: " << px.transpose();
+      ed.move_and_click(px.x(), px.y());
+      ed.wait_for("cable point " + std::to_string(i + 1),
+                  [&](const Json& p) { return p["state"]["selected_cable_points"].get<int>() == i + 1; });
+      clicked[leg].push_back(hit->position);
+    }
+    ed.click("motors.new");
+    ed.wait_for("a motor for the cable", [&](const Json& p) { return p["state"]["motors"].get<int>() == leg + 1; });
+  }
+  ed.key("Escape");
+  ed.screenshot("4_cables");
+
+  // a short gait: few iterations and one generation of gait discovery
+  ed.click("optimize.settings");
+  ed.click("gait.iterations");
+  ed.type("3");
+  ed.hold("Return");
+  ed.click("gait.generations");
+  ed.type("1");
+  ed.hold("Return");
+  ed.screenshot("5_gait");
+
+  // Start on the unsaved design: gait discovery (no initial keyframes), then Gauss-Newton
+  const auto t_opt = Clock::now();
+  ed.click("optimize.start");
+  j = ed.wait_for("the run to start", [](const Json& p) { return p["state"]["job"] == "running" || p["state"]["job"] == "finished" || p["state"]["job"] == "failed"; }, 120);
+  ASSERT_NE(j["state"]["job"], "failed") << j["state"]["job_message"];
+  ed.wait_for("an iteration", [](const Json& p) { return p["state"]["iterations"].get<int>() >= 1 || p["state"]["job"] != "running"; }, 400);
+  ed.screenshot("6_optimizing");
+  j = ed.wait_for("the result", [](const Json& p) {
+    return p["state"]["job"] != "running" && p["state"]["job"] != "preparing" && p["state"]["has_result"].get<bool>();
+  }, 400);
+  ASSERT_FALSE(j.empty());
+  const double opt_seconds = std::chrono::duration<double>(Clock::now() - t_opt).count();
+  EXPECT_EQ(j["state"]["job"], "finished") << j["state"]["job_message"];
+  const double speed = j["state"].value("result_speed", 0.0), com_dx = j["state"].value("com_dx", 0.0);
+  std::printf("optimized the unsaved design in %.0f s: %s; %.2f body lengths per minute, COM moved %.1f mm along x\n",
+              opt_seconds, j["state"]["job_message"].get<std::string>().c_str(), speed, com_dx * 1e3);
+  EXPECT_GT(speed, 0.0) << "the result should move the robot forward";
+  EXPECT_GT(com_dx, 0.0);
+  ed.key("space");  // pause, to look at it
+  ed.screenshot("7_result");
+
+  // save, quit, and open it again
+  const fs::path robot_path = dir / "quadruped_robot.json";
+  ed.key("ctrl+shift+s");
+  ed.answer_dialog(robot_path.string());
+  ed.wait_for("the robot to be saved", [&](const Json& p) { return p["state"]["path"] == robot_path.string() && !p["state"]["dirty"].get<bool>(); });
+  ed.key("ctrl+q");
+  EXPECT_EQ(ed.wait_exit(30), 0) << ed.log();
+
+  auto saved = load_robot(robot_path.string());
+  ASSERT_TRUE(saved.ok()) << saved.error().message;
+  EXPECT_TRUE(fs::exists(dir / "quadruped_robot.mesh")) << "the mesh made in the editor is saved beside the robot";
+  auto model = compile_model(*saved);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  const Model& m = **model;
+  EXPECT_EQ(m.num_nodes(), nodes);
+  EXPECT_NEAR(m.mesh.nodes.col(0).maxCoeff() - m.mesh.nodes.col(0).minCoeff(), fit_length, 0.03 * fit_length);
+  EXPECT_NEAR(m.mesh.nodes.col(1).minCoeff(), 0.0, 1e-9) << "on the ground";
+  ASSERT_EQ(saved->cables.size(), 2u);
+  ASSERT_EQ(saved->motors.size(), 2u);
+  const Eigen::VectorXd rest = m.rest_positions();
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_EQ(saved->motors[c].cables, std::vector<int>{c});
+    ASSERT_EQ(saved->cables[c].points.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      const auto& cp = saved->cables[c].points[i];
+      const Eigen::Vector3d p = surface_point_position(m.surface, cp.triangle, cp.barycentric, rest);
+      // the body is the simplified surface: within 2.5% of the length of where the click hit the file's surface
+      EXPECT_LT((p - clicked[c][i]).norm(), 0.025 * fit_length) << "cable " << c << " point " << i;
+    }
+  }
+  EXPECT_TRUE(saved->gaits.count("walk"));
+
+  EditorSession again(x.display, dir);
+  again.start(robot_path.string());
+  j = again.wait_for("the saved robot", [](const Json& p) { return p["state"]["has_mesh"].get<bool>() && !p["camera"].is_null(); });
+  EXPECT_EQ(j["state"]["nodes"].get<int>(), nodes);
+  EXPECT_EQ(j["state"]["cables"].get<int>(), 2);
+  EXPECT_EQ(j["state"]["motors"].get<int>(), 2);
+  EXPECT_FALSE(j["state"]["dirty"].get<bool>());
+  EXPECT_EQ(j["state"]["design_problem"], "");
+  again.screenshot("8_reopened");
+  again.key("ctrl+q");
+  EXPECT_EQ(again.wait_exit(30), 0) << again.log();
+  for (const char* stage : {"1_new", "2_imported", "3_meshed", "4_cables", "5_gait", "6_optimizing", "7_result", "8_reopened"})
+    EXPECT_TRUE(fs::exists(dir / (std::string("stage_") + std::string(stage) + ".png"))) << stage;
+  std::printf("the scenario took %.0f s\n", std::chrono::duration<double>(Clock::now() - t_start).count());
 }
 
 // unsaved work survives a crash: an edit is autosaved, the editor is killed
