@@ -101,11 +101,9 @@ int run_simulate(const SimulateOptions& o) {
   if (!o.no_settle) {
     const Stopwatch t;
     const SettleResult settled = settle(sim, x0);
-    if (!succeeded(settled.status))
-      return report_error(kName,
-                          format("settling under gravity failed at step %d: %s. The robot could not come to rest; "
-                                 "check the material and the mesh, or skip settling with --no-settle",
-                                 settled.steps, to_string(settled.status)),
+    // a body that sank by a third of its height under its own load did not stand: it collapsed
+    if (const LoadReport load = load_report(*model, settled.x); !succeeded(settled.status) || load.sag > 0.3 * load.height)
+      return report_error(kName, settle_failure_message(*model, settled) + " (or skip settling with --no-settle)",
                           kExitFailed);
     x0 = settled.x;
     std::printf("settled in %d steps (%.2f s), fastest node %.2g m/s\n", settled.steps, t.seconds(), settled.max_speed);

@@ -118,9 +118,9 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
   sim.options().cancel = cancel;
   const SettleResult rest = settle(sim, model->rest_positions(), 400, 1e-4, cancel);
   if (rest.cancelled) return Error{ErrorCode::kCancelled, "cancelled while the robot settled"};
-  if (!succeeded(rest.status))
-    return Error::solver(std::string("the robot does not come to rest under gravity (") + to_string(rest.status) +
-                         " after " + std::to_string(rest.steps) + " steps); check its material and ground settings");
+  // a body that sank by a third of its height under its own load did not stand: it collapsed
+  if (const LoadReport load = load_report(*model, rest.x); !succeeded(rest.status) || load.sag > 0.3 * load.height)
+    return Error::solver(settle_failure_message(*model, rest));
   p.rest_state = rest.x;
   p.settle_speed = rest.max_speed;
   p.settle_steps = rest.steps;

@@ -1,5 +1,11 @@
 #include "sim/rollout.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Geometry>
+
 namespace sinew {
 
 StepProblem step_problem(const Model& model, const Trajectory& tr, int k) {
@@ -66,6 +72,61 @@ SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_step
   }
   out.x = cur;
   return out;
+}
+
+LoadReport load_report(const Model& m, const Eigen::VectorXd& x) {
+  LoadReport r;
+  r.body_mass = m.body_mass;
+  r.motor_mass = m.motor_mass;
+  r.youngs_modulus = m.mu * (3 * m.lambda + 2 * m.mu) / (m.lambda + m.mu);
+  const Eigen::VectorXd x0 = m.rest_positions();
+  double lo = 1e300, hi = -1e300;
+  int top = 0;
+  for (int i = 0; i < m.num_nodes(); ++i) {
+    lo = std::min(lo, x0[3 * i + 1]);
+    if (x0[3 * i + 1] > hi) hi = x0[3 * i + 1], top = i;
+  }
+  r.height = hi - lo;
+  if (x.size() == x0.size()) r.sag = x0[3 * top + 1] - x[3 * top + 1];
+  // the feet: boundary faces whose nodes are all near the lowest point, projected on the ground
+  const double band = std::max(1e-3, 0.02 * r.height);
+  for (Eigen::Index f = 0; f < m.surface.rows(); ++f) {
+    bool low = true;
+    for (int k = 0; k < 3; ++k) low = low && x0[3 * m.surface(f, k) + 1] <= lo + band;
+    if (!low) continue;
+    const Eigen::Vector3d a = x0.segment<3>(3 * m.surface(f, 0)), b = x0.segment<3>(3 * m.surface(f, 1)),
+                          c = x0.segment<3>(3 * m.surface(f, 2));
+    r.support_area += 0.5 * std::abs((b - a).cross(c - a).y());
+  }
+  r.pressure = r.support_area > 0 ? m.total_mass() * m.gravity.norm() / r.support_area : 0;
+  r.squash = r.youngs_modulus > 0 ? r.pressure / r.youngs_modulus : 0;
+  return r;
+}
+
+std::string settle_failure_message(const Model& m, const SettleResult& result) {
+  const LoadReport r = load_report(m, result.x);
+  char b[900];
+  if (r.too_soft()) {
+    // a modulus of four times the pressure keeps the feet's strain near 25%
+    std::snprintf(b, sizeof b,
+                  "the robot is too soft for its weight: it carries %.1f g (body %.1f g, motor assembly %.1f g) on "
+                  "feet of about %.3g mm^2, a pressure of %.3g kPa against a Young's modulus of %.3g kPa, which would "
+                  "squash them by about %.0f%% (its top had sunk %.1f mm of its %.1f mm height after %d settling "
+                  "steps%s%s). Give it a stiffer material (at least %.3g kPa), a lighter motor assembly, or wider feet",
+                  m.total_mass() * 1e3, r.body_mass * 1e3, r.motor_mass * 1e3, r.support_area * 1e6, r.pressure * 1e-3,
+                  r.youngs_modulus * 1e-3, 100 * r.squash, r.sag * 1e3, r.height * 1e3, result.steps,
+                  succeeded(result.status) ? "" : ", then the solver stopped: ",
+                  succeeded(result.status) ? "" : to_string(result.status),
+                  std::max(4 * r.pressure, 1.5 * r.youngs_modulus) * 1e-3);
+  } else {
+    std::snprintf(b, sizeof b,
+                  "the robot does not come to rest under gravity (%s at step %d), although its load looks bearable "
+                  "(%.1f g on about %.3g mm^2 of feet, %.0f%% of its Young's modulus of %.3g kPa): check the mesh for "
+                  "flat tets and the cables for points that pull across the body",
+                  to_string(result.status), result.steps, m.total_mass() * 1e3, r.support_area * 1e6, 100 * r.squash,
+                  r.youngs_modulus * 1e-3);
+  }
+  return b;
 }
 
 }  // namespace sinew

@@ -2,6 +2,7 @@
 // Rollouts: a sequence of implicit Euler steps under a control trajectory.
 #include <atomic>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,5 +52,23 @@ struct SettleResult {
 // `cancel`, if given, is checked before every step
 SettleResult settle(Simulator& sim, const Eigen::VectorXd& x, int max_steps = 400, double velocity_tolerance = 1e-4,
                     const std::atomic<bool>* cancel = nullptr);
+
+// what the body carries, on what, against its stiffness: a soft or small body, or a heavy
+// motor assembly, explained to a designer
+struct LoadReport {
+  double body_mass = 0, motor_mass = 0;  // [kg]
+  double support_area = 0;               // [m^2] the lowest faces (within 1 mm, or 2% of its height, of the ground)
+  double pressure = 0;                   // [Pa] its weight over that area
+  double youngs_modulus = 0;             // [Pa]
+  double squash = 0;                     // pressure / modulus: the strain its feet would take
+  double height = 0;                     // [m] at rest
+  double sag = 0;                        // [m] how far its highest node came down (at `x`)
+  bool too_soft() const { return squash > 0.25 || sag > 0.3 * height; }
+};
+// x: the state to measure the sag at (the last state settle reached)
+LoadReport load_report(const Model& model, const Eigen::VectorXd& x);
+// why settling failed: "too soft for its weight" with the load it carries and what would
+// let it stand, or, when the load is moderate, the solver's failure and what to check
+std::string settle_failure_message(const Model& model, const SettleResult& result);
 
 }  // namespace sinew
