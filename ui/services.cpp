@@ -56,6 +56,7 @@ void Meshing::take_import(SurfaceMesh surface) {
   raw_report = analyze_surface(*raw);
   source_id = ++next_source + (1ull << 32);  // apart from adopted bodies' ids
   adopted_from = nullptr;
+  scale = import_scale;
   apply_scale();
 }
 
@@ -89,6 +90,7 @@ void Meshing::adopt_body(const BodyMesh& body) {
 
 void Meshing::apply_scale() {
   if (!raw) return;
+  if (!imported_path.empty()) import_scale = scale;  // the next import starts from it
   placement = place_surface(*raw, scale.metres_per_unit(*raw), true);
   imported = placed(*raw, placement);
   // the report scales with the surface: no need to look for problems again

@@ -62,7 +62,8 @@ struct Meshing {
   BackgroundTask<MeshedBody> mesh_task;
   std::optional<SurfaceMesh> raw;       // as read, turned upright, in file units
   SurfaceReport raw_report;             // of `raw`, with its open and non-manifold edges
-  ImportScale scale;
+  ImportScale scale;                    // of this source
+  ImportScale import_scale;             // the choice for imported files (an adopted body is at factor 1)
   SurfacePlacement placement;           // raw -> imported: the scale, and onto the ground
   std::optional<SurfaceMesh> imported;  // raw placed: what is shown and meshed [m]
   SurfaceReport imported_report;        // of `imported`

@@ -74,12 +74,14 @@ inline std::string volume_text(double cubic_metres) {
 }
 
 // the default placement of a panel at 1280 x 800 (the user's layout is kept in imgui.ini)
-inline bool begin_panel(const char* name, bool* open, float x, float y, float w, float h, bool from_right = false) {
+// (resize: set the size now, whatever the user's layout says)
+inline bool begin_panel(const char* name, bool* open, float x, float y, float w, float h, bool from_right = false,
+                        bool resize = false) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   // right-column panels are placed from the right edge
   const float px = from_right ? display.x - x - w : x;
   ImGui::SetNextWindowPos(ImVec2(px, y), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(w, h), resize ? ImGuiCond_Always : ImGuiCond_FirstUseEver);
   const bool shown = ImGui::Begin(name, open);
   ImGui::PushItemWidth(ImGui::GetWindowWidth() * 0.5f);  // room for the labels and their units
   return shown;

@@ -422,8 +422,8 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   std::printf("tet mesh: %d nodes, %d tets (budget %d)\n", nodes, j["state"]["tets"].get<int>(), budget);
   ed.screenshot("3_meshed");
 
-  // a cable down each left leg (towards the camera): on its front half for the front leg,
-  // its back half for the hind leg, three points from hip to ankle
+  // a cable down the front of each left leg (the side towards the camera), three points
+  // from below the hip to the ankle
   ed.click("cables.new");
   j = ed.wait_for("the route tool", [](const Json& p) { return p["state"]["tool"] == "route-cable"; });
   const ProbeCamera cam(j["camera"]);
@@ -436,10 +436,10 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
     const double sx = leg == 0 ? 1.0 : -1.0;  // front leg, hind leg
     for (int i = 0; i < 3; ++i) {
       // on the leg's axis (tests/ui/quadruped_mesh.hpp), then out to its surface
-      const double t = 0.2 + 0.3 * i;  // from the hip down
+      const double t = 0.35 + 0.25 * i;  // from the hip down
       const Eigen::Vector3d hip(0.25 * sx, 0.42, 0.105), foot(0.25 * sx + 0.03, 0.09, 0.115);
       const Eigen::Vector3d axis = hip + t * (foot - hip);
-      const Eigen::Vector3d out = Eigen::Vector3d(sx * 0.5, 0, 0.866) * 0.075;  // the front (or back) of its outer side
+      const Eigen::Vector3d out = Eigen::Vector3d(0.5, 0, 0.866) * 0.075;  // the front of its outer side
       const Eigen::Vector3d aim = place.apply(axis + out);
       const Eigen::Vector2d px = cam.pixel(aim);
       Eigen::Vector3d o, d;

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
 
@@ -62,6 +63,19 @@ TEST(Meshing, AnImportIsScaledAndPutOnTheGroundBeforeItIsMeshed) {
   m.apply_scale();
   EXPECT_NEAR(m.imported->vertices.col(0).maxCoeff() - m.imported->vertices.col(0).minCoeff(), 1.0, 1e-12);
   EXPECT_FALSE(m.scale_applied()) << "nothing meshed yet";
+  // an opened robot's own surface is taken at its size; the next file import keeps the
+  // import's own choice (it once inherited the robot's factor 1 and came in 1.2 m long)
+  m.scale.mode = ImportScale::Mode::kFitLength;
+  m.apply_scale();
+  const auto body = make_body_mesh(make_box_tets({0.04, 0.02, 0.02}, 4, 2, 2), std::nullopt, true);
+  m.adopt_body(*body);
+  EXPECT_EQ(m.scale.mode, ImportScale::Mode::kFactor);
+  EXPECT_TRUE(m.scale_applied());
+  EXPECT_NEAR(m.imported->vertices.col(0).maxCoeff() - m.imported->vertices.col(0).minCoeff(), 0.04, 1e-12);
+  m.imported_path = "next.obj";
+  m.take_import(box({-1, -0.5, -0.2}, {1, 0.5, 0.2}));
+  EXPECT_EQ(m.scale.mode, ImportScale::Mode::kFitLength);
+  EXPECT_NEAR(m.imported->vertices.col(0).maxCoeff() - m.imported->vertices.col(0).minCoeff(), 0.13, 1e-12);
 }
 
 TEST(Meshing, MeshingAgainAtAnotherScaleMovesTheCablesWithTheBody) {

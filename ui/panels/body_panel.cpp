@@ -10,7 +10,14 @@ namespace sinew::ui {
 
 void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOptions& view, FileDialog& dialog,
                    Probe& probe, Log& log) {
-  if (!begin_panel("Body", open, 0, 20, 330, 250)) return end_panel();
+  // while an import waits to be meshed the panel grows over the Material panel below (its
+  // scale and meshing settings come first), and shrinks back once there is a body
+  static bool grown = false;
+  const bool setting_up = meshing.imported && !doc.mesh();
+  const bool resize = setting_up != grown;
+  if (resize && setting_up) ImGui::SetNextWindowFocus();
+  grown = setting_up;
+  if (!begin_panel("Body", open, 0, 20, 330, setting_up ? 470.0f : 250.0f, false, resize)) return end_panel();
   if (ImGui::Button("Import mesh...")) {
     dialog.open(FileDialog::Mode::kOpen, FilePurpose::kImportMesh, "Import body mesh", {".obj", ".stl", ".ply", ".off"},
                 design_folder(doc));
@@ -27,7 +34,12 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
   }
   if (meshing.import_task.busy()) ImGui::Text("importing ... %.1f s", meshing.import_task.seconds());
 
-  if (meshing.imported) {
+  // with a body, the surface it was meshed from (its scale, meshing again) folds away
+  bool show_source = true;
+  if (meshing.imported && doc.mesh())
+    show_source = ImGui::CollapsingHeader(meshing.scale_applied() ? "surface, scale and meshing###source"
+                                                                   : "surface, scale and meshing (new scale)###source");
+  if (meshing.imported && show_source) {
     const SurfaceReport& r = meshing.imported_report;
     section(meshing.imported_path.empty() ? "the body's surface" : "imported surface");
     if (!meshing.imported_path.empty()) ImGui::TextWrapped("%s", meshing.imported_path.c_str());

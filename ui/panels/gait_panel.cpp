@@ -92,7 +92,7 @@ void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, 
 }
 
 void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe& probe, Log& log) {
-  if (!begin_panel("Gait", open, 355, 240, 350, 330, true)) return end_panel();
+  if (!begin_panel("Gait", open, 355, 240, 350, 440, true)) return end_panel();
   GaitSettings g = selected_gait(doc, selection);
   ImGui::Text("gait '%s'", g.name.c_str());
   bool changed = false;
