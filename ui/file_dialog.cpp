@@ -104,7 +104,6 @@ bool FileDialog::draw(Probe& probe, const std::vector<std::string>& recent) {
     // a typed name may be a full path
     ImGui::SetNextItemWidth(-120);
     // the name is selected when the field is clicked (and Ctrl+A selects it): typing replaces it
-    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     const bool enter = ImGui::InputText(mode_ == Mode::kFolder ? "folder name" : "file name", &name_,
                                         ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
     probe.item("dialog.name");

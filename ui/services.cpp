@@ -116,6 +116,8 @@ void Meshing::start_tetrahedralize(Log& log) {
     auto tets = tetrahedralize(surface, o, &out.report);
     if (!tets) return tets.error();
     out.tets = std::move(*tets);
+    // on the ground: simplifying the surface may have moved its lowest point a little
+    if (out.tets.nodes.rows() > 0) out.tets.nodes.col(1).array() -= out.tets.nodes.col(1).minCoeff();
     return out;
   });
   log.add(opts.max_nodes > 0 ? "tetrahedralizing (at most " + std::to_string(opts.max_nodes) + " nodes) ..."

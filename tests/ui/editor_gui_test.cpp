@@ -150,6 +150,9 @@ class EditorSession {
     move_and_click((r[0].get<double>() + r[2].get<double>()) / 2, (r[1].get<double>() + r[3].get<double>()) / 2);
   }
   void key(const std::string& k) { xdo("key " + k); pause(0.3); }
+  // gives the editor's window the keyboard: with no window manager, the focus went nowhere
+  // when an earlier editor's window closed
+  void focus() { xdo("search --sync --onlyvisible --name Sinew windowfocus --sync"); pause(0.3); }
   // a press held across frames (ImGui 1.86 reads Enter's state, not its events)
   void hold(const std::string& k) { xdo("keydown " + k); pause(0.15); xdo("keyup " + k); pause(0.2); }
   void type(const std::string& text) { xdo("type --delay 15 '" + text + "'"); pause(0.2); }
@@ -470,6 +473,7 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   ed.type("1");
   ed.hold("Return");
   ed.screenshot("5_gait");
+  ed.click("optimize.settings");  // hides the gait settings again
 
   // Start on the unsaved design: gait discovery (no initial keyframes), then Gauss-Newton
   const auto t_opt = Clock::now();
@@ -532,6 +536,7 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   EXPECT_EQ(j["state"]["motors"].get<int>(), 2);
   EXPECT_FALSE(j["state"]["dirty"].get<bool>());
   EXPECT_EQ(j["state"]["design_problem"], "");
+  again.focus();
   again.screenshot("8_reopened");
   again.key("ctrl+q");
   EXPECT_EQ(again.wait_exit(30), 0) << again.log();

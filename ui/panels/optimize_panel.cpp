@@ -18,7 +18,7 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
   if (!begin_panel("Optimize", open, 0, 237, 350, 330, true)) return end_panel();
   ImGui::Text("gait '%s'", selected_gait_name(doc, selection).c_str());
   ImGui::SameLine();
-  if (tipped(ImGui::SmallButton("settings..."), "open the gait settings: phases, keyframes, symmetry, weights, iterations")) *show_gait = true;
+  if (tipped(ImGui::SmallButton("settings..."), "show or hide the gait settings: phases, keyframes, symmetry, weights, iterations")) *show_gait = !*show_gait;
   probe.item("optimize.settings");
   ImGui::BeginDisabled(busy || !doc.mesh());
   if (ImGui::Button("Start")) commands.push_back({Command::Kind::kStartOptimization, ""});
