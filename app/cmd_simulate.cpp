@@ -101,7 +101,7 @@ int run_simulate(const SimulateOptions& o) {
   if (!o.no_settle) {
     const Stopwatch t;
     const SettleResult settled = settle(sim, x0);
-    // a body that sank by a third of its height under its own load did not stand: it collapsed
+    // a body whose centre of mass sank by 30% of its height under its load did not stand: it collapsed
     if (const LoadReport load = load_report(*model, settled.x); !succeeded(settled.status) || load.sag > 0.3 * load.height)
       return report_error(kName, settle_failure_message(*model, settled) + " (or skip settling with --no-settle)",
                           kExitFailed);

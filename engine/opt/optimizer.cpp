@@ -118,7 +118,7 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
   sim.options().cancel = cancel;
   const SettleResult rest = settle(sim, model->rest_positions(), 400, 1e-4, cancel);
   if (rest.cancelled) return Error{ErrorCode::kCancelled, "cancelled while the robot settled"};
-  // a body that sank by a third of its height under its own load did not stand: it collapsed
+  // a body whose centre of mass sank by 30% of its height under its load did not stand: it collapsed
   if (const LoadReport load = load_report(*model, rest.x); !succeeded(rest.status) || load.sag > 0.3 * load.height)
     return Error::solver(settle_failure_message(*model, rest));
   p.rest_state = rest.x;

@@ -81,15 +81,16 @@ LoadReport load_report(const Model& m, const Eigen::VectorXd& x) {
   r.youngs_modulus = m.mu * (3 * m.lambda + 2 * m.mu) / (m.lambda + m.mu);
   const Eigen::VectorXd x0 = m.rest_positions();
   double lo = 1e300, hi = -1e300;
-  int top = 0;
   for (int i = 0; i < m.num_nodes(); ++i) {
     lo = std::min(lo, x0[3 * i + 1]);
-    if (x0[3 * i + 1] > hi) hi = x0[3 * i + 1], top = i;
+    hi = std::max(hi, x0[3 * i + 1]);
   }
-  r.height = hi - lo;
-  if (x.size() == x0.size()) r.sag = x0[3 * top + 1] - x[3 * top + 1];
+  // the centre of mass, not the highest node: a heavy tail tip may droop without the body falling
+  const double com_rest = center_of_mass(m, x0).y();
+  r.height = com_rest - lo;
+  if (x.size() == x0.size()) r.sag = com_rest - center_of_mass(m, x).y();
   // the feet: boundary faces whose nodes are all near the lowest point, projected on the ground
-  const double band = std::max(1e-3, 0.02 * r.height);
+  const double band = std::max(1e-3, 0.02 * (hi - lo));
   for (Eigen::Index f = 0; f < m.surface.rows(); ++f) {
     bool low = true;
     for (int k = 0; k < 3; ++k) low = low && x0[3 * m.surface(f, k) + 1] <= lo + band;
@@ -111,7 +112,7 @@ std::string settle_failure_message(const Model& m, const SettleResult& result) {
     std::snprintf(b, sizeof b,
                   "the robot is too soft for its weight: it carries %.1f g (body %.1f g, motor assembly %.1f g) on "
                   "feet of about %.3g mm^2, a pressure of %.3g kPa against a Young's modulus of %.3g kPa, which would "
-                  "squash them by about %.0f%% (its top had sunk %.1f mm of its %.1f mm height after %d settling "
+                  "squash them by about %.0f%% (its centre of mass had sunk %.1f mm of its %.1f mm height after %d settling "
                   "steps%s%s). Give it a stiffer material (at least %.3g kPa), a lighter motor assembly, or wider feet",
                   m.total_mass() * 1e3, r.body_mass * 1e3, r.motor_mass * 1e3, r.support_area * 1e6, r.pressure * 1e-3,
                   r.youngs_modulus * 1e-3, 100 * r.squash, r.sag * 1e3, r.height * 1e3, result.steps,

@@ -61,8 +61,8 @@ struct LoadReport {
   double pressure = 0;                   // [Pa] its weight over that area
   double youngs_modulus = 0;             // [Pa]
   double squash = 0;                     // pressure / modulus: the strain its feet would take
-  double height = 0;                     // [m] at rest
-  double sag = 0;                        // [m] how far its highest node came down (at `x`)
+  double height = 0;                     // [m] of its centre of mass above its lowest point, at rest
+  double sag = 0;                        // [m] how far its centre of mass came down (at `x`)
   bool too_soft() const { return squash > 0.25 || sag > 0.3 * height; }
 };
 // x: the state to measure the sag at (the last state settle reached)
