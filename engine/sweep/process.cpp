@@ -61,6 +61,17 @@ std::string describe(const ProcessExit& e) {
   return "exit code " + std::to_string(e.exit_code);
 }
 
+
+namespace {
+// posix_spawn (a path) or posix_spawnp (a name looked up in PATH) of argv with these file actions
+int spawn_with(const posix_spawn_file_actions_t& actions, const std::vector<std::string>& argv, pid_t& pid) {
+  SpawnAttributes attributes;
+  auto args = c_argv(argv);
+  return has_slash(argv[0]) ? posix_spawn(&pid, argv[0].c_str(), &actions, &attributes.attr, args.data(), environ)
+                            : posix_spawnp(&pid, argv[0].c_str(), &actions, &attributes.attr, args.data(), environ);
+}
+}  // namespace
+
 Result<pid_t> spawn_process(const std::vector<std::string>& argv, const std::string& output_path) {
   if (argv.empty()) return Error{ErrorCode::kInternal, "spawn_process: no program"};
   posix_spawn_file_actions_t actions;
@@ -69,11 +80,8 @@ Result<pid_t> spawn_process(const std::vector<std::string>& argv, const std::str
   const std::string out = output_path.empty() ? "/dev/null" : output_path;
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  SpawnAttributes attributes;
-  auto args = c_argv(argv);
   pid_t pid = 0;
-  const int rc = has_slash(argv[0]) ? posix_spawn(&pid, argv[0].c_str(), &actions, &attributes.attr, args.data(), environ)
-                                    : posix_spawnp(&pid, argv[0].c_str(), &actions, &attributes.attr, args.data(), environ);
+  const int rc = spawn_with(actions, argv, pid);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return Error::io("cannot start " + argv[0] + ": " + std::strerror(rc));
   return pid;
@@ -101,11 +109,8 @@ Result<CommandOutput> run_command(const std::vector<std::string>& argv) {
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
-  SpawnAttributes attributes;
-  auto args = c_argv(argv);
   pid_t pid = 0;
-  const int rc = has_slash(argv[0]) ? posix_spawn(&pid, argv[0].c_str(), &actions, &attributes.attr, args.data(), environ)
-                                    : posix_spawnp(&pid, argv[0].c_str(), &actions, &attributes.attr, args.data(), environ);
+  const int rc = spawn_with(actions, argv, pid);
   posix_spawn_file_actions_destroy(&actions);
   close(out_pipe[1]);
   close(err_pipe[1]);
