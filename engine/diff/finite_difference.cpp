@@ -1,10 +1,13 @@
 #include "diff/finite_difference.hpp"
 
+#include "model/compile.hpp"
+
 #include <algorithm>
 #include <numeric>
 #include <random>
 
 #include "energy/energy_term.hpp"
+#include "model/compile.hpp"
 #include "sim/step_problem.hpp"
 
 namespace sinew {
@@ -86,6 +89,20 @@ Eigen::MatrixXd hessian_columns(const BlockMatrix& H, const std::vector<int>& co
 
 }  // namespace
 
+const char* parameter_label(ModelParameter p) {
+  switch (p) {
+    case ModelParameter::kYoungsModulus: return "youngs_modulus";
+    case ModelParameter::kPoissonRatio: return "poisson_ratio";
+    case ModelParameter::kDensity: return "density";
+    case ModelParameter::kMotorMass: return "motor_mass";
+    case ModelParameter::kFriction: return "friction";
+    case ModelParameter::kDamping: return "damping";
+    case ModelParameter::kContactStiffness: return "contact_stiffness";
+    case ModelParameter::kCableStiffness: return "cable_stiffness";
+  }
+  return "?";
+}
+
 std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const DerivativeCheckOptions& opt) {
   std::mt19937 rng(opt.seed);
   const int n = model.num_dofs();
@@ -161,6 +178,38 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
                      opt.hessian_tolerance});
     }
     NodeBlocks d_prev(model.num_nodes(), Eigen::Matrix3d::Zero()), d_prev2 = d_prev;
+    BlockMatrix coupled(model.pattern.get());
+    if (term->add_gradient_prev_coupling(in, x, coupled)) {
+      auto grad_of_prev = [&](const Eigen::VectorXd& xp) {
+        StepInputs q = in;
+        q.x_prev = &xp;
+        return gradient_at(q, x);
+      };
+      out.push_back({name + ": d grad / d x_prev (coupling nodes)",
+                     relative_error(hessian_columns(coupled, cols, n), fd_jacobian(grad_of_prev, x_prev, eps, cols)),
+                     opt.hessian_tolerance});
+    }
+    // derivatives with respect to the model's parameters (calibration), where positive
+    for (ModelParameter mp : {ModelParameter::kYoungsModulus, ModelParameter::kPoissonRatio, ModelParameter::kDensity,
+                              ModelParameter::kMotorMass, ModelParameter::kFriction, ModelParameter::kDamping,
+                              ModelParameter::kContactStiffness, ModelParameter::kCableStiffness}) {
+      const double v = model_parameter(model, mp);
+      if (!(v > 0)) continue;
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+      if (!term->add_gradient_parameter_derivative(in, x, mp, d)) continue;
+      const double hp = 1e-6 * v;
+      auto grad_at_parameter = [&](double value) {
+        Model copy = model;
+        set_model_parameter(copy, mp, value);
+        StepInputs q = in;
+        q.model = &copy;
+        Eigen::VectorXd gq = Eigen::VectorXd::Zero(n);
+        term->evaluate(q, x, &gq, nullptr, false);
+        return gq;
+      };
+      const Eigen::VectorXd fd = (grad_at_parameter(v + hp) - grad_at_parameter(v - hp)) / (2 * hp);
+      out.push_back({name + ": d grad / d " + parameter_label(mp), relative_error(d, fd), opt.hessian_tolerance});
+    }
     if (term->add_gradient_prev_derivatives(in, x, d_prev, d_prev2)) {
       auto grad_of_prev = [&](const Eigen::VectorXd& xp) {
         StepInputs q = in;
@@ -217,9 +266,13 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
       q.evaluate(x, &g, nullptr);
       return g;
     };
-    out.push_back({tag + ": d grad / d x_prev", relative_error(node_block_columns(c.d_grad_d_prev, prev_cols, n),
-                                                               fd_jacobian(grad_of_prev, x_prev, eps, prev_cols)),
-                   opt.hessian_tolerance});
+    {
+      // (d grad / d x_prev) applied to unit columns: node blocks and couplings across nodes
+      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(prev_cols.size()));
+      for (size_t k = 0; k < prev_cols.size(); ++k) E(prev_cols[k], static_cast<Eigen::Index>(k)) = 1;
+      out.push_back({tag + ": d grad / d x_prev", relative_error(c.prev_product(E), fd_jacobian(grad_of_prev, x_prev, eps, prev_cols)),
+                     opt.hessian_tolerance});
+    }
     out.push_back({tag + ": d grad / d x_prev2", relative_error(node_block_columns(c.d_grad_d_prev2, cols, n),
                                                                 fd_jacobian(grad_of_prev2, x_prev2, eps, cols)),
                    opt.hessian_tolerance});

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "energy/energy_term.hpp"
 #include "model/model.hpp"
 
 namespace sinew {
@@ -36,6 +37,9 @@ struct DerivativeCheckOptions {
 // previous states) on `model` in a deformed, in-contact state with cables under
 // tension; also the assembled step problem in both control modes
 std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const DerivativeCheckOptions& options = {});
+
+// the parameter's name in check labels and files ("youngs_modulus", "friction", ...)
+const char* parameter_label(ModelParameter p);
 
 // a deformed, in-contact test state: rest shape perturbed, squashed into the ground
 Eigen::VectorXd deformed_test_state(const Model& model, unsigned seed, double sink = 1.0e-3);

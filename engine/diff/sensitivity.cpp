@@ -18,33 +18,17 @@ constexpr const char* kCancelledMessage = "sensitivity pass cancelled";
 
 using Clock = std::chrono::steady_clock;
 
-// per-step data a worker prepares: couplings at x_k
-struct StepWork {
-  StepCouplings couplings;
-  Eigen::MatrixXd length_gradients;  // dL_c/dx at x_k, 3N by #cables
-};
-
 }  // namespace
 
-Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const Model>& model_ptr,
-                                                     const Trajectory& tr, const ControlParameterization& param,
-                                                     const SensitivityOptions& options) {
-  const auto t0 = Clock::now();
-  const Model& m = *model_ptr;
+Status solve_sensitivity_recurrence(const Model& m, const Trajectory& tr, const RecurrenceInputs& in,
+                                    const SensitivityOptions& options, RecurrenceStats* stats) {
   const int K = tr.steps();
   if (!tr.ok()) return Error::solver("sensitivities need a complete trajectory; step " +
                                      std::to_string(tr.failed_step) + " did not converge");
-  if (K != param.steps()) return Error::invalid("trajectory has " + std::to_string(K) + " steps, the parameterization " +
-                                                std::to_string(param.steps()));
-  const int n = m.num_dofs(), P = param.num_parameters(), C = static_cast<int>(m.cables.size());
+  const int n = m.num_dofs(), P = in.columns;
 
-  TrajectoryJacobians out;
-  out.com.resize(K);
-  out.gamma.resize(K);
-  out.heading.resize(K);
-
-  // workers: each owns a Simulator (its own CHOLMOD factor); worker w factorizes
-  // steps w, w + T, ... and solves them once the previous two steps are done
+  // workers: each owns its Hessian and CHOLMOD factor; worker w factorizes steps
+  // w, w + T, ... and solves them once the previous two steps are done
   const int T = std::max(1, std::min(options.threads, 8));
   struct Worker {
     explicit Worker(const Model& m) : hessian(m.pattern.get()), cholesky(*m.pattern) {}
@@ -55,15 +39,15 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
   for (int w = 0; w < T; ++w) workers.push_back(std::make_unique<Worker>(m));
   std::vector<int> worker_factorizations(T, 0);
 
-  std::vector<Eigen::MatrixXd> X(K + 1);  // X[k] = dx_k/dz; X[0] = 0
-  X[0] = Eigen::MatrixXd::Zero(n, P);
+  // X[k + 1] = dx_k/dz for k = -1..K
+  std::vector<Eigen::MatrixXd> X(K + 2);
+  X[0] = in.X_prev.size() ? in.X_prev : Eigen::MatrixXd::Zero(n, P);
+  X[1] = in.X0.size() ? in.X0 : Eigen::MatrixXd::Zero(n, P);
   std::mutex mu;
   std::condition_variable cv;
   int done = 0;  // steps 1..done are solved
   std::string failure;
   std::vector<double> fact_seconds(T, 0.0);
-
-  const Eigen::VectorXd com_weights = m.node_mass / m.node_mass.sum();
 
   auto worker_steps = [&](int w) {
     Worker& wk = *workers[w];
@@ -82,7 +66,6 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       // the exact Hessian and couplings do not depend on the recurrence: overlap them
       // (the rollout's last factorization was of a nearby iterate, not of x_k)
       const auto tf = Clock::now();
-      StepWork work;
       wk.hessian.set_zero();
       p.evaluate(xk, nullptr, &wk.hessian);
       const bool ok = wk.cholesky.factorize(wk.hessian, m.pinned);
@@ -96,9 +79,9 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
         cv.notify_all();
         return;
       }
-      work.couplings = step_couplings(p, xk);
-      cable_gradient_tension_derivative(m, xk, work.length_gradients);
-      const Eigen::MatrixXd& Sk = param.jacobian(k);
+      const StepCouplings couplings = step_couplings(p, xk);
+      // rhs = -(direct_k + C1_k X_{k-1} + C2_k X_{k-2})
+      Eigen::MatrixXd rhs = -in.direct(k, p, xk, couplings);
 
       // wait for X_{k-1} (and so X_{k-2})
       {
@@ -106,36 +89,22 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
         cv.wait(lock, [&] { return done >= k - 1 || !failure.empty(); });
         if (!failure.empty()) return;
       }
-      // rhs = -(B_k S_k + C1_k X_{k-1} + C2_k X_{k-2})
-      Eigen::MatrixXd rhs = -work.couplings.d_grad_d_controls * Sk;
-      const Eigen::MatrixXd& X1 = X[k - 1];
-      const Eigen::MatrixXd* X2 = k >= 2 ? &X[k - 2] : nullptr;
-      for (int i = 0; i < m.num_nodes(); ++i) {
-        rhs.middleRows<3>(3 * i).noalias() -= work.couplings.d_grad_d_prev[i] * X1.middleRows<3>(3 * i);
-        if (X2) rhs.middleRows<3>(3 * i).noalias() -= work.couplings.d_grad_d_prev2[i] * X2->middleRows<3>(3 * i);
-      }
+      const Eigen::MatrixXd& X1 = X[k];
+      const Eigen::MatrixXd& X2 = X[k - 1];
+      rhs.noalias() -= couplings.prev_product(X1);
+      for (int i = 0; i < m.num_nodes(); ++i)
+        rhs.middleRows<3>(3 * i).noalias() -= couplings.d_grad_d_prev2[i] * X2.middleRows<3>(3 * i);
       if (!m.pinned.empty())
         for (int d = 0; d < n; ++d)
           if (m.pinned[d]) rhs.row(d).setZero();
       // A_k X_k = rhs
       Eigen::MatrixXd Xk = wk.cholesky.solve(rhs);
-
-      // projections the objective needs: COM and cable deformations
-      Eigen::MatrixXd dcom = Eigen::MatrixXd::Zero(3, P);
-      for (int i = 0; i < m.num_nodes(); ++i) dcom += com_weights[i] * Xk.middleRows<3>(3 * i);
-      Eigen::MatrixXd dgamma = work.length_gradients.transpose() * Xk;  // dL/dz
-      if (tr.mode == ControlMode::kContraction)
-        for (int c = 0; c < C; ++c)
-          if (m.cables[c].motor >= 0) dgamma.row(c) += Sk.row(m.cables[c].motor);  // Gamma = L - alpha0 + u
-      Eigen::RowVectorXd dheading = heading_angle_gradient(m, tr.states[k]).transpose() * Xk;
+      if (in.on_state) in.on_state(k, Xk);
       if (options.on_state) options.on_state(k, Xk);  // in order: k follows k-1
       {
         std::lock_guard<std::mutex> lock(mu);
-        out.com[k - 1] = std::move(dcom);
-        out.gamma[k - 1] = std::move(dgamma);
-        out.heading[k - 1] = std::move(dheading);
-        X[k] = std::move(Xk);
-        if (k >= 3) X[k - 2].resize(0, 0);  // no longer needed
+        X[k + 1] = std::move(Xk);
+        if (k >= 2) X[k - 1].resize(0, 0);  // no longer needed
         done = k;
       }
       cv.notify_all();
@@ -161,8 +130,58 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
   }
   if (failure == kCancelledMessage) return Error{ErrorCode::kCancelled, failure};
   if (!failure.empty()) return Error::solver(failure);
-  for (double s : fact_seconds) out.factorization_seconds += s;
-  for (int f : worker_factorizations) out.factorizations += f;
+  if (stats) {
+    stats->factorization_seconds = 0;
+    stats->factorizations = 0;
+    for (double s : fact_seconds) stats->factorization_seconds += s;
+    for (int f : worker_factorizations) stats->factorizations += f;
+  }
+  return ok_status();
+}
+
+Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const Model>& model_ptr,
+                                                     const Trajectory& tr, const ControlParameterization& param,
+                                                     const SensitivityOptions& options) {
+  const auto t0 = Clock::now();
+  const Model& m = *model_ptr;
+  const int K = tr.steps();
+  if (tr.ok() && K != param.steps())
+    return Error::invalid("trajectory has " + std::to_string(K) + " steps, the parameterization " +
+                          std::to_string(param.steps()));
+  const int P = param.num_parameters(), C = static_cast<int>(m.cables.size());
+
+  TrajectoryJacobians out;
+  out.com.resize(K);
+  out.gamma.resize(K);
+  out.heading.resize(K);
+  const Eigen::VectorXd com_weights = m.node_mass / m.node_mass.sum();
+
+  RecurrenceInputs in;
+  in.columns = P;
+  // B_k S_k: the controls of step k through the parameterization
+  in.direct = [&](int k, const StepProblem&, const Eigen::VectorXd&, const StepCouplings& c) -> Eigen::MatrixXd {
+    return c.d_grad_d_controls * param.jacobian(k);
+  };
+  // projections the objective needs: COM, cable deformations, heading (each worker writes its own steps)
+  in.on_state = [&](int k, const Eigen::MatrixXd& Xk) {
+    const Eigen::VectorXd& xk = tr.states[k];
+    const Eigen::MatrixXd& Sk = param.jacobian(k);
+    Eigen::MatrixXd dcom = Eigen::MatrixXd::Zero(3, P);
+    for (int i = 0; i < m.num_nodes(); ++i) dcom += com_weights[i] * Xk.middleRows<3>(3 * i);
+    Eigen::MatrixXd length_gradients;
+    cable_gradient_tension_derivative(m, xk, length_gradients);
+    Eigen::MatrixXd dgamma = length_gradients.transpose() * Xk;  // dL/dz
+    if (tr.mode == ControlMode::kContraction)
+      for (int c = 0; c < C; ++c)
+        if (m.cables[c].motor >= 0) dgamma.row(c) += Sk.row(m.cables[c].motor);  // Gamma = L - alpha0 + u
+    out.com[k - 1] = std::move(dcom);
+    out.gamma[k - 1] = std::move(dgamma);
+    out.heading[k - 1] = heading_angle_gradient(m, xk).transpose() * Xk;
+  };
+  RecurrenceStats stats;
+  if (auto st = solve_sensitivity_recurrence(m, tr, in, options, &stats); !st) return st.error();
+  out.factorization_seconds = stats.factorization_seconds;
+  out.factorizations = stats.factorizations;
   out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }

@@ -18,6 +18,7 @@
 #include "control/parameterization.hpp"
 #include "model/model.hpp"
 #include "sim/rollout.hpp"
+#include "sim/step_problem.hpp"
 
 namespace sinew {
 
@@ -37,6 +38,24 @@ struct SensitivityOptions {
   // checked before every step: when it becomes true the pass returns a kCancelled error
   const std::atomic<bool>* cancel = nullptr;
 };
+
+// The recurrence itself, for any set of columns z (controls, model parameters):
+//   A_k X_k = -(D_k + C1_k X_{k-1} + C2_k X_{k-2}),  X_0, X_{-1} given (zero if empty),
+// with D_k = d(grad Phi_k)/dz through the step's direct dependence on z.
+struct RecurrenceInputs {
+  int columns = 0;
+  // D_k (3N by columns); called from the workers, concurrently for different steps
+  std::function<Eigen::MatrixXd(int k, const StepProblem&, const Eigen::VectorXd& x_k, const StepCouplings&)> direct;
+  Eigen::MatrixXd X0, X_prev;  // dx_0/dz, dx_{-1}/dz
+  // called with each solved X_k from the worker that solved it (steps of different workers concurrently)
+  std::function<void(int k, const Eigen::MatrixXd& X)> on_state;
+};
+struct RecurrenceStats {
+  double factorization_seconds = 0;
+  int factorizations = 0;
+};
+Status solve_sensitivity_recurrence(const Model& model, const Trajectory& trajectory, const RecurrenceInputs& inputs,
+                                    const SensitivityOptions& options = {}, RecurrenceStats* stats = nullptr);
 
 // requires a complete trajectory (every step converged) produced with the same
 // model and controls = param.controls(z)

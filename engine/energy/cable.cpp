@@ -175,6 +175,20 @@ class CableTerm final : public EnergyTerm {
     out += d;
     return true;
   }
+  // every cable's stiffness scaled by one factor, the value being their mean k: the energy is
+  // linear in each stiffness, so d grad / d k = grad / k
+  bool add_gradient_parameter_derivative(const StepInputs& in, const Eigen::VectorXd& x, ModelParameter p,
+                                         Eigen::VectorXd& out) const override {
+    const Model& m = *in.model;
+    if (p != ModelParameter::kCableStiffness || m.cables.empty()) return false;
+    double mean = 0;
+    for (const auto& c : m.cables) mean += c.spring.stiffness / static_cast<double>(m.cables.size());
+    if (!(mean > 0)) return false;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
+    cable_energy(m, x, in.cable_values, &g, nullptr);
+    out += g / mean;
+    return true;
+  }
 };
 
 class CableTensionTerm final : public EnergyTerm {

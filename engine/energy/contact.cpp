@@ -124,6 +124,29 @@ class ContactTerm final : public EnergyTerm {
     for (size_t i = 0; i < friction.size(); ++i) d_prev[i] += friction[i];
     return true;
   }
+  // the normal penalty and the lagged normal force are linear in the contact stiffness, the
+  // friction in its coefficient: each derivative is the matching gradient over the parameter
+  bool add_gradient_parameter_derivative(const StepInputs& in, const Eigen::VectorXd& x, ModelParameter p,
+                                         Eigen::VectorXd& out) const override {
+    const Model& m = *in.model;
+    if (p == ModelParameter::kContactStiffness) {
+      if (!(m.contact.stiffness > 0)) return false;
+      Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
+      contact_energy(m, x, in.anchor(), &g, nullptr);
+      out += g / m.contact.stiffness;
+      return true;
+    }
+    if (p == ModelParameter::kFriction) {
+      const double mu = m.coulomb ? m.coulomb_friction : m.friction;
+      if (!(mu > 0) || !in.anchor()) return false;
+      Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size()), g_normal = g;
+      contact_energy(m, x, in.anchor(), &g, nullptr);
+      contact_energy(m, x, nullptr, &g_normal, nullptr);
+      out += (g - g_normal) / mu;
+      return true;
+    }
+    return false;
+  }
 };
 }  // namespace
 

@@ -53,9 +53,9 @@ double min_volume_ratio(const Model& model, const Eigen::VectorXd& x) {
   return m;
 }
 
-double elastic_energy(const Model& model, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
-                      bool project_psd) {
-  const double mu = model.mu, lambda = model.lambda;
+namespace {
+double elastic_energy_with(const Model& model, double mu, double lambda, const Eigen::VectorXd& x,
+                           Eigen::VectorXd* grad, BlockMatrix* hess, bool project_psd) {
   double energy = 0;
   const int T = static_cast<int>(model.mesh.tets.rows());
   for (int t = 0; t < T; ++t) {
@@ -104,6 +104,12 @@ double elastic_energy(const Model& model, const Eigen::VectorXd& x, Eigen::Vecto
   }
   return energy;
 }
+}  // namespace
+
+double elastic_energy(const Model& model, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
+                      bool project_psd) {
+  return elastic_energy_with(model, model.mu, model.lambda, x, grad, hess, project_psd);
+}
 
 namespace {
 class ElasticTerm final : public EnergyTerm {
@@ -112,6 +118,25 @@ class ElasticTerm final : public EnergyTerm {
   double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
                   bool project_psd) const override {
     return elastic_energy(*in.model, x, grad, hess, project_psd);
+  }
+  // the gradient is linear in (mu, lambda): its derivative is the gradient at (dmu/dp, dlambda/dp)
+  bool add_gradient_parameter_derivative(const StepInputs& in, const Eigen::VectorXd& x, ModelParameter p,
+                                         Eigen::VectorXd& out) const override {
+    const Model& m = *in.model;
+    const double E = m.youngs_modulus, nu = m.poisson_ratio;
+    double dmu = 0, dlambda = 0;
+    if (p == ModelParameter::kYoungsModulus) {
+      dmu = 1 / (2 * (1 + nu));
+      dlambda = nu / ((1 + nu) * (1 - 2 * nu));
+    } else if (p == ModelParameter::kPoissonRatio) {
+      dmu = -E / (2 * (1 + nu) * (1 + nu));
+      const double d = (1 + nu) * (1 - 2 * nu);
+      dlambda = E * (1 + 2 * nu * nu) / (d * d);
+    } else {
+      return false;
+    }
+    elastic_energy_with(m, dmu, dlambda, x, &out, nullptr, false);
+    return true;
   }
 };
 }  // namespace

@@ -33,7 +33,16 @@ struct StepInputs {
 };
 
 // model parameters a calibration may fit (derivatives of a term's gradient with respect to them)
-enum class ModelParameter { kYoungsModulus, kPoissonRatio, kDensity, kMotorMass, kFriction, kContactStiffness, kCableStiffness };
+enum class ModelParameter {
+  kYoungsModulus,     // material.youngs_modulus [Pa]
+  kPoissonRatio,      // material.poisson_ratio
+  kDensity,           // material.density [kg/m^3]
+  kMotorMass,         // motor_mass.mass [kg]
+  kFriction,          // ground.friction [1/m] (paper law) or ground.coulomb_friction (Coulomb law)
+  kDamping,           // material.damping [Pa s]
+  kContactStiffness,  // ground.stiffness [N/m]
+  kCableStiffness,    // every cable's stiffness, scaled together [N/m]: the value is their mean
+};
 
 class EnergyTerm {
  public:
@@ -62,7 +71,13 @@ class EnergyTerm {
                                              NodeBlocks& /*d_prev2*/) const {
     return false;
   }
-  // adds d(grad E)/d(parameter) (3N) for calibration; returns false if E does not depend on it
+  // adds the part of d(grad E)/d x^{k-1} that couples different nodes (a viscous term on
+  // the rate of deformation), symmetric, on the model's pattern; returns false if none
+  virtual bool add_gradient_prev_coupling(const StepInputs&, const Eigen::VectorXd& /*x*/, BlockMatrix& /*out*/) const {
+    return false;
+  }
+  // adds d(grad E)/d(parameter) (3N) for calibration; returns false if E does not depend on it.
+  // Defined where the parameter is positive (calibration fits log-parameters).
   virtual bool add_gradient_parameter_derivative(const StepInputs&, const Eigen::VectorXd& /*x*/, ModelParameter,
                                                  Eigen::VectorXd& /*out*/) const {
     return false;

@@ -1,6 +1,21 @@
 #include "energy/inertia.hpp"
 
 namespace sinew {
+namespace {
+// d(node mass)/d(parameter) per node, or false if the masses do not depend on it
+bool mass_derivative(const Model& m, ModelParameter p, Eigen::VectorXd& dm) {
+  if (p == ModelParameter::kDensity) {
+    dm = m.node_volume;
+    return true;
+  }
+  if (p == ModelParameter::kMotorMass && !m.motor_nodes.empty()) {
+    dm = Eigen::VectorXd::Zero(m.num_nodes());
+    for (int n : m.motor_nodes) dm[n] = 1.0 / static_cast<double>(m.motor_nodes.size());
+    return true;
+  }
+  return false;
+}
+}  // namespace
 
 double inertia_energy(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
                       const Eigen::VectorXd& x_prev2, Eigen::VectorXd* grad, BlockMatrix* hess) {
@@ -54,6 +69,17 @@ class InertiaTerm final : public EnergyTerm {
     }
     return true;
   }
+  bool add_gradient_parameter_derivative(const StepInputs& in, const Eigen::VectorXd& x, ModelParameter p,
+                                         Eigen::VectorXd& out) const override {
+    const Model& m = *in.model;
+    Eigen::VectorXd dm;
+    if (!mass_derivative(m, p, dm)) return false;
+    const double inv_h2 = 1.0 / (m.time_step * m.time_step);
+    for (int i = 0; i < m.num_nodes(); ++i)
+      out.segment<3>(3 * i) +=
+          dm[i] * inv_h2 * (x.segment<3>(3 * i) - 2 * in.x_prev->segment<3>(3 * i) + in.x_prev2->segment<3>(3 * i));
+    return true;
+  }
 };
 
 class GravityTerm final : public EnergyTerm {
@@ -63,6 +89,14 @@ class GravityTerm final : public EnergyTerm {
   double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix*,
                   bool) const override {
     return gravity_energy(*in.model, x, grad);
+  }
+  bool add_gradient_parameter_derivative(const StepInputs& in, const Eigen::VectorXd&, ModelParameter p,
+                                         Eigen::VectorXd& out) const override {
+    const Model& m = *in.model;
+    Eigen::VectorXd dm;
+    if (!mass_derivative(m, p, dm)) return false;
+    for (int i = 0; i < m.num_nodes(); ++i) out.segment<3>(3 * i) -= dm[i] * m.gravity;
+    return true;
   }
 };
 }  // namespace

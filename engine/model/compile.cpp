@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
 #include <Eigen/Dense>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/surface_query.hpp"
 #include "model/block_pattern.hpp"
 
 namespace sinew {
@@ -40,6 +42,52 @@ std::string resolve(const RobotSpec& spec, const std::string& path) {
 
 }  // namespace
 
+double model_parameter(const Model& m, ModelParameter p) {
+  switch (p) {
+    case ModelParameter::kYoungsModulus: return m.youngs_modulus;
+    case ModelParameter::kPoissonRatio: return m.poisson_ratio;
+    case ModelParameter::kDensity: return m.density;
+    case ModelParameter::kMotorMass: return m.motor_mass;
+    case ModelParameter::kFriction: return m.coulomb ? m.coulomb_friction : m.friction;
+    case ModelParameter::kDamping: return m.damping;
+    case ModelParameter::kContactStiffness: return m.contact.stiffness;
+    case ModelParameter::kCableStiffness: {
+      double mean = 0;
+      for (const auto& c : m.cables) mean += c.spring.stiffness / static_cast<double>(m.cables.size());
+      return mean;
+    }
+  }
+  return 0;
+}
+
+void set_model_parameter(Model& m, ModelParameter p, double v) {
+  switch (p) {
+    case ModelParameter::kYoungsModulus:
+    case ModelParameter::kPoissonRatio:
+      (p == ModelParameter::kYoungsModulus ? m.youngs_modulus : m.poisson_ratio) = v;
+      m.mu = lame_mu(m.youngs_modulus, m.poisson_ratio);
+      m.lambda = lame_lambda(m.youngs_modulus, m.poisson_ratio);
+      return;
+    case ModelParameter::kDensity:
+      m.node_mass += (v - m.density) * m.node_volume;
+      m.body_mass = v * m.node_volume.sum();
+      m.density = v;
+      return;
+    case ModelParameter::kMotorMass:
+      for (int n : m.motor_nodes) m.node_mass[n] += (v - m.motor_mass) / static_cast<double>(m.motor_nodes.size());
+      if (!m.motor_nodes.empty()) m.motor_mass = v;
+      return;
+    case ModelParameter::kFriction: (m.coulomb ? m.coulomb_friction : m.friction) = v; return;
+    case ModelParameter::kDamping: m.damping = v; return;
+    case ModelParameter::kContactStiffness: m.contact.stiffness = v; return;
+    case ModelParameter::kCableStiffness: {
+      const double mean = model_parameter(m, p);
+      for (auto& c : m.cables) c.spring.stiffness = mean > 0 ? c.spring.stiffness * v / mean : v;
+      return;
+    }
+  }
+}
+
 double lame_mu(double E, double nu) { return E / (2 * (1 + nu)); }
 double lame_lambda(double E, double nu) { return E * nu / ((1 + nu) * (1 - 2 * nu)); }
 
@@ -54,6 +102,13 @@ std::vector<Eigen::Vector3d> cable_point_positions(const Model& model, int cable
   std::vector<Eigen::Vector3d> p(c.point_nodes.size(), Eigen::Vector3d::Zero());
   for (size_t j = 0; j < p.size(); ++j)
     for (int a = 0; a < 3; ++a) p[j] += c.point_weights[j][a] * x.segment<3>(3 * c.point_nodes[j][a]);
+  return p;
+}
+
+Eigen::Vector3d marker_position(const Model& model, int marker, const Eigen::VectorXd& x) {
+  const MarkerModel& mk = model.markers[marker];
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int a = 0; a < 3; ++a) p += mk.weights[a] * x.segment<3>(3 * mk.nodes[a]);
   return p;
 }
 
@@ -143,9 +198,14 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
   // rest shapes, volumes, lumped mass (each tet gives a quarter of its mass to each node)
   m.mu = lame_mu(spec.material.youngs_modulus, spec.material.poisson_ratio);
   m.lambda = lame_lambda(spec.material.youngs_modulus, spec.material.poisson_ratio);
+  m.youngs_modulus = spec.material.youngs_modulus;
+  m.poisson_ratio = spec.material.poisson_ratio;
+  m.density = spec.material.density;
+  m.damping = spec.material.damping;
   m.rest_shape_inverse.resize(T);
   m.rest_volume.resize(T);
   m.node_mass = Eigen::VectorXd::Zero(N);
+  m.node_volume = Eigen::VectorXd::Zero(N);
   for (int t = 0; t < T; ++t) {
     Eigen::Matrix3d Dm;
     for (int c = 0; c < 3; ++c) Dm.col(c) = (mesh.nodes.row(mesh.tets(t, c + 1)) - mesh.nodes.row(mesh.tets(t, 0))).transpose();
@@ -155,8 +215,9 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
                             " m^3); re-mesh the body");
     m.rest_shape_inverse[t] = Dm.inverse();
     m.rest_volume[t] = vol;
-    for (int c = 0; c < 4; ++c) m.node_mass[mesh.tets(t, c)] += spec.material.density * vol / 4;
+    for (int c = 0; c < 4; ++c) m.node_volume[mesh.tets(t, c)] += vol / 4;
   }
+  m.node_mass = spec.material.density * m.node_volume;
   m.body_mass = m.node_mass.sum();
   m.body_length = mesh.nodes.col(0).maxCoeff() - mesh.nodes.col(0).minCoeff();
 
@@ -233,6 +294,29 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
   }
   for (int mi = 0; mi < m.num_motors(); ++mi)
     for (int ci : m.motors[mi].cables) m.cables[ci].motor = mi;
+
+  // markers: each bound to the closest point of the rest surface
+  for (size_t k = 0; k < spec.markers.size(); ++k) {
+    const MarkerSpec& ms = spec.markers[k];
+    const Eigen::Vector3d p(ms.position[0], ms.position[1], ms.position[2]);
+    const SurfacePoint sp = closest_surface_point(mesh.nodes, m.surface, p);
+    if (sp.triangle < 0) return Error::invalid("markers[" + std::to_string(k) + "]: the body has no surface to bind it to");
+    MarkerModel mk;
+    mk.name = ms.name;
+    for (int a = 0; a < 3; ++a) mk.nodes[a] = m.surface(sp.triangle, a);
+    mk.weights = Eigen::Vector3d(sp.barycentric[0], sp.barycentric[1], sp.barycentric[2]);
+    mk.offset = (sp.position - p).norm();
+    const double reach = std::max(0.1 * m.body_length, 5e-3);
+    if (mk.offset > reach) {
+      char b[300];
+      std::snprintf(b, sizeof b,
+                    "markers[%zu] (\"%s\"): %.1f mm from the body's surface (the closest surface point is at %.4f, %.4f, "
+                    "%.4f m); markers are given in the robot's rest frame, in metres, on or near the body",
+                    k, ms.name.c_str(), mk.offset * 1e3, sp.position.x(), sp.position.y(), sp.position.z());
+      return Error::invalid(b);
+    }
+    m.markers.push_back(std::move(mk));
+  }
 
   // environment: an incline of angle theta rising along +x is gravity rotated about +z
   const double theta = spec.ground.incline_deg * M_PI / 180.0;

@@ -28,6 +28,14 @@ struct CableModel {
   int motor = -1;                                   // driving motor, -1 if undriven
 };
 
+// a motion-capture marker: the closest surface point of the rest shape to its given position
+struct MarkerModel {
+  std::string name;
+  std::array<int, 3> nodes{0, 0, 0};               // the surface triangle's nodes
+  Eigen::Vector3d weights{1.0 / 3, 1.0 / 3, 1.0 / 3};  // barycentric weights
+  double offset = 0;                               // [m] distance from the given position to the surface
+};
+
 struct MotorModel {
   std::string name;
   std::vector<int> cables;
@@ -48,12 +56,16 @@ struct Model {
 
   // elasticity (Eq. 1): compressible neo-Hookean with Lame parameters
   double mu = 0, lambda = 0;                       // [Pa]
+  double youngs_modulus = 0, poisson_ratio = 0;    // what mu and lambda came from
+  double density = 0;                              // [kg/m^3]
+  double damping = 0;                              // Kelvin-Voigt viscosity eta [Pa s] (energy/damping.hpp); 0: off
   std::vector<Eigen::Matrix3d> rest_shape_inverse; // #T: Dm^-1 with Dm = [X1-X0, X2-X0, X3-X0]
   std::vector<double> rest_volume;                 // #T [m^3]
 
   // mass: lumped body mass plus motor-assembly mass on the carrying nodes
   Eigen::VectorXd node_mass;                       // #N [kg]
   std::vector<int> motor_nodes;
+  Eigen::VectorXd node_volume;                     // #N lumped rest volume [m^3]: node_mass = density * volume + motor share
   double body_mass = 0, motor_mass = 0;            // [kg]
   double total_mass() const { return body_mass + motor_mass; }
   double body_length = 0;                          // extent along x at rest [m] (for body lengths per minute)
@@ -62,6 +74,9 @@ struct Model {
   std::vector<CableModel> cables;
   std::vector<MotorModel> motors;
   int num_motors() const { return static_cast<int>(motors.size()); }
+
+  // motion-capture markers (calibration)
+  std::vector<MarkerModel> markers;
 
   // environment
   Eigen::Vector3d gravity{0, -9.81, 0};            // [m/s^2], rotated for an incline
@@ -98,6 +113,9 @@ Eigen::Vector3d center_of_mass(const Model& model, const Eigen::VectorXd& x);
 double heading_angle(const Model& model, const Eigen::VectorXd& x);
 // d psi / dx (3N)
 Eigen::VectorXd heading_angle_gradient(const Model& model, const Eigen::VectorXd& x);
+
+// a marker's position at x (3N) [m]
+Eigen::Vector3d marker_position(const Model& model, int marker, const Eigen::VectorXd& x);
 
 // current length L(x) of a cable polyline
 double cable_length(const Model& model, int cable, const Eigen::VectorXd& x);

@@ -46,15 +46,40 @@ StepCouplings step_couplings(const StepProblem& p, const Eigen::VectorXd& x) {
   Eigen::MatrixXd per_cable = Eigen::MatrixXd::Zero(x.size(), static_cast<Eigen::Index>(m.cables.size()));
   out.d_grad_d_prev.assign(m.num_nodes(), Eigen::Matrix3d::Zero());
   out.d_grad_d_prev2.assign(m.num_nodes(), Eigen::Matrix3d::Zero());
+  std::shared_ptr<BlockMatrix> coupled;
   for (const EnergyTerm* term : energy_terms()) {
     if (!term->active(in)) continue;
     term->add_gradient_control_derivative(in, x, per_cable);
-    if (p.dynamic()) term->add_gradient_prev_derivatives(in, x, out.d_grad_d_prev, out.d_grad_d_prev2);
+    if (p.dynamic()) {
+      term->add_gradient_prev_derivatives(in, x, out.d_grad_d_prev, out.d_grad_d_prev2);
+      if (!coupled) coupled = std::make_shared<BlockMatrix>(m.pattern.get());
+      if (term->add_gradient_prev_coupling(in, x, *coupled)) out.d_grad_d_prev_coupled = coupled;
+    }
   }
   // per-cable columns summed into their motor's column (a tendon pair shares one)
   out.d_grad_d_controls.setZero(x.size(), m.num_motors());
   for (int mi = 0; mi < m.num_motors(); ++mi)
     for (int ci : m.motors[mi].cables) out.d_grad_d_controls.col(mi) += per_cable.col(ci);
+  return out;
+}
+
+}  // namespace sinew
+
+namespace sinew {
+
+Eigen::MatrixXd StepCouplings::prev_product(const Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd out(X.rows(), X.cols());
+  for (size_t i = 0; i < d_grad_d_prev.size(); ++i) out.middleRows<3>(3 * i).noalias() = d_grad_d_prev[i] * X.middleRows<3>(3 * i);
+  if (d_grad_d_prev_coupled)
+    for (Eigen::Index c = 0; c < X.cols(); ++c) out.col(c) += d_grad_d_prev_coupled->multiply(X.col(c));
+  return out;
+}
+
+Eigen::VectorXd step_parameter_derivative(const StepProblem& p, const Eigen::VectorXd& x, ModelParameter parameter) {
+  const StepInputs in = p.inputs();
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(x.size());
+  for (const EnergyTerm* term : energy_terms())
+    if (term->active(in)) term->add_gradient_parameter_derivative(in, x, parameter, out);
   return out;
 }
 

@@ -7,6 +7,8 @@
 // derivatives of grad Phi with respect to the controls and the two previous
 // states are what forward sensitivity analysis (paper Eq. 10) needs.
 // Without previous states the same function is the quasi-static problem.
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "energy/energy_term.hpp"
@@ -43,7 +45,14 @@ struct StepCouplings {
   Eigen::MatrixXd d_grad_d_controls;  // 3N by #motors: d(grad Phi)/d(motor controls)
   NodeBlocks d_grad_d_prev;           // per node: d(grad Phi)_i / d x_i^{k-1} (inertia + friction)
   NodeBlocks d_grad_d_prev2;          // per node: d(grad Phi)_i / d x_i^{k-2} (inertia)
+  // the part of d(grad Phi)/d x^{k-1} coupling different nodes (damping), if any term has one
+  std::shared_ptr<const BlockMatrix> d_grad_d_prev_coupled;
+  // (d grad Phi / d x^{k-1}) X for X with 3N rows
+  Eigen::MatrixXd prev_product(const Eigen::MatrixXd& X) const;
 };
 StepCouplings step_couplings(const StepProblem& problem, const Eigen::VectorXd& x);
+
+// d(grad Phi)/d(parameter) at x (3N): what calibration's sensitivities need
+Eigen::VectorXd step_parameter_derivative(const StepProblem& problem, const Eigen::VectorXd& x, ModelParameter parameter);
 
 }  // namespace sinew

@@ -519,7 +519,7 @@ RobotSpec parse_root(const Json& j) {
   if (version < 1) fail("version", "must be >= 1, got " + std::to_string(version));
 
   const Section root(j, "", {"format", "version", "name", "description", "body", "material", "motor_mass", "cables",
-                             "motors", "ground", "simulation", "serial", "gaits"});
+                             "motors", "markers", "ground", "simulation", "serial", "gaits"});
   RobotSpec spec;
   spec.version = version;
   root.read("name", spec.name, true);
@@ -527,10 +527,11 @@ RobotSpec parse_root(const Json& j) {
   parse_body(root, spec.body);
 
   {
-    const Section s(root.required("material"), "material", {"youngs_modulus", "poisson_ratio", "density"});
+    const Section s(root.required("material"), "material", {"youngs_modulus", "poisson_ratio", "density", "damping"});
     s.read("youngs_modulus", spec.material.youngs_modulus, true);
     s.read("poisson_ratio", spec.material.poisson_ratio, true);
     s.read("density", spec.material.density, true);
+    s.read("damping", spec.material.damping);
   }
   if (root.has("motor_mass")) {
     const Section s(root.at("motor_mass"), "motor_mass", {"mass", "nodes", "top_band"});
@@ -547,6 +548,19 @@ RobotSpec parse_root(const Json& j) {
     for (size_t i = 0; i < cables.size(); ++i) spec.cables.push_back(parse_cable(cables[i], index_path("cables", i)));
     const Json& motors = as_array(root.required("motors"), "motors");
     for (size_t i = 0; i < motors.size(); ++i) spec.motors.push_back(parse_motor(motors[i], index_path("motors", i)));
+  }
+  if (root.has("markers")) {
+    const Json& markers = as_array(root.at("markers"), "markers");
+    for (size_t i = 0; i < markers.size(); ++i) {
+      const std::string path = index_path("markers", i);
+      const Section s(markers[i], path, {"name", "position"});
+      MarkerSpec m;
+      s.read("name", m.name, true);
+      const Json& p = as_array(s.required("position"), s.sub("position"));
+      if (p.size() != 3) fail(s.sub("position"), "expected [x, y, z] in metres, got " + std::to_string(p.size()) + " numbers");
+      for (size_t a = 0; a < 3; ++a) m.position[a] = as_double(p[a], index_path(s.sub("position"), a));
+      spec.markers.push_back(std::move(m));
+    }
   }
   if (root.has("ground")) {
     const Section s(root.at("ground"), "ground",
@@ -646,6 +660,7 @@ std::string robot_to_json(const RobotSpec& spec) {
   j["material"] = {{"youngs_modulus", spec.material.youngs_modulus},
                    {"poisson_ratio", spec.material.poisson_ratio},
                    {"density", spec.material.density}};
+  if (spec.material.damping != 0) j["material"]["damping"] = spec.material.damping;
   j["motor_mass"] = {{"mass", spec.motor_mass.mass},
                      {"nodes", spec.motor_mass.nodes},
                      {"top_band", spec.motor_mass.top_band}};
@@ -686,6 +701,12 @@ std::string robot_to_json(const RobotSpec& spec) {
     motors.push_back(std::move(jm));
   }
   j["motors"] = std::move(motors);
+  if (!spec.markers.empty()) {
+    Json markers = Json::array();
+    for (const MarkerSpec& m : spec.markers)
+      markers.push_back(Json{{"name", m.name}, {"position", Json::array({m.position[0], m.position[1], m.position[2]})}});
+    j["markers"] = std::move(markers);
+  }
 
   j["ground"] = {{"enabled", spec.ground.enabled},
                  {"friction_model", spec.ground.friction_model == FrictionModel::kCoulomb ? "coulomb" : "paper"},

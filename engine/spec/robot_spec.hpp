@@ -32,6 +32,17 @@ struct MaterialSpec {
   double youngs_modulus = 3.0e4;   // [Pa]
   double poisson_ratio = 0.35;     // [-], in (-1, 0.5)
   double density = 48.0;           // [kg/m^3]
+  // Kelvin-Voigt viscosity eta [Pa s] of the foam (energy/damping.hpp): stress eta * 2 sym(dF/dt)
+  // on top of the elastic one; 0 (the default, the paper's model) turns it off
+  double damping = 0.0;
+};
+
+// a tracked point on the body (motion capture): bound to the closest surface point
+// of the rest shape when the model compiles, and carried with the body
+struct MarkerSpec {
+  std::string name;
+  std::array<double, 3> position{0, 0, 0};  // rest frame [m]: x forward, y up
+  bool operator==(const MarkerSpec&) const = default;
 };
 
 // the motor assembly sits on top of the body and is modelled as extra mass on nodes
@@ -123,6 +134,7 @@ struct RobotSpec {
   MotorMassSpec motor_mass;
   std::vector<CableSpec> cables;
   std::vector<MotorSpec> motors;
+  std::vector<MarkerSpec> markers;  // motion-capture markers (calibration); optional
   GroundSpec ground;
   SimulationSpec simulation;
   SerialSpec serial;

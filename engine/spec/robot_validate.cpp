@@ -110,6 +110,21 @@ Status validate_robot(const RobotSpec& spec, BodySource body) {
   c.open_interval("material.poisson_ratio", spec.material.poisson_ratio, -1.0, 0.5);
   c.positive("material.density", spec.material.density);
   c.at_most("material.density", spec.material.density, 1e5, "denser than any material; check the unit, kg/m^3");
+  c.non_negative("material.damping", spec.material.damping);
+  c.at_most("material.damping", spec.material.damping, 1e9, "check the unit, Pa s (foams: about 1-1000)");
+
+  // markers: named, distinct, finite
+  for (size_t i = 0; i < spec.markers.size(); ++i) {
+    const MarkerSpec& m = spec.markers[i];
+    const std::string p = at("markers", i);
+    if (m.name.empty()) c.fail(p + ".name", "must not be empty");
+    for (size_t k = 0; k < i; ++k)
+      if (!m.name.empty() && spec.markers[k].name == m.name)
+        c.fail(p + ".name", "\"" + m.name + "\" is also the name of " + at("markers", k) + "; marker names must be distinct");
+    for (int a = 0; a < 3; ++a)
+      if (c.finite(p + ".position[" + std::to_string(a) + "]", m.position[a]) && std::abs(m.position[a]) > 1e3)
+        c.fail(p + ".position[" + std::to_string(a) + "]", "must be within +-1000 m, got " + num(m.position[a]));
+  }
 
   // motor mass
   c.non_negative("motor_mass.mass", spec.motor_mass.mass);

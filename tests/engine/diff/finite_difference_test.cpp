@@ -23,6 +23,7 @@ TEST(FiniteDifference, RelativeErrorDetectsDifference) {
 
 TEST(FiniteDifference, AllTermsOnBoxRobot) {
   auto robot = testing::make_box_robot();
+  robot.spec.material.damping = 5.0;  // every registered term active (damping is off by default)
   auto model = testing::compile_or_die(robot.spec, robot.mesh);
   ASSERT_TRUE(model);
   DerivativeCheckOptions opt;
@@ -68,6 +69,37 @@ TEST(FiniteDifference, CoulombFrictionSlidingAndSticking) {
                               << c.tolerance;
     }
     EXPECT_TRUE(saw_prev);
+  }
+}
+
+// damping on, a motor assembly, both friction laws: every mixed derivative, including the
+// damping's coupling of a tet's nodes to their previous positions and the derivatives of the
+// step's gradient with respect to every model parameter a calibration fits
+TEST(FiniteDifference, DampingAndParameterDerivatives) {
+  for (FrictionModel law : {FrictionModel::kPaper, FrictionModel::kCoulomb}) {
+    auto robot = testing::make_box_robot();
+    robot.spec.material.damping = 20.0;  // Pa s
+    robot.spec.motor_mass.mass = 0.01;
+    robot.spec.ground.friction_model = law;
+    robot.spec.ground.coulomb_slip_speed = 1e-3;
+    auto model = testing::compile_or_die(robot.spec, robot.mesh);
+    ASSERT_TRUE(model);
+    DerivativeCheckOptions opt;
+    opt.max_columns = 1000;
+    const auto checks = check_all_derivatives(*model, opt);
+    auto has = [&](const std::string& what) {
+      return std::any_of(checks.begin(), checks.end(), [&](const DerivativeCheck& c) { return c.term == what; });
+    };
+    for (const char* what :
+         {"damping: gradient", "damping: hessian", "damping: d grad / d x_prev (coupling nodes)",
+          "damping: d grad / d damping", "elastic: d grad / d youngs_modulus", "elastic: d grad / d poisson_ratio",
+          "inertia: d grad / d density", "inertia: d grad / d motor_mass", "gravity: d grad / d density",
+          "gravity: d grad / d motor_mass", "contact: d grad / d friction", "contact: d grad / d contact_stiffness",
+          "cable: d grad / d cable_stiffness"})
+      EXPECT_TRUE(has(what)) << what;
+    for (const auto& c : checks)
+      EXPECT_TRUE(c.passed()) << (law == FrictionModel::kPaper ? "paper: " : "coulomb: ") << c.term
+                              << ": relative error " << c.error << " > " << c.tolerance;
   }
 }
 

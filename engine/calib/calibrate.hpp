@@ -1,0 +1,119 @@
+#pragma once
+// Calibration: fit model parameters (material, damping, friction, ...) so that the
+// simulated markers follow a tracked trajectory under the controls that were played.
+// Levenberg-Marquardt on log-parameters within bounds, on the sum of squared marker
+// errors, with exact trajectory sensitivities with respect to the parameters
+// (diff/parameter_sensitivity.hpp): the settling from the rest shape and the played
+// rollout are both differentiated.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "calib/tracking.hpp"
+#include "common/result.hpp"
+#include "energy/energy_term.hpp"  // ModelParameter
+#include "mesh/mesh.hpp"
+#include "spec/robot_spec.hpp"
+
+namespace sinew {
+
+// names as on the command line and in CAL.json: youngs_modulus, poisson_ratio, density,
+// motor_mass, friction, damping, contact_stiffness, cable_stiffness
+const char* parameter_name(ModelParameter p);
+std::optional<ModelParameter> parameter_from_name(const std::string& name);
+std::vector<ModelParameter> all_parameters();
+// "youngs_modulus,friction" -> parameters (error names the unknown one and lists the known)
+Result<std::vector<ModelParameter>> parse_parameter_list(const std::string& list);
+// the robot file field the parameter is (depends on the friction law for `friction`)
+std::string parameter_field(const RobotSpec& spec, ModelParameter p);
+const char* parameter_unit(const RobotSpec& spec, ModelParameter p);
+// its value in a spec, and a copy of the spec with it set
+double parameter_value(const RobotSpec& spec, ModelParameter p);
+RobotSpec with_parameter(const RobotSpec& spec, ModelParameter p, double value);
+// the range a fit keeps it in
+struct ParameterBounds { double lo = 0, hi = 0; };
+ParameterBounds parameter_bounds(const RobotSpec& spec, ModelParameter p);
+
+// how the tracking frame maps to the robot's: p_robot = rotation * p_track + translation
+struct RigidAlignment {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double rms_m = 0;      // residual of the fit over the frames it used [m]
+};
+
+struct CalibrationOptions {
+  std::vector<ModelParameter> fit;   // what to fit (at least one)
+  bool align_rigid = false;          // fit a rigid transform from the tracking frame first
+  double time_offset = 0;            // [s]: tracking time t is simulation time t - time_offset
+  int max_iterations = 20;
+  int threads = 2;                   // sensitivity workers
+  double relative_tolerance = 1e-6;  // stop when the objective decreases by less than this, relatively
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct CalibrationIteration {
+  int iteration = 0;
+  double objective = 0;              // 1/2 sum of squared marker errors [m^2]
+  double rms_error_m = 0;
+  std::vector<double> values;        // per fitted parameter, in options.fit order
+  double damping = 0;                // Levenberg-Marquardt damping used for the step that led here
+  double seconds = 0;                // since the start
+};
+
+struct ParameterFit {
+  ModelParameter parameter;
+  std::string name, field, unit;
+  double initial = 0, value = 0;
+  double std_error = 0;              // from the Gauss-Newton Jacobian (sigma^2 (J^T J)^-1)
+  bool identifiable = true;          // false: the data do not determine it (a flat direction)
+  std::string note;                  // why not, or that it sits on a bound
+};
+
+struct MarkerError {
+  std::string name;
+  double rms_before_m = 0, rms_after_m = 0;
+  int observations = 0;
+};
+
+struct CalibrationReport {
+  std::vector<ParameterFit> parameters;
+  std::vector<CalibrationIteration> iterations;
+  std::vector<MarkerError> markers;
+  double rms_error_before_m = 0, rms_error_after_m = 0;
+  int observations = 0;              // (frame, marker) pairs compared
+  int settle_steps = 0;              // settling before the played controls (at the fitted values)
+  std::optional<RigidAlignment> alignment;
+  double time_offset = 0;
+  std::string stop_reason;
+  bool cancelled = false;
+  double seconds = 0;
+  // the marker error over time, before and after (per compared frame): for the plot
+  std::vector<double> frame_times, frame_rms_before_m, frame_rms_after_m;
+};
+
+// spec: the robot (its markers name the tracked ones); mesh: its tet mesh (load_body_mesh);
+// controls: K by #motors, the contractions that were played, one row per simulation step
+// from the settled rest state. Errors: markers that do not match (names which), tracking
+// frames outside the simulated time, a rollout that does not simulate.
+Result<CalibrationReport> calibrate(const RobotSpec& spec, const TetMesh& mesh, const Eigen::MatrixXd& controls,
+                                    const TrackingData& tracking, const CalibrationOptions& options,
+                                    const std::function<void(const CalibrationIteration&)>& on_iteration = {});
+
+// the spec with the fitted values written in (nothing else changes)
+RobotSpec apply_calibration(const RobotSpec& spec, const CalibrationReport& report);
+
+// the simulated markers' positions per step (rows: steps 0..K, where 0 is the settled rest
+// state; columns 3 * #markers) under the controls: what the editor draws beside tracking
+Result<Eigen::MatrixXd> simulate_markers(const RobotSpec& spec, const TetMesh& mesh, const Eigen::MatrixXd& controls);
+
+// self-describing JSON (format "sinew-calibration")
+std::string calibration_to_json(const CalibrationReport& report, const std::string& robot_path,
+                                const std::string& tracking_path);
+
+}  // namespace sinew
