@@ -29,10 +29,15 @@ file(GLOB SINEW_MOTORS_SOURCES CONFIGURE_DEPENDS motors/*.cpp)
 add_library(sinew_motors STATIC ${SINEW_MOTORS_SOURCES})
 target_link_libraries(sinew_motors PUBLIC sinew_common sinew_spec sinew_io Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 
+# calibration: markers, tracking files, the parameter fit (parameter sensitivities of whole rollouts)
+file(GLOB SINEW_CALIB_SOURCES CONFIGURE_DEPENDS calib/*.cpp)
+add_library(sinew_calib STATIC ${SINEW_CALIB_SOURCES})
+target_link_libraries(sinew_calib PUBLIC sinew_physics PRIVATE nlohmann_json::nlohmann_json)
+
 # background jobs the editor runs (optimization): requests in, immutable snapshots out
 file(GLOB SINEW_JOB_SOURCES CONFIGURE_DEPENDS job/*.cpp)
 add_library(sinew_job STATIC ${SINEW_JOB_SOURCES})
-target_link_libraries(sinew_job PUBLIC sinew_io sinew_physics)
+target_link_libraries(sinew_job PUBLIC sinew_io sinew_calib sinew_physics)
 
 # sweeps: sweep files, designs, the sweep folder, tasks as local processes or a Slurm job array, the table
 file(GLOB SINEW_SWEEP_SOURCES CONFIGURE_DEPENDS sweep/*.cpp)
@@ -40,4 +45,4 @@ add_library(sinew_sweep STATIC ${SINEW_SWEEP_SOURCES})
 target_link_libraries(sinew_sweep PUBLIC sinew_job sinew_io sinew_spec nlohmann_json::nlohmann_json)
 
 add_library(sinew_engine INTERFACE)
-target_link_libraries(sinew_engine INTERFACE sinew_sweep sinew_job sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)
+target_link_libraries(sinew_engine INTERFACE sinew_sweep sinew_job sinew_calib sinew_motors sinew_io sinew_physics sinew_mesh sinew_spec sinew_common)

@@ -91,6 +91,7 @@ struct CalibrationReport {
   std::optional<RigidAlignment> alignment;
   double time_offset = 0;
   std::string stop_reason;
+  std::vector<std::string> warnings;  // robot markers the tracking lacks (and the reverse), frames outside the rollout, ...
   bool cancelled = false;
   double seconds = 0;
   // the marker error over time, before and after (per compared frame): for the plot
@@ -107,6 +108,16 @@ Result<CalibrationReport> calibrate(const RobotSpec& spec, const TetMesh& mesh, 
 
 // the spec with the fitted values written in (nothing else changes)
 RobotSpec apply_calibration(const RobotSpec& spec, const CalibrationReport& report);
+
+// the simulated markers per step and their derivatives with respect to log(parameters):
+// settling from the rest shape, then the controls from the settled state at rest
+struct MarkerTrajectory {
+  Eigen::MatrixXd markers;                // (K + 1) by 3 * #markers [m]; row 0: the settled state
+  std::vector<Eigen::MatrixXd> jacobian;  // K + 1 entries, 3 * #markers by #wrt: d markers / d log(p)
+  int settle_steps = 0;
+};
+Result<MarkerTrajectory> marker_trajectory(const RobotSpec& spec, const TetMesh& mesh, const Eigen::MatrixXd& controls,
+                                           const std::vector<ModelParameter>& wrt, int threads = 2);
 
 // the simulated markers' positions per step (rows: steps 0..K, where 0 is the settled rest
 // state; columns 3 * #markers) under the controls: what the editor draws beside tracking
