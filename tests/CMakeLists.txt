@@ -22,6 +22,11 @@ file(GLOB PHYSICS_TESTS CONFIGURE_DEPENDS engine/model/*.cpp engine/energy/*.cpp
 if(PHYSICS_TESTS)
   sinew_test(test_physics SOURCES ${PHYSICS_TESTS} LIBS sinew_engine)
 endif()
+# calibration: tracking files, parameter sensitivities of rollouts, the fit on synthetic data
+file(GLOB CALIB_TESTS CONFIGURE_DEPENDS engine/calib/*.cpp)
+if(CALIB_TESTS)
+  sinew_test(test_calib SOURCES ${CALIB_TESTS} LIBS sinew_engine)
+endif()
 file(GLOB IO_TESTS CONFIGURE_DEPENDS engine/io/*.cpp)
 if(IO_TESTS)
   sinew_test(test_io SOURCES ${IO_TESTS} LIBS sinew_engine nlohmann_json::nlohmann_json)

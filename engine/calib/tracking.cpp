@@ -150,18 +150,39 @@ Result<TrackingData> parse_motive(const std::vector<std::string>& lines, const s
     return Error::invalid(name + ": no \"Frame,Time (Seconds),X,Y,Z,...\" row in the first 20 lines (is this a Motive CSV export of markers?)");
   const auto axes = split(lines[header]);
   std::vector<std::string> type_row, name_row, group_row;
+  auto is_type = [](const std::string& c) {
+    const std::string l = lower(c);
+    return l == "marker" || l == "rigid body" || l == "rigid body marker" || l == "bone" || l == "bone marker" ||
+           l == "markerset" || l == "trained markerset" || l == "trained markerset marker";
+  };
+  bool name_next = false;  // exports without row labels: the names follow the types
   for (size_t i = 1; i < header; ++i) {
     auto cells = split(lines[i]);
     if (cells.empty()) continue;
-    // the row's label sits in column 0 or 1 ("Type", "Name", "ID"); the group row has none
+    // the row's label sits in column 0 or 1 ("Type", "Name", "ID", "Parent"); the group row has none
     const std::string label = lower(cells[0].empty() && cells.size() > 1 ? cells[1] : cells[0]);
-    if (label == "type") type_row = cells;
-    else if (label == "name") name_row = cells;
-    else if (label.empty() && std::any_of(cells.begin(), cells.end(), [](const std::string& c) {
-               const std::string l = lower(c);
-               return l == "position" || l == "rotation";
-             }))
+    const bool unlabelled = cells[0].empty() && (cells.size() < 2 || cells[1].empty());
+    if (label == "type") {
+      type_row = cells;
+      name_next = false;
+    } else if (label == "name") {
+      name_row = cells;
+      name_next = false;
+    } else if (unlabelled && std::any_of(cells.begin(), cells.end(), [](const std::string& c) {
+                 const std::string l = lower(c);
+                 return l == "position" || l == "rotation";
+               })) {
       group_row = cells;
+    } else if (unlabelled && cells.size() > 2 &&
+               std::all_of(cells.begin() + 2, cells.end(), [&](const std::string& c) { return c.empty() || is_type(c); })) {
+      type_row = cells;
+      name_next = true;
+    } else if (unlabelled && name_next && name_row.empty()) {
+      name_row = cells;
+      name_next = false;
+    } else {
+      name_next = false;
+    }
   }
   if (name_row.empty())
     return Error::invalid(name + ": no \"Name\" row above line " + std::to_string(header + 1) +
