@@ -61,6 +61,7 @@ std::function<int()> attach_optimize(CLI::App& app);
 std::function<int()> attach_plot(CLI::App& app);
 std::function<int()> attach_play(CLI::App& app);
 std::function<int()> attach_motors(CLI::App& app);
+std::function<int()> attach_calibrate(CLI::App& app);
 std::function<int()> attach_sweep(CLI::App& app);
 std::function<int()> attach_sweep_task(CLI::App& app);
 std::function<int()> attach_sweep_status(CLI::App& app);

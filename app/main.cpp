@@ -32,6 +32,8 @@ const Command kCommands[] = {
     {"plot", "draw a result: COM path against its target (top view), motor signals, objective", attach_plot},
     {"play", "play a result on the robot's RoboClaw motor controllers (or a dry run)", attach_play},
     {"motors", "list the motor controllers on a serial port: firmware and encoders", attach_motors},
+    {"calibrate", "fit material, damping and friction so the simulated markers follow a tracked trajectory",
+     attach_calibrate},
     {"sweep", "run a sweep (tasks over varied robot fields) as local processes, or write / submit it as a Slurm job array",
      attach_sweep},
     {"sweep-task", "run one task of a sweep folder (what each local process and Slurm array task runs)", attach_sweep_task},

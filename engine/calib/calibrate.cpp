@@ -14,6 +14,7 @@
 
 #include "diff/finite_difference.hpp"  // parameter_label
 #include "diff/sensitivity.hpp"
+#include "mesh/mesh_io.hpp"
 #include "model/compile.hpp"
 #include "sim/rollout.hpp"
 #include "sim/simulator.hpp"
@@ -681,6 +682,32 @@ Result<Eigen::MatrixXd> simulate_markers(const RobotSpec& spec, const TetMesh& m
   auto s = simulate(**compiled, {}, Eigen::VectorXd(), controls, false, 1, nullptr);
   if (!s) return s.error();
   return s->markers;
+}
+
+std::vector<MarkerSpec> spread_markers(const TetMesh& mesh) {
+  const RowMatrixX3i surface = boundary_triangles(mesh);
+  std::vector<int> nodes(surface.data(), surface.data() + surface.size());
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  std::vector<MarkerSpec> out;
+  if (nodes.empty()) return out;
+  const double ymin = mesh.nodes.col(1).minCoeff(), ymax = mesh.nodes.col(1).maxCoeff();
+  const char* sides[] = {"front", "back", "left", "right"};
+  const Eigen::Vector2d dirs[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (double fy : {0.35, 0.8})
+    for (int d = 0; d < 4; ++d) {
+      const double y = ymin + fy * (ymax - ymin);
+      int best = nodes[0];
+      double score = -1e300;
+      for (int n : nodes) {
+        const Eigen::RowVector3d p = mesh.nodes.row(n);
+        const double s = dirs[d].x() * p.x() + dirs[d].y() * p.z() - 3 * std::abs(p.y() - y);
+        if (s > score) score = s, best = n;
+      }
+      const Eigen::RowVector3d p = mesh.nodes.row(best);
+      out.push_back({std::string(sides[d]) + (fy < 0.5 ? "_low" : "_high"), {p.x(), p.y(), p.z()}});
+    }
+  return out;
 }
 
 std::string calibration_to_json(const CalibrationReport& rep, const std::string& robot_path,

@@ -123,6 +123,10 @@ Result<MarkerTrajectory> marker_trajectory(const RobotSpec& spec, const TetMesh&
 // state; columns 3 * #markers) under the controls: what the editor draws beside tracking
 Result<Eigen::MatrixXd> simulate_markers(const RobotSpec& spec, const TetMesh& mesh, const Eigen::MatrixXd& controls);
 
+// eight markers spread over a body (its extreme surface nodes forward, back, left and
+// right, at a third and four fifths of its height): a layout to start from
+std::vector<MarkerSpec> spread_markers(const TetMesh& mesh);
+
 // self-describing JSON (format "sinew-calibration")
 std::string calibration_to_json(const CalibrationReport& report, const std::string& robot_path,
                                 const std::string& tracking_path);

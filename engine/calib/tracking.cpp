@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <random>
 #include <sstream>
 
 namespace sinew {
@@ -273,6 +274,20 @@ Result<TrackingData> read_tracking_file(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_tracking(ss.str(), path);
+}
+
+TrackingData synthetic_tracking(const Eigen::MatrixXd& markers, const std::vector<std::string>& names, double dt,
+                                double noise, unsigned seed) {
+  TrackingData d;
+  d.format = "synthetic";
+  d.markers = names;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  d.positions = markers;
+  if (noise > 0)
+    for (Eigen::Index i = 0; i < d.positions.size(); ++i) d.positions.data()[i] += noise * n(rng);
+  for (Eigen::Index k = 0; k < markers.rows(); ++k) d.times.push_back(static_cast<double>(k) * dt);
+  return d;
 }
 
 std::string tracking_to_csv(const TrackingData& d) {

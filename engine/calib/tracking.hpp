@@ -31,6 +31,12 @@ struct TrackingData {
 // reads either format (told apart by the first line)
 Result<TrackingData> read_tracking_file(const std::string& path);
 Result<TrackingData> parse_tracking(const std::string& text, const std::string& name_for_errors = "tracking file");
+// tracking data from simulated markers (rows: frames at 0, dt, 2 dt, ...; columns 3 per
+// marker), with Gaussian noise of `noise` metres per coordinate from `seed`: synthetic data
+// for checking a fit, and for a user to try calibration before the camera is set up
+TrackingData synthetic_tracking(const Eigen::MatrixXd& markers, const std::vector<std::string>& names, double dt,
+                                double noise, unsigned seed);
+
 // the plain format (t,marker,x,y,z); NaN positions are left out
 std::string tracking_to_csv(const TrackingData& data);
 

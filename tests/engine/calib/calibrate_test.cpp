@@ -41,6 +41,12 @@ Eigen::MatrixXd pull_and_release(int steps) {
   return u;
 }
 
+std::vector<std::string> names_of(const std::vector<MarkerSpec>& markers) {
+  std::vector<std::string> n;
+  for (const auto& m : markers) n.push_back(m.name);
+  return n;
+}
+
 // quick pulls and slow releases: the bar inches along the ground, so friction shows
 Eigen::MatrixXd inching(int steps, int period) {
   Eigen::MatrixXd u(steps, 1);
@@ -81,18 +87,6 @@ TEST(Calibrate, ParameterJacobianOfRolloutsMatchesFiniteDifferences) {
   }
 }
 
-TrackingData synthetic_tracking(const Eigen::MatrixXd& markers, const std::vector<MarkerSpec>& names, double h,
-                                double noise, unsigned seed) {
-  TrackingData d;
-  for (const auto& m : names) d.markers.push_back(m.name);
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, noise);
-  d.positions = markers;
-  for (Eigen::Index i = 0; i < d.positions.size(); ++i) d.positions.data()[i] += n(rng);
-  for (Eigen::Index k = 0; k < markers.rows(); ++k) d.times.push_back(static_cast<double>(k) * h);
-  return d;
-}
-
 // a quick check of the fit on the bar: modulus and damping from 0.2 mm noise, a factor of 2 off
 // (the bar slides too little to tell its friction; the Puppy's walk below does)
 TEST(Calibrate, RecoversModulusAndDampingOfABar) {
@@ -103,7 +97,7 @@ TEST(Calibrate, RecoversModulusAndDampingOfABar) {
   const Eigen::MatrixXd u = inching(48, 12);
   auto sim = simulate_markers(truth.spec, truth.mesh, u);
   ASSERT_TRUE(sim) << sim.error().message;
-  const TrackingData track = synthetic_tracking(*sim, truth.spec.markers, truth.spec.simulation.time_step, 0.2e-3, 7);
+  const TrackingData track = synthetic_tracking(*sim, names_of(truth.spec.markers), truth.spec.simulation.time_step, 0.2e-3, 7);
 
   RobotSpec start = truth.spec;
   start.material.youngs_modulus = 6.0e4;
@@ -131,29 +125,6 @@ TEST(Calibrate, RecoversModulusAndDampingOfABar) {
   EXPECT_DOUBLE_EQ(applied.material.density, start.material.density);
 }
 
-// eight markers spread over a body: its extreme surface nodes in x and z, low and high
-std::vector<MarkerSpec> spread_markers(const TetMesh& mesh) {
-  const RowMatrixX3i surface = boundary_triangles(mesh);
-  std::vector<int> nodes(surface.data(), surface.data() + surface.size());
-  std::vector<MarkerSpec> out;
-  const double ymin = mesh.nodes.col(1).minCoeff(), ymax = mesh.nodes.col(1).maxCoeff();
-  int i = 0;
-  for (double fy : {0.35, 0.8})
-    for (const Eigen::Vector2d dir : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1)}) {
-      int best = -1;
-      double score = -1e300;
-      const double y = ymin + fy * (ymax - ymin);
-      for (int n : nodes) {
-        const Eigen::RowVector3d p = mesh.nodes.row(n);
-        const double s = dir.x() * p.x() + dir.y() * p.z() - 3 * std::abs(p.y() - y);
-        if (s > score) score = s, best = n;
-      }
-      const Eigen::RowVector3d p = mesh.nodes.row(best);
-      out.push_back({"m" + std::to_string(++i), {p.x(), p.y(), p.z()}});
-    }
-  return out;
-}
-
 // the Puppy's own walk over its prep phase and the first half cycle (a short horizon of the
 // benchmark's full 168 steps), Coulomb-free: the paper's friction law
 TEST(Calibrate, RecoversThePuppysParametersFromItsWalk) {
@@ -169,7 +140,7 @@ TEST(Calibrate, RecoversThePuppysParametersFromItsWalk) {
   truth.material.damping = 300.0;
   auto sim = simulate_markers(truth, *mesh, u);
   ASSERT_TRUE(sim) << sim.error().message;
-  const TrackingData track = synthetic_tracking(*sim, truth.markers, truth.simulation.time_step, 0.5e-3, 11);
+  const TrackingData track = synthetic_tracking(*sim, names_of(truth.markers), truth.simulation.time_step, 0.5e-3, 11);
   RobotSpec start = truth;
   start.material.youngs_modulus *= 2;
   start.ground.friction /= 2;
@@ -193,7 +164,7 @@ TEST(Calibrate, MismatchedMarkerNamesAreNamed) {
   ASSERT_TRUE(sim);
   std::vector<MarkerSpec> other = r.spec.markers;
   for (auto& m : other) m.name = "tracker_" + m.name;
-  const TrackingData track = synthetic_tracking(*sim, other, r.spec.simulation.time_step, 0, 1);
+  const TrackingData track = synthetic_tracking(*sim, names_of(other), r.spec.simulation.time_step, 0, 1);
   CalibrationOptions opt;
   opt.fit = {ModelParameter::kYoungsModulus};
   auto rep = calibrate(r.spec, r.mesh, u, track, opt);
@@ -203,7 +174,7 @@ TEST(Calibrate, MismatchedMarkerNamesAreNamed) {
   // one marker renamed: compared without it, and told
   std::vector<MarkerSpec> one = r.spec.markers;
   one[0].name = "stray";
-  auto rep2 = calibrate(r.spec, r.mesh, u, synthetic_tracking(*sim, one, r.spec.simulation.time_step, 0, 1), opt);
+  auto rep2 = calibrate(r.spec, r.mesh, u, synthetic_tracking(*sim, names_of(one), r.spec.simulation.time_step, 0, 1), opt);
   ASSERT_TRUE(rep2) << rep2.error().message;
   ASSERT_FALSE(rep2->warnings.empty());
   EXPECT_NE(rep2->warnings[0].find("m1"), std::string::npos) << rep2->warnings[0];
@@ -215,7 +186,7 @@ TEST(Calibrate, AFlatDirectionIsReportedNotANumber) {
   const Eigen::MatrixXd still = Eigen::MatrixXd::Zero(10, 1);
   auto sim = simulate_markers(r.spec, r.mesh, still);
   ASSERT_TRUE(sim);
-  const TrackingData track = synthetic_tracking(*sim, r.spec.markers, r.spec.simulation.time_step, 1e-4, 3);
+  const TrackingData track = synthetic_tracking(*sim, names_of(r.spec.markers), r.spec.simulation.time_step, 1e-4, 3);
   CalibrationOptions opt;
   opt.fit = {ModelParameter::kYoungsModulus, ModelParameter::kCableStiffness};
   opt.max_iterations = 3;
@@ -232,7 +203,7 @@ TEST(Calibrate, RigidAlignmentUndoesACameraFrame) {
   const Eigen::MatrixXd u = pull_and_release(12);
   auto sim = simulate_markers(r.spec, r.mesh, u);
   ASSERT_TRUE(sim);
-  TrackingData track = synthetic_tracking(*sim, r.spec.markers, r.spec.simulation.time_step, 0, 1);
+  TrackingData track = synthetic_tracking(*sim, names_of(r.spec.markers), r.spec.simulation.time_step, 0, 1);
   // the camera's frame: rotated 30 degrees about y and 10 about x, shifted
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.52, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitX())).toRotationMatrix();
   const Eigen::Vector3d t(0.5, -0.2, 1.0);
@@ -275,7 +246,7 @@ TEST(Calibrate, BadRequestsGetClearErrors) {
   opt.fit = {ModelParameter::kDamping};
   auto sim = simulate_markers(r.spec, r.mesh, u);
   ASSERT_TRUE(sim);
-  auto zero = calibrate(no_damping, r.mesh, u, synthetic_tracking(*sim, r.spec.markers, 0.033, 0, 1), opt);
+  auto zero = calibrate(no_damping, r.mesh, u, synthetic_tracking(*sim, names_of(r.spec.markers), 0.033, 0, 1), opt);
   ASSERT_FALSE(zero);
   EXPECT_NE(zero.error().message.find("positive starting value"), std::string::npos);
 }
