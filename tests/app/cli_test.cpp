@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../engine/test_robots.hpp"
+#include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/primitives.hpp"
@@ -392,6 +393,65 @@ TEST_F(CliTest, MeshRepairMakesATriangleSoupMeshable) {
   }
   // the box is 2 x 1 x 1 at a scale of 0.02
   EXPECT_NEAR(volume, 2 * 0.02 * 0.02 * 0.02, 1e-9);
+}
+
+}  // namespace
+}  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// calibrate: the box with markers, tracking simulated at a known modulus and written as a
+// plain CSV, the robot file's modulus a factor of 2 off; CAL.json, the plot and --apply
+TEST_F(CliTest, CalibrateFitsTheModulusAndAppliesIt) {
+  RobotSpec truth = spec_;
+  const TetMesh mesh = testing::make_box_robot().mesh;
+  truth.markers = spread_markers(mesh);
+  truth.cables[0].stiffness = 50;
+  truth.simulation.newton_tolerance = 1e-9;
+  Eigen::MatrixXd u(20, 1);
+  for (int k = 0; k < 20; ++k) u(k, 0) = 0.012 * std::sin(M_PI * k / 19.0);
+  auto sim = simulate_markers(truth, mesh, u);
+  ASSERT_TRUE(sim) << sim.error().message;
+  std::vector<std::string> names;
+  for (const auto& m : truth.markers) names.push_back(m.name);
+  write("track.csv", tracking_to_csv(synthetic_tracking(*sim, names, truth.simulation.time_step, 1e-5, 4)));
+  std::string csv = "step,m0\n";
+  for (int k = 0; k < 20; ++k) csv += std::to_string(k + 1) + "," + std::to_string(u(k, 0)) + "\n";
+  write("played.csv", csv);
+  RobotSpec start = truth;
+  start.material.youngs_modulus = 2 * truth.material.youngs_modulus;
+  ASSERT_TRUE(save_robot(file("marked.json"), start).ok());
+
+  Outcome run = sinew("--headless calibrate " + quote(file("marked.json")) + " --tracking " + quote(file("track.csv")) +
+                      " --controls " + quote(file("played.csv")) + " --fit youngs_modulus --out " + quote(file("cal.json")) +
+                      " --apply " + quote(file("fitted.json")));
+  EXPECT_EXIT_CODE(run, 0);
+  EXPECT_TRUE(contains(run.out, "youngs_modulus")) << run.out;
+  const auto cal = nlohmann::json::parse(slurp(file("cal.json")));
+  EXPECT_EQ(cal["format"], "sinew-calibration");
+  const double fitted = cal["parameters"]["youngs_modulus"]["value"];
+  EXPECT_NEAR(fitted / truth.material.youngs_modulus, 1.0, 0.01);
+  EXPECT_DOUBLE_EQ(cal["parameters"]["youngs_modulus"]["initial"].get<double>(), start.material.youngs_modulus);
+  EXPECT_LT(cal["rms_error_after_m"].get<double>(), cal["rms_error_before_m"].get<double>());
+  EXPECT_TRUE(fs::exists(file("cal.svg")));
+  auto applied = load_robot(file("fitted.json"));
+  ASSERT_TRUE(applied) << applied.error().message;
+  EXPECT_DOUBLE_EQ(applied->material.youngs_modulus, fitted);
+  EXPECT_EQ(applied->markers, start.markers);
+
+  // bad input: an unknown parameter, a tracking file with a broken line; nothing is written
+  Outcome unknown = sinew("--headless calibrate " + quote(file("marked.json")) + " --tracking " + quote(file("track.csv")) +
+                          " --controls " + quote(file("played.csv")) + " --fit stiffness --out " + quote(file("x.json")));
+  EXPECT_EXIT_CODE(unknown, 2);
+  EXPECT_TRUE(contains(unknown.err, "cable_stiffness")) << unknown.err;  // the list of fittable ones
+  write("bad.csv", "t,marker,x,y,z\n0,front_low,0,0,0\n0.033,front_low,0,zero,0\n");
+  Outcome bad = sinew("--headless calibrate " + quote(file("marked.json")) + " --tracking " + quote(file("bad.csv")) +
+                      " --controls " + quote(file("played.csv")) + " --fit youngs_modulus --out " + quote(file("y.json")));
+  EXPECT_EXIT_CODE(bad, 2);
+  EXPECT_TRUE(contains(bad.err, "line 3, column 4")) << bad.err;
+  EXPECT_FALSE(fs::exists(file("x.json")));
+  EXPECT_FALSE(fs::exists(file("y.json")));
 }
 
 }  // namespace
