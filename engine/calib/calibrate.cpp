@@ -540,6 +540,9 @@ Result<CalibrationReport> calibrate(const RobotSpec& spec, const TetMesh& mesh, 
         if (decrease < opt.relative_tolerance) {
           rep.stop_reason = "converged (objective decrease below " + num(opt.relative_tolerance) + ")";
           it = opt.max_iterations + 1;
+        } else if (step.cwiseAbs().maxCoeff() < opt.step_tolerance) {
+          rep.stop_reason = "converged (no parameter changed by more than " + num(100 * opt.step_tolerance) + "%)";
+          it = opt.max_iterations + 1;
         }
       } else {
         lambda *= nu;

@@ -53,7 +53,8 @@ struct CalibrationOptions {
   double time_offset = 0;            // [s]: tracking time t is simulation time t - time_offset
   int max_iterations = 20;
   int threads = 2;                   // sensitivity workers
-  double relative_tolerance = 1e-6;  // stop when the objective decreases by less than this, relatively
+  double relative_tolerance = 1e-5;  // stop when the objective decreases by less than this, relatively,
+  double step_tolerance = 1e-3;      // ... or no parameter changes by more than this factor - 1 (0.1%)
   const std::atomic<bool>* cancel = nullptr;
 };
 
