@@ -27,7 +27,11 @@ testing::BoxRobot marked_bar() {
   const double L = 0.06, H = 0.02, W = 0.02;
   int i = 0;
   for (double fx : {0.05, 0.35, 0.65, 0.95})
-    for (double z : {0.0, W}) r.spec.markers.push_back({"m" + std::to_string(++i), {fx * L, 0.6 * H, z}});
+    for (double z : {0.0, W}) {
+      std::string name = "m";  // (not "m" + ...: GCC 12 warns falsely, -Wrestrict)
+      name += std::to_string(++i);
+      r.spec.markers.push_back({name, {fx * L, 0.6 * H, z}});
+    }
   return r;
 }
 
