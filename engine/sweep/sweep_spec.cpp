@@ -1,5 +1,6 @@
 #include "sweep/sweep_spec.hpp"
 
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <numeric>
 #include <set>
 
+#include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -75,7 +77,7 @@ std::string input_file(const SweepJson& v, const std::string& where, const std::
 }
 
 SweepTaskSpec parse_task(const SweepJson& j, const std::string& base_dir) {
-  if (!j.is_object() || !j.contains("kind")) fail("task", "expected an object with \"kind\": \"optimize\" or \"simulate\"");
+  if (!j.is_object() || !j.contains("kind")) fail("task", "expected an object with \"kind\": \"optimize\", \"simulate\" or \"calibrate\"");
   const std::string kind = string(j["kind"], "task.kind");
   SweepTaskSpec t;
   if (kind == "optimize") {
@@ -100,10 +102,24 @@ SweepTaskSpec parse_task(const SweepJson& j, const std::string& base_dir) {
       t.settle = j["settle"].get<bool>();
     }
   } else if (kind == "calibrate") {
-    fail("task.kind", "\"calibrate\" needs the calibration module, which this build of Sinew does not have yet; "
-                      "use \"optimize\" or \"simulate\"");
+    check_keys(j, "task", {"kind", "tracking", "controls", "fit", "align", "time_offset", "iterations"});
+    t.kind = SweepTaskKind::kCalibrate;
+    if (!j.contains("tracking")) fail("task.tracking", "missing (the tracking file the fit follows)");
+    t.tracking = input_file(j["tracking"], "task.tracking", base_dir);
+    if (!j.contains("controls")) fail("task.controls", "missing (the controls that were played: a result or controls file)");
+    t.controls = input_file(j["controls"], "task.controls", base_dir);
+    if (!j.contains("fit")) fail("task.fit", "missing (the parameters to fit, e.g. \"youngs_modulus,friction\")");
+    t.fit = string(j["fit"], "task.fit");
+    if (auto f = parse_parameter_list(t.fit); !f) fail("task.fit", f.error().message);
+    if (j.contains("align")) {
+      const std::string a = string(j["align"], "task.align");
+      if (a != "rigid" && a != "none") fail("task.align", "expected \"rigid\" or \"none\", got \"" + a + "\"");
+      t.align_rigid = a == "rigid";
+    }
+    if (j.contains("time_offset")) t.time_offset = number(j["time_offset"], "task.time_offset");
+    if (j.contains("iterations")) t.iterations = integer(j["iterations"], "task.iterations", 1, 1000);
   } else {
-    fail("task.kind", "expected \"optimize\" or \"simulate\", got \"" + kind + "\"");
+    fail("task.kind", "expected \"optimize\", \"simulate\" or \"calibrate\", got \"" + kind + "\"");
   }
   return t;
 }

@@ -63,7 +63,7 @@ struct SweepParameter {
 
 enum class SweepDesign { kGrid, kZip, kLatinHypercube };
 
-enum class SweepTaskKind { kOptimize, kSimulate };
+enum class SweepTaskKind { kOptimize, kSimulate, kCalibrate };
 
 // what every task runs (a task is one sinew --headless optimize or simulate)
 struct SweepTaskSpec {
@@ -77,6 +77,11 @@ struct SweepTaskSpec {
   std::string controls;                      // a controls file (absolute path), optional: zero controls
   std::optional<int> steps;
   bool settle = true;
+  // calibrate (also `controls`, the controls that were played, required; `iterations` its cap)
+  std::string tracking;                      // a tracking file (absolute path)
+  std::string fit;                           // parameters, comma separated ("youngs_modulus,friction")
+  bool align_rigid = false;
+  double time_offset = 0;
 };
 
 struct SweepSpec {

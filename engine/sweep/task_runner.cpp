@@ -1,5 +1,6 @@
 #include "sweep/task_runner.hpp"
 
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
 #include "io/result_io.hpp"
 #include "io/trajectory_io.hpp"
@@ -133,6 +135,38 @@ Status run_simulate_task(const SweepFolder& folder, int index, const RobotSpec& 
   return write_file_atomic(folder.result_file(index), j.dump(1) + "\n");
 }
 
+Status run_calibrate_task(const SweepFolder& folder, int index, const RobotSpec& spec) {
+  const SweepTaskSpec& task = folder.spec.task;
+  auto fit = parse_parameter_list(task.fit);
+  if (!fit) return fit.error();
+  auto tracking = read_tracking_file(task.tracking);
+  if (!tracking) return tracking.error();
+  auto mesh = load_body_mesh(spec);
+  if (!mesh) return mesh.error();
+  auto model = compile_model(spec, *mesh);
+  if (!model) return model.error();
+  auto seq = load_controls(task.controls);
+  if (!seq) return seq.error();
+  ControlSequence played = *seq;  // a result's zero-slack controls, as `play` sends them
+  if (!seq->values_post.empty() && !seq->values_post.front().empty()) played.values = seq->values_post;
+  auto u = match_controls(played, **model, played.length(), task.controls);
+  if (!u) return u.error();
+  CalibrationOptions opt;
+  opt.fit = *fit;
+  opt.align_rigid = task.align_rigid;
+  opt.time_offset = task.time_offset;
+  if (task.iterations) opt.max_iterations = *task.iterations;
+  opt.threads = 1;  // one core per task: the pool runs tasks side by side
+  std::printf("task %d: calibrate '%s' (%s) on %s\n", index, spec.name.c_str(), task.fit.c_str(), task.tracking.c_str());
+  std::fflush(stdout);
+  auto rep = calibrate(spec, *mesh, *u, *tracking, opt, [&](const CalibrationIteration& it) {
+    std::printf("task %d: iteration %d, rms marker error %.3f mm\n", index, it.iteration, it.rms_error_m * 1e3);
+    std::fflush(stdout);
+  });
+  if (!rep) return rep.error();
+  return write_file_atomic(folder.result_file(index), calibration_to_json(*rep, folder.robot_file(index), task.tracking));
+}
+
 // the supervisor's view of signals: the first SIGINT / SIGTERM, passed on to the worker
 std::atomic<int> g_signal{0};
 std::atomic<pid_t> g_worker{0};
@@ -159,6 +193,7 @@ Status run_sweep_task(const SweepFolder& folder, int index) {
     std::printf("task %d: %s = %s\n", index, folder.parameter_paths[p].c_str(),
                 sweep_value_text(folder.points[static_cast<size_t>(index)].values[p]).c_str());
   if (folder.spec.task.kind == SweepTaskKind::kOptimize) return run_optimize_task(folder, index, *spec, *bytes);
+  if (folder.spec.task.kind == SweepTaskKind::kCalibrate) return run_calibrate_task(folder, index, *spec);
   return run_simulate_task(folder, index, *spec, *bytes);
 }
 

@@ -452,6 +452,21 @@ TEST_F(CliTest, CalibrateFitsTheModulusAndAppliesIt) {
   EXPECT_TRUE(contains(bad.err, "line 3, column 4")) << bad.err;
   EXPECT_FALSE(fs::exists(file("x.json")));
   EXPECT_FALSE(fs::exists(file("y.json")));
+
+  // the same fit as a sweep task, over the Poisson ratio held fixed, on two local processes
+  write("calib_sweep.json", R"({"robot": "marked.json",
+    "task": {"kind": "calibrate", "tracking": "track.csv", "controls": "played.csv", "fit": "youngs_modulus", "iterations": 6},
+    "parameters": [{"path": "material.poisson_ratio", "values": [0.3, 0.35]}]})");
+  Outcome sweep = sinew("--headless sweep " + quote(file("calib_sweep.json")) + " --out " + quote(file("calib_runs")) + " --jobs 2");
+  EXPECT_EXIT_CODE(sweep, 0);
+  for (int t = 0; t < 2; ++t) {
+    const fs::path result = fs::path(file("calib_runs")) / "tasks" / (t == 0 ? "0000" : "0001") / "result.json";
+    ASSERT_TRUE(fs::exists(result)) << result;
+    EXPECT_EQ(nlohmann::json::parse(slurp(result))["format"], "sinew-calibration");
+  }
+  Outcome collect = sinew("--headless sweep-collect " + quote(file("calib_runs")) + " --no-plots");
+  EXPECT_EXIT_CODE(collect, 0);
+  EXPECT_TRUE(contains(slurp(fs::path(file("calib_runs")) / "table.csv"), "rms_error_after_m")) << slurp(fs::path(file("calib_runs")) / "table.csv");
 }
 
 }  // namespace

@@ -189,7 +189,7 @@ TEST(SweepSpec, InvalidPathsAndValuesAreRefusedNamingTheField) {
   bad(R"({"robot": "nope.json", "task": {"kind": "simulate"}, "parameters": [{"path": "a", "values": [1]}]})",
       "robot: 'nope.json' not found");
   bad(R"({"robot": "tripod.json", "task": {"kind": "calibrate"}, "parameters": [{"path": "a", "values": [1]}]})",
-      "calibration module");
+      "task.tracking: missing");
   bad(R"({"robot": "tripod.json", "task": {"kind": "optimize"}, "parameters": [{"path": "a", "values": [1]}]})",
       "task.gait: missing");
   bad(R"({"robot": "tripod.json", "task": {"kind": "simulate", "gait": "walk"}, "parameters": [{"path": "a", "values": [1]}]})",
