@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
 
 namespace sinew {
@@ -40,6 +41,32 @@ const std::vector<std::string>& sweep_figure_names() {
   return names;
 }
 
+namespace {
+// the figures of a calibration task: marker errors, then each fitted parameter and its standard error
+std::vector<std::string> calibration_figure_names(const SweepTaskSpec& task) {
+  std::vector<std::string> names = {"rms_error_before_m", "rms_error_after_m"};
+  if (auto fit = parse_parameter_list(task.fit))
+    for (ModelParameter p : *fit) {
+      names.push_back(parameter_name(p));
+      names.push_back(std::string(parameter_name(p)) + "_std_error");
+    }
+  names.push_back("seconds");
+  return names;
+}
+
+std::optional<double> calibration_figure(const SweepJson& j, const std::string& name) {
+  if (auto v = figure(j, name.c_str())) return v;
+  if (!j.is_object() || !j.contains("parameters") || !j["parameters"].is_object()) return std::nullopt;
+  const SweepJson& params = j["parameters"];
+  const std::string suffix = "_std_error";
+  if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    const std::string p = name.substr(0, name.size() - suffix.size());
+    return params.contains(p) ? figure(params[p], "std_error") : std::nullopt;
+  }
+  return params.contains(name) ? figure(params[name], "value") : std::nullopt;
+}
+}  // namespace
+
 int SweepTable::count(TaskState state) const {
   int n = 0;
   for (const auto& r : rows) n += r.state == state;
@@ -49,7 +76,8 @@ int SweepTable::count(TaskState state) const {
 SweepTable collect_sweep(const SweepFolder& folder) {
   SweepTable t;
   t.parameter_paths = folder.parameter_paths;
-  t.figure_names = sweep_figure_names();
+  const bool calibration = folder.spec.task.kind == SweepTaskKind::kCalibrate;
+  t.figure_names = calibration ? calibration_figure_names(folder.spec.task) : sweep_figure_names();
   for (int i = 0; i < folder.size(); ++i) {
     SweepRow row;
     row.index = i;
@@ -76,6 +104,7 @@ SweepTable collect_sweep(const SweepFolder& folder) {
       for (size_t f = 0; f < t.figure_names.size(); ++f) {
         const std::string& name = t.figure_names[f];
         if (name == "seconds") row.figures[f] = s.seconds;
+        else if (calibration) row.figures[f] = calibration_figure(j, name);
         else if (auto v = figure(j, name.c_str())) row.figures[f] = v;
         else row.figures[f] = figure(report, name.c_str());
       }

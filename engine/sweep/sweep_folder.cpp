@@ -124,6 +124,11 @@ Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::strin
     if (!c) return c.error();
     sweep["task"]["controls"] = *c;
   }
+  if (!spec.task.tracking.empty()) {
+    auto t = inputs.add(spec.task.tracking, "tracking" + fs::path(spec.task.tracking).extension().string());
+    if (!t) return t.error();
+    sweep["task"]["tracking"] = *t;
+  }
   if (!spec.task.warm_start.empty()) {
     auto w = inputs.add(spec.task.warm_start, "warm_start.json");
     if (!w) return w.error();

@@ -466,7 +466,9 @@ TEST_F(CliTest, CalibrateFitsTheModulusAndAppliesIt) {
   }
   Outcome collect = sinew("--headless sweep-collect " + quote(file("calib_runs")) + " --no-plots");
   EXPECT_EXIT_CODE(collect, 0);
-  EXPECT_TRUE(contains(slurp(fs::path(file("calib_runs")) / "table.csv"), "rms_error_after_m")) << slurp(fs::path(file("calib_runs")) / "table.csv");
+  const std::string table = slurp(fs::path(file("calib_runs")) / "table.csv");
+  EXPECT_TRUE(contains(table, "rms_error_after_m,youngs_modulus,youngs_modulus_std_error")) << table;
+  EXPECT_FALSE(contains(table, ",,,")) << table;  // every figure filled
 }
 
 }  // namespace
