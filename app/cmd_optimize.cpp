@@ -26,6 +26,7 @@ struct OptimizeOptions {
   int iterations = -1;
   int threads = 2;
   std::string method = "gauss-newton";
+  bool verbose = false;
 };
 
 // "com 1.2345e-01, slack 6.7e-02": the objective per term
@@ -81,8 +82,8 @@ int run_optimize(const OptimizeOptions& o) {
               problem_ref.settle_note.empty() ? "" : ("; " + problem_ref.settle_note).c_str());
   OptimizerOptions opt = optimizer_options_for(gait, warm.has_value(), o.threads);
   opt.on_discovery = [&](const DiscoveryProgress& p) {
-    std::printf("discovery %-6s %2d: %3d rollouts (%d did not simulate)  best objective %.5e  speed %.2f BL/min  %.1f s\n",
-                p.stage.c_str(), p.generation, p.evaluations, p.failed, p.best_objective, p.best_speed, p.seconds);
+    std::printf("discovery %-6s %2d: %3d rollouts (%d did not simulate)  best score %.5e (objective %.5e)  speed %.2f BL/min  %.1f s\n",
+                p.stage.c_str(), p.generation, p.evaluations, p.failed, p.best_score, p.best_objective, p.best_speed, p.seconds);
     std::fflush(stdout);
   };
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
@@ -95,6 +96,17 @@ int run_optimize(const OptimizeOptions& o) {
   };
   auto res = optimize(problem_ref, param, prepared->z0, opt);
   if (!res) return report_error(kName, res.error());
+  if (o.verbose)
+    for (const CableModel& c : model->cables)
+      std::printf("cable %s: rest length %.1f mm, motor %d (contraction %.1f to %.1f mm)\n", c.name.c_str(),
+                  c.assembly_length * 1e3, c.motor, c.motor >= 0 ? model->motors[c.motor].min_contraction * 1e3 : 0.0,
+                  c.motor >= 0 ? model->motors[c.motor].max_contraction * 1e3 : 0.0);
+  if (o.verbose && res->discovery) {
+    std::printf("discovery's structured seeds (score, objective on the screening horizon; speed over its cycles, and its last):\n");
+    for (const DiscoveryCandidate& c : res->discovery->seeds)
+      std::printf("  %-50s %.4e  %.4e (%s)  %6.2f BL/min, last cycle %6.2f\n", c.origin.c_str(), c.score, c.objective,
+                  term_list(c.terms).c_str(), c.speed, c.speed_last_cycle);
+  }
 
   const ResultRecord rec = make_result_record(*model, gait, param, problem_ref, *res, ResultSource{o.robot, *text});
   if (auto st = save_result(o.out, rec); !st) return report_error(kName, st.error());
@@ -131,6 +143,7 @@ std::function<int()> attach_optimize(CLI::App& app) {
                  "gauss-newton (forward sensitivities, the paper's method) or lbfgs (adjoint gradients)")
       ->check(CLI::IsMember({"gauss-newton", "lbfgs"}))
       ->capture_default_str();
+  app.add_flag("--verbose", o->verbose, "also list gait discovery's structured seeds as screened");
   return [o] { return run_optimize(*o); };
 }
 

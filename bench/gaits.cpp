@@ -15,6 +15,7 @@ namespace sinew::bench {
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
 
 bool time_to_gait(const std::string& path, const char* label, double paper_speed, int threads) {
   auto spec = load_robot(path);
@@ -73,7 +74,6 @@ bool time_to_gait(const std::string& path, const char* label, double paper_speed
   std::fflush(stdout);
   return true;
 }
-}  // namespace
 
 bool run_gaits_bench(const std::string& robots_dir) {
   std::printf("\nG) time to a gait from the default start (discovery + Gauss-Newton, 2 threads)\n");

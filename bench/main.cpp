@@ -7,7 +7,7 @@
 //   E) Gauss-Newton on the Puppy walk; F) random in-bounds controls (only with --only robustness)
 //   G) time to a gait from the default start (only with --only gaits);
 //   H) sweeps: a 16-task Tripod sweep's speedup on local processes, Slurm's overhead per task (only with --only sweep)
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|gaits|sweep] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|gaits|designs|sweep] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -45,7 +45,9 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, gaits = false, sweep = false;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, gaits = false, sweep = false, designs = false;
+  bool designs_files_only = false;
+  std::string designs_out = "/tmp/sinew_designs";  // --only designs writes its robot files here
 #ifdef SINEW_BENCH_SINEW
   std::string sinew = SINEW_BENCH_SINEW;  // --only sweep runs it
 #else
@@ -59,7 +61,7 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|gaits|sweep] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|gaits|designs|sweep] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
       "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
@@ -98,11 +100,19 @@ std::optional<Options> parse_args(int argc, char** argv) {
       } else if (std::strcmp(v, "gaits") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.gaits = true;
+      } else if (std::strcmp(v, "designs") == 0 || std::strcmp(v, "designs-files") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.designs = true;
+        o.designs_files_only = std::strcmp(v, "designs-files") == 0;  // write the robot files, optimize nothing
       }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'gaits' or 'sweep', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'gaits', 'designs' or 'sweep', not '%s'\n", v);
         return std::nullopt;
       }
+    } else if (a == "--designs-out") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.designs_out = v;
     } else if (a == "--trajectories") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -531,6 +541,7 @@ bool run_optimization_bench(const std::string& robots_dir, bool quick);
 bool run_motors_bench(const std::string& robots_dir, bool quick);
 bool run_robustness_bench(const std::string& robots_dir, int count);
 bool run_gaits_bench(const std::string& robots_dir);
+bool run_designs_bench(const std::string& out, bool files_only);
 bool run_sweep_bench(const std::string& robots_dir, const std::string& sinew, bool quick);
 }
 
@@ -583,6 +594,7 @@ int main(int argc, char** argv) {
   if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories)) failed = true;
   if (opt->gaits && !run_gaits_bench(opt->robots_dir)) failed = true;
+  if (opt->designs && !run_designs_bench(opt->designs_out, opt->designs_files_only)) failed = true;
   if (opt->sweep && !run_sweep_bench(opt->robots_dir, opt->sinew, opt->quick)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);

@@ -23,8 +23,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Candidate {
   Eigen::VectorXd z;
   std::string origin;
+  double score = kInf;      // what candidates are ranked by (screening_score)
   double objective = kInf;
   double speed = 0;
+  double speed_last = 0;
+  std::vector<ObjectiveTermValue> terms;
 };
 
 // scores candidates by rollouts on the screening horizon, `threads` at a time
@@ -51,7 +54,7 @@ class Evaluator {
     for (auto& th : pool) th.join();
     for (const Candidate& c : cs) {
       ++evaluations;
-      if (!std::isfinite(c.objective)) ++failed;
+      if (!std::isfinite(c.score)) ++failed;
     }
   }
 
@@ -67,11 +70,44 @@ class Evaluator {
       if (opt_.cancel) ro.on_step = [&](int, const StepReport&) { return !opt_.cancel->load(); };
       const Trajectory tr = rollout(sim, prob_.rest_state, prob_.rest_state, u, ro, prob_.gait.mode);
       if (!tr.ok()) return;
-      c.objective = evaluate_objective(*prob_.model, tr, prob_.targets, prob_.gait).total;
+      const ObjectiveValue v = evaluate_objective(*prob_.model, tr, prob_.targets, prob_.gait);
+      c.objective = v.total;
+      c.terms = v.terms;
+      c.score = std::isfinite(v.total) ? v.total - v.com - v.term("heading") + offset_free_com(tr) : kInf;
       c.speed = speed_over_cycles(*prob_.model, tr, param_.timing(), 1, cycles_, &prob_.gait.target);
+      c.speed_last = speed_over_cycles(*prob_.model, tr, param_.timing(), cycles_, cycles_, &prob_.gait.target);
     } catch (const std::exception&) {  // an allocation failure in one candidate is that candidate's failure
       c.objective = kInf;
     }
+  }
+
+  // the COM term up to a constant horizontal offset: w sum_k |r_k - rbar|^2 / L^2 with
+  // r_k = COM_k - target_k and rbar their mean over the horizon (the height term as the
+  // objective has it). A robot that leans or lunges forward once and then stands lowers the
+  // COM term at every later step, as much as a slow walk does, and one whose contractions
+  // shift it back at rest raises it, so against a target it cannot keep up with the plain
+  // term ranks static offsets, not locomotion. Up to the offset, a steady walk at speed s
+  // scores (s - v)^2 times the target's own spread, and rocking adds its variance. The
+  // heading term is left to Gauss-Newton: measured from the default start, the seeds that
+  // walk also turn, and with it their scores fell behind standing still (the quadruped of
+  // sinew_bench --only designs).
+  double offset_free_com(const Trajectory& tr) const {
+    const Model& m = *prob_.model;
+    const int K = tr.steps();
+    if (K < 1) return 0;
+    std::vector<Eigen::Vector3d> r(K);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int k = 1; k <= K; ++k) {
+      r[k - 1] = center_of_mass(m, tr.states[k]) - prob_.targets[k - 1];
+      mean += r[k - 1] / K;
+    }
+    const double L2 = m.body_length * m.body_length, w = prob_.gait.com_weight, wy = prob_.gait.com_height_weight;
+    double v = 0;
+    for (const Eigen::Vector3d& rk : r) {
+      const Eigen::Vector3d d = rk - mean;
+      v += (w * (d.x() * d.x() + d.z() * d.z()) + wy * rk.y() * rk.y()) / L2;
+    }
+    return v;
   }
 
   const OptimizationProblem& prob_;
@@ -93,12 +129,12 @@ std::vector<Candidate> structured_seeds(const ControlParameterization& param, co
       motors.push_back(param.parameter_motor(p));
   const int M = static_cast<int>(motors.size());
   std::vector<Candidate> seeds;
-  seeds.push_back({z_default.cwiseMax(lo).cwiseMin(hi), "default start"});
+  seeds.push_back({z_default.cwiseMax(lo).cwiseMin(hi), "default start", kInf, kInf, 0, 0, {}});
   struct Pattern {
     std::string name;
     std::vector<double> phase;  // per independent motor [rad]
   };
-  std::vector<Pattern> patterns(6);
+  std::vector<Pattern> patterns(4);
   std::uniform_real_distribution<double> turn(0, 2 * M_PI);
   for (int i = 0; i < M; ++i) {
     patterns[0].phase.push_back(2 * M_PI * i / M);
@@ -106,14 +142,28 @@ std::vector<Candidate> structured_seeds(const ControlParameterization& param, co
     patterns[2].phase.push_back(M_PI * (i % 2));
     patterns[3].phase.push_back(M_PI * (i % 2) + 0.5 * M_PI * (i / 2));
   }
-  for (int r = 4; r < 6; ++r)
-    for (int i = 0; i < M; ++i) patterns[r].phase.push_back(turn(rng));
   patterns[0].name = "travelling wave";
   patterns[1].name = "reverse travelling wave";
   patterns[2].name = "alternating antiphase";
   patterns[3].name = "antiphase pairs, quarter lag";
-  patterns[4].name = "random phases 1";
-  patterns[5].name = "random phases 2";
+  // with few motors several patterns are the same phases (two motors: all four are
+  // antiphase); a repeat is dropped and seeded random phases fill the six patterns
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    for (size_t i = 0; i < a.size(); ++i)
+      if (std::abs(std::remainder(a[i] - b[i], 2 * M_PI)) > 1e-9) return false;
+    return true;
+  };
+  std::vector<Pattern> distinct;
+  for (const Pattern& p : patterns)
+    if (std::none_of(distinct.begin(), distinct.end(), [&](const Pattern& q) { return same(p.phase, q.phase); }))
+      distinct.push_back(p);
+  for (int r = 1; static_cast<int>(distinct.size()) < 6 && r <= 6; ++r) {
+    Pattern p;
+    p.name = "random phases " + std::to_string(r);
+    for (int i = 0; i < M; ++i) p.phase.push_back(turn(rng));
+    distinct.push_back(p);
+  }
+  patterns = distinct;
   for (double amplitude : {1.0, 0.5})
     for (const Pattern& pat : patterns) {
       Eigen::VectorXd z(P);
@@ -125,12 +175,12 @@ std::vector<Candidate> structured_seeds(const ControlParameterization& param, co
       }
       char name[96];
       std::snprintf(name, sizeof name, "seed: %s, amplitude %.0f%%", pat.name.c_str(), amplitude * 100);
-      seeds.push_back({z.cwiseMax(lo).cwiseMin(hi), name});
+      seeds.push_back({z.cwiseMax(lo).cwiseMin(hi), name, kInf, kInf, 0, 0, {}});
     }
   return seeds;
 }
 
-bool better(const Candidate& a, const Candidate& b) { return a.objective < b.objective; }
+bool better(const Candidate& a, const Candidate& b) { return a.score < b.score; }
 
 }  // namespace
 
@@ -155,6 +205,7 @@ Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const Con
     p.evaluations = rep.evaluations;
     p.failed = rep.failed;
     p.best_objective = best.objective;
+    p.best_score = best.score;
     p.best_speed = best.speed;
     p.seconds = since(t0);
     on_progress(p);
@@ -164,6 +215,8 @@ Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const Con
   std::vector<Candidate> seeds = structured_seeds(param, z_default, rng);
   eval.evaluate(seeds, rep.evaluations, rep.failed);
   rep.default_objective = seeds[0].objective;
+  rep.default_score = seeds[0].score;
+  for (const Candidate& c : seeds) rep.seeds.push_back({c.origin, c.score, c.objective, c.speed, c.speed_last, c.terms});
   for (const Candidate& c : seeds)
     if (better(c, best)) best = c;
   progress("seeds", 0);
@@ -181,7 +234,7 @@ Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const Con
   const double c_1 = 2 / ((n + 1.3) * (n + 1.3) + mu_eff);
   const double c_mu = std::min(1 - c_1, 2 * (mu_eff - 2 + 1 / mu_eff) / ((n + 2) * (n + 2) + mu_eff));
   const double chi_n = std::sqrt(n) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
-  Eigen::VectorXd mean = std::isfinite(best.objective) ? Eigen::VectorXd(((best.z - lo).array() / range.array()).matrix())
+  Eigen::VectorXd mean = std::isfinite(best.score) ? Eigen::VectorXd(((best.z - lo).array() / range.array()).matrix())
                                                        : Eigen::VectorXd::Constant(n, 0.3);
   double sigma = 0.2;
   Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n), B = C;
@@ -213,7 +266,7 @@ Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const Con
       progress("cma-es", gen);
       break;
     }
-    if (!std::isfinite(pop[order[mu - 1]].objective)) {  // too few candidates simulate: search closer
+    if (!std::isfinite(pop[order[mu - 1]].score)) {  // too few candidates simulate: search closer
       sigma *= 0.5;
       progress("cma-es", gen);
       continue;
@@ -239,7 +292,7 @@ Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const Con
   }
   rep.cancelled = cancelled();
   rep.seconds = since(t0);
-  if (!std::isfinite(best.objective)) {
+  if (!std::isfinite(best.score)) {
     if (rep.cancelled) return Error{ErrorCode::kCancelled, "gait discovery cancelled before any candidate simulated"};
     return Error::solver("gait discovery: none of " + std::to_string(rep.evaluations) +
                          " candidate controls simulated; check the material, the cable stiffness and the motors' bounds");
@@ -247,6 +300,7 @@ Result<DiscoveryReport> discover_gait(const OptimizationProblem& prob, const Con
   rep.z = best.z;
   rep.best_origin = best.origin;
   rep.objective = best.objective;
+  rep.score = best.score;
   rep.speed = best.speed;
   return rep;
 }

@@ -40,7 +40,7 @@ TEST(Discovery, SameSeedSameResultOnOneOrTwoThreads) {
   EXPECT_EQ(one->evaluations, 13 + 2 * 8);
   EXPECT_EQ(one->generations, 2);
   EXPECT_EQ(progress_calls, 3);
-  EXPECT_LE(one->objective, one->default_objective) << "the default start is one of the candidates";
+  EXPECT_LE(one->score, one->default_score) << "the default start is one of the candidates";
   EXPECT_TRUE((one->z.array() >= s.param.lower_bounds().array()).all());
   EXPECT_TRUE((one->z.array() <= s.param.upper_bounds().array()).all());
   // the reported objective is the objective of the reported controls
@@ -81,6 +81,89 @@ TEST(Discovery, CancelStopsIt) {
   auto r = discover_gait(*s.problem, s.param, Eigen::VectorXd::Constant(s.param.num_parameters(), 0.002), opt);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kCancelled);
+}
+
+}  // namespace
+}  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// a design none of the shipped robots resembles: a 12 x 6 x 5 cm voxel slab on four legs,
+// meshed by TetGen within 160 nodes, a cable down the front of each leg, a motor each, the
+// editor's default gait (an asymmetric four-motor walk towards +x at 20 mm/s)
+struct LeggedTable {
+  RobotSpec spec;
+  TetMesh mesh;
+  LeggedTable() {
+    VoxelShape v;
+    v.nx = 12, v.ny = 5, v.nz = 6;
+    v.cell = 0.01;
+    v.filled.assign(v.nx * v.ny * v.nz, 0);
+    for (int i = 0; i < v.nx; ++i)
+      for (int k = 0; k < v.nz; ++k)
+        for (int j = 3; j < 5; ++j) v.set(i, j, k);
+    for (int i0 : {0, 10})
+      for (int k0 : {0, 4})
+        for (int i = i0; i < i0 + 2; ++i)
+          for (int k = k0; k < k0 + 2; ++k)
+            for (int j = 0; j < 3; ++j) v.set(i, j, k);
+    TetrahedralizeOptions topt;
+    topt.max_nodes = 160;
+    auto tets = tetrahedralize(voxel_surface(v), topt);
+    if (!tets) {
+      ADD_FAILURE() << tets.error().message;
+      return;
+    }
+    mesh = *tets;
+    spec.name = "table";
+    spec.body.tet_mesh_path = "inline";
+    const RowMatrixX3i surface = boundary_triangles(mesh);
+    for (int i0 : {0, 10})
+      for (int k0 : {0, 4}) {
+        const double x = (i0 + 2) * v.cell, z = (k0 + 1) * v.cell;
+        CableSpec c;
+        c.name = "leg" + std::to_string(spec.cables.size());
+        for (double y : {0.029, 0.017, 0.004}) c.points.push_back(testing::bind(mesh, surface, {x, y, z}));
+        spec.cables.push_back(c);
+        MotorSpec m;
+        m.name = "m" + std::to_string(spec.motors.size());
+        m.cables = {static_cast<int>(spec.cables.size()) - 1};
+        spec.motors.push_back(m);
+      }
+  }
+};
+
+// On a design nobody tuned, the plain objective ranks a lean or a lunge above walking:
+// against a 20 mm/s target a body that never moves scores better than the seed that walks,
+// because the walking seed's contractions also shift it back. Discovery's score (the COM
+// term up to a constant offset, without the heading term) must pick a seed that keeps
+// moving forward: over the last screened cycle as well as over both.
+TEST(Discovery, OnAnUntunedLeggedDesignTheBestSeedWalksForward) {
+  const LeggedTable t;
+  ASSERT_GT(t.mesh.nodes.rows(), 0);
+  auto model = testing::compile_or_die(t.spec, t.mesh);
+  ASSERT_TRUE(model);
+  GaitSettings gait;  // the editor's defaults
+  auto problem = make_problem(model, gait);
+  ASSERT_TRUE(problem.ok()) << problem.error().message;
+  const ControlParameterization param(*model, gait.timing, gait.symmetric);
+  DiscoveryOptions opt;
+  opt.generations = 0;  // the structured seeds only
+  auto found = discover_gait(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.002), opt);
+  ASSERT_TRUE(found.ok()) << found.error().message;
+  ASSERT_EQ(found->seeds.size(), 13u);
+  const DiscoveryCandidate* best = nullptr;
+  for (const DiscoveryCandidate& c : found->seeds)
+    if (c.origin == found->best_origin) best = &c;
+  ASSERT_NE(best, nullptr);
+  std::printf("best seed: %s, %.2f BL/min (last cycle %.2f), score %.4g (default start %.4g), objective %.4g (%.4g)\n",
+              best->origin.c_str(), best->speed, best->speed_last_cycle, best->score, found->default_score,
+              best->objective, found->default_objective);
+  EXPECT_NE(found->best_origin, "default start");
+  EXPECT_GT(best->speed, 0.3) << "body lengths per minute over the two screened cycles";
+  EXPECT_GT(best->speed_last_cycle, 0.3) << "and over the last one: it keeps walking, it did not lunge once";
+  EXPECT_LE(found->score, found->default_score);
 }
 
 }  // namespace
