@@ -90,7 +90,7 @@ namespace sinew {
 namespace {
 
 // a design none of the shipped robots resembles: a 12 x 6 x 5 cm voxel slab on four legs,
-// meshed by TetGen within 160 nodes, a cable down the front of each leg, a motor each, the
+// meshed by TetGen within 500 nodes (300), a cable down the front of each leg, a motor each, the
 // editor's default gait (an asymmetric four-motor walk towards +x at 20 mm/s)
 struct LeggedTable {
   RobotSpec spec;
@@ -109,7 +109,7 @@ struct LeggedTable {
           for (int k = k0; k < k0 + 2; ++k)
             for (int j = 0; j < 3; ++j) v.set(i, j, k);
     TetrahedralizeOptions topt;
-    topt.max_nodes = 160;
+    topt.max_nodes = 500;  // 300 nodes, as sinew_bench --only designs meshes it
     auto tets = tetrahedralize(voxel_surface(v), topt);
     if (!tets) {
       ADD_FAILURE() << tets.error().message;
