@@ -1,4 +1,4 @@
-// sinew --headless mesh INPUT [--out OUT] [--scale S | --fit-length L] [--on-ground] [--up y|z|x] [--quality Q] [--max-volume V] [--keep-surface] [--max-nodes N]
+// sinew --headless mesh INPUT [--out OUT] [--scale S | --fit-length L] [--on-ground] [--up y|z|x] [--quality Q] [--min-dihedral D] [--max-volume V] [--keep-surface] [--max-nodes N]
 //                       [--repair]
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +24,7 @@ struct MeshOptions {
   bool on_ground = false;
   std::string up = "y";
   double quality = TetrahedralizeOptions{}.max_radius_edge_ratio;
+  double min_dihedral = 0.0;  // [deg], TetGen -q's second bound
   double max_volume = 0.0;
   bool keep_surface = false;
   int max_nodes = 0;  // a node budget (0: none)
@@ -100,6 +101,7 @@ int run_mesh(const MeshOptions& o) {
 
   TetrahedralizeOptions topt;
   topt.max_radius_edge_ratio = o.quality;
+  topt.min_dihedral_deg = o.min_dihedral;
   topt.max_volume = o.max_volume;
   topt.keep_surface = o.keep_surface;
   topt.max_nodes = o.max_nodes;
@@ -154,13 +156,18 @@ std::function<int()> attach_mesh(CLI::App& app) {
   app.add_option("--quality", o->quality, "TetGen radius-edge ratio bound (>= 1; smaller gives better shaped tets)")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1.0e6));
+  app.add_option("--min-dihedral", o->min_dihedral,
+                 "TetGen's smallest dihedral angle bound in degrees (0: none; refinement aims above it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 30.0));
   app.add_option("--max-volume", o->max_volume, "largest tet volume in m^3 after scaling (0: no bound)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--keep-surface", o->keep_surface, "do not split the surface triangles (TetGen -Y)");
   app.add_option("--max-nodes", o->max_nodes,
                  "a node budget: coarsen the mesh (and simplify the surface first if it has more vertices than about "
-                 "half of it) until it has at most N nodes; the shipped robots have 400-800 (0: no budget)")
+                 "half of it, then relax its triangles) and fill it towards N nodes: between 85% and 100% of N where the "
+                 "surface allows; the shipped robots have 400-800 (0: no budget)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--repair", o->repair,

@@ -203,6 +203,7 @@ void Editor::draw_panels(Commands& commands) {
   const OptimizationSnapshot* shown = optimization_.shown();
   const bool busy = optimization_.busy();
   ShowMenuBar({doc_, settings_, s.selection, shown, busy}, s.tool, open, dialog_, probe_, commands);
+  begin_column();  // the left column: Body, Material, Cables, Motors (widgets.hpp)
   if (open.body) ShowBodyPanel(&open.body, doc_, meshing_, s.view, dialog_, probe_, log_);
   if (open.material) ShowMaterialPanel(&open.material, doc_, s.tool, compiler_.model.get());
   if (open.cables) ShowCablesPanel(&open.cables, doc_, s.selection, s.tool, probe_);

@@ -112,6 +112,10 @@ SurfaceMesh repair_surface(const SurfaceMesh& surface, const RepairOptions& opti
 
 struct TetrahedralizeOptions {
   double max_radius_edge_ratio = 1.414;  // TetGen -q quality bound (>= 1.0; smaller is better shaped)
+  // TetGen -q's second bound: the smallest dihedral angle [deg] refinement aims for (0: none).
+  // The radius-edge bound alone leaves slivers (four nearly coplanar nodes, dihedral angles
+  // near 0 and 180 degrees), which make the elastic energy stiff and the Newton steps small
+  double min_dihedral_deg = 0.0;
   double max_volume = 0.0;               // TetGen -a bound per tet [m^3]; 0 means no bound
   bool keep_surface = false;             // TetGen -Y: do not split boundary faces
   // guard: TetGen runs in a child process, so its crashes, aborts and endless loops
@@ -149,6 +153,13 @@ struct SimplifyReport {
   int vertices_before = 0, vertices_after = 0;
 };
 SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, SimplifyReport* report = nullptr);
+// the same closed surface with better shaped triangles and the same vertices: edges flipped
+// where two nearly coplanar triangles get a larger smallest angle from the other diagonal,
+// and each vertex moved towards its neighbours' centroid along the surface, then back onto
+// `reference` (the surface it approximates). TetGen refines skinny surface triangles and
+// sharp input angles with many extra nodes, and keeps slivers against them. A surface that
+// is not clean and closed, or one the relaxation would fold, is returned unchanged.
+SurfaceMesh relax_surface(const SurfaceMesh& surface, const SurfaceMesh& reference, int iterations = 5);
 
 // the boundary faces of a tet mesh, oriented outward, in a deterministic order
 // (sorted by their sorted node triple); indices are node indices of the tet mesh.

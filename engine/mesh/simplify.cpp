@@ -7,6 +7,7 @@
 #include <cmath>
 #include <array>
 #include <limits>
+#include <map>
 #include <queue>
 #include <set>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <Eigen/Dense>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/surface_query.hpp"
 
 namespace sinew {
 namespace {
@@ -213,6 +215,141 @@ SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, Simpl
   SurfaceMesh out = s.result();
   rep.vertices_after = static_cast<int>(out.vertices.rows());
   if (report) *report = rep;
+  return out;
+}
+
+namespace {
+
+double min_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  auto angle = [](const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
+    const Eigen::Vector3d u = q - p, v = r - p;
+    const double nu = u.norm(), nv = v.norm();
+    if (!(nu > 0 && nv > 0)) return 0.0;
+    return std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0));
+  };
+  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+}
+
+Eigen::Vector3d face_normal(const std::vector<Eigen::Vector3d>& pos, const std::array<int, 3>& f) {
+  return (pos[f[1]] - pos[f[0]]).cross(pos[f[2]] - pos[f[0]]);
+}
+
+// flips edges whose two triangles get a larger smallest angle from the other diagonal,
+// where the two triangles are nearly coplanar (so the shape does not change); true if any
+bool flip_pass(const std::vector<Eigen::Vector3d>& pos, std::vector<std::array<int, 3>>& faces) {
+  const double coplanar = std::cos(20.0 * 3.14159265358979323846 / 180.0);
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  std::vector<int> valence(pos.size(), 0);
+  auto build = [&] {
+    edge_faces.clear();
+    std::fill(valence.begin(), valence.end(), 0);
+    for (size_t f = 0; f < faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int u = faces[f][k], v = faces[f][(k + 1) % 3];
+        edge_faces[{std::min(u, v), std::max(u, v)}].push_back(static_cast<int>(f));
+        if (u < v) ++valence[u], ++valence[v];
+      }
+    // each edge is counted once from its u < v side, and every closed edge has both sides
+  };
+  build();
+  std::vector<char> touched(faces.size(), 0);
+  bool any = false;
+  for (const auto& [edge, fs] : edge_faces) {
+    if (fs.size() != 2 || touched[fs[0]] || touched[fs[1]]) continue;
+    const int u = edge.first, v = edge.second;
+    auto other = [&](const std::array<int, 3>& f) {
+      for (int w : f)
+        if (w != u && w != v) return w;
+      return -1;
+    };
+    // orient: f1 runs u -> v, f2 runs v -> u
+    int f1 = fs[0], f2 = fs[1];
+    auto runs = [&](const std::array<int, 3>& f, int from, int to) {
+      for (int k = 0; k < 3; ++k)
+        if (f[k] == from && f[(k + 1) % 3] == to) return true;
+      return false;
+    };
+    if (!runs(faces[f1], u, v)) std::swap(f1, f2);
+    if (!runs(faces[f1], u, v) || !runs(faces[f2], v, u)) continue;
+    const int a = other(faces[f1]), b = other(faces[f2]);
+    if (a < 0 || b < 0 || a == b || edge_faces.count({std::min(a, b), std::max(a, b)})) continue;
+    if (valence[u] <= 3 || valence[v] <= 3) continue;  // a vertex of valence 3 would be left with 2 faces
+    const Eigen::Vector3d n1 = face_normal(pos, faces[f1]), n2 = face_normal(pos, faces[f2]);
+    if (n1.dot(n2) < coplanar * n1.norm() * n2.norm()) continue;  // a crease: keep it
+    const std::array<int, 3> g1 = {u, b, a}, g2 = {b, v, a};
+    const Eigen::Vector3d m1 = face_normal(pos, g1), m2 = face_normal(pos, g2);
+    if (m1.dot(m2) < coplanar * m1.norm() * m2.norm() || m1.dot(n1 + n2) <= 0 || m2.dot(n1 + n2) <= 0) continue;
+    const double before = std::min(min_angle(pos[u], pos[v], pos[a]), min_angle(pos[v], pos[u], pos[b]));
+    const double after = std::min(min_angle(pos[u], pos[b], pos[a]), min_angle(pos[b], pos[v], pos[a]));
+    if (after <= before + 1e-3) continue;
+    faces[f1] = g1;
+    faces[f2] = g2;
+    touched[f1] = touched[f2] = 1;  // their edges changed: look at them again next pass
+    --valence[u], --valence[v], ++valence[a], ++valence[b];
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace
+
+SurfaceMesh relax_surface(const SurfaceMesh& surface, const SurfaceMesh& reference, int iterations) {
+  const SurfaceReport check = analyze_surface(surface, SurfaceCheckOptions{false});
+  if (!check.closed || check.degenerate_triangles > 0 || check.inconsistent_edges > 0 || iterations <= 0) return surface;
+  const int n = static_cast<int>(surface.vertices.rows());
+  std::vector<Eigen::Vector3d> pos(n);
+  for (int i = 0; i < n; ++i) pos[i] = surface.vertices.row(i).transpose();
+  std::vector<std::array<int, 3>> faces(surface.triangles.rows());
+  for (Eigen::Index f = 0; f < surface.triangles.rows(); ++f)
+    faces[f] = {surface.triangles(f, 0), surface.triangles(f, 1), surface.triangles(f, 2)};
+  for (int it = 0; it < iterations; ++it) {
+    for (int k = 0; k < 3 && flip_pass(pos, faces); ++k) {
+    }
+    // tangential smoothing towards the neighbours' centroid, then back onto the reference surface
+    std::vector<std::vector<int>> vertex_faces(n);
+    std::vector<std::set<int>> neighbours(n);
+    for (size_t f = 0; f < faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        vertex_faces[faces[f][k]].push_back(static_cast<int>(f));
+        neighbours[faces[f][k]].insert(faces[f][(k + 1) % 3]);
+        neighbours[faces[f][k]].insert(faces[f][(k + 2) % 3]);
+      }
+    for (int v = 0; v < n; ++v) {
+      if (neighbours[v].empty()) continue;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+      for (int w : neighbours[v]) centroid += pos[w];
+      centroid /= static_cast<double>(neighbours[v].size());
+      for (int f : vertex_faces[v]) normal += face_normal(pos, faces[f]);
+      if (!(normal.norm() > 0)) continue;
+      normal.normalize();
+      Eigen::Vector3d d = centroid - pos[v];
+      d -= normal * normal.dot(d);
+      const Eigen::Vector3d moved =
+          closest_surface_point(reference.vertices, reference.triangles, pos[v] + 0.5 * d).position;
+      // refused if a face around it would turn over or collapse
+      bool ok = true;
+      const Eigen::Vector3d old = pos[v];
+      std::vector<Eigen::Vector3d> before;
+      for (int f : vertex_faces[v]) before.push_back(face_normal(pos, faces[f]));
+      pos[v] = moved;
+      for (size_t i = 0; i < vertex_faces[v].size() && ok; ++i) {
+        const Eigen::Vector3d after = face_normal(pos, faces[vertex_faces[v][i]]);
+        ok = after.norm() > 1e-3 * before[i].norm() && after.dot(before[i]) > 0.5 * after.norm() * before[i].norm();
+      }
+      if (!ok) pos[v] = old;
+    }
+  }
+  SurfaceMesh out;
+  out.vertices.resize(n, 3);
+  for (int i = 0; i < n; ++i) out.vertices.row(i) = pos[i].transpose();
+  out.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) out.triangles(static_cast<Eigen::Index>(f), k) = faces[f][k];
+  // whatever went wrong (a fold the local checks missed) leaves the surface as it was
+  const SurfaceReport after = analyze_surface(out);
+  if (!after.closed || after.degenerate_triangles > 0 || after.inconsistent_edges > 0 || after.non_manifold_edges > 0 ||
+      after.self_intersections > 0)
+    return surface;
   return out;
 }
 

@@ -3,6 +3,7 @@
 // aborts and endless loops become errors, its error codes become readable reasons,
 // and the output is checked and cleaned up (positive orientation, no unused nodes).
 #include <climits>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -222,6 +223,18 @@ Status check_input(const SurfaceMesh& surface, const TetrahedralizeOptions& opti
   return ok_status();
 }
 
+// TetGen's switches: p (a piecewise linear complex), z (zero-based), q ratio[/min dihedral],
+// a volume, Y (keep the surface), Q (quiet)
+std::string switches_of(const TetrahedralizeOptions& o) {
+  std::string s("pzq");
+  s += number(o.max_radius_edge_ratio);
+  if (o.min_dihedral_deg > 0.0) s.append("/").append(number(o.min_dihedral_deg));
+  if (o.max_volume > 0.0) s.append("a").append(number(o.max_volume));
+  if (o.keep_surface) s += 'Y';
+  s += 'Q';
+  return s;
+}
+
 Result<TetMesh> tetrahedralize_impl(const SurfaceMesh& surface, const TetrahedralizeOptions& options,
                                     const ChildBody* child_override) {
   if (!(std::isfinite(options.max_radius_edge_ratio) && options.max_radius_edge_ratio >= 1.0)) {
@@ -248,10 +261,11 @@ Result<TetMesh> tetrahedralize_impl(const SurfaceMesh& surface, const Tetrahedra
   if (Status s = check_input(surface, options, report); !s) return s.error();
   const bool flip = report.signed_volume < 0.0;  // inside out: mesh the reversed surface
 
-  std::string switches = "pzq" + number(options.max_radius_edge_ratio);
-  if (options.max_volume > 0.0) switches += "a" + number(options.max_volume);
-  if (options.keep_surface) switches += "Y";
-  switches += "Q";
+  if (!(std::isfinite(options.min_dihedral_deg) && options.min_dihedral_deg >= 0.0 && options.min_dihedral_deg <= 30.0)) {
+    return Error::invalid("tetrahedralize: min_dihedral_deg " + number(options.min_dihedral_deg) +
+                          " must be between 0 (no bound) and 30 degrees (larger bounds may never finish)");
+  }
+  const std::string switches = switches_of(options);
   const std::string where = "tetrahedralize (TetGen -" + switches + ", " + std::to_string(report.triangles) +
                             " triangles)";
 
@@ -338,24 +352,12 @@ std::string TetrahedralizeReport::summary() const {
   std::string s;
   if (simplified_vertices != surface_vertices)
     s += "surface simplified from " + std::to_string(surface_vertices) + " to " + std::to_string(simplified_vertices) +
-         " vertices; ";
+         " vertices and relaxed; ";
   s += "TetGen -" + switches;
   if (attempts > 1) s += " (" + std::to_string(attempts) + " tries to meet the node budget)";
   return s;
 }
 
-namespace {
-
-std::string switches_of(const TetrahedralizeOptions& o) {
-  std::string s("pzq");
-  s += number(o.max_radius_edge_ratio);
-  if (o.max_volume > 0.0) s.append("a").append(number(o.max_volume));
-  if (o.keep_surface) s += 'Y';
-  s += 'Q';
-  return s;
-}
-
-}  // namespace
 
 Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeOptions& options,
                                TetrahedralizeReport* report) {
@@ -373,49 +375,105 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
   if (options.max_nodes < 8)
     return Error::invalid("tetrahedralize: a node budget of " + std::to_string(options.max_nodes) +
                           " is too small for a body; give at least a few hundred");
-  // a surface with more vertices than about half the budget leaves no room for the inside
-  const int surface_budget = std::max(8, options.max_nodes / 2);
-  SurfaceMesh input = surface;
-  if (surface.vertices.rows() > surface_budget) {
-    if (options.cancel && options.cancel->load()) return Error{ErrorCode::kCancelled, "tetrahedralize: cancelled"};
-    SimplifyReport simp;
-    input = simplify_surface(surface, surface_budget, &simp);
-    rep.simplified_vertices = simp.vertices_after;
-  }
-  // the volume bound that asks for about the budget: TetGen makes about 3 tets a node,
-  // mostly under half the bound
-  const SurfaceReport sr = analyze_surface(input, SurfaceCheckOptions{false});
-  const double volume = std::abs(sr.signed_volume);
-  TetrahedralizeOptions o = options;
-  o.max_nodes = 0;
-  if (o.max_volume <= 0.0 && volume > 0) o.max_volume = volume / (1.5 * options.max_nodes);
-  // coarser and coarser: first the volume bound, then the surface kept, then the quality bound
+  const int budget = options.max_nodes;
+  const int near = (budget * 17 + 19) / 20;  // "near the budget": at least 85% of it
+  const int aim = (near + budget) / 2;
+  const auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  const Error cancel_error{ErrorCode::kCancelled, "tetrahedralize: cancelled"};
+
+  // the best mesh within the budget (the most nodes), and the smallest one over it (for the refusal)
   Result<TetMesh> best = Error::meshing("tetrahedralize: no attempt");
-  TetrahedralizeOptions best_options = o;
-  for (int attempt = 0; attempt < 10; ++attempt) {
+  TetrahedralizeOptions best_options = options;
+  int best_nodes = -1, fewest_over = INT_MAX, fewest_over_surface = 0;
+  const auto attempt = [&](const SurfaceMesh& input, const TetrahedralizeOptions& o) -> Result<int> {
     ++rep.attempts;
     Result<TetMesh> r = tetrahedralize_impl(input, o, nullptr);
-    if (!r) return done(r, o);  // an input error, a cancel or a time-out: coarser settings will not help
+    if (!r) return r.error();
     const int nodes = static_cast<int>(r->nodes.rows());
-    if (nodes <= options.max_nodes) return done(std::move(r), o);
-    best = std::move(r);
-    best_options = o;
-    const double over = double(nodes) / options.max_nodes;
-    if (attempt < 3 && o.max_volume > 0) {
-      o.max_volume *= std::max(2.0, 1.5 * over);
-    } else if (!o.keep_surface) {
-      o.keep_surface = true;
-    } else if (o.max_radius_edge_ratio < 4.0) {
-      o.max_radius_edge_ratio = std::min(4.0, o.max_radius_edge_ratio * 1.5);
-      o.max_volume = 0.0;
-    } else {
-      break;
+    if (nodes <= budget && nodes > best_nodes) {
+      best_nodes = nodes;
+      best = std::move(r);
+      best_options = o;
+      rep.simplified_vertices = static_cast<int>(input.vertices.rows());
+    } else if (nodes > budget && nodes < fewest_over) {
+      fewest_over = nodes;
+      fewest_over_surface = static_cast<int>(input.vertices.rows());
     }
+    return nodes;
+  };
+
+  // The surface takes about half the budget: a finer one is simplified (quadric edge
+  // collapse), then relaxed into well shaped triangles, and kept as it is by TetGen (-Y),
+  // so the budget is not spent refining the boundary. A surface that is still too fine
+  // for the budget is simplified further; then the inside is filled up towards the budget
+  // by the volume bound: nodes grow about linearly in 1 / (volume bound), which the search
+  // below interpolates.
+  int surface_budget = std::max(8, budget / 2);
+  TetrahedralizeOptions base = options;
+  base.max_nodes = 0;
+  for (int round = 0; round < 6; ++round) {
+    if (cancelled()) return done(cancel_error, base);
+    SurfaceMesh input = surface;
+    TetrahedralizeOptions o = base;
+    if (surface.vertices.rows() > surface_budget) {
+      SimplifyReport simp;
+      input = simplify_surface(surface, surface_budget, &simp);
+      if (cancelled()) return done(cancel_error, base);
+      input = relax_surface(input, surface, 10);
+      o.keep_surface = true;
+    }
+    const double volume = std::abs(analyze_surface(input, SurfaceCheckOptions{false}).signed_volume);
+    // the coarsest mesh at this quality: no volume bound (or the one asked for)
+    Result<int> n0 = attempt(input, o);
+    if (!n0) return done(n0.error(), o);  // an input error, a cancel or a time-out: other settings will not help
+    if (*n0 > budget) {
+      if (!o.keep_surface) {
+        base.keep_surface = true;  // the boundary refined to the quality bound is too many nodes
+      } else if (input.vertices.rows() > 8 && surface_budget > 8 && surface.vertices.rows() > 8) {
+        // the surface and its quality refinement alone are over: a coarser surface
+        surface_budget = std::max(8, static_cast<int>(std::min<Eigen::Index>(surface_budget, input.vertices.rows()) * 0.85 *
+                                                      std::min(1.0, double(budget) / *n0)));
+      } else if (base.max_radius_edge_ratio < 4.0) {
+        base.max_radius_edge_ratio = std::min(4.0, base.max_radius_edge_ratio * 1.5);
+      } else {
+        break;
+      }
+      continue;
+    }
+    if (*n0 >= near || !(volume > 0)) return done(std::move(best), best_options);
+    // fill the inside: x = 1 / (volume bound); x = 0 is no bound (or the one asked for)
+    const double x_max = options.max_volume > 0 ? 1.0 / options.max_volume : std::numeric_limits<double>::infinity();
+    double lo_x = options.max_volume > 0 ? 1.0 / options.max_volume : 0.0, lo_n = *n0;
+    double hi_x = -1, hi_n = 0;
+    // a first guess: TetGen adds about one node for every 9 bounds' worth of volume
+    double x = lo_x + (aim - lo_n) / (0.11 * volume);
+    for (int k = 0; k < 8; ++k) {
+      if (cancelled()) return done(cancel_error, o);
+      if (!(x > lo_x) || !std::isfinite(x) || x > x_max) break;
+      TetrahedralizeOptions ox = o;
+      ox.max_volume = 1.0 / x;
+      Result<int> n = attempt(input, ox);
+      if (!n) return done(n.error(), ox);
+      if (*n >= near && *n <= budget) return done(std::move(best), best_options);
+      if (*n < near) lo_x = x, lo_n = *n;
+      else hi_x = x, hi_n = *n;
+      if (hi_x > 0 && hi_n > lo_n) {
+        x = lo_x + (aim - lo_n) * (hi_x - lo_x) / (hi_n - lo_n);  // between the two
+      } else if (hi_x > 0) {
+        x = 0.5 * (lo_x + hi_x);
+      } else {
+        const double slope = lo_x > 0 && lo_n > *n0 ? (lo_n - *n0) / lo_x : 0.0;
+        x = slope > 0 ? lo_x + (aim - lo_n) / slope : 2 * lo_x;
+      }
+    }
+    if (best_nodes > 0) return done(std::move(best), best_options);
+    break;
   }
-  const int nodes = static_cast<int>(best->nodes.rows());
-  return done(Error::meshing("tetrahedralize: the coarsest mesh of this surface has " + std::to_string(nodes) +
-                                 " nodes, more than the budget of " + std::to_string(options.max_nodes) + " (its surface has " +
-                                 std::to_string(input.vertices.rows()) +
+  if (best_nodes > 0) return done(std::move(best), best_options);
+  return done(Error::meshing("tetrahedralize: the coarsest mesh of this surface has " +
+                                 (fewest_over < INT_MAX ? std::to_string(fewest_over) : std::string("more")) +
+                                 " nodes, more than the budget of " + std::to_string(budget) + " (from a surface of " +
+                                 std::to_string(fewest_over_surface) +
                                  " vertices); raise the budget or simplify the surface in a mesh tool"),
               best_options);
 }

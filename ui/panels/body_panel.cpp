@@ -10,14 +10,11 @@ namespace sinew::ui {
 
 void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOptions& view, FileDialog& dialog,
                    Probe& probe, Log& log) {
-  // while an import waits to be meshed the panel grows over the Material panel below (its
-  // scale and meshing settings come first), and shrinks back once there is a body
-  static bool grown = false;
+  // the first panel of the left column (widgets.hpp): while an import waits to be meshed its
+  // scale and meshing settings come first and it takes most of the column; with a body it
+  // is as tall as its counts and views
   const bool setting_up = meshing.imported && !doc.mesh();
-  const bool resize = setting_up != grown;
-  if (resize && setting_up) ImGui::SetNextWindowFocus();
-  grown = setting_up;
-  if (!begin_panel("Body", open, 0, 20, 330, setting_up ? 470.0f : 250.0f, false, resize)) return end_panel();
+  if (!begin_column_panel("Body", open, setting_up ? column_room() - 40 : 320)) return end_panel();
   if (ImGui::Button("Import mesh...")) {
     dialog.open(FileDialog::Mode::kOpen, FilePurpose::kImportMesh, "Import body mesh", {".obj", ".stl", ".ply", ".off"},
                 design_folder(doc));
@@ -133,7 +130,24 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
         "for gait discovery, then about two per iteration");
     ImGui::Text("size %s x %s x %s, volume %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
                 length_text(size.z()).c_str(), volume_text(b->quality.total_volume).c_str());
-    ImGui::Text("dihedral angles %.1f .. %.1f deg", b->quality.min_dihedral_deg, b->quality.max_dihedral_deg);
+    // the tets' shape: slivers (tiny dihedral angles) make the elastic energy stiff and the solver slow
+    const TetQuality& q = b->quality;
+    const bool slivers = q.min_dihedral_deg < 5.0 || q.worst_radius_edge_ratio > 10.0;
+    const ImVec4 quality_color = slivers ? ImVec4(1, 0.6f, 0.3f, 1) : ImGui::GetStyleColorVec4(ImGuiCol_Text);
+    ImGui::TextColored(quality_color, "tet shape: dihedral angles %.1f .. %.1f deg,\nradius/edge ratio at most %.2f%s",
+                       q.min_dihedral_deg, q.max_dihedral_deg, q.worst_radius_edge_ratio, slivers ? " (slivers)" : "");
+    probe.item("body.quality");
+    tip(slivers ? "some tets are slivers (nearly flat): they stiffen the simulation and slow it down; tetrahedralize "
+                  "again (a smaller quality bound, or keep surface triangles)"
+                : "the tets' shape: the smallest and largest angle between two faces of a tet, and the worst ratio of "
+                  "circumradius to shortest edge (0.61 for a regular tet; under 2-3 is good)");
+    if (!meshing.last_report.switches.empty() && meshing.meshed_source_id == meshing.source_id)
+    {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("%s", meshing.last_report.summary().c_str());
+      ImGui::PopStyleColor();
+      tip("how the mesh was made: the surface simplification and TetGen's switches");
+    }
     if (b->quality.inverted_or_flat) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%d flat or inverted tets", b->quality.inverted_or_flat);
     ImGui::Checkbox("wireframe", &view.show_tets);
     tip("draw every tet's edges");
@@ -151,7 +165,9 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
 }
 
 void ShowMaterialPanel(bool* open, Document& doc, Tool& tool, const Model* design_model) {
-  if (!begin_panel("Material", open, 0, 272, 330, 215)) return end_panel();
+  // folded until opened (its title bar in the left column), so that the cables and motors below get the room
+  ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
+  if (!begin_column_panel("Material", open, 300)) return end_panel();
   RobotSpec s = doc.spec();
   if (edit_number("Young's modulus [kPa]", s.material.youngs_modulus, 1e-3, 1.0, 10000.0, "%.1f",
                   "stiffness of the body material; the paper's foam is about 30 kPa"))

@@ -2,7 +2,9 @@
 // points, stiffness. Motors: which cables each drives (one, or a tendon pair),
 // spool radius, bounds on the contracted length, mirror partner.
 #include <algorithm>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -11,9 +13,25 @@
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
+namespace {
+
+// a motor's cables in few characters: the motor's own name left out ("front_left_a" of motor
+// "front_left" reads "~_a"), a tendon pair sharing a prefix as "~_a/b"
+std::string cable_pair_text(std::vector<std::string> names, const std::string& motor) {
+  for (auto& c : names)
+    if (motor.size() >= 3 && c.size() > motor.size() && c.compare(0, motor.size(), motor) == 0) c.replace(0, motor.size(), 1, '~');
+  if (names.size() != 2) return names.empty() ? std::string() : names[0];
+  size_t common = 0;
+  while (common < names[0].size() && common < names[1].size() && names[0][common] == names[1][common]) ++common;
+  if (common >= 2) return names[0] + "/" + names[1].substr(common);
+  return names[0] + " + " + names[1];
+}
+
+}  // namespace
 
 void ShowCablesPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe) {
-  if (!begin_panel("Cables", open, 0, 489, 330, 200)) return end_panel();
+  // in the left column, leaving the Motors panel below at least 230 px
+  if (!begin_column_panel("Cables", open, std::max(110.0f, column_room() - 230))) return end_panel();
   const RobotSpec& spec = doc.spec();
   const int n = static_cast<int>(spec.cables.size());
   if (selection.cable >= n) selection.cable = -1;
@@ -100,7 +118,8 @@ void ShowCablesPanel(bool* open, Document& doc, Selection& selection, Tool& tool
 }
 
 void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& probe) {
-  if (!begin_panel("Motors", open, 0, 691, 330, 85)) return end_panel();
+  // the last panel of the left column: the rest of it down to the status bar
+  if (!begin_column_panel("Motors", open, 0, true)) return end_panel();
   const RobotSpec& spec = doc.spec();
   const int n = static_cast<int>(spec.motors.size());
   if (selection.motor >= n) selection.motor = -1;
@@ -115,13 +134,61 @@ void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& pro
   }
   probe.item("motors.new");
   tip("adds a motor driving the selected cable");
-  for (int m = 0; m < n; ++m) {
-    std::string cables;
-    for (int c : spec.motors[m].cables)
-      if (c >= 0 && c < static_cast<int>(spec.cables.size())) cables.append(cables.empty() ? "" : " + ").append(spec.cables[c].name);
-    const std::string label = spec.motors[m].name + "  (" + (cables.empty() ? std::string("no cable") : cables) + std::string(")##motor") + std::to_string(m);
-    if (tipped(ImGui::Selectable(label.c_str(), selection.motor == m), "select this motor to edit its cables, spool and bounds")) selection.motor = m;
-    probe.item(std::string("motors.item") + std::to_string(m));
+  if (n > 0) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("%d motor%s", n, n == 1 ? "" : "s");
+  }
+  if (n == 0) {
+    ImGui::TextWrapped("No motors yet. Select a cable above, then New motor: a motor winds one cable on its spool, "
+                       "or two (a tendon pair).");
+  } else {
+    // one row a motor: what it pulls, its spool and its range, at a glance; a click selects it
+    const float row = ImGui::GetTextLineHeightWithSpacing() + 2;
+    // all of them at once (up to 8); with one selected, fewer rows leave room for its settings below
+    const int rows = selection.motor >= 0 ? std::min(n, 4) : std::min(n, 8);
+    const float height = row * static_cast<float>(rows + 1) + 4;
+    const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_BordersOuterH |
+                                  ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_ScrollY;
+    if (ImGui::BeginTable("motors", 4, flags, ImVec2(0, height))) {
+      ImGui::TableSetupScrollFreeze(0, 1);
+      ImGui::TableSetupColumn("motor", ImGuiTableColumnFlags_WidthStretch, 2.2f);
+      ImGui::TableSetupColumn("pulls", ImGuiTableColumnFlags_WidthStretch, 0.8f);
+      ImGui::TableSetupColumn("r [mm]", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("r [mm]").x);
+      ImGui::TableSetupColumn("u [mm]", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("-10..30").x);
+      ImGui::TableHeadersRow();
+      for (int m = 0; m < n; ++m) {
+        const MotorSpec& motor = spec.motors[m];
+        std::vector<std::string> names;
+        for (int c : motor.cables)
+          if (c >= 0 && c < static_cast<int>(spec.cables.size())) names.push_back(spec.cables[c].name);
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        const std::string label = motor.name + std::string("##motor") + std::to_string(m);
+        if (ImGui::Selectable(label.c_str(), selection.motor == m, ImGuiSelectableFlags_SpanAllColumns)) selection.motor = m;
+        if (selection.motor == m && ImGui::IsWindowAppearing()) ImGui::SetScrollHereY();
+        probe.item(std::string("motors.item") + std::to_string(m));
+        if (ImGui::IsItemHovered()) {
+          std::string all = motor.name + " pulls ";
+          for (size_t i = 0; i < names.size(); ++i) all += (i ? " and " : "") + names[i];
+          if (names.empty()) all += "no cable yet";
+          char more[160];
+          std::snprintf(more, sizeof more, "\nspool radius %.2f mm, contraction %.1f .. %.1f mm%s%s", motor.spool_radius * 1e3,
+                        motor.min_contraction * 1e3, motor.max_contraction * 1e3,
+                        motor.mirror >= 0 && motor.mirror < n ? ", mirrors " : "",
+                        motor.mirror >= 0 && motor.mirror < n ? spec.motors[motor.mirror].name.c_str() : "");
+          ImGui::SetTooltip("%s%s\n(click to edit it below)", all.c_str(), more);
+        }
+        ImGui::TableNextColumn();
+        if (names.empty()) ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "no cable");
+        else ImGui::TextUnformatted(cable_pair_text(names, motor.name).c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%.1f", motor.spool_radius * 1e3);
+        ImGui::TableNextColumn();
+        ImGui::Text("%.0f..%.0f", motor.min_contraction * 1e3, motor.max_contraction * 1e3);
+      }
+      ImGui::EndTable();
+    }
+    if (selection.motor < 0) ImGui::TextDisabled("select a motor to edit it");
   }
   if (selection.motor >= 0) {
     const int m = selection.motor;

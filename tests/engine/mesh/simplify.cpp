@@ -1,4 +1,7 @@
 // Surface simplification (mesh/simplify.cpp): closed stays closed, the shape is kept.
+#include <cmath>
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "mesh/mesh_io.hpp"
@@ -30,6 +33,38 @@ TEST(SimplifySurface, AFineSphereKeepsItsShapeAndStaysAClosedSolid) {
   // and it meshes
   auto tets = tetrahedralize(s);
   ASSERT_TRUE(tets.ok()) << tets.error().message;
+}
+
+// relaxing a simplified surface: the same vertices, better shaped triangles, still on the shape
+TEST(SimplifySurface, RelaxingImprovesTheTrianglesAndKeepsTheShape) {
+  const SurfaceMesh sphere = test::icosphere(4, 0.05);
+  const SurfaceMesh s = simplify_surface(sphere, 300);
+  const SurfaceMesh r = relax_surface(s, sphere, 10);
+  ASSERT_EQ(r.vertices.rows(), s.vertices.rows());
+  ASSERT_EQ(r.triangles.rows(), s.triangles.rows());
+  const auto smallest_angle = [](const SurfaceMesh& m) {
+    double worst = 180;
+    for (Eigen::Index f = 0; f < m.triangles.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d a = m.vertices.row(m.triangles(f, k)), b = m.vertices.row(m.triangles(f, (k + 1) % 3)),
+                              c = m.vertices.row(m.triangles(f, (k + 2) % 3));
+        worst = std::min(worst, std::acos((b - a).normalized().dot((c - a).normalized())) * 180 / 3.14159265358979);
+      }
+    return worst;
+  };
+  EXPECT_GT(smallest_angle(r), smallest_angle(s));
+  EXPECT_GT(smallest_angle(r), 20.0);
+  const SurfaceReport rep = analyze_surface(r);
+  EXPECT_TRUE(rep.closed);
+  EXPECT_TRUE(rep.outward);
+  EXPECT_EQ(rep.self_intersections, 0);
+  for (Eigen::Index i = 0; i < r.vertices.rows(); ++i)
+    EXPECT_NEAR(r.vertices.row(i).norm(), 0.05, 0.05 * 0.02) << "vertex " << i << " left the sphere";
+  std::printf("smallest triangle angle %.1f deg simplified, %.1f relaxed\n", smallest_angle(s), smallest_angle(r));
+  // an open surface is returned as it is
+  SurfaceMesh open = s;
+  open.triangles.conservativeResize(open.triangles.rows() - 1, 3);
+  EXPECT_TRUE(relax_surface(open, sphere).vertices.isApprox(open.vertices));
 }
 
 TEST(SimplifySurface, AnOpenOrSmallSurfaceIsReturnedUnchanged) {

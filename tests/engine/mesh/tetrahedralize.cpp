@@ -73,9 +73,13 @@ TEST(Tetrahedralize, NodeBudgetIsMetOnAFineSurface) {
   auto m = tetrahedralize(sphere, o, &rep);
   ASSERT_TRUE(m.ok()) << m.error().message;
   EXPECT_LE(m->nodes.rows(), 600);
-  EXPECT_GE(m->nodes.rows(), 300) << "within the budget, not far below it";
+  EXPECT_GE(m->nodes.rows(), 510) << "within the budget and near it (85%)";
   EXPECT_EQ(rep.surface_vertices, 2562);
   EXPECT_LE(rep.simplified_vertices, 300);
+  // no slivers: the simplified surface is relaxed and kept, the inside refined to the quality bound
+  const TetQuality quality = analyze_tets(*m);
+  EXPECT_GT(quality.min_dihedral_deg, 5.0) << quality.summary();
+  EXPECT_LT(quality.worst_radius_edge_ratio, 4.0) << quality.summary();
   EXPECT_NE(rep.summary().find("simplified"), std::string::npos) << rep.summary();
   const double volume = analyze_surface(sphere).signed_volume;
   EXPECT_NEAR(analyze_tets(*m).total_volume, volume, 0.03 * volume);
@@ -90,10 +94,49 @@ TEST(Tetrahedralize, NodeBudgetFillsACoarseSurface) {
   auto m = tetrahedralize(test::icosphere(2, 0.05), o, &rep);  // 162 surface vertices
   ASSERT_TRUE(m.ok()) << m.error().message;
   EXPECT_LE(m->nodes.rows(), 500);
-  EXPECT_GE(m->nodes.rows(), 200);
+  EXPECT_GE(m->nodes.rows(), 375) << "filled up to near the budget (within 25% below it)";
   EXPECT_EQ(rep.simplified_vertices, rep.surface_vertices);
   o.max_nodes = 3;
   EXPECT_FALSE(tetrahedralize(test::icosphere(2, 0.05), o).ok());
+}
+
+// a fine, elongated surface (an ellipsoid 3:1:1, 2,562 vertices): the budget is met near
+// its target at every size, without slivers (the quadruped of the editor's GUI test is
+// measured the same way in the mesh command: README)
+TEST(Tetrahedralize, NodeBudgetLandsNearItsTargetOnAnElongatedBody) {
+  SurfaceMesh body = test::icosphere(4, 0.02);
+  body.vertices.col(0) *= 3.0;
+  for (int budget : {300, 700, 1500}) {
+    TetrahedralizeOptions o;
+    o.max_nodes = budget;
+    TetrahedralizeReport rep;
+    auto m = tetrahedralize(body, o, &rep);
+    ASSERT_TRUE(m.ok()) << m.error().message;
+    const int nodes = static_cast<int>(m->nodes.rows());
+    EXPECT_LE(nodes, budget);
+    EXPECT_GE(nodes, 0.75 * budget) << rep.summary();
+    const TetQuality q = analyze_tets(*m);
+    EXPECT_GT(q.min_dihedral_deg, 5.0) << "budget " << budget << ": " << q.summary();
+    EXPECT_EQ(q.inverted_or_flat, 0);
+    std::printf("ellipsoid, budget %d: %d nodes, min dihedral %.1f deg, radius/edge <= %.2f; %s\n", budget, nodes,
+                q.min_dihedral_deg, q.worst_radius_edge_ratio, rep.summary().c_str());
+  }
+}
+
+TEST(Tetrahedralize, MinDihedralBoundReachesTetGenAndIsChecked) {
+  const auto sphere = test::icosphere(2, 0.05);
+  TetrahedralizeReport rep;
+  TetrahedralizeOptions o;
+  o.min_dihedral_deg = 12;
+  o.max_nodes = 400;
+  auto m = tetrahedralize(sphere, o, &rep);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_NE(rep.switches.find("q1.414/12"), std::string::npos) << rep.switches;
+  o.max_nodes = 0;
+  o.min_dihedral_deg = 45;
+  auto bad = tetrahedralize(sphere, o);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("min_dihedral_deg"), std::string::npos) << bad.error().message;
 }
 
 TEST(Tetrahedralize, ScientificNotationVolumeBoundWorks) {
