@@ -49,6 +49,7 @@ Key editor_key(int key) {
     case GLFW_KEY_F5: return Key::kF5;
     case GLFW_KEY_F12: return Key::kF12;
     case GLFW_KEY_B: return Key::kB;
+    case GLFW_KEY_M: return Key::kM;
     case GLFW_KEY_C: return Key::kC;
     case GLFW_KEY_F: return Key::kF;
     case GLFW_KEY_N: return Key::kN;

@@ -62,6 +62,13 @@ void Document::end_edit() {
   dirty_ = true;
 }
 
+std::string free_marker_name(const RobotSpec& spec) {
+  for (int i = 1;; ++i) {
+    const std::string name = "m" + std::to_string(i);
+    if (std::none_of(spec.markers.begin(), spec.markers.end(), [&](const MarkerSpec& m) { return m.name == name; })) return name;
+  }
+}
+
 void Document::set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string& label, bool rebind) {
   begin_edit(label, 0);
   const std::shared_ptr<const BodyMesh> old = std::move(mesh_);
@@ -96,6 +103,12 @@ void Document::set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string&
       if (std::find(nodes.begin(), nodes.end(), static_cast<int>(best)) == nodes.end()) nodes.push_back(static_cast<int>(best));
     }
     spec_.motor_mass.nodes = nodes;
+    // markers: mapped like cable points, onto the new surface
+    for (auto& mk : spec_.markers) {
+      const Eigen::Vector3d at = map(Eigen::Vector3d(mk.position[0], mk.position[1], mk.position[2]));
+      const Eigen::Vector3d on = closest_surface_point(mesh_->tets.nodes, mesh_->surface, at).position;
+      mk.position = {on.x(), on.y(), on.z()};
+    }
   } else if (!spec_.cables.empty() || !spec_.motor_mass.nodes.empty()) {
     // cables and explicit motor nodes refer to the old mesh's triangles and nodes
     for (auto& c : spec_.cables) c.points.clear();

@@ -31,6 +31,9 @@ struct BodyMesh {
 std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved,
                                                std::uint64_t source_id = 0);
 
+// the first of m1, m2, ... that no marker of `spec` is named
+std::string free_marker_name(const RobotSpec& spec);
+
 class Document {
  public:
   Document();

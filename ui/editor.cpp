@@ -79,7 +79,7 @@ double Editor::seconds_until_next_frame() const {
   if (options_.self_test || !keys_.empty() || !screenshot_path_.empty()) return 0;
   double wait = 0.5;  // a heartbeat: nothing here should go stale for long
   // workers report progress, and the optimization publishes snapshots
-  if (optimization_.busy() || meshing_.busy() || compiler_.task.busy() || motors_.session) wait = 0.1;
+  if (optimization_.busy() || calibration_.busy() || meshing_.busy() || compiler_.task.busy() || motors_.session) wait = 0.1;
   const Playback& p = state_.playback;
   if (p.playing) {
     if (const OptimizationSnapshot* s = optimization_.shown(); s && p.speed > 0)
@@ -109,6 +109,12 @@ void Editor::on_exit() {
 
 void Editor::poll_background() {
   optimization_.poll(log_);
+  calibration_.poll(log_);
+  // the marker names against the tracking file's, again after every edit
+  if (tracking_.data && tracking_checked_revision_ != doc_.revision()) {
+    tracking_.check(doc_.spec());
+    tracking_checked_revision_ = doc_.revision();
+  }
   if (auto r = meshing_.import_task.poll()) {
     if (!*r) {
       log_.add("import failed: " + r->error().message, true);
@@ -184,6 +190,7 @@ void Editor::handle_shortcuts() {
   if (keys_.pressed(Key::kC)) tool = Tool::kRouteCable;
   if (keys_.pressed(Key::kP)) tool = Tool::kDrawPath;
   if (keys_.pressed(Key::kB)) tool = Tool::kSelectNodes;
+  if (keys_.pressed(Key::kM)) tool = Tool::kPlaceMarker, state_.panels.markers = true;
   if (keys_.pressed(Key::kF5)) run({keys_.pressed_with_shift(Key::kF5) ? K::kCancelOptimization : K::kStartOptimization, ""});
   // Delete removes the selected cable point
   Selection& sel = state_.selection;
@@ -194,6 +201,12 @@ void Editor::handle_shortcuts() {
     const int c = sel.cable, p = sel.point;
     doc_.edit("Delete cable point", [&](RobotSpec& s) { s.cables[c].points.erase(s.cables[c].points.begin() + p); }, 0);
     sel.point = -1;
+  } else if ((keys_.pressed(Key::kDelete) || keys_.pressed(Key::kBackspace)) && tool == Tool::kPlaceMarker &&
+             sel.marker >= 0 && sel.marker < static_cast<int>(doc_.spec().markers.size())) {
+    // with the marker tool, Delete removes the selected marker
+    const int i = sel.marker;
+    doc_.edit("Delete marker", [&](RobotSpec& s) { s.markers.erase(s.markers.begin() + i); }, 0);
+    sel.marker = -1;
   }
 }
 
@@ -212,7 +225,10 @@ void Editor::draw_panels(Commands& commands) {
   if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, probe_, log_);
   if (open.optimize)
     ShowOptimizePanel(&open.optimize, doc_, s.selection, *optimization_.snapshot, busy, &open.gait, probe_, commands);
-  if (open.playback) ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, s.playback, s.view, dialog_, probe_, log_);
+  if (open.playback)
+    ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, s.playback, s.view, dialog_, probe_, log_, tracking_);
+  if (open.markers) ShowMarkersPanel(&open.markers, doc_, s.selection, s.tool, tracking_, probe_);
+  if (open.calibrate) ShowCalibratePanel(&open.calibrate, doc_, calibration_, tracking_, shown, dialog_, probe_, log_);
   if (open.hardware) ShowHardwarePanel(&open.hardware, doc_, shown, s.playback.frame, motors_, probe_, log_);
   if (open.log) ShowLogPanel(&open.log, log_);
   if (open.help) ShowHelpWindow(&open.help);
@@ -249,6 +265,13 @@ void Editor::on_file_chosen(FilePurpose purpose, const std::string& p) {
     case FilePurpose::kScreenshot: screenshot_path_ = p; break;
     case FilePurpose::kSaveResult: save_shown_result(p); break;
     case FilePurpose::kOpenSweep: sweep_.load(p); break;
+    case FilePurpose::kOpenTracking:
+      if (tracking_.open(p, doc_.spec(), log_)) {
+        tracking_checked_revision_ = doc_.revision();
+        state_.panels.calibrate = true;
+      }
+      break;
+    case FilePurpose::kOpenControls: calibration_.settings.controls_path = p; break;
   }
 }
 
@@ -303,6 +326,12 @@ void Editor::frame(int fb_w, int fb_h) {
   if (dialog_.draw(probe_, settings_.recent())) on_file_chosen(dialog_.purpose(), dialog_.path());
   handle_viewport_input(camera_, doc_, state_, compiler_.model.get(),
                         world_transform(doc_, state_.selection, optimization_.shown()), probe_, log_);
+  {
+    const OptimizationSnapshot* shown_now = optimization_.shown();
+    const SurfaceMesh* imported = pending_surface();
+    draw_marker_labels(camera_, world_transform(doc_, state_.selection, shown_now),
+                       {doc_, state_, compiler_.model.get(), shown_now, imported, nullptr, tracking_.data.get()});
+  }
 
   // the playback clock advances in simulated time
   if (const OptimizationSnapshot* s = optimization_.shown())
@@ -355,6 +384,21 @@ void Editor::write_probe_state() {
     st["scale_applied"] = meshing_.scale_applied();
   }
   st["tet_budget"] = meshing_.tet_options.max_nodes;
+  st["markers"] = doc_.spec().markers.size();
+  st["youngs_modulus"] = doc_.spec().material.youngs_modulus;
+  st["selected_marker"] = sel.marker;
+  st["tracking_markers"] = tracking_.data ? static_cast<int>(tracking_.data->markers.size()) : 0;
+  st["tracking_mismatch"] = tracking_.mismatch;
+  st["calibration"] = to_string(calibration_.snapshot->state);
+  st["calibration_message"] = calibration_.snapshot->message;
+  st["calibration_iterations"] = calibration_.snapshot->iterations.size();
+  st["calibration_can_apply"] = calibration_.can_apply(doc_);
+  if (shown && tracking_.data && !shown->model->markers.empty()) {
+    const int k = std::clamp<int>(state_.playback.frame, 0, static_cast<int>(shown->best->states.size()) - 1);
+    const MarkerComparison cmp = compare_markers(*shown->model, shown->best->states[k], k, tracking_.data.get());
+    st["marker_rms"] = cmp.rms_m;
+    st["markers_compared"] = cmp.compared;
+  }
   // the shown motion: its speed, and how far the COM went along x
   if (shown && !shown->speeds.empty()) st["speed"] = shown->speeds.back();
   if (shown && shown->result) st["result_speed"] = shown->result->speed_body_lengths_per_min;
@@ -384,7 +428,7 @@ void Editor::run_self_test_step() {
     if (phase == 0) std::printf("self-test: panel %s\n", all[panel].name);
   } else if (panel == n) {
     for (auto& p : all) *p.open = true;  // everything at once
-    state_.tool = static_cast<Tool>(phase % 4);
+    state_.tool = static_cast<Tool>(phase % 5);
   } else if (panel == n + 1) {
     for (auto& p : all) *p.open = false;
   } else {

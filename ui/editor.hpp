@@ -110,6 +110,9 @@ class Editor {
   Meshing meshing_;
   DesignCompiler compiler_;
   Optimization optimization_;
+  Tracking tracking_;        // File > Open tracking: beside the playback, and what Calibrate fits to
+  Calibration calibration_;  // the calibration job (Calibrate panel)
+  std::uint64_t tracking_checked_revision_ = 0;
   Motors motors_;
   Autosave autosave_;
   SweepView sweep_;  // the sweep panel's folder and table

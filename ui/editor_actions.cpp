@@ -78,6 +78,8 @@ const SurfaceMesh* Editor::pending_surface() const {
 
 void Editor::forget_previous_design() {
   meshing_.clear();
+  tracking_.clear();
+  calibration_.forget();
   compiler_.reset();
   optimization_.forget();
   state_.selection.clear_design();
@@ -156,7 +158,8 @@ void Editor::render_viewport(int fb_w, int fb_h) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const OptimizationSnapshot* shown = optimization_.shown();
   const SurfaceMesh* imported = pending_surface();
-  build_scene(scene_, {doc_, state_, compiler_.model.get(), shown, imported, imported ? &meshing_.imported_report : nullptr});
+  build_scene(scene_, {doc_, state_, compiler_.model.get(), shown, imported, imported ? &meshing_.imported_report : nullptr,
+                       tracking_.data.get()});
   const Eigen::Matrix4d vp = camera_.projection(double(fb_w) / std::max(fb_h, 1)) * camera_.view();
   renderer_.draw(scene_, vp, world_transform(doc_, state_.selection, shown));
 }

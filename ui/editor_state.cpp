@@ -11,6 +11,7 @@ const char* to_string(Tool tool) {
     case Tool::kRouteCable: return "route-cable";
     case Tool::kDrawPath: return "draw-path";
     case Tool::kSelectNodes: return "select-nodes";
+    case Tool::kPlaceMarker: return "place-marker";
   }
   return "?";
 }
@@ -19,6 +20,7 @@ std::vector<PanelVisibility::Entry> PanelVisibility::entries() {
   return {{"Body", &body},         {"Material", &material}, {"Cables", &cables},
           {"Motors", &motors},     {"Target path", &path},  {"Gait", &gait},
           {"Optimize", &optimize}, {"Playback", &playback}, {"Motor hardware", &hardware},
+          {"Markers", &markers},   {"Calibrate", &calibrate},
           {"Log", &log},           {"Help", &help}};
 }
 

@@ -9,15 +9,15 @@
 
 namespace sinew::ui {
 
-enum class Tool { kNavigate, kRouteCable, kDrawPath, kSelectNodes };
+enum class Tool { kNavigate, kRouteCable, kDrawPath, kSelectNodes, kPlaceMarker };
 const char* to_string(Tool tool);
 
 enum class BodyColoring { kPlain, kStrain };
 
 struct Selection {
-  int cable = -1, point = -1, motor = -1;  // indices into the spec, -1 for none
+  int cable = -1, point = -1, motor = -1, marker = -1;  // indices into the spec, -1 for none
   std::string gait = "walk";               // the gait the path, gait and optimize panels work on
-  void clear_design() { cable = point = motor = -1; }
+  void clear_design() { cable = point = motor = marker = -1; }
 };
 
 // a drag in the viewport that outlives one frame
@@ -47,7 +47,7 @@ struct Playback {
 // the panels shown (the View menu); their order is the self-test's
 struct PanelVisibility {
   bool body = true, material = true, cables = true, motors = true, path = true, gait = false, optimize = true,
-       playback = true, hardware = false, log = false, help = false;
+       playback = true, hardware = false, log = false, help = false, markers = false, calibrate = false;
   struct Entry {
     const char* name;
     bool* open;

@@ -11,7 +11,7 @@ namespace sinew::ui {
 class Probe;
 
 // what a chosen path is for: the editor routes the answer by it
-enum class FilePurpose { kOpenRobot, kOpenResult, kSaveRobot, kImportMesh, kExportVtu, kExportCsv, kScreenshot, kSaveResult, kOpenSweep };
+enum class FilePurpose { kOpenRobot, kOpenResult, kSaveRobot, kImportMesh, kExportVtu, kExportCsv, kScreenshot, kSaveResult, kOpenSweep, kOpenTracking, kOpenControls };
 
 class FileDialog {
  public:

@@ -8,7 +8,7 @@
 
 namespace sinew::ui {
 
-enum class Key { kNone, kEscape, kSpace, kDelete, kBackspace, kF5, kF12, kB, kC, kF, kN, kO, kP, kQ, kS, kY, kZ };
+enum class Key { kNone, kEscape, kSpace, kDelete, kBackspace, kF5, kF12, kB, kC, kF, kM, kN, kO, kP, kQ, kS, kY, kZ };
 
 struct KeyPress {
   Key key = Key::kNone;

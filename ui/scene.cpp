@@ -16,6 +16,8 @@
 namespace sinew::ui {
 namespace {
 
+const Color kMarkerSimulated{1.0f, 0.55f, 0.1f, 1}, kMarkerTracked{0.75f, 1.0f, 0.2f, 1}, kMarkerSelected{1.0f, 0.9f, 0.2f, 1};
+
 const Color kBody{0.93f, 0.62f, 0.32f, 1.0f};
 const Color kBodyEdit{0.85f, 0.80f, 0.72f, 1.0f};
 const Color kImported{0.55f, 0.70f, 0.90f, 1.0f};
@@ -47,7 +49,8 @@ void build_scene(DrawList& L, const SceneInput& in) {
   const OptimizationSnapshot* shown = in.shown;
   const int frame = state.playback.frame;
   // the motion is shown when there is one and no cable is being routed
-  const bool show_motion = shown && state.tool != Tool::kRouteCable && state.tool != Tool::kSelectNodes;
+  const bool show_motion = shown && state.tool != Tool::kRouteCable && state.tool != Tool::kSelectNodes &&
+                           state.tool != Tool::kPlaceMarker;
 
   // line widths follow the robot's size: they were chosen for the shipped robots' 13 cm,
   // so a 1 cm body keeps its legs visible and a 70 cm one its path
@@ -181,6 +184,26 @@ void build_scene(DrawList& L, const SceneInput& in) {
           for (size_t i = 0; i < poly.size(); ++i)
             L.point(poly[i], static_cast<int>(i) == state.selection.point ? Color{1, 0.3f, 0.1f, 1} : Color{1, 1, 1, 1});
       }
+    }
+  }
+
+  // markers: the shown motion's (orange) with the tracked ones at this time (green) and the
+  // error between them; else the design's at rest (the selected one larger)
+  if (m && !m->markers.empty()) {
+    const int k = std::clamp<int>(frame, 0, static_cast<int>(shown->best->states.size()) - 1);
+    const MarkerComparison cmp = compare_markers(*m, x, k, in.tracking);
+    for (size_t i = 0; i < cmp.simulated.size(); ++i) {
+      L.sphere(cmp.simulated[i], 1.6e-3 * w, kMarkerSimulated);
+      if (cmp.tracked[i]) {
+        L.sphere(*cmp.tracked[i], 1.6e-3 * w, kMarkerTracked);
+        L.line(cmp.simulated[i], *cmp.tracked[i], kMarkerTracked);
+      }
+    }
+  } else if (body && !m) {
+    for (int i = 0; i < static_cast<int>(doc.spec().markers.size()); ++i) {
+      const auto& p = doc.spec().markers[i].position;
+      const bool sel = i == state.selection.marker;
+      L.sphere({p[0], p[1], p[2]}, (sel ? 2.2e-3 : 1.6e-3) * w, sel ? kMarkerSelected : kMarkerSimulated);
     }
   }
 

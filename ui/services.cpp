@@ -1,10 +1,12 @@
 // The editor's services (ui/services.hpp).
 #include "ui/services.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "io/result_io.hpp"
+#include "io/trajectory_io.hpp"
 #include "model/compile.hpp"
 #include "motors/motor_session.hpp"
 
@@ -273,6 +275,204 @@ bool Optimization::open_result(const std::string& path, const Document& doc, Log
   }
   shown_is_loaded = true;
   log.add("simulating result " + path);
+  return true;
+}
+
+// ---------------------------------------------------------------- tracking
+
+std::string marker_mismatch(const RobotSpec& spec, const TrackingData& tracking) {
+  std::string missing, extra;
+  for (const auto& m : spec.markers)
+    if (tracking.marker_index(m.name) < 0) missing += (missing.empty() ? "" : ", ") + m.name;
+  for (const auto& name : tracking.markers)
+    if (std::none_of(spec.markers.begin(), spec.markers.end(), [&](const MarkerSpec& m) { return m.name == name; }))
+      extra += (extra.empty() ? "" : ", ") + name;
+  if (spec.markers.empty())
+    return "the robot has no markers yet: place them on the body (Markers panel, tool M) with the names the "
+           "tracking file uses (" + extra + ")";
+  std::string out;
+  if (!missing.empty()) out += "the tracking file has no marker named " + missing;
+  if (!extra.empty()) out += std::string(out.empty() ? "" : "; ") + "the robot has no marker named " + extra;
+  if (!out.empty() && missing.size() + extra.size() > 0 &&
+      std::all_of(spec.markers.begin(), spec.markers.end(), [&](const MarkerSpec& m) { return tracking.marker_index(m.name) < 0; }))
+    out += " (no marker matches: name the robot's markers as the tracking system does)";
+  return out;
+}
+
+bool Tracking::open(const std::string& file, const RobotSpec& spec, Log& log) {
+  auto d = read_tracking_file(file);
+  if (!d) {
+    log.add("could not open tracking: " + d.error().message, true);
+    return false;
+  }
+  data = std::make_shared<const TrackingData>(std::move(*d));
+  path = file;
+  check(spec);
+  char what[200];
+  std::snprintf(what, sizeof what, ": %zu markers, %d frames over %.2f s", data->markers.size(), data->frames(),
+                data->frames() > 0 ? data->times.back() - data->times.front() : 0.0);
+  log.add("opened tracking " + file + what);
+  if (!mismatch.empty()) log.add("tracking markers: " + mismatch, true);
+  return true;
+}
+
+void Tracking::check(const RobotSpec& spec) { mismatch = data ? marker_mismatch(spec, *data) : std::string(); }
+
+void Tracking::clear() {
+  data.reset();
+  path.clear();
+  mismatch.clear();
+}
+
+std::optional<Eigen::Vector3d> tracked_position(const TrackingData& d, int column, double t) {
+  if (column < 0 || column >= static_cast<int>(d.markers.size()) || d.times.empty()) return std::nullopt;
+  const auto at = [&](int f) -> std::optional<Eigen::Vector3d> {
+    if (!d.seen(f, column)) return std::nullopt;
+    return Eigen::Vector3d(d.positions.block<1, 3>(f, 3 * column).transpose());
+  };
+  const double eps = 1e-9;
+  if (t < d.times.front() - eps || t > d.times.back() + eps) return std::nullopt;
+  const auto hi_it = std::lower_bound(d.times.begin(), d.times.end(), t);
+  const int hi = static_cast<int>(std::min<std::ptrdiff_t>(hi_it - d.times.begin(), d.frames() - 1));
+  if (std::abs(d.times[hi] - t) <= eps || hi == 0) return at(hi);
+  const int lo = hi - 1;
+  const auto a = at(lo), b = at(hi);
+  if (!a || !b) return std::nullopt;
+  const double s = (t - d.times[lo]) / (d.times[hi] - d.times[lo]);
+  return Eigen::Vector3d((1 - s) * *a + s * *b);
+}
+
+MarkerComparison compare_markers(const Model& model, const Eigen::VectorXd& x, int step, const TrackingData* tracking) {
+  MarkerComparison c;
+  const int n = static_cast<int>(model.markers.size());
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    c.simulated.push_back(marker_position(model, i, x));
+    std::optional<Eigen::Vector3d> seen;
+    if (tracking) seen = tracked_position(*tracking, tracking->marker_index(model.markers[i].name), step * model.time_step);
+    if (seen) {
+      sum += (*seen - c.simulated.back()).squaredNorm();
+      ++c.compared;
+    }
+    c.tracked.push_back(seen);
+  }
+  c.rms_m = c.compared > 0 ? std::sqrt(sum / c.compared) : 0.0;
+  return c;
+}
+
+// ---------------------------------------------------------------- calibration
+
+void Calibration::poll(Log& log) {
+  auto s = job.snapshot();
+  if (s->sequence <= forgotten_sequence) {
+    if (!snapshot || snapshot->state != JobState::kIdle) snapshot = std::make_shared<CalibrationSnapshot>();
+    return;
+  }
+  snapshot = s;
+  if (s->state == JobState::kFailed && s->sequence > logged_sequence) {
+    log.add("calibration failed: " + s->message, true);
+    logged_sequence = s->sequence;
+  }
+}
+
+void Calibration::forget() {
+  job.cancel_and_wait();
+  forgotten_sequence = job.snapshot()->sequence;
+  snapshot = std::make_shared<CalibrationSnapshot>();
+  applied_sequence = applied_revision = 0;
+}
+
+Result<Eigen::MatrixXd> Calibration::played_controls(const Document& doc, const OptimizationSnapshot* shown) const {
+  if (!settings.controls_from_file) {
+    if (!shown || shown->controls.rows() == 0)
+      return Error::invalid("no motion to take the played controls from: optimize, open a result, or choose a controls file");
+    if (shown->design_revision != doc.revision())
+      return Error::invalid("the shown motion was computed for an earlier version of the design: its controls may not be "
+                            "the ones played; optimize again or choose a controls file");
+    return shown->controls;
+  }
+  if (settings.controls_path.empty()) return Error::invalid("choose the controls file that was played");
+  auto seq = load_controls(settings.controls_path);
+  if (!seq) return seq.error();
+  // a result file's zero-slack controls are what `play` sends to the motors
+  ControlSequence played = *seq;
+  if (!seq->values_post.empty() && !seq->values_post.front().empty()) played.values = seq->values_post;
+  std::vector<std::string> names;
+  for (const auto& m : doc.spec().motors) names.push_back(m.name);
+  return match_controls(played, names, doc.spec().simulation.time_step, played.length(), settings.controls_path);
+}
+
+bool Calibration::start(const Document& doc, const OptimizationSnapshot* shown, const Tracking& tracking, Log& log) {
+  if (job.busy()) {
+    log.add("a calibration is already running: cancel it first", true);
+    return false;
+  }
+  if (!doc.mesh()) {
+    log.add("the design has no body yet: import and tetrahedralize a mesh first", true);
+    return false;
+  }
+  if (!tracking.data) {
+    log.add("open the tracking file first (File > Open tracking...)", true);
+    return false;
+  }
+  auto u = played_controls(doc, shown);
+  if (!u) {
+    log.add("calibration not started: " + u.error().message, true);
+    return false;
+  }
+  CalibrationRequest req;
+  req.spec = doc.spec();
+  req.mesh = std::shared_ptr<const TetMesh>(doc.mesh(), &doc.mesh()->tets);
+  req.controls = std::move(*u);
+  req.controls_source = settings.controls_from_file ? settings.controls_path : std::string("the shown motion");
+  req.tracking = tracking.data;
+  req.options.fit = settings.fit;
+  req.options.align_rigid = settings.align_rigid;
+  req.options.time_offset = settings.time_offset;
+  req.options.max_iterations = settings.max_iterations;
+  req.design_revision = doc.revision();
+  req.nice_increment = 10;  // the editor's frames come first, as for the optimization
+  if (auto st = job.start(std::move(req)); !st) {
+    log.add(st.error().message, true);
+    return false;
+  }
+  applied_sequence = 0;
+  log.add("started calibrating against " + tracking.path);
+  return true;
+}
+
+bool Calibration::can_apply(const Document& doc) const {
+  return snapshot && snapshot->report && !job.busy() && snapshot->design_revision == doc.revision() &&
+         applied_sequence != snapshot->sequence &&
+         std::any_of(snapshot->report->parameters.begin(), snapshot->report->parameters.end(),
+                     [](const ParameterFit& p) { return p.identifiable; });
+}
+
+bool Calibration::apply(Document& doc, Log& log) {
+  if (!snapshot || !snapshot->report) {
+    log.add("no calibration to apply: run one first", true);
+    return false;
+  }
+  if (applied_sequence == snapshot->sequence) {
+    log.add("this calibration is already applied (Ctrl+Z undoes it)", true);
+    return false;
+  }
+  if (snapshot->design_revision != doc.revision()) {
+    log.add("the design changed since this calibration started: calibrate again to apply a fit to it", true);
+    return false;
+  }
+  const CalibrationReport& rep = *snapshot->report;
+  std::string what;
+  for (const ParameterFit& p : rep.parameters) {
+    char b[160];
+    if (p.identifiable) std::snprintf(b, sizeof b, "%s %.4g -> %.4g %s", p.field.c_str(), p.initial, p.value, p.unit.c_str());
+    else std::snprintf(b, sizeof b, "%s kept (%s)", p.field.c_str(), p.note.empty() ? "not identifiable" : p.note.c_str());
+    what += (what.empty() ? "" : "; ") + std::string(b);
+  }
+  doc.edit("Apply calibration", [&](RobotSpec& s) { s = apply_calibration(s, rep); }, 0);
+  applied_sequence = snapshot->sequence;
+  applied_revision = doc.revision();
+  log.add("applied the calibration: " + what + " (earlier results are stale; Ctrl+Z undoes it)");
   return true;
 }
 

@@ -11,6 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "calib/calibrate.hpp"
+#include "calib/tracking.hpp"
+#include "job/calibration_job.hpp"
 #include "job/optimization_job.hpp"
 #include "mesh/mesh_io.hpp"
 #include "model/model.hpp"
@@ -129,6 +132,69 @@ struct Optimization {
   bool start(const Document& doc, const GaitSettings& gait, bool warm_start, Log& log);
   // simulates a result file's controls on the design; false if not started
   bool open_result(const std::string& path, const Document& doc, Log& log);
+};
+
+// ---------------------------------------------------------------- tracking and calibration
+
+// a tracking file opened beside the design (File > Open tracking): what a camera saw of the
+// real robot, drawn beside the simulated markers during playback
+struct Tracking {
+  std::shared_ptr<const TrackingData> data;
+  std::string path;
+  // in words: the robot's markers the file lacks and the file's markers the robot lacks ("" if they match)
+  std::string mismatch;
+  // reads the file; a bad file is logged with its line and column and nothing changes
+  bool open(const std::string& file, const RobotSpec& spec, Log& log);
+  void check(const RobotSpec& spec);  // the names again (markers added, renamed, deleted)
+  void clear();
+};
+// the mismatch between the robot's marker names and the tracking file's, in words ("" if none)
+std::string marker_mismatch(const RobotSpec& spec, const TrackingData& tracking);
+// marker `column` of the tracking at time t [s]: linear between the two frames around t, if both
+// saw it (an occluded marker is missing, never zero); none outside the tracked time
+std::optional<Eigen::Vector3d> tracked_position(const TrackingData& tracking, int column, double t);
+
+// the simulated markers of a motion at step k against the tracking at time k * time_step
+struct MarkerComparison {
+  std::vector<Eigen::Vector3d> simulated;               // per model marker
+  std::vector<std::optional<Eigen::Vector3d>> tracked;  // per model marker, if the tracking has it then
+  double rms_m = 0;                                     // over the markers compared
+  int compared = 0;
+};
+MarkerComparison compare_markers(const Model& model, const Eigen::VectorXd& x, int step, const TrackingData* tracking);
+
+// what the Calibrate panel asks for
+struct CalibrationSettings {
+  std::vector<ModelParameter> fit = {ModelParameter::kYoungsModulus, ModelParameter::kFriction};
+  bool controls_from_file = false;  // else the shown motion's controls (the current result)
+  std::string controls_path;        // a result file (its zero-slack u_post, as `play` sends) or a controls file
+  bool align_rigid = false;
+  double time_offset = 0;           // [s]
+  int max_iterations = 10;
+};
+
+// the calibration job and what it shows; the design changes only on apply
+struct Calibration {
+  CalibrationJob job;
+  std::shared_ptr<const CalibrationSnapshot> snapshot = job.snapshot();
+  CalibrationSettings settings;
+  std::uint64_t forgotten_sequence = 0;  // snapshots up to this one belong to a design no longer open
+  std::uint64_t logged_sequence = 0;     // the last snapshot whose failure was logged
+  std::uint64_t applied_sequence = 0;    // the snapshot whose fit was applied to the design
+  std::uint64_t applied_revision = 0;    // the design's revision right after applying it
+
+  void poll(Log& log);
+  void forget();
+  bool busy() const { return job.busy(); }
+  // the controls to fit against: the shown motion's, or the settings' file; an error in words
+  Result<Eigen::MatrixXd> played_controls(const Document& doc, const OptimizationSnapshot* shown) const;
+  // starts fitting; false (and logged) if it cannot start
+  bool start(const Document& doc, const OptimizationSnapshot* shown, const Tracking& tracking, Log& log);
+  // a finished fit for this very design (the revision it started from), not applied yet
+  bool can_apply(const Document& doc) const;
+  // writes the fitted values into the design as one undo step; earlier results become stale
+  // (they were computed for the design before); false (and logged) if it cannot
+  bool apply(Document& doc, Log& log);
 };
 
 // the motors: a session made for the design's wiring on Connect

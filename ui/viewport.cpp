@@ -4,6 +4,8 @@
 // motor nodes.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -82,7 +84,49 @@ bool pick_ground(const Camera& camera, const Eigen::Matrix4d& world_from_robot, 
   return true;
 }
 
+// a motion is shown instead of the design (the scene's rule), so the design's markers are not
+bool shown_only_motion(const SceneInput& in) {
+  return in.shown && in.state.tool != Tool::kRouteCable && in.state.tool != Tool::kSelectNodes &&
+         in.state.tool != Tool::kPlaceMarker;
+}
+
 }  // namespace
+
+void draw_marker_labels(const Camera& camera, const Eigen::Matrix4d& world, const SceneInput& in) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const double W = io.DisplaySize.x, H = io.DisplaySize.y;
+  const Eigen::Matrix4d VP = camera.projection(W / std::max(H, 1.0)) * camera.view() * world;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const auto label = [&](const Eigen::Vector3d& p, const std::string& text, ImU32 color) {
+    const Eigen::Vector4d c = VP * p.homogeneous();
+    if (c.w() <= 0) return;
+    const ImVec2 px(static_cast<float>((c.x() / c.w() + 1) * 0.5 * W) + 7, static_cast<float>((1 - c.y() / c.w()) * 0.5 * H) - 7);
+    dl->AddText(ImVec2(px.x + 1, px.y + 1), IM_COL32(0, 0, 0, 200), text.c_str());
+    dl->AddText(px, color, text.c_str());
+  };
+  const OptimizationSnapshot* shown = in.shown;
+  const bool motion = shown && in.state.tool != Tool::kRouteCable && in.state.tool != Tool::kSelectNodes &&
+                      in.state.tool != Tool::kPlaceMarker && !shown->model->markers.empty();
+  if (motion) {
+    const int k = std::clamp<int>(in.state.playback.frame, 0, static_cast<int>(shown->best->states.size()) - 1);
+    const MarkerComparison cmp = compare_markers(*shown->model, shown->best->states[k], k, in.tracking);
+    for (size_t i = 0; i < cmp.simulated.size(); ++i) {
+      std::string text = shown->model->markers[i].name;
+      if (cmp.tracked[i]) {
+        char e[32];
+        std::snprintf(e, sizeof e, " %.1f mm", (*cmp.tracked[i] - cmp.simulated[i]).norm() * 1e3);
+        text += e;
+      }
+      label(cmp.simulated[i], text, IM_COL32(255, 190, 120, 255));
+    }
+  } else if (in.doc.mesh() && !shown_only_motion(in)) {
+    const auto& markers = in.doc.spec().markers;
+    for (int i = 0; i < static_cast<int>(markers.size()); ++i) {
+      const auto& p = markers[i].position;
+      label({p[0], p[1], p[2]}, markers[i].name, i == in.state.selection.marker ? IM_COL32(255, 235, 80, 255) : IM_COL32(255, 190, 120, 255));
+    }
+  }
+}
 
 void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, const Model* design_model,
                            const Eigen::Matrix4d& world, Probe& probe, Log& log) {
@@ -162,6 +206,26 @@ void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, co
       }
     }
     if (!ImGui::IsMouseDown(0)) drag.cable_point = -1;
+  }
+
+  // markers: a click on the body places one there (named m1, m2, ... as free), or selects the one under it
+  if (tool == Tool::kPlaceMarker && doc.mesh() && !over_ui && ImGui::IsMouseClicked(0)) {
+    int hit = -1;
+    for (int i = 0; i < static_cast<int>(spec.markers.size()); ++i) {
+      const auto& p = spec.markers[i].position;
+      Eigen::Vector2d px;
+      if (to_screen({p[0], p[1], p[2]}, px) && (px - mouse).norm() < 9) hit = i;
+    }
+    CablePoint cp;
+    Eigen::Vector3d w;
+    if (hit >= 0) {
+      sel.marker = hit;
+    } else if (pick_surface(camera, doc, world, mouse.x(), mouse.y(), cp, w)) {
+      const int at = static_cast<int>(spec.markers.size());
+      const std::string name = free_marker_name(spec);
+      doc.edit("Add marker", [&](RobotSpec& s) { s.markers.push_back(MarkerSpec{name, {w.x(), w.y(), w.z()}}); }, 0);
+      sel.marker = at;
+    }
   }
 
   if (tool == Tool::kDrawPath && !over_ui && ImGui::IsMouseClicked(0)) {

@@ -32,8 +32,13 @@ struct SceneInput {
   const OptimizationSnapshot* shown;    // the motion shown, if any
   const SurfaceMesh* imported;          // a surface imported but not meshed yet (or rescaled): shown instead of the body
   const SurfaceReport* imported_report; // its report (open and non-manifold edges)
+  const TrackingData* tracking = nullptr;  // tracked markers drawn beside the simulated ones, if opened
 };
 void build_scene(DrawList& list, const SceneInput& in);
+
+// the markers' names beside them (ImGui's background list, over the scene): the design's at
+// rest, or the shown motion's with the tracked ones, at this frame
+void draw_marker_labels(const Camera& camera, const Eigen::Matrix4d& world, const SceneInput& in);
 
 // the camera's mouse controls and the tools' clicks and drags, for this frame
 void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, const Model* design_model,

@@ -130,5 +130,40 @@ TEST(Document, EditingOneGaitKeepsEveryGaitsDescription) {
   fs::remove_all(dir);
 }
 
+
+// markers: placed, renamed and deleted like cables, each an undo step; names m1, m2, ... as free
+TEST(Document, MarkersAreEditedAndUndoneLikeCables) {
+  auto d = Document::open(shipped("tripod"));
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  ASSERT_TRUE(d->spec().markers.empty());
+  EXPECT_EQ(free_marker_name(d->spec()), "m1");
+  d->edit("Add marker", [](RobotSpec& s) { s.markers.push_back({"m1", {0.01, 0.02, 0.03}}); }, 0);
+  d->edit("Add marker", [](RobotSpec& s) { s.markers.push_back({"m2", {0.02, 0.02, 0.03}}); }, 0);
+  EXPECT_EQ(free_marker_name(d->spec()), "m3");
+  d->edit("Rename marker", [](RobotSpec& s) { s.markers[0].name = "head"; });
+  EXPECT_EQ(free_marker_name(d->spec()), "m1");
+  d->edit("Delete marker", [](RobotSpec& s) { s.markers.erase(s.markers.begin() + 1); }, 0);
+  ASSERT_EQ(d->spec().markers.size(), 1u);
+  d->undo();
+  ASSERT_EQ(d->spec().markers.size(), 2u);
+  EXPECT_EQ(d->spec().markers[1].name, "m2");
+  d->undo();
+  EXPECT_EQ(d->spec().markers[0].name, "m1");
+  d->undo();
+  d->undo();
+  EXPECT_TRUE(d->spec().markers.empty());
+  d->redo();
+  ASSERT_EQ(d->spec().markers.size(), 1u);
+  EXPECT_EQ(d->spec().markers[0].position[1], 0.02);
+  // saved and read back with the robot
+  const fs::path dir = fs::temp_directory_path() / ("sinew_markers_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  ASSERT_TRUE(d->save((dir / "tripod.json").string()).ok());
+  auto back = Document::open((dir / "tripod.json").string());
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->spec().markers, d->spec().markers);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace sinew::ui

@@ -25,7 +25,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "calib/calibrate.hpp"
+#include "calib/tracking.hpp"
 #include "io/result_io.hpp"
+#include "io/trajectory_io.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
@@ -421,7 +424,7 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   ASSERT_FALSE(j.empty());
   const int nodes = j["state"]["nodes"].get<int>();
   EXPECT_LE(nodes, budget);
-  EXPECT_GE(nodes, budget / 4) << "within the budget, not far below it";
+  EXPECT_GE(nodes, budget * 3 / 4) << "within the budget and near it (within 25% below)";
   std::printf("tet mesh: %d nodes, %d tets (budget %d)\n", nodes, j["state"]["tets"].get<int>(), budget);
   ed.screenshot("3_meshed");
 
@@ -577,6 +580,142 @@ TEST(EditorGui, AutosavedWorkIsOfferedBackAfterACrash) {
   EXPECT_EQ(j["state"]["cables"].get<int>(), cables_before + 1);
   EXPECT_TRUE(j["state"]["dirty"].get<bool>()) << "recovered work is unsaved until the user saves it";
   EXPECT_EQ(j["state"]["path"], robot) << "it belongs to the file it came from";
+}
+
+
+// Markers, tracking and calibration (issue 14), on the Tripod: three markers clicked on the
+// body, undone and redone, one deleted and brought back; a short optimization gives a motion;
+// the tracking of that motion as a stiffer foam would play it (made here from the saved
+// result, 0.2 mm of noise) is opened through File > Open tracking, and the tracked markers
+// are drawn beside the simulated ones with the RMS error; Calibrate fits Young's modulus in
+// the background; Apply changes the design in one undo step.
+TEST(EditorGui, MarkersTrackingAndCalibration) {
+  ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
+  const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_calibration";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Xvfb x(1280, 800);
+  ASSERT_FALSE(x.display.empty()) << "Xvfb did not start";
+  const std::string robot = std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json";
+  auto spec = load_robot(robot);
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  auto model = compile_model(*spec);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  const Model& m = **model;
+
+  EditorSession ed(x.display, dir);
+  ed.start(robot);
+  ed.wait_for("the Tripod to open", [](const Json& p) { return p["state"]["has_mesh"].get<bool>() && !p["camera"].is_null(); });
+  ed.key("m");
+  Json j = ed.wait_for("the marker tool", [](const Json& p) { return p["state"]["tool"] == "place-marker" && p["items"].contains("markers.place"); });
+  ASSERT_FALSE(j.empty());
+  const ProbeCamera cam(j["camera"]);
+  // three points on the torso's front side, apart along one row of pixels
+  const double zmax = m.mesh.nodes.col(2).maxCoeff(), ymax = m.mesh.nodes.col(1).maxCoeff();
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>> hits;
+  for (int py = 60; py <= 740; py += 6) {
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>> row;
+    for (int px = 360; px <= 900; px += 4) {
+      Eigen::Vector3d o, d;
+      cam.ray(px, py, o, d);
+      if (auto h = ray_cast_surface(m.mesh.nodes, m.surface, o, d);
+          h && h->position.z() > zmax - 1e-4 && h->position.y() > 0.75 * ymax && h->position.y() < 0.95 * ymax)
+        row.push_back({Eigen::Vector2d(px, py), h->position});
+    }
+    if (row.size() > hits.size()) hits = row;
+  }
+  ASSERT_GE(hits.size(), 10u) << "no row of the torso's front side in view";
+  const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>> clicks = {hits[hits.size() / 6], hits[hits.size() / 2],
+                                                                            hits[hits.size() * 5 / 6]};
+  for (size_t i = 0; i < clicks.size(); ++i) {
+    ed.move_and_click(clicks[i].first.x(), clicks[i].first.y());
+    ed.wait_for("marker " + std::to_string(i + 1), [&](const Json& p) { return p["state"]["markers"].get<int>() == static_cast<int>(i + 1); });
+  }
+  // undone and redone like cables; deleted and brought back
+  ed.key("ctrl+z");
+  ed.wait_for("the undo", [](const Json& p) { return p["state"]["markers"].get<int>() == 2; });
+  ed.key("ctrl+y");
+  ed.wait_for("the redo", [](const Json& p) { return p["state"]["markers"].get<int>() == 3; });
+  ed.click("markers.delete1");
+  ed.wait_for("the deletion", [](const Json& p) { return p["state"]["markers"].get<int>() == 2; });
+  ed.key("ctrl+z");
+  ed.wait_for("the marker back", [](const Json& p) { return p["state"]["markers"].get<int>() == 3; });
+  ed.screenshot("1_markers");
+
+  // a motion: an optimization of one iteration, cancelled, and its result saved
+  ed.key("Escape");
+  ed.click("optimize.start");
+  ed.wait_for("an iteration", [](const Json& p) { return p["state"]["iterations"].get<int>() >= 1 || p["state"]["job"] == "failed"; }, 400);
+  ed.click("optimize.cancel");
+  j = ed.wait_for("the result", [](const Json& p) {
+    return p["state"]["job"] != "running" && p["state"]["job"] != "preparing" && p["state"]["has_result"].get<bool>();
+  }, 120);
+  ASSERT_FALSE(j.empty());
+  const fs::path result_path = dir / "tripod_result.json";
+  ed.click("playback.save_result");
+  ed.answer_dialog(result_path.string());
+  for (int i = 0; i < 100 && !fs::exists(result_path); ++i) EditorSession::pause(0.1);
+  ASSERT_TRUE(fs::exists(result_path));
+
+  // the "real" robot: the same markers, 20% stiffer foam, the result's controls played
+  RobotSpec with_markers = *spec;
+  for (size_t i = 0; i < clicks.size(); ++i) {
+    const Eigen::Vector3d& p = clicks[i].second;
+    with_markers.markers.push_back({"m" + std::to_string(i + 1), {p.x(), p.y(), p.z()}});
+  }
+  auto seq = load_controls(result_path.string());
+  ASSERT_TRUE(seq.ok()) << seq.error().message;
+  auto u = match_controls(*seq, m, seq->length(), result_path.string());
+  ASSERT_TRUE(u.ok()) << u.error().message;
+  RobotSpec real = with_markers;
+  real.material.youngs_modulus *= 1.2;
+  auto mesh = load_body_mesh(real);
+  ASSERT_TRUE(mesh.ok());
+  auto sim = simulate_markers(real, *mesh, *u);
+  ASSERT_TRUE(sim.ok()) << sim.error().message;
+  const TrackingData tracked = synthetic_tracking(*sim, {"m1", "m2", "m3"}, real.simulation.time_step, 2e-4, 11);
+  const fs::path track_path = dir / "tripod_tracking.csv";
+  std::ofstream(track_path) << tracking_to_csv(tracked);
+
+  ed.click("menu.file");
+  ed.click("menu.file.open_tracking");
+  ed.answer_dialog(track_path.string());
+  j = ed.wait_for("the tracking beside the motion", [](const Json& p) {
+    return p["state"]["tracking_markers"].get<int>() == 3 && p["state"].contains("marker_rms");
+  });
+  ASSERT_FALSE(j.empty());
+  EXPECT_EQ(j["state"]["tracking_mismatch"], "");
+  EXPECT_EQ(j["state"]["markers_compared"].get<int>(), 3);
+  const double rms_before = j["state"]["marker_rms"].get<double>();
+  EXPECT_LT(rms_before, 0.02) << "the same motion, a stiffer foam: millimetres apart";
+  ed.key("space");
+  ed.screenshot("2_tracking");
+
+  // Calibrate Young's modulus only (friction is ticked by default), in the background; then Apply
+  ed.click("calibrate.fit.friction");
+  ed.click("calibrate.start");
+  j = ed.wait_for("the calibration", [](const Json& p) {
+    return p["state"]["calibration"] == "finished" || p["state"]["calibration"] == "failed";
+  }, 600);
+  ASSERT_FALSE(j.empty());
+  ASSERT_EQ(j["state"]["calibration"], "finished") << j["state"]["calibration_message"];
+  EXPECT_TRUE(j["state"]["calibration_can_apply"].get<bool>());
+  const int revision = j["state"]["revision"].get<int>();
+  ed.screenshot("3_calibrated");
+  ed.click("calibrate.apply");
+  j = ed.wait_for("the fit applied", [&](const Json& p) {
+    return p["state"]["revision"].get<int>() != revision && !p["state"]["calibration_can_apply"].get<bool>();
+  });
+  ASSERT_FALSE(j.empty());
+  EXPECT_NE(j["state"]["status"].get<std::string>().find("applied the calibration"), std::string::npos) << j["state"]["status"];
+  const double e0 = spec->material.youngs_modulus;
+  EXPECT_NEAR(j["state"]["youngs_modulus"].get<double>(), 1.2 * e0, 0.1 * e0) << "the foam the tracking was made with";
+  ed.screenshot("4_applied");
+  ed.key("ctrl+z");  // one undo step takes it back
+  j = ed.wait_for("the undo of the fit", [&](const Json& p) { return p["state"]["revision"].get<int>() > revision + 1; });
+  EXPECT_DOUBLE_EQ(j["state"]["youngs_modulus"].get<double>(), e0);
+  for (const char* stage : {"1_markers", "2_tracking", "3_calibrated", "4_applied"})
+    EXPECT_TRUE(fs::exists(dir / (std::string("stage_") + std::string(stage) + ".png"))) << stage;
 }
 
 }  // namespace

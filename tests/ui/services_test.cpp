@@ -10,9 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include "calib/calibrate.hpp"
+#include "calib/tracking.hpp"
 #include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
+#include "ui/panels/panels.hpp"
 
 namespace sinew::ui {
 namespace {
@@ -203,6 +206,118 @@ TEST(RolloutEstimate, MatchesTheBenchmarkedRobots) {
   EXPECT_NEAR(estimated_rollout_seconds(626, 168), 2.64, 0.05);  // the Puppy: 2.66 s measured
   EXPECT_NEAR(estimated_rollout_seconds(3324, 168), 32.2, 0.15 * 32.2);  // the fine Puppy: 32.2 s
   EXPECT_GT(estimated_rollout_seconds(13367, 168), 200.0);  // the default mesh: minutes a rollout
+}
+
+
+// ---------------------------------------------------------------- tracking and calibration
+
+TEST(Tracking, MarkerNamesThatDoNotMatchAreToldInWords) {
+  RobotSpec spec;
+  TrackingData t;
+  t.markers = {"m1", "head", "tail"};
+  EXPECT_NE(marker_mismatch(spec, t).find("no markers yet"), std::string::npos) << marker_mismatch(spec, t);
+  spec.markers = {{"m1", {0, 0, 0}}, {"m2", {0, 0, 0}}};
+  const std::string m = marker_mismatch(spec, t);
+  EXPECT_NE(m.find("the tracking file has no marker named m2"), std::string::npos) << m;
+  EXPECT_NE(m.find("the robot has no marker named head, tail"), std::string::npos) << m;
+  spec.markers = {{"head", {0, 0, 0}}, {"m1", {0, 0, 0}}, {"tail", {0, 0, 0}}};
+  EXPECT_EQ(marker_mismatch(spec, t), "");
+  spec.markers = {{"a", {0, 0, 0}}};
+  EXPECT_NE(marker_mismatch(spec, t).find("no marker matches"), std::string::npos);
+}
+
+TEST(Tracking, ATrackedMarkerIsInterpolatedBetweenFramesAndMissingWhereOccluded) {
+  auto d = parse_tracking("t,marker,x,y,z\n0,m1,0,0,0\n0.1,m1,0.01,0.02,0\n0.2,m1,0.02,0.02,0\n0,m2,1,1,1\n0.2,m2,1,1,1\n");
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  const int m1 = d->marker_index("m1"), m2 = d->marker_index("m2");
+  auto p = tracked_position(*d, m1, 0.05);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x(), 0.005, 1e-12);
+  EXPECT_NEAR(p->y(), 0.01, 1e-12);
+  EXPECT_TRUE(tracked_position(*d, m1, 0.2));
+  EXPECT_FALSE(tracked_position(*d, m1, 0.25)) << "after the tracked time";
+  EXPECT_FALSE(tracked_position(*d, m2, 0.05)) << "m2 was not seen at 0.1 s: missing, never zero";
+  EXPECT_TRUE(tracked_position(*d, m2, 0.0));
+  EXPECT_FALSE(tracked_position(*d, -1, 0.0));
+}
+
+// the Tripod simulated for 20 steps (the shown motion), "real" tracking made from the same
+// controls at a stiffer foam: the fit runs in the background, the design does not change
+// until Apply, Apply is one undo step, and earlier results are stale afterwards
+TEST(Calibration, FitsInTheBackgroundAndAppliesAsOneUndoStep) {
+  auto tripod = Document::open(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
+  ASSERT_TRUE(tripod.ok()) << tripod.error().message;
+  Document doc = std::move(*tripod);
+  doc.edit("Markers", [&](RobotSpec& s) { s.markers = spread_markers(doc.mesh()->tets); }, 0);
+  ASSERT_EQ(doc.spec().markers.size(), 8u);
+  GaitSettings g = selected_gait(doc, Selection{});
+  g.iterations = 0;  // simulate the gait's start: the controls "played"
+  g.timing.prep_steps = 4;
+  g.timing.cycle_steps = 8;
+  g.timing.keyframes = 4;
+  g.initial_keyframes.clear();
+  for (const auto& m : doc.spec().motors) g.initial_keyframes[m.name] = {0.004, 0.008, 0.004, 0.0};
+  Optimization opt;
+  Log log;
+  ASSERT_TRUE(opt.start(doc, g, false, log)) << log.status();
+  while (opt.busy()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  opt.poll(log);
+  ASSERT_TRUE(opt.shown()) << opt.snapshot->message;
+  const OptimizationSnapshot* shown = opt.shown();
+  ASSERT_GT(shown->controls.rows(), 0);
+
+  // the "real" robot: 25% stiffer; the tracking as a camera would give it (0.2 mm noise)
+  RobotSpec real = doc.spec();
+  real.material.youngs_modulus *= 1.25;
+  auto markers = simulate_markers(real, doc.mesh()->tets, shown->controls);
+  ASSERT_TRUE(markers.ok()) << markers.error().message;
+  std::vector<std::string> names;
+  for (const auto& m : real.markers) names.push_back(m.name);
+  Tracking tracking;
+  tracking.data = std::make_shared<const TrackingData>(synthetic_tracking(*markers, names, real.simulation.time_step, 2e-4, 7));
+  tracking.path = "synthetic";
+  tracking.check(doc.spec());
+  EXPECT_EQ(tracking.mismatch, "");
+
+  Calibration cal;
+  cal.settings.fit = {ModelParameter::kYoungsModulus};
+  cal.settings.max_iterations = 4;
+  const RobotSpec before = doc.spec();
+  const auto revision = doc.revision();
+  ASSERT_TRUE(cal.start(doc, shown, tracking, log)) << log.status();
+  EXPECT_FALSE(cal.can_apply(doc)) << "nothing to apply while it runs";
+  const auto t0 = Clock::now();
+  while (cal.busy() && std::chrono::duration<double>(Clock::now() - t0).count() < 300)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  cal.poll(log);
+  ASSERT_EQ(cal.snapshot->state, JobState::kFinished) << cal.snapshot->message;
+  ASSERT_TRUE(cal.snapshot->report);
+  EXPECT_GE(cal.snapshot->iterations.size(), 2u) << "live: one snapshot entry an iteration";
+  EXPECT_EQ(doc.spec(), before) << "nothing of the design changes until Apply";
+  EXPECT_EQ(doc.revision(), revision);
+  const double fitted = cal.snapshot->report->parameters.at(0).value;
+  EXPECT_NEAR(fitted, real.material.youngs_modulus, 0.05 * real.material.youngs_modulus);
+
+  // Apply: one undo step; the shown motion (computed before) is stale; it cannot be applied twice
+  ASSERT_TRUE(cal.can_apply(doc));
+  ASSERT_TRUE(cal.apply(doc, log)) << log.status();
+  EXPECT_DOUBLE_EQ(doc.spec().material.youngs_modulus, fitted);
+  EXPECT_EQ(doc.undo_label(), "Apply calibration");
+  EXPECT_NE(shown->design_revision, doc.revision()) << "the earlier result is stale now";
+  EXPECT_FALSE(cal.can_apply(doc));
+  EXPECT_FALSE(cal.apply(doc, log));
+  doc.undo();
+  EXPECT_EQ(doc.spec(), before) << "one undo step takes the whole fit back";
+  doc.redo();
+  EXPECT_DOUBLE_EQ(doc.spec().material.youngs_modulus, fitted);
+
+  // a fit for a design edited since it started is refused
+  EXPECT_FALSE(cal.start(doc, shown, tracking, log)) << "the shown motion is stale now: its controls are refused";
+  EXPECT_NE(log.status().find("earlier version of the design"), std::string::npos) << log.status();
+  cal.settings.controls_from_file = true;
+  cal.settings.controls_path = "/nonexistent/controls.csv";
+  EXPECT_FALSE(cal.start(doc, shown, tracking, log));
+  EXPECT_NE(log.status().find("calibration not started"), std::string::npos) << log.status();
 }
 
 }  // namespace

@@ -35,6 +35,11 @@ void ShowMenuBar(const MenuBarInput& in, Tool& tool, PanelVisibility& panels, Fi
     if (ImGui::MenuItem("Open result...", nullptr))
       dialog.open(FileDialog::Mode::kOpen, P::kOpenResult, "Open optimization result", {".json"}, here);
     tip("a result file written by the optimizer (sinew --headless optimize or Save result); it is simulated and shown");
+    if (ImGui::MenuItem("Open tracking...", nullptr, false, doc.mesh() != nullptr))
+      dialog.open(FileDialog::Mode::kOpen, P::kOpenTracking, "Open tracking", {".csv"}, here);
+    probe.item("menu.file.open_tracking");
+    tip("markers tracked on the real robot (CSV t,marker,x,y,z, or OptiTrack Motive's export): drawn beside the "
+        "simulated markers during playback, and what Calibrate fits to");
     if (ImGui::MenuItem("Open sweep folder...", nullptr))
       dialog.open(FileDialog::Mode::kFolder, P::kOpenSweep, "Open sweep folder", {}, here);
     probe.item("menu.file.open_sweep");
@@ -72,6 +77,8 @@ void ShowMenuBar(const MenuBarInput& in, Tool& tool, PanelVisibility& panels, Fi
     if (ImGui::MenuItem("Route cable", "C", tool == Tool::kRouteCable)) tool = Tool::kRouteCable;
     if (ImGui::MenuItem("Draw target path", "P", tool == Tool::kDrawPath)) tool = Tool::kDrawPath;
     if (ImGui::MenuItem("Select motor nodes (box)", "B", tool == Tool::kSelectNodes)) tool = Tool::kSelectNodes;
+    if (ImGui::MenuItem("Place markers", "M", tool == Tool::kPlaceMarker)) tool = Tool::kPlaceMarker, panels.markers = true;
+    if (ImGui::MenuItem("Calibrate...", nullptr, panels.calibrate)) panels.calibrate = !panels.calibrate;
     ImGui::Separator();
     if (ImGui::MenuItem("Start optimization", "F5", false, !in.optimizing)) commands.push_back({K::kStartOptimization, ""});
     if (ImGui::MenuItem("Cancel optimization", "Shift+F5", false, in.optimizing)) commands.push_back({K::kCancelOptimization, ""});

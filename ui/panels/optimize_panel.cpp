@@ -81,7 +81,8 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
 }
 
 void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* s,
-                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log) {
+                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
+                       const Tracking& tracking) {
   if (!begin_panel("Playback", open, 0, 569, 350, 207, true)) return end_panel();
   if (!s) {
     ImGui::TextWrapped("No motion yet: start an optimization, or File > Open result.");
@@ -105,6 +106,23 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
   probe.item("playback.timeline");
   ImGui::Text("t = %.2f s of %.2f s", playback.frame * dt, (frames - 1) * dt);
   if (!s->speeds.empty()) ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
+  if (tracking.data) {
+    // the tracked markers beside the simulated ones, at this frame
+    const int k = std::clamp<int>(playback.frame, 0, frames - 1);
+    const MarkerComparison cmp = compare_markers(*s->model, s->best->states[k], k, tracking.data.get());
+    if (s->model->markers.empty())
+      ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "this motion has no markers: place them, then simulate again");
+    else if (cmp.compared > 0)
+      ImGui::Text("markers: %.2f mm RMS from the tracking (%d of %zu seen)", cmp.rms_m * 1e3, cmp.compared, cmp.simulated.size());
+    else
+      ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "no tracked marker at t = %.2f s", k * dt);
+    probe.item("playback.marker_error");
+    if (!tracking.mismatch.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.75f, 0.3f, 1));
+      ImGui::TextWrapped("%s", tracking.mismatch.c_str());
+      ImGui::PopStyleColor();
+    }
+  }
   int c = static_cast<int>(view.coloring);
   static const char* colorings[] = {"plain", "strain"};
   ImGui::SetNextItemWidth(100);

@@ -67,11 +67,18 @@ void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe&
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& snapshot,
                        bool optimizing, bool* show_gait, Probe& probe, Commands& commands);
 void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* shown,
-                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log);
+                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
+                       const Tracking& tracking);
 
 // [SECTION] ui/panels/hardware_panel.cpp
 void ShowHardwarePanel(bool* open, const Document& doc, const OptimizationSnapshot* shown, int frame, Motors& motors,
                        Probe& probe, Log& log);
+
+// [SECTION] ui/panels/calibrate_panel.cpp
+void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& tool, const Tracking& tracking,
+                      Probe& probe);
+void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Tracking& tracking,
+                        const OptimizationSnapshot* shown, FileDialog& dialog, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/sweep_panel.cpp
 // a sweep folder shown as a table (its own open flag: opened by File > Open sweep folder)
