@@ -64,7 +64,7 @@ void Document::end_edit() {
 
 std::string free_marker_name(const RobotSpec& spec) {
   for (int i = 1;; ++i) {
-    const std::string name = "m" + std::to_string(i);
+    const std::string name = std::string("m") + std::to_string(i);
     if (std::none_of(spec.markers.begin(), spec.markers.end(), [&](const MarkerSpec& m) { return m.name == name; })) return name;
   }
 }

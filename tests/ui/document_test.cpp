@@ -156,7 +156,7 @@ TEST(Document, MarkersAreEditedAndUndoneLikeCables) {
   ASSERT_EQ(d->spec().markers.size(), 1u);
   EXPECT_EQ(d->spec().markers[0].position[1], 0.02);
   // saved and read back with the robot
-  const fs::path dir = fs::temp_directory_path() / ("sinew_markers_" + std::to_string(getpid()));
+  const fs::path dir = fs::temp_directory_path() / (std::string("sinew_markers_") + std::to_string(getpid()));
   fs::create_directories(dir);
   ASSERT_TRUE(d->save((dir / "tripod.json").string()).ok());
   auto back = Document::open((dir / "tripod.json").string());

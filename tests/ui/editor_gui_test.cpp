@@ -629,7 +629,7 @@ TEST(EditorGui, MarkersTrackingAndCalibration) {
                                                                             hits[hits.size() * 5 / 6]};
   for (size_t i = 0; i < clicks.size(); ++i) {
     ed.move_and_click(clicks[i].first.x(), clicks[i].first.y());
-    ed.wait_for("marker " + std::to_string(i + 1), [&](const Json& p) { return p["state"]["markers"].get<int>() == static_cast<int>(i + 1); });
+    ed.wait_for(std::string("marker ") + std::to_string(i + 1), [&](const Json& p) { return p["state"]["markers"].get<int>() == static_cast<int>(i + 1); });
   }
   // undone and redone like cables; deleted and brought back
   ed.key("ctrl+z");
@@ -661,7 +661,7 @@ TEST(EditorGui, MarkersTrackingAndCalibration) {
   RobotSpec with_markers = *spec;
   for (size_t i = 0; i < clicks.size(); ++i) {
     const Eigen::Vector3d& p = clicks[i].second;
-    with_markers.markers.push_back({"m" + std::to_string(i + 1), {p.x(), p.y(), p.z()}});
+    with_markers.markers.push_back({std::string("m") + std::to_string(i + 1), {p.x(), p.y(), p.z()}});
   }
   auto seq = load_controls(result_path.string());
   ASSERT_TRUE(seq.ok()) << seq.error().message;

@@ -293,7 +293,7 @@ TEST(Calibration, FitsInTheBackgroundAndAppliesAsOneUndoStep) {
   ASSERT_EQ(cal.snapshot->state, JobState::kFinished) << cal.snapshot->message;
   ASSERT_TRUE(cal.snapshot->report);
   EXPECT_GE(cal.snapshot->iterations.size(), 2u) << "live: one snapshot entry an iteration";
-  EXPECT_EQ(doc.spec(), before) << "nothing of the design changes until Apply";
+  EXPECT_EQ(robot_to_json(doc.spec()), robot_to_json(before)) << "nothing of the design changes until Apply";
   EXPECT_EQ(doc.revision(), revision);
   const double fitted = cal.snapshot->report->parameters.at(0).value;
   EXPECT_NEAR(fitted, real.material.youngs_modulus, 0.05 * real.material.youngs_modulus);
@@ -307,7 +307,7 @@ TEST(Calibration, FitsInTheBackgroundAndAppliesAsOneUndoStep) {
   EXPECT_FALSE(cal.can_apply(doc));
   EXPECT_FALSE(cal.apply(doc, log));
   doc.undo();
-  EXPECT_EQ(doc.spec(), before) << "one undo step takes the whole fit back";
+  EXPECT_EQ(robot_to_json(doc.spec()), robot_to_json(before)) << "one undo step takes the whole fit back";
   doc.redo();
   EXPECT_DOUBLE_EQ(doc.spec().material.youngs_modulus, fitted);
 

@@ -29,7 +29,7 @@ void wrapped_colored(const ImVec4& color, const std::string& text) {
 
 void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& tool, const Tracking& tracking,
                       Probe& probe) {
-  if (!begin_panel("Markers", open, 340, 400, 330, 290)) return end_panel();
+  if (!begin_panel("Markers", open, 340, 540, 330, 230)) return end_panel();
   const RobotSpec& spec = doc.spec();
   const int n = static_cast<int>(spec.markers.size());
   if (selection.marker >= n) selection.marker = -1;
@@ -55,7 +55,7 @@ void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& too
       doc.edit("Rename marker", [&](RobotSpec& s) { s.markers[i].name = name; });
       selection.marker = i;
     }
-    probe.item("markers.name" + std::to_string(i));
+    probe.item(std::string("markers.name") + std::to_string(i));
     tip("the marker's name: the tracking file's column for it");
     ImGui::SameLine();
     ImGui::TextDisabled("%.0f, %.0f, %.0f mm", mk.position[0] * 1e3, mk.position[1] * 1e3, mk.position[2] * 1e3);
@@ -70,7 +70,7 @@ void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& too
       ImGui::PopID();
       break;
     }
-    probe.item("markers.delete" + std::to_string(i));
+    probe.item(std::string("markers.delete") + std::to_string(i));
     ImGui::PopID();
   }
   end_panel();
@@ -116,7 +116,7 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
       }
     }
     probe.item(std::string("calibrate.fit.") + parameter_name(p));
-    tip(("fit " + parameter_field(spec, p) + " (on a log scale, within its bounds)").c_str());
+    tip((std::string("fit ") + parameter_field(spec, p) + " (on a log scale, within its bounds)").c_str());
   }
 
   // what was played
