@@ -78,7 +78,8 @@ void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& too
 
 void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Tracking& tracking,
                         const OptimizationSnapshot* shown, FileDialog& dialog, Probe& probe, Log& log) {
-  if (!begin_panel("Calibrate", open, 355, 20, 350, 560, true)) return end_panel();
+  // over the right column (Target path, Optimize), leaving the viewport and the Playback panel free
+  if (!begin_panel("Calibrate", open, 0, 20, 350, 547, true)) return end_panel();
   const RobotSpec& spec = doc.spec();
   CalibrationSettings& set = cal.settings;
   const bool busy = cal.busy();
@@ -104,10 +105,12 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
   // what to fit
   section("fit");
   ImGui::BeginDisabled(busy);
+  const bool table = ImGui::BeginTable("fit_parameters", 2, ImGuiTableFlags_SizingStretchSame);
   for (ModelParameter p : all_parameters()) {
+    if (table) ImGui::TableNextColumn();  // two a row
     bool on = std::find(set.fit.begin(), set.fit.end(), p) != set.fit.end();
     char label[160];
-    std::snprintf(label, sizeof label, "%s (%.4g %s)", parameter_name(p), parameter_value(spec, p), parameter_unit(spec, p));
+    std::snprintf(label, sizeof label, "%s %.3g", parameter_name(p), parameter_value(spec, p));
     if (ImGui::Checkbox(label, &on)) {
       set.fit.erase(std::remove(set.fit.begin(), set.fit.end(), p), set.fit.end());
       if (on) {  // kept in the engine's order
@@ -116,8 +119,10 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
       }
     }
     probe.item(std::string("calibrate.fit.") + parameter_name(p));
-    tip((std::string("fit ") + parameter_field(spec, p) + " (on a log scale, within its bounds)").c_str());
+    tip((std::string("fit ") + parameter_field(spec, p) + " [" + parameter_unit(spec, p) +
+         "], now at the value shown (on a log scale, within its bounds)").c_str());
   }
+  if (table) ImGui::EndTable();
 
   // what was played
   section("the controls that were played");
