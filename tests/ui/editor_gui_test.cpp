@@ -149,6 +149,15 @@ class EditorSession {
   void click(const std::string& id) {
     Json j = wait_for("widget " + id, [&](const Json& p) { return p["items"].contains(id); });
     if (!j.contains("items")) return;
+    // the docked left column settles over a few frames (panels sized to their content):
+    // click where the widget was twice in a row
+    for (int i = 0; i < 20; ++i) {
+      pause(0.15);
+      Json k = probe();
+      if (!k.contains("items") || !k["items"].contains(id)) continue;
+      if (k["items"][id] == j["items"][id]) break;
+      j = k;
+    }
     const auto& r = j["items"][id];
     move_and_click((r[0].get<double>() + r[2].get<double>()) / 2, (r[1].get<double>() + r[3].get<double>()) / 2);
   }
