@@ -82,6 +82,8 @@ inline bool begin_panel(const char* name, bool* open, float x, float y, float w,
   const float px = from_right ? display.x - x - w : x;
   ImGui::SetNextWindowPos(ImVec2(px, y), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(w, h), resize ? ImGuiCond_Always : ImGuiCond_FirstUseEver);
+  // opaque: a panel over another (Calibrate over Optimize) must not show the text beneath
+  ImGui::SetNextWindowBgAlpha(1.0f);
   const bool shown = ImGui::Begin(name, open);
   ImGui::PushItemWidth(ImGui::GetWindowWidth() * 0.5f);  // room for the labels and their units
   return shown;
@@ -115,6 +117,7 @@ inline bool begin_column_panel(const char* name, bool* open, float max_height, b
     ImGui::SetNextWindowSizeConstraints(ImVec2(kColumnWidth, 40), ImVec2(kColumnWidth, std::max(60.0f, max_height)));
     flags |= ImGuiWindowFlags_AlwaysAutoResize;
   }
+  ImGui::SetNextWindowBgAlpha(1.0f);
   const bool shown = ImGui::Begin(name, open, flags);
   column.y = ImGui::GetWindowPos().y + ImGui::GetWindowSize().y + 2;
   ImGui::PushItemWidth(kColumnWidth * 0.5f);  // room for the labels and their units
