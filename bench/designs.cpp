@@ -19,6 +19,7 @@
 #include "mesh/mesh_io.hpp"
 #include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
+#include "spec/motor_defaults.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew::bench {
@@ -54,6 +55,11 @@ bool write_design(const fs::path& dir, const std::string& name, const TetMesh& t
     MotorSpec m;
     m.name = "m" + std::to_string(c);
     m.cables = {static_cast<int>(c)};
+    double L = 0;  // as the editor's New motor does: bounds from the cable's length
+    for (size_t i = 1; i < cables[c].size(); ++i) L += (cables[c][i] - cables[c][i - 1]).norm();
+    const ContractionBounds b = contraction_bounds_for_cable(L);
+    m.min_contraction = b.min;
+    m.max_contraction = b.max;
     spec.motors.push_back(m);
   }
   GaitSpec walk;  // the editor's defaults

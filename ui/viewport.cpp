@@ -92,17 +92,48 @@ bool shown_only_motion(const SceneInput& in) {
 
 }  // namespace
 
+std::vector<Eigen::Vector2f> spread_labels(const std::vector<ScreenLabel>& labels) {
+  std::vector<Eigen::Vector2f> placed;
+  placed.reserve(labels.size());
+  auto overlaps = [&](const Eigen::Vector2f& p, const Eigen::Vector2f& size) {
+    for (size_t j = 0; j < placed.size(); ++j) {
+      const Eigen::Vector2f& q = placed[j];
+      const Eigen::Vector2f& qs = labels[j].size;
+      if (p.x() < q.x() + qs.x() && q.x() < p.x() + size.x() && p.y() < q.y() + qs.y() && q.y() < p.y() + size.y())
+        return true;
+    }
+    return false;
+  };
+  for (const ScreenLabel& l : labels) {
+    const Eigen::Vector2f home = l.anchor + Eigen::Vector2f(7, -7);
+    Eigen::Vector2f at = home;
+    for (int step = 1; step <= 16 && overlaps(at, l.size); ++step) {  // below, above, two below, ...
+      const float lines = static_cast<float>((step + 1) / 2) * (step % 2 ? 1.0f : -1.0f);
+      at = home + Eigen::Vector2f(0, lines * l.size.y());
+    }
+    placed.push_back(at);
+  }
+  return placed;
+}
+
 void draw_marker_labels(const Camera& camera, const Eigen::Matrix4d& world, const SceneInput& in) {
   const ImGuiIO& io = ImGui::GetIO();
   const double W = io.DisplaySize.x, H = io.DisplaySize.y;
   const Eigen::Matrix4d VP = camera.projection(W / std::max(H, 1.0)) * camera.view() * world;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  struct Pending {
+    std::string text;
+    ImU32 color;
+  };
+  std::vector<ScreenLabel> boxes;
+  std::vector<Pending> pending;
   const auto label = [&](const Eigen::Vector3d& p, const std::string& text, ImU32 color) {
     const Eigen::Vector4d c = VP * p.homogeneous();
     if (c.w() <= 0) return;
-    const ImVec2 px(static_cast<float>((c.x() / c.w() + 1) * 0.5 * W) + 7, static_cast<float>((1 - c.y() / c.w()) * 0.5 * H) - 7);
-    dl->AddText(ImVec2(px.x + 1, px.y + 1), IM_COL32(0, 0, 0, 200), text.c_str());
-    dl->AddText(px, color, text.c_str());
+    const Eigen::Vector2f px(static_cast<float>((c.x() / c.w() + 1) * 0.5 * W), static_cast<float>((1 - c.y() / c.w()) * 0.5 * H));
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    boxes.push_back({px, Eigen::Vector2f(size.x + 2, size.y)});
+    pending.push_back({text, color});
   };
   const OptimizationSnapshot* shown = in.shown;
   const bool motion = shown && in.state.tool != Tool::kRouteCable && in.state.tool != Tool::kSelectNodes &&
@@ -125,6 +156,17 @@ void draw_marker_labels(const Camera& camera, const Eigen::Matrix4d& world, cons
       const auto& p = markers[i].position;
       label({p[0], p[1], p[2]}, markers[i].name, i == in.state.selection.marker ? IM_COL32(255, 235, 80, 255) : IM_COL32(255, 190, 120, 255));
     }
+  }
+  // apart, each with a thin line back to its marker when it had to move
+  const std::vector<Eigen::Vector2f> at = spread_labels(boxes);
+  for (size_t i = 0; i < at.size(); ++i) {
+    const ImVec2 px(at[i].x(), at[i].y());
+    const Eigen::Vector2f home = boxes[i].anchor + Eigen::Vector2f(7, -7);
+    if ((at[i] - home).norm() > 0.5f)
+      dl->AddLine(ImVec2(boxes[i].anchor.x(), boxes[i].anchor.y()), ImVec2(px.x, px.y + 0.5f * boxes[i].size.y()),
+                  IM_COL32(255, 190, 120, 140));
+    dl->AddText(ImVec2(px.x + 1, px.y + 1), IM_COL32(0, 0, 0, 200), pending[i].text.c_str());
+    dl->AddText(px, pending[i].color, pending[i].text.c_str());
   }
 }
 

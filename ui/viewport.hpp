@@ -4,6 +4,7 @@
 // route a cable on the surface, draw the target path on the ground, box-select
 // the motor nodes). Free functions of what they are given.
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -35,6 +36,15 @@ struct SceneInput {
   const TrackingData* tracking = nullptr;  // tracked markers drawn beside the simulated ones, if opened
 };
 void build_scene(DrawList& list, const SceneInput& in);
+
+// text labels beside points on the screen, moved apart so none covers another: each is
+// tried at its anchor (+7, -7 px) and then, while it overlaps one already placed, one line
+// lower or higher in turn, nearest first (up to 8 lines away). Returns each label's top-left.
+struct ScreenLabel {
+  Eigen::Vector2f anchor;  // the point it names [px]
+  Eigen::Vector2f size;    // its text's size [px]
+};
+std::vector<Eigen::Vector2f> spread_labels(const std::vector<ScreenLabel>& labels);
 
 // the markers' names beside them (ImGui's background list, over the scene): the design's at
 // rest, or the shown motion's with the tracked ones, at this frame

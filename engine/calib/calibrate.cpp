@@ -38,6 +38,20 @@ std::string num(double v) {
 
 const char* parameter_name(ModelParameter p) { return parameter_label(p); }
 
+const char* parameter_title(ModelParameter p) {
+  switch (p) {
+    case ModelParameter::kYoungsModulus: return "Young's modulus";
+    case ModelParameter::kPoissonRatio: return "Poisson's ratio";
+    case ModelParameter::kDensity: return "density";
+    case ModelParameter::kMotorMass: return "motor mass";
+    case ModelParameter::kFriction: return "friction";
+    case ModelParameter::kDamping: return "damping";
+    case ModelParameter::kContactStiffness: return "contact stiffness";
+    case ModelParameter::kCableStiffness: return "cable stiffness";
+  }
+  return "?";
+}
+
 std::vector<ModelParameter> all_parameters() {
   return {ModelParameter::kYoungsModulus, ModelParameter::kPoissonRatio, ModelParameter::kDensity,
           ModelParameter::kMotorMass,     ModelParameter::kFriction,     ModelParameter::kDamping,

@@ -27,6 +27,8 @@ namespace sinew {
 // motor_mass, friction, damping, contact_stiffness, cable_stiffness
 const char* parameter_name(ModelParameter p);
 std::optional<ModelParameter> parameter_from_name(const std::string& name);
+// for people: "Young's modulus", "Poisson's ratio", "motor mass", ...
+const char* parameter_title(ModelParameter p);
 std::vector<ModelParameter> all_parameters();
 // "youngs_modulus,friction" -> parameters (error names the unknown one and lists the known)
 Result<std::vector<ModelParameter>> parse_parameter_list(const std::string& list);

@@ -38,6 +38,16 @@ class Evaluator {
     const GaitTiming& t = param.timing();
     steps_ = std::min(t.total_steps(), t.prep_steps + std::max(1, opt.screening_cycles) * t.cycle_steps);
     cycles_ = (steps_ - t.prep_steps) / t.cycle_steps;
+    // the score: the objective with a free COM offset and without the heading term. A robot
+    // that leans or lunges forward once and then stands lowers the fixed-offset COM term at
+    // every later step as much as a slow walk does, so against a target it cannot keep up
+    // with that term ranks static offsets, not locomotion; up to the offset, a steady walk
+    // at speed s scores (s - v)^2 times the target's own spread, and rocking adds its
+    // variance. The heading term is left to Gauss-Newton: measured from the default start,
+    // the seeds that walk also turn, and with it their scores fell behind standing still
+    // (the quadruped of sinew_bench --only designs).
+    screening_gait_.com_offset_free = true;
+    screening_gait_.heading_weight = 0;
     for (int i = 0; i < std::max(1, opt.threads); ++i) sims_.push_back(std::make_unique<Simulator>(prob.model));
     for (auto& s : sims_) s->options().cancel = opt.cancel;
   }
@@ -73,7 +83,7 @@ class Evaluator {
       const ObjectiveValue v = evaluate_objective(*prob_.model, tr, prob_.targets, prob_.gait);
       c.objective = v.total;
       c.terms = v.terms;
-      c.score = std::isfinite(v.total) ? v.total - v.com - v.term("heading") + offset_free_com(tr) : kInf;
+      c.score = std::isfinite(v.total) ? evaluate_objective(*prob_.model, tr, prob_.targets, screening_gait_).total : kInf;
       c.speed = speed_over_cycles(*prob_.model, tr, param_.timing(), 1, cycles_, &prob_.gait.target);
       c.speed_last = speed_over_cycles(*prob_.model, tr, param_.timing(), cycles_, cycles_, &prob_.gait.target);
     } catch (const std::exception&) {  // an allocation failure in one candidate is that candidate's failure
@@ -81,36 +91,8 @@ class Evaluator {
     }
   }
 
-  // the COM term up to a constant horizontal offset: w sum_k |r_k - rbar|^2 / L^2 with
-  // r_k = COM_k - target_k and rbar their mean over the horizon (the height term as the
-  // objective has it). A robot that leans or lunges forward once and then stands lowers the
-  // COM term at every later step, as much as a slow walk does, and one whose contractions
-  // shift it back at rest raises it, so against a target it cannot keep up with the plain
-  // term ranks static offsets, not locomotion. Up to the offset, a steady walk at speed s
-  // scores (s - v)^2 times the target's own spread, and rocking adds its variance. The
-  // heading term is left to Gauss-Newton: measured from the default start, the seeds that
-  // walk also turn, and with it their scores fell behind standing still (the quadruped of
-  // sinew_bench --only designs).
-  double offset_free_com(const Trajectory& tr) const {
-    const Model& m = *prob_.model;
-    const int K = tr.steps();
-    if (K < 1) return 0;
-    std::vector<Eigen::Vector3d> r(K);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int k = 1; k <= K; ++k) {
-      r[k - 1] = center_of_mass(m, tr.states[k]) - prob_.targets[k - 1];
-      mean += r[k - 1] / K;
-    }
-    const double L2 = m.body_length * m.body_length, w = prob_.gait.com_weight, wy = prob_.gait.com_height_weight;
-    double v = 0;
-    for (const Eigen::Vector3d& rk : r) {
-      const Eigen::Vector3d d = rk - mean;
-      v += (w * (d.x() * d.x() + d.z() * d.z()) + wy * rk.y() * rk.y()) / L2;
-    }
-    return v;
-  }
-
   const OptimizationProblem& prob_;
+  GaitSettings screening_gait_ = prob_.gait;
   const ControlParameterization& param_;
   const DiscoveryOptions& opt_;
   int steps_ = 0, cycles_ = 0;

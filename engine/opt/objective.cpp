@@ -10,10 +10,16 @@
 namespace sinew {
 namespace {
 
-// COM tracking (Eq. 5): r = COM_k - target_k, O_k = r^T W r / L^2 with W = diag(w, w_y, w):
+// COM tracking (Eq. 5): r = COM_k - target_k - rbar, O_k = r^T W r / L^2 with W = diag(w, w_y, w):
 // the horizontal error weighted by com_weight, the height by com_height_weight (free by
 // default: the loaded robot cannot hold its rest height, and the paper's Fig. 3 tracks
-// the path from above)
+// the path from above). With a free offset, rbar is the mean horizontal error, so
+// sum_k r_k = 0 horizontally: the gradient keeps its per-step form 2 J_k^T W r_k / L^2
+// (the mean's derivative multiplies sum_k r_k), and the Gauss-Newton matrix
+// sum_k (J_k - Jbar)^T W (J_k - Jbar) is the per-step sum minus K Jbar^T W Jbar
+// (finish_gauss_newton). Against a target faster than the design can walk, the fixed
+// offset rewards leaning or lunging forward once as much as walking slowly, and
+// Gauss-Newton from a slow walk finds a lean; the free one ranks sustained locomotion.
 class ComTracking final : public ObjectiveTerm {
  public:
   const char* name() const override { return "com"; }
@@ -30,6 +36,17 @@ class ComTracking final : public ObjectiveTerm {
     grad.noalias() += J.transpose() * W.cwiseProduct(residual(in, k));
     H.noalias() += J.transpose() * W.asDiagonal() * J;
   }
+  void finish_gauss_newton(const ObjectiveInputs& in, const TrajectoryJacobians& jac, Eigen::VectorXd&,
+                           Eigen::MatrixXd& H) const override {
+    if (!in.gait.com_offset_free) return;
+    const int K = in.trajectory.steps();
+    if (K < 1) return;
+    Eigen::MatrixXd Jbar = Eigen::MatrixXd::Zero(3, jac.com[0].cols());
+    for (int k = 1; k <= K; ++k) Jbar += jac.com[k - 1] / K;
+    Jbar.row(1).setZero();  // the height has no offset
+    const Eigen::Vector3d W = (2 / length2(in)) * weights(in);
+    H.noalias() -= K * (Jbar.transpose() * W.asDiagonal() * Jbar);
+  }
   // dO/dx_i = 2 W r w_i / L^2, with dCOM/dx_i = w_i I (w_i the node's mass fraction)
   void add_partials(const ObjectiveInputs& in, int k, Eigen::VectorXd& dx, Eigen::VectorXd&) const override {
     const Model& m = in.model;
@@ -44,7 +61,7 @@ class ComTracking final : public ObjectiveTerm {
   }
   static double length2(const ObjectiveInputs& in) { return in.model.body_length * in.model.body_length; }
   static Eigen::Vector3d residual(const ObjectiveInputs& in, int k) {
-    return center_of_mass(in.model, in.trajectory.states[k]) - in.targets[k - 1];
+    return center_of_mass(in.model, in.trajectory.states[k]) - in.targets[k - 1] - in.com_offset;
   }
 };
 
@@ -162,6 +179,16 @@ const std::vector<const ObjectiveTerm*>& objective_terms() {
   return terms;
 }
 
+Eigen::Vector3d com_offset(const Model& m, const Trajectory& tr, const std::vector<Eigen::Vector3d>& targets,
+                           const GaitSettings& g) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  const int K = tr.steps();
+  if (!g.com_offset_free || K < 1) return mean;
+  for (int k = 1; k <= K; ++k) mean += (center_of_mass(m, tr.states[k]) - targets[k - 1]) / K;
+  mean.y() = 0;
+  return mean;
+}
+
 double ObjectiveValue::term(const std::string& name) const {
   for (const auto& t : terms)
     if (t.name == name) return t.value;
@@ -175,7 +202,7 @@ ObjectiveValue evaluate_objective(const Model& m, const Trajectory& tr, const st
     v.total = v.com = std::numeric_limits<double>::infinity();
     return v;
   }
-  const ObjectiveInputs in{m, tr, targets, g};
+  const ObjectiveInputs in{m, tr, targets, g, com_offset(m, tr, targets, g)};
   for (const ObjectiveTerm* term : objective_terms()) {
     if (!term->active(g)) continue;
     double sum = 0;
@@ -195,16 +222,18 @@ void objective_derivatives(const Model& m, const Trajectory& tr, const Trajector
   const int P = static_cast<int>(jac.com[0].cols());
   grad.setZero(P);
   H.setZero(P, P);
-  const ObjectiveInputs in{m, tr, targets, g};
+  const ObjectiveInputs in{m, tr, targets, g, com_offset(m, tr, targets, g)};
   for (int k = 1; k <= tr.steps(); ++k)
     for (const ObjectiveTerm* term : objective_terms())
       if (term->active(g)) term->add_gauss_newton(in, k, jac, grad, H);
+  for (const ObjectiveTerm* term : objective_terms())
+    if (term->active(g)) term->finish_gauss_newton(in, jac, grad, H);
 }
 
 Result<Eigen::VectorXd> objective_adjoint_gradient(const std::shared_ptr<const Model>& model, const Trajectory& tr,
                                                    const ControlParameterization& param,
                                                    const std::vector<Eigen::Vector3d>& targets, const GaitSettings& g) {
-  const ObjectiveInputs in{*model, tr, targets, g};
+  const ObjectiveInputs in{*model, tr, targets, g, com_offset(*model, tr, targets, g)};
   ObjectivePartials partials;
   partials.at_step = [&](int k, Eigen::VectorXd& dx, Eigen::VectorXd& du) {
     for (const ObjectiveTerm* term : objective_terms())

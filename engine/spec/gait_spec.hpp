@@ -50,6 +50,8 @@ struct GaitSpec {
   double incline_deg = 0;         // overrides the robot's ground incline for this gait
   double com_weight = 1.0;        // on the horizontal COM error sum_k |COM_k - target_k|^2 over (x, z) (scale-free: objective.hpp)
   double com_height_weight = 0;   // on the COM height error (y): free by default, as in the paper's top-down Fig. 3
+  bool com_offset_free = false;   // "com_offset": "free" tracks the path's shape and speed up to a constant horizontal
+                                  // offset (the mean COM error over the horizon), "fixed" (the paper's Eq. 5) from the rest COM
   double heading_weight = 1.0;    // on the heading error [rad^2]: the body facing along the target path's tangent;
                                   // scale-free like the COM term, 1 rad counting as one body length of COM error
                                   // (0: the paper's objective, COM only)
@@ -88,6 +90,7 @@ void visit_gait_fields(Visitor& v, Gait& g) {
   v("incline_deg", g.incline_deg, -60.0, 60.0);
   v("com_weight", g.com_weight, 0.0, 1e12);
   v("com_height_weight", g.com_height_weight, 0.0, 1e12);
+  v("com_offset", g.com_offset_free, "free", "fixed");
   v("heading_weight", g.heading_weight, 0.0, 1e12);
   v("slack_weight", g.slack_weight, 0.0, 1e12);
   v("slack_epsilon", g.slack_epsilon, 0.0, 1.0);

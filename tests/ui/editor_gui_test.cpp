@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -162,6 +163,23 @@ class EditorSession {
     move_and_click((r[0].get<double>() + r[2].get<double>()) / 2, (r[1].get<double>() + r[3].get<double>()) / 2);
   }
   void key(const std::string& k) { xdo("key " + k); pause(0.3); }
+  // a drag with the right button (the viewport's orbit), in steps a frame can follow
+  void right_drag(double x0, double y0, double x1, double y1) {
+    auto at = [&](double x, double y) {
+      xdo("mousemove " + std::to_string(int(std::lround(x))) + " " + std::to_string(int(std::lround(y))));
+    };
+    at(x0, y0);
+    pause(0.2);
+    xdo("mousedown 3");
+    pause(0.1);
+    for (int i = 1; i <= 20; ++i) {
+      at(x0 + (x1 - x0) * i / 20, y0 + (y1 - y0) * i / 20);
+      pause(0.05);
+    }
+    pause(0.1);
+    xdo("mouseup 3");
+    pause(0.3);
+  }
   // gives the editor's window the keyboard: with no window manager, the focus went nowhere
   // when an earlier editor's window closed
   void focus() { xdo("search --sync --onlyvisible --name Sinew windowfocus --sync"); pause(0.3); }
@@ -437,28 +455,39 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   std::printf("tet mesh: %d nodes, %d tets (budget %d)\n", nodes, j["state"]["tets"].get<int>(), budget);
   ed.screenshot("3_meshed");
 
-  // a cable down the front of each left leg (the side towards the camera), three points
-  // from below the hip to the ankle
+  // a cable down the front of each leg, three points from below the hip to the ankle, and a
+  // motor for each, as a designer who wants a walk would: the left legs from the side the
+  // editor shows, then the camera orbited half a turn (a right drag) for the right legs
+  constexpr int kLegs = 4;
+  std::vector<std::vector<Eigen::Vector3d>> clicked(kLegs);
   ed.click("cables.new");
   j = ed.wait_for("the route tool", [](const Json& p) { return p["state"]["tool"] == "route-cable"; });
-  const ProbeCamera cam(j["camera"]);
-  std::vector<std::vector<Eigen::Vector3d>> clicked(2);
-  for (int leg = 0; leg < 2; ++leg) {
-    if (leg == 1) {
-      ed.click("cables.new");
-      ed.wait_for("the second cable", [](const Json& p) { return p["state"]["cables"].get<int>() == 2; });
+  std::optional<ProbeCamera> cam(std::in_place, j["camera"]);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (leg == 2) {
+      const Json before = ed.probe()["camera"];
+      ed.right_drag(450, 420, 450 + 393, 420);  // 393 px at 0.008 rad/px: half a turn about the vertical
+      j = ed.wait_for("the camera to orbit", [&](const Json& p) { return !p["camera"].is_null() && p["camera"] != before; });
+      ASSERT_FALSE(j.empty());
+      cam.emplace(ed.probe()["camera"]);
+      ed.screenshot("4a_orbited");
     }
-    const double sx = leg == 0 ? 1.0 : -1.0;  // front leg, hind leg
+    if (leg > 0) {
+      ed.click("cables.new");
+      ed.wait_for("cable " + std::to_string(leg + 1), [&](const Json& p) { return p["state"]["cables"].get<int>() == leg + 1; });
+    }
+    // legs: 0 front left, 1 hind left, 2 front right, 3 hind right (tests/ui/quadruped_mesh.hpp)
+    const double sx = leg % 2 == 0 ? 1.0 : -1.0, sz = leg < 2 ? 1.0 : -1.0;
     for (int i = 0; i < 3; ++i) {
-      // on the leg's axis (tests/ui/quadruped_mesh.hpp), then out to its surface
-      const double t = 0.35 + 0.25 * i;  // from the hip down
-      const Eigen::Vector3d hip(0.25 * sx, 0.42, 0.105), foot(0.25 * sx + 0.03, 0.09, 0.115);
+      // on the leg's axis, then out to its surface
+      const double t = 0.3 + 0.2 * i;  // from the hip down, clear of the foot (simplified most)
+      const Eigen::Vector3d hip(0.25 * sx, 0.42, 0.105 * sz), foot(0.25 * sx + 0.03, 0.09, 0.115 * sz);
       const Eigen::Vector3d axis = hip + t * (foot - hip);
-      const Eigen::Vector3d out = Eigen::Vector3d(0.5, 0, 0.866) * 0.075;  // the front of its outer side
+      const Eigen::Vector3d out = Eigen::Vector3d(0.5, 0, 0.866 * sz) * 0.075;  // the front of its outer side
       const Eigen::Vector3d aim = place.apply(axis + out);
-      const Eigen::Vector2d px = cam.pixel(aim);
+      const Eigen::Vector2d px = cam->pixel(aim);
       Eigen::Vector3d o, d;
-      cam.ray(px.x(), px.y(), o, d);
+      cam->ray(px.x(), px.y(), o, d);
       auto hit = ray_cast_surface(placed_surface->vertices, placed_surface->triangles, o, d);
       ASSERT_TRUE(hit) << "leg " << leg << " point " << i << ": no surface under pixel " << px.transpose();
       ASSERT_LT((hit->position - aim).norm(), 0.2 * 0.075 * place.scale)
@@ -503,8 +532,9 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   const double speed = j["state"].value("result_speed", 0.0), com_dx = j["state"].value("com_dx", 0.0);
   std::printf("optimized the unsaved design in %.0f s: %s; %.2f body lengths per minute, COM moved %.1f mm along x\n",
               opt_seconds, j["state"]["job_message"].get<std::string>().c_str(), speed, com_dx * 1e3);
-  EXPECT_GT(speed, 0.0) << "the result should move the robot forward";
-  EXPECT_GT(com_dx, 0.0);
+  // seen: 0.75 body lengths per minute, 4.6 mm in 3 iterations after one generation of discovery
+  EXPECT_GT(speed, 0.3) << "the result should walk the robot forward";
+  EXPECT_GT(com_dx, 0.002);
   ed.key("space");  // pause, to look at it
   ed.screenshot("7_result");
 
@@ -525,11 +555,14 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   EXPECT_EQ(m.num_nodes(), nodes);
   EXPECT_NEAR(m.mesh.nodes.col(0).maxCoeff() - m.mesh.nodes.col(0).minCoeff(), fit_length, 0.03 * fit_length);
   EXPECT_NEAR(m.mesh.nodes.col(1).minCoeff(), 0.0, 1e-9) << "on the ground";
-  ASSERT_EQ(saved->cables.size(), 2u);
-  ASSERT_EQ(saved->motors.size(), 2u);
+  ASSERT_EQ(saved->cables.size(), static_cast<size_t>(kLegs));
+  ASSERT_EQ(saved->motors.size(), static_cast<size_t>(kLegs));
   const Eigen::VectorXd rest = m.rest_positions();
-  for (int c = 0; c < 2; ++c) {
+  for (int c = 0; c < kLegs; ++c) {
     EXPECT_EQ(saved->motors[c].cables, std::vector<int>{c});
+    // New motor sized the range to the cable: half its length in, a tenth out
+    EXPECT_NEAR(saved->motors[c].max_contraction, 0.5 * m.cables[c].assembly_length, 2e-4) << "motor " << c;
+    EXPECT_NEAR(saved->motors[c].min_contraction, -0.1 * m.cables[c].assembly_length, 2e-4) << "motor " << c;
     ASSERT_EQ(saved->cables[c].points.size(), 3u);
     for (int i = 0; i < 3; ++i) {
       const auto& cp = saved->cables[c].points[i];
@@ -544,8 +577,8 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   again.start(robot_path.string());
   j = again.wait_for("the saved robot", [](const Json& p) { return p["state"]["has_mesh"].get<bool>() && !p["camera"].is_null(); });
   EXPECT_EQ(j["state"]["nodes"].get<int>(), nodes);
-  EXPECT_EQ(j["state"]["cables"].get<int>(), 2);
-  EXPECT_EQ(j["state"]["motors"].get<int>(), 2);
+  EXPECT_EQ(j["state"]["cables"].get<int>(), kLegs);
+  EXPECT_EQ(j["state"]["motors"].get<int>(), kLegs);
   EXPECT_FALSE(j["state"]["dirty"].get<bool>());
   EXPECT_EQ(j["state"]["design_problem"], "");
   again.focus();

@@ -2,6 +2,7 @@
 // points, stiffness. Motors: which cables each drives (one, or a tendon pair),
 // spool radius, bounds on the contracted length, mirror partner.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -9,11 +10,25 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "mesh/surface_query.hpp"
+#include "spec/motor_defaults.hpp"
 #include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
 namespace {
+
+// a cable's length along its points on the body at rest [m] (0 without a mesh or points)
+double rest_length(const Document& doc, int cable) {
+  if (!doc.mesh() || cable < 0 || cable >= static_cast<int>(doc.spec().cables.size())) return 0;
+  const auto& pts = doc.spec().cables[cable].points;
+  const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(doc.mesh()->tets.nodes.data(), doc.mesh()->tets.nodes.size());
+  double L = 0;
+  for (size_t i = 1; i < pts.size(); ++i)
+    L += (surface_point_position(doc.mesh()->surface, pts[i].triangle, pts[i].barycentric, x) -
+          surface_point_position(doc.mesh()->surface, pts[i - 1].triangle, pts[i - 1].barycentric, x)).norm();
+  return L;
+}
 
 // a motor's cables in few characters: the motor's own name left out ("front_left_a" of motor
 // "front_left" reads "~_a"), a tendon pair sharing a prefix as "~_a/b"
@@ -128,12 +143,19 @@ void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& pro
       MotorSpec m;
       m.name = std::string("motor") + std::to_string(n);
       if (selection.cable >= 0) m.cables = {selection.cable};
+      // its range from the cable's length, as the paper's robots have it (spec/motor_defaults.hpp)
+      if (const double L = rest_length(doc, selection.cable); L > 0) {
+        const ContractionBounds b = contraction_bounds_for_cable(L);
+        m.min_contraction = b.min;
+        m.max_contraction = b.max;
+      }
       s.motors.push_back(m);
     }, 0);
     selection.motor = n;
   }
   probe.item("motors.new");
-  tip("adds a motor driving the selected cable");
+  tip("adds a motor driving the selected cable, contracting it by up to half its length and letting out a tenth "
+      "(the paper's robots' range); change the bounds below");
   if (n > 0) {
     ImGui::SameLine();
     ImGui::TextDisabled("%d motor%s", n, n == 1 ? "" : "s");
@@ -147,20 +169,39 @@ void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& pro
     // all of them at once (up to 8); with one selected, fewer rows leave room for its settings below
     const int rows = selection.motor >= 0 ? std::min(n, 4) : std::min(n, 8);
     const float height = row * static_cast<float>(rows + 1) + 4;
+    // every column as wide as its widest text, so no name is cut off; a panel narrower
+    // than the table scrolls it sideways
+    auto cable_names = [&](const MotorSpec& motor) {
+      std::vector<std::string> names;
+      for (int c : motor.cables)
+        if (c >= 0 && c < static_cast<int>(spec.cables.size())) names.push_back(spec.cables[c].name);
+      return names;
+    };
+    auto range_text = [](const MotorSpec& motor) {
+      char t[48];
+      const bool small = std::max(std::abs(motor.min_contraction), std::abs(motor.max_contraction)) < 0.01;
+      std::snprintf(t, sizeof t, small ? "%.1f..%.1f" : "%.0f..%.0f", motor.min_contraction * 1e3, motor.max_contraction * 1e3);
+      return std::string(t);
+    };
+    float w_motor = ImGui::CalcTextSize("motor").x, w_pulls = ImGui::CalcTextSize("no cable").x;
+    float w_range = ImGui::CalcTextSize("u [mm]").x;
+    for (const MotorSpec& motor : spec.motors) {
+      w_motor = std::max(w_motor, ImGui::CalcTextSize(motor.name.c_str()).x);
+      w_pulls = std::max(w_pulls, ImGui::CalcTextSize(cable_pair_text(cable_names(motor), motor.name).c_str()).x);
+      w_range = std::max(w_range, ImGui::CalcTextSize(range_text(motor).c_str()).x);
+    }
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_BordersOuterH |
-                                  ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_ScrollY;
-    if (ImGui::BeginTable("motors", 4, flags, ImVec2(0, height))) {
+                                  ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollX | ImGuiTableFlags_ScrollY;
+    if (ImGui::BeginTable("motors", 4, flags, ImVec2(0, height + ImGui::GetStyle().ScrollbarSize))) {
       ImGui::TableSetupScrollFreeze(0, 1);
-      ImGui::TableSetupColumn("motor", ImGuiTableColumnFlags_WidthStretch, 2.2f);
-      ImGui::TableSetupColumn("pulls", ImGuiTableColumnFlags_WidthStretch, 0.8f);
+      ImGui::TableSetupColumn("motor", ImGuiTableColumnFlags_WidthFixed, w_motor);
+      ImGui::TableSetupColumn("pulls", ImGuiTableColumnFlags_WidthFixed, w_pulls);
       ImGui::TableSetupColumn("r [mm]", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("r [mm]").x);
-      ImGui::TableSetupColumn("u [mm]", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("-10..30").x);
+      ImGui::TableSetupColumn("u [mm]", ImGuiTableColumnFlags_WidthFixed, w_range);
       ImGui::TableHeadersRow();
       for (int m = 0; m < n; ++m) {
         const MotorSpec& motor = spec.motors[m];
-        std::vector<std::string> names;
-        for (int c : motor.cables)
-          if (c >= 0 && c < static_cast<int>(spec.cables.size())) names.push_back(spec.cables[c].name);
+        const std::vector<std::string> names = cable_names(motor);
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         const std::string label = motor.name + std::string("##motor") + std::to_string(m);
@@ -184,7 +225,7 @@ void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& pro
         ImGui::TableNextColumn();
         ImGui::Text("%.1f", motor.spool_radius * 1e3);
         ImGui::TableNextColumn();
-        ImGui::Text("%.0f..%.0f", motor.min_contraction * 1e3, motor.max_contraction * 1e3);
+        ImGui::TextUnformatted(range_text(motor).c_str());
       }
       ImGui::EndTable();
     }

@@ -40,7 +40,9 @@ void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& too
   tip("click on the body to put a motion-capture marker there (a click on a marker selects it); "
       "name them as the tracking system does");
   ImGui::EndDisabled();
-  ImGui::TextDisabled("%d marker%s, bound to the surface when the design compiles", n, n == 1 ? "" : "s");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("%d marker%s, bound to the surface when the design compiles", n, n == 1 ? "" : "s");
+  ImGui::PopStyleColor();
   if (!tracking.mismatch.empty()) wrapped_colored(kWarn, tracking.mismatch);
   for (int i = 0; i < n; ++i) {
     ImGui::PushID(i);
@@ -105,12 +107,21 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
   // what to fit
   section("fit");
   ImGui::BeginDisabled(busy);
-  const bool table = ImGui::BeginTable("fit_parameters", 2, ImGuiTableFlags_SizingStretchSame);
+  // one parameter a row: its name for people, then its value and unit (never cut off: the
+  // value column fits its text, the name column takes the rest and wraps)
+  const bool table = ImGui::BeginTable("fit_parameters", 2, ImGuiTableFlags_SizingFixedFit);
+  if (table) {
+    ImGui::TableSetupColumn("parameter", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("now", ImGuiTableColumnFlags_WidthFixed);
+  }
   for (ModelParameter p : all_parameters()) {
-    if (table) ImGui::TableNextColumn();  // two a row
+    if (table) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+    }
     bool on = std::find(set.fit.begin(), set.fit.end(), p) != set.fit.end();
     char label[160];
-    std::snprintf(label, sizeof label, "%s %.3g", parameter_name(p), parameter_value(spec, p));
+    std::snprintf(label, sizeof label, "%s##%s", parameter_title(p), parameter_name(p));
     if (ImGui::Checkbox(label, &on)) {
       set.fit.erase(std::remove(set.fit.begin(), set.fit.end(), p), set.fit.end());
       if (on) {  // kept in the engine's order
@@ -121,6 +132,10 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
     probe.item(std::string("calibrate.fit.") + parameter_name(p));
     tip((std::string("fit ") + parameter_field(spec, p) + " [" + parameter_unit(spec, p) +
          "], now at the value shown (on a log scale, within its bounds)").c_str());
+    if (table) {
+      ImGui::TableNextColumn();
+      ImGui::Text("%.4g %s", parameter_value(spec, p), parameter_unit(spec, p));
+    }
   }
   if (table) ImGui::EndTable();
 
@@ -183,16 +198,19 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
     std::vector<float> err;
     for (const auto& it : s.iterations) err.push_back(static_cast<float>(it.rms_error_m * 1e3));
     ImGui::Text("iteration %d: marker error %.2f mm RMS", s.iterations.back().iteration, s.iterations.back().rms_error_m * 1e3);
-    ImGui::PlotLines("error [mm]", err.data(), static_cast<int>(err.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(0, 50));
+    ImGui::PlotLines("##error_plot", err.data(), static_cast<int>(err.size()), 0, nullptr, 0.0f, FLT_MAX,
+                     ImVec2(-FLT_MIN, 50));
     probe.item("calibrate.objective_plot");
     for (size_t j = 0; j < s.fit.size(); ++j) {
       std::vector<float> v;
       for (const auto& it : s.iterations)
         if (j < it.values.size()) v.push_back(static_cast<float>(it.values[j]));
       if (v.empty()) continue;
-      char label[96];
-      std::snprintf(label, sizeof label, "%s %.4g", s.names[j].c_str(), static_cast<double>(v.back()));
-      ImGui::PlotLines(label, v.data(), static_cast<int>(v.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 32));
+      // the label above its plot, the plot the panel's width: neither is cut off
+      const auto param = parameter_from_name(s.names[j]);
+      ImGui::Text("%s %.4g", param ? parameter_title(*param) : s.names[j].c_str(), static_cast<double>(v.back()));
+      ImGui::PlotLines(("##plot_" + s.names[j]).c_str(), v.data(), static_cast<int>(v.size()), 0, nullptr, FLT_MAX,
+                       FLT_MAX, ImVec2(-FLT_MIN, 32));
     }
   }
   if (s.report) {
@@ -208,7 +226,8 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
       for (const ParameterFit& p : r.parameters) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(p.name.c_str());
+        const auto param = parameter_from_name(p.name);
+        ImGui::TextUnformatted(param ? parameter_title(*param) : p.name.c_str());
         ImGui::TableNextColumn();
         ImGui::Text("%.4g", p.initial);
         ImGui::TableNextColumn();

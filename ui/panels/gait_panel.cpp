@@ -110,6 +110,9 @@ void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe&
     changed = true;
   }
   changed |= edit_number("COM weight", g.com_weight, 1.0, 0.0, 100.0, "%.3f", "weight of tracking the target path (horizontal position)");
+  changed |= ImGui::Checkbox("free COM offset", &g.com_offset_free);
+  tip("track the path's shape and speed wherever along it the robot stands (the mean horizontal error is "
+      "not counted); off: from the rest position, as in the paper");
   changed |= edit_number("COM height weight", g.com_height_weight, 1.0, 0.0, 100.0, "%.3f", "weight of the COM's height error (0: height is free, as in the paper)");
   changed |= edit_number("heading weight", g.heading_weight, 1.0, 0.0, 100.0, "%.3f", "weight of the body's heading error against the target path's direction [per rad^2] (0: only the COM is tracked, as in the paper)");
   changed |= edit_number("slack weight", g.slack_weight, 1.0, 0.0, 10.0, "%.4f", "weight of the slack-eating regularizer (keeps cables taut)");

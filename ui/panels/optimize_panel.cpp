@@ -113,7 +113,7 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
     if (s->model->markers.empty())
       ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "this motion has no markers: place them, then simulate again");
     else if (cmp.compared > 0)
-      ImGui::Text("markers: %.2f mm RMS from the tracking (%d of %zu seen)", cmp.rms_m * 1e3, cmp.compared, cmp.simulated.size());
+      ImGui::TextWrapped("markers: %.2f mm RMS from the tracking (%d of %zu seen)", cmp.rms_m * 1e3, cmp.compared, cmp.simulated.size());
     else
       ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "no tracked marker at t = %.2f s", k * dt);
     probe.item("playback.marker_error");

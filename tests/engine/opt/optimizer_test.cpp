@@ -35,14 +35,15 @@ void expect_descent_within_bounds(const OptimizationResult& res, const ControlPa
 
 // the objective's gradient (forward sensitivities and adjoint) against finite differences of
 // rollouts, with the COM height free (the default) or weighted too, and the heading term on
-// a turning target
-void check_objective_gradient(double com_height_weight, double heading_weight = 0) {
+// a turning target, with the COM offset fixed (the paper's) or free
+void check_objective_gradient(double com_height_weight, double heading_weight = 0, bool offset_free = false) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
   [[maybe_unused]] const auto& model = t.model;
   GaitSettings g = t.gait;
   g.com_height_weight = com_height_weight;
   g.heading_weight = heading_weight;
+  g.com_offset_free = offset_free;
   Result<OptimizationProblem> problem = t.problem;
   if (heading_weight > 0) {  // a tight left arc, so the target heading changes along the horizon
     g.target.kind = TargetPath::Kind::kArc;
@@ -81,11 +82,59 @@ void check_objective_gradient(double com_height_weight, double heading_weight = 
   // the Gauss-Newton matrix is symmetric positive semi-definite
   EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
   EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(), -1e-9 * H.norm());
+  if (offset_free) {  // the Gauss-Newton matrix is (J - Jbar)^T W (J - Jbar) summed over the steps
+    const double L2 = model->body_length * model->body_length;
+    const int K = tr.steps();
+    Eigen::MatrixXd Jbar = Eigen::MatrixXd::Zero(3, grad.size());
+    for (int k = 1; k <= K; ++k) Jbar += jac->com[k - 1] / K;
+    Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(grad.size(), grad.size());
+    for (int k = 1; k <= K; ++k) {
+      Eigen::MatrixXd D = jac->com[k - 1] - Jbar;
+      D.row(1) = jac->com[k - 1].row(1) * std::sqrt(g.com_height_weight / std::max(g.com_weight, 1e-300));
+      expected += (2 * g.com_weight / L2) * D.transpose() * D;
+    }
+    Eigen::MatrixXd Hcom;  // the COM term's part alone
+    GaitSettings only_com = g;
+    only_com.heading_weight = 0;
+    only_com.slack_weight = 0;
+    Eigen::VectorXd unused;
+    objective_derivatives(*model, tr, *jac, problem->targets, only_com, unused, Hcom);
+    EXPECT_LT((Hcom - expected).norm(), 1e-10 * expected.norm());
+  }
 }
 
 TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) { check_objective_gradient(0.0); }
 TEST(Optimizer, ObjectiveGradientWithHeightWeightMatchesFiniteDifferences) { check_objective_gradient(0.7); }
 TEST(Optimizer, ObjectiveGradientWithHeadingOnAnArcMatchesFiniteDifferences) { check_objective_gradient(0.0, 0.5); }
+TEST(Optimizer, ObjectiveGradientWithAFreeComOffsetMatchesFiniteDifferences) { check_objective_gradient(0.3, 0.5, true); }
+
+// with a free offset, the COM term sees the path's shape and speed, not where along it the
+// robot stands: shifting the target horizontally leaves it unchanged, and a trajectory that
+// follows a shifted copy of the target exactly scores zero
+TEST(Optimizer, AFreeComOffsetIgnoresAConstantHorizontalShift) {
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  GaitSettings g = t.gait;
+  g.com_offset_free = true;
+  g.heading_weight = 0;
+  g.slack_weight = 0;
+  Simulator sim(t.model);
+  const Trajectory tr = rollout(sim, t.problem->rest_state, t.problem->rest_state,
+                                t.param.controls(Eigen::VectorXd::Constant(t.param.num_parameters(), 0.004)));
+  ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+  std::vector<Eigen::Vector3d> shifted = t.problem->targets, traced(tr.steps());
+  for (auto& p : shifted) p += Eigen::Vector3d(0.031, 0, -0.017);
+  const double base = evaluate_objective(*t.model, tr, t.problem->targets, g).total;
+  EXPECT_GT(base, 0);
+  EXPECT_NEAR(evaluate_objective(*t.model, tr, shifted, g).total, base, 1e-12 * base);
+  g.com_offset_free = false;
+  EXPECT_GT(evaluate_objective(*t.model, tr, shifted, g).total, 2 * base);
+  g.com_offset_free = true;
+  for (int k = 1; k <= tr.steps(); ++k) {
+    traced[k - 1] = center_of_mass(*t.model, tr.states[k]) + Eigen::Vector3d(0.05, 0, 0.02);
+  }
+  EXPECT_LT(evaluate_objective(*t.model, tr, traced, g).total, 1e-20);
+}
 
 TEST(Optimizer, AcceptsOnlyDecreaseAndRespectsBounds) {
   const TripodSetup t;
