@@ -294,6 +294,20 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
   }
   for (int mi = 0; mi < m.num_motors(); ++mi)
     for (int ci : m.motors[mi].cables) m.cables[ci].motor = mi;
+  // a motor may not pull in more cable than there is: alpha = alpha0 - u would turn negative
+  // (a fixed millimetre range sized for 13 cm robots does that on a small design's legs)
+  for (int mi = 0; mi < m.num_motors() && mi < static_cast<int>(spec.motors.size()); ++mi)
+    for (int ci : m.motors[mi].cables) {
+      const double L = m.cables[ci].assembly_length, u = spec.motors[mi].max_contraction;
+      if (u < L) continue;
+      char b[400];
+      std::snprintf(b, sizeof b,
+                    "motors[%d] (\"%s\"): max_contraction %.1f mm pulls in more than cable \"%s\" is long (%.1f mm at "
+                    "rest), so its rest length would turn negative; set it below %.1f mm (the paper's robots pull in at "
+                    "most half a cable's length: %.1f mm here)",
+                    mi, spec.motors[mi].name.c_str(), u * 1e3, spec.cables[ci].name.c_str(), L * 1e3, L * 1e3, 0.5 * L * 1e3);
+      return Error::invalid(b);
+    }
 
   // markers: each bound to the closest point of the rest surface
   for (size_t k = 0; k < spec.markers.size(); ++k) {

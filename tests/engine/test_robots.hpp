@@ -46,6 +46,9 @@ inline BoxRobot make_box_robot(const Eigen::Vector3d& size = {0.04, 0.02, 0.02},
     MotorSpec m;
     m.name = "m0";
     m.cables = {0};
+    // compile refuses a range longer than the cable (0.8 of the box's length): a short box
+    // gets half its cable, as the editor's New motor would give it
+    if (m.max_contraction >= 0.79 * size.x()) m.max_contraction = 0.4 * size.x();
     s.motors.push_back(m);
   }
   return r;

@@ -6,6 +6,7 @@
 
 #include "../test_robots.hpp"
 #include "opt/optimizer.hpp"
+#include "spec/motor_defaults.hpp"
 
 namespace sinew {
 namespace {
@@ -129,6 +130,9 @@ struct LeggedTable {
         MotorSpec m;
         m.name = "m" + std::to_string(spec.motors.size());
         m.cables = {static_cast<int>(spec.cables.size()) - 1};
+        const ContractionBounds b = contraction_bounds_for_cable(0.025);  // the cable's length, as New motor does
+        m.min_contraction = b.min;
+        m.max_contraction = b.max;
         spec.motors.push_back(m);
       }
   }

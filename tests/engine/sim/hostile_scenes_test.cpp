@@ -60,15 +60,17 @@ Scene random_scene(std::mt19937& rng, int index) {
   spec.ground.friction = log_uni(1e-2, 1e4);
   spec.ground.stiffness = log_uni(1e2, 1e7);
   spec.cables[0].stiffness = log_uni(10, 1e7);
-  // extreme pulls: up to the whole body length, in one step or ramped
+  // extreme pulls: up to the whole body length (past the cable's own 0.8 of it), in one step
+  // or ramped; the motor's bounds stay within the cable, which compile requires, and the
+  // controls played ignore them
   MotorSpec& motor = spec.motors[0];
-  motor.max_contraction = uni(0.2, 1.0) * size.x();
+  const double pull = uni(0.2, 1.0) * size.x();
+  motor.max_contraction = std::min(pull, 0.75 * size.x());
   motor.min_contraction = -0.2 * size.x();
   const int steps = std::uniform_int_distribution<int>(6, 14)(rng);
   s.controls.resize(steps, 1);
   const bool jump = rng() % 2 == 0;
-  for (int k = 0; k < steps; ++k)
-    s.controls(k, 0) = jump ? motor.max_contraction : motor.max_contraction * (k + 1) / steps;
+  for (int k = 0; k < steps; ++k) s.controls(k, 0) = jump ? pull : pull * (k + 1) / steps;
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "scene %d: %.0fx%.0fx%.0f mm (%d cells), E %.3g Pa, nu %.3f, rho %.3g, h %.3g s, g %.4g, incline %.0f, "
@@ -76,7 +78,7 @@ Scene random_scene(std::mt19937& rng, int index) {
                 index, 1e3 * size.x(), 1e3 * size.y(), 1e3 * size.z(), nx * 4, spec.material.youngs_modulus,
                 spec.material.poisson_ratio, spec.material.density, spec.simulation.time_step,
                 spec.simulation.gravity, spec.ground.incline_deg, spec.ground.friction, spec.ground.stiffness,
-                spec.cables[0].stiffness, 100 * motor.max_contraction / size.x(), jump ? "at once" : "ramped");
+                spec.cables[0].stiffness, 100 * pull / size.x(), jump ? "at once" : "ramped");
   s.text = buf;
   return s;
 }

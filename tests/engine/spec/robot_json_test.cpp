@@ -303,12 +303,12 @@ TEST(RobotJson, GaitsKeepEveryField) {
     "aa": {"description": "a \"quoted\" gait", "prep_steps": 12, "cycle_steps": 40, "keyframes": 2,
            "symmetric": false, "control": "tension",
            "target": {"type": "arc", "speed": 0.0125, "radius": 0.2, "turn": "left"},
-           "incline_deg": -3.5, "com_weight": 0.5, "com_height_weight": 0.75, "heading_weight": 0.3, "slack_weight": 0.25, "slack_epsilon": 0.002,
+           "incline_deg": -3.5, "com_weight": 0.5, "com_height_weight": 0.75, "com_offset": "free", "heading_weight": 0.3, "slack_weight": 0.25, "slack_epsilon": 0.002,
            "initial_value": 0.5, "initial_keyframes": {"m0": [0.5, 1.25], "m1": [0.0, 2.0]},
            "max_tension": 4.0, "iterations": 7, "warm_start": "zz", "search_seed": 17, "search_generations": 3},
     "zz": {"prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": true, "control": "contraction",
            "target": {"type": "polyline", "speed": 0.02, "points": [[0.0, 0.0], [0.05, -0.01], [0.1, 0.02]]},
-           "incline_deg": 0.0, "com_weight": 1.0, "com_height_weight": 0.0, "heading_weight": 0.0, "slack_weight": 0.01, "slack_epsilon": 0.001,
+           "incline_deg": 0.0, "com_weight": 1.0, "com_height_weight": 0.0, "com_offset": "fixed", "heading_weight": 0.0, "slack_weight": 0.01, "slack_epsilon": 0.001,
            "initial_value": 0.002, "max_tension": 2.0, "iterations": 10, "search_seed": 1, "search_generations": 6}})");
   Result<RobotSpec> r = parse_robot_json(j.dump(4));
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -321,6 +321,8 @@ TEST(RobotJson, GaitsKeepEveryField) {
   EXPECT_TRUE(aa.target.turn_left);
   EXPECT_EQ(aa.initial_keyframes.at("m0"), (std::vector<double>{0.5, 1.25}));
   EXPECT_EQ(aa.warm_start, "zz");
+  EXPECT_TRUE(aa.com_offset_free);
+  EXPECT_FALSE(r->gaits.at("zz").com_offset_free);
   EXPECT_EQ(r->gaits.at("zz").target.polyline.size(), 3u);
   // written back key for key (empty description, initial_keyframes and warm_start are left out)
   const Json written = Json::parse(robot_to_json(*r));
@@ -344,6 +346,8 @@ TEST(RobotJson, BadGaitsAreNamed) {
             "gaits.walk.target.type: expected \"line\", \"arc\" or \"polyline\", got \"spiral\"");
   EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "arc", "turn": "up"}}})"),
             "gaits.walk.target.turn: expected \"left\" or \"right\", got string \"up\"");
+  EXPECT_EQ(gait_error(R"({"walk": {"com_offset": "loose"}})"),
+            "gaits.walk.com_offset: expected \"free\" or \"fixed\", got string \"loose\"");
   EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "polyline", "points": [[0, 0]]}}})"),
             "gaits.walk.target.points: expected at least two [x, z] points (metres, from the rest COM)");
   EXPECT_EQ(gait_error(R"({"walk": {"keyframes": 2, "initial_keyframes": {"m0": [1, 2, 3]}}})"),
