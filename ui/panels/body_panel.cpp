@@ -83,7 +83,7 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
     }
     if (changed) meshing.apply_scale();
     const Eigen::Vector3d size = r.bbox_max - r.bbox_min;
-    ImGui::Text("size %s x %s x %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
+    ImGui::TextWrapped("size %s x %s x %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
                 length_text(size.z()).c_str());
     ImGui::Text("volume %s (x %.4g per file unit)", volume_text(r.signed_volume).c_str(), meshing.placement.scale);
     if (doc.mesh() && !meshing.scale_applied())
@@ -128,8 +128,9 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
     ImGui::TextColored(cost_color, "about %.1f s a rollout of 168 steps", rollout);
     tip("estimated for this machine kind (2 cores) from BENCHMARKS.md; an optimization runs 15-70 rollouts "
         "for gait discovery, then about two per iteration");
-    ImGui::Text("size %s x %s x %s, volume %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
-                length_text(size.z()).c_str(), volume_text(b->quality.total_volume).c_str());
+    ImGui::TextWrapped("size %s x %s x %s", length_text(size.x()).c_str(), length_text(size.y()).c_str(),
+                       length_text(size.z()).c_str());
+    ImGui::Text("volume %s", volume_text(b->quality.total_volume).c_str());
     // the tets' shape: slivers (tiny dihedral angles) make the elastic energy stiff and the solver slow
     const TetQuality& q = b->quality;
     const bool slivers = q.min_dihedral_deg < 5.0 || q.worst_radius_edge_ratio > 10.0;
