@@ -92,6 +92,10 @@ bool shown_only_motion(const SceneInput& in) {
 
 }  // namespace
 
+namespace {
+const Eigen::Vector2f kLabelOffset(7, -7);  // a label's place beside its point, before spreading [px]
+}  // namespace
+
 std::vector<Eigen::Vector2f> spread_labels(const std::vector<ScreenLabel>& labels) {
   std::vector<Eigen::Vector2f> placed;
   placed.reserve(labels.size());
@@ -105,7 +109,7 @@ std::vector<Eigen::Vector2f> spread_labels(const std::vector<ScreenLabel>& label
     return false;
   };
   for (const ScreenLabel& l : labels) {
-    const Eigen::Vector2f home = l.anchor + Eigen::Vector2f(7, -7);
+    const Eigen::Vector2f home = l.anchor + kLabelOffset;
     Eigen::Vector2f at = home;
     for (int step = 1; step <= 16 && overlaps(at, l.size); ++step) {  // below, above, two below, ...
       const float lines = static_cast<float>((step + 1) / 2) * (step % 2 ? 1.0f : -1.0f);
@@ -161,7 +165,7 @@ void draw_marker_labels(const Camera& camera, const Eigen::Matrix4d& world, cons
   const std::vector<Eigen::Vector2f> at = spread_labels(boxes);
   for (size_t i = 0; i < at.size(); ++i) {
     const ImVec2 px(at[i].x(), at[i].y());
-    const Eigen::Vector2f home = boxes[i].anchor + Eigen::Vector2f(7, -7);
+    const Eigen::Vector2f home = boxes[i].anchor + kLabelOffset;
     if ((at[i] - home).norm() > 0.5f)
       dl->AddLine(ImVec2(boxes[i].anchor.x(), boxes[i].anchor.y()), ImVec2(px.x, px.y + 0.5f * boxes[i].size.y()),
                   IM_COL32(255, 190, 120, 140));
