@@ -4,11 +4,11 @@
 //   B) the cantilever beams SOFA was timed on (PLATFORM.md, "Peer figure: SOFA")
 //   C) CHOLMOD factorization and solve times per case, and where a rollout's time goes
 //   D) motors: stop latency on a lost line, a silent controller and a user stop; the real-time loop
-//   E) Gauss-Newton on the Puppy walk; F) random in-bounds controls (only with --only robustness)
+//   E) Gauss-Newton on the Puppy walk; F) random in-bounds controls (only with --only robustness); J) factorization reuse (--only reuse)
 //   G) time to a gait from the default start (only with --only gaits);
 //   H) sweeps: a 16-task Tripod sweep's speedup on local processes, Slurm's overhead per task (only with --only sweep)
 //   I) calibration: the Puppy's walk from synthetic markers, 3 parameters (only with --only calibration)
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -46,7 +46,7 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, gaits = false, sweep = false, designs = false, calibration = false;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, reuse = false, gaits = false, sweep = false, designs = false, calibration = false;
   bool designs_files_only = false;
   std::string designs_out = "/tmp/sinew_designs";  // --only designs writes its robot files here
 #ifdef SINEW_BENCH_SINEW
@@ -55,6 +55,7 @@ struct Options {
   std::string sinew;
 #endif
   int trajectories = 1000;       // --only robustness: random trajectories per robot (a tenth on the fine Puppy)
+  std::string robustness_robot;  // --only robustness: only this robot (tripod, puppy, puppy_fine); empty: all
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
   int blas_threads = 1;          // openblas_set_num_threads(n) before measuring (sinew itself uses 1)
@@ -62,11 +63,12 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
       "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
+      "  --robot NAME    with --only robustness: only tripod, puppy or puppy_fine\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
       "  --json FILE     also write the figures as JSON\n"
       "  --blas-threads N  set OpenBLAS's thread count (openblas_set_num_threads) before measuring\n",
@@ -98,6 +100,9 @@ std::optional<Options> parse_args(int argc, char** argv) {
       } else if (std::strcmp(v, "robustness") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.robustness = true;
+      } else if (std::strcmp(v, "reuse") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.reuse = true;
       } else if (std::strcmp(v, "calibration") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.calibration = true;
@@ -110,7 +115,7 @@ std::optional<Options> parse_args(int argc, char** argv) {
         o.designs_files_only = std::strcmp(v, "designs-files") == 0;  // write the robot files, optimize nothing
       }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'gaits', 'designs', 'sweep' or 'calibration', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'reuse', 'gaits', 'designs', 'sweep' or 'calibration', not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--designs-out") {
@@ -129,6 +134,14 @@ std::optional<Options> parse_args(int argc, char** argv) {
       const char* v = value();
       if (!v) return std::nullopt;
       o.sinew = v;
+    } else if (a == "--robot") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.robustness_robot = v;
+      if (o.robustness_robot != "tripod" && o.robustness_robot != "puppy" && o.robustness_robot != "puppy_fine") {
+        std::fprintf(stderr, "--robot takes tripod, puppy or puppy_fine, not '%s'\n", v);
+        return std::nullopt;
+      }
     } else if (a == "--robots") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -543,7 +556,8 @@ Json to_json(const CaseFigures& c) {
 namespace sinew::bench {
 bool run_optimization_bench(const std::string& robots_dir, bool quick);
 bool run_motors_bench(const std::string& robots_dir, bool quick);
-bool run_robustness_bench(const std::string& robots_dir, int count);
+bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only);
+bool run_reuse_bench(const std::string& robots_dir);
 bool run_gaits_bench(const std::string& robots_dir);
 bool run_designs_bench(const std::string& out, bool files_only);
 bool run_sweep_bench(const std::string& robots_dir, const std::string& sinew, bool quick);
@@ -597,7 +611,8 @@ int main(int argc, char** argv) {
 
   if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
-  if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories)) failed = true;
+  if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories, opt->robustness_robot)) failed = true;
+  if (opt->reuse && !run_reuse_bench(opt->robots_dir)) failed = true;
   if (opt->gaits && !run_gaits_bench(opt->robots_dir)) failed = true;
   if (opt->designs && !run_designs_bench(opt->designs_out, opt->designs_files_only)) failed = true;
   if (opt->sweep && !run_sweep_bench(opt->robots_dir, opt->sinew, opt->quick)) failed = true;

@@ -94,13 +94,15 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
 
 }  // namespace
 
-bool run_robustness_bench(const std::string& robots_dir, int count) {
+bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only) {
   std::printf("\nF) Random smooth in-bounds controls (gait parameterization, keyframes uniform in bounds)\n");
   // one rollout per worker at a time; every rollout starts from an exact Hessian
   const int workers = 2;
-  bool ok = robustness_on(robots_dir + "/tripod.json", count, 1, workers);
-  ok = robustness_on(robots_dir + "/puppy.json", count, 2, workers) && ok;
-  ok = robustness_on(robots_dir + "/puppy_fine.json", std::max(1, count / 10), 3, workers) && ok;
+  bool ok = true;
+  if (only.empty() || only == "tripod") ok = robustness_on(robots_dir + "/tripod.json", count, 1, workers) && ok;
+  if (only.empty() || only == "puppy") ok = robustness_on(robots_dir + "/puppy.json", count, 2, workers) && ok;
+  if (only.empty() || only == "puppy_fine")
+    ok = robustness_on(robots_dir + "/puppy_fine.json", std::max(1, count / 10), 3, workers) && ok;
   return ok;
 }
 

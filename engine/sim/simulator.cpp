@@ -101,6 +101,14 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   const Model& m = *model_;
   StepReport rep;
   auto finish = [&](StepStatus s) {
+    if (s == StepStatus::kConverged && options_.factorize_at_convergence) {
+      const auto tf = Clock::now();
+      hessian_.set_zero();
+      p.evaluate(x, nullptr, &hessian_, false);
+      factor_valid_ = cholesky_->factorize(hessian_, m.pinned);
+      rep.converged_factorization = factor_valid_;
+      rep.factorization_seconds += seconds_since(tf);
+    }
     rep.status = s;
     rep.seconds = seconds_since(t0);
     return rep;

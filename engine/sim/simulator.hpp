@@ -38,6 +38,7 @@ struct StepReport {
   double energy = 0;         // Phi at the returned x
   double seconds = 0;        // wall time of the step
   double factorization_seconds = 0;
+  bool converged_factorization = false;  // NewtonOptions::factorize_at_convergence factorized the returned x
 };
 
 struct NewtonOptions {
@@ -50,6 +51,11 @@ struct NewtonOptions {
   int max_halvings = 40;
   // try the last factorization (previous iteration or time step) before factorizing anew
   bool reuse_factorization = true;
+  // on convergence, also factorize the exact Hessian at the converged state: the matrix a
+  // sensitivity pass needs at that step, and the next step's first preconditioner. Off: it
+  // costs one more factorization per step in the (sequential) rollout, and measured
+  // (sinew_bench --only reuse) it saves fewer than that in the next steps.
+  bool factorize_at_convergence = false;
 };
 
 class Simulator {
