@@ -64,7 +64,7 @@ TEST(RandomControls, FactorizingAtConvergenceReachesTheSameStates) {
     worst = std::max(worst, (plain.states[k] - extra.states[k]).cwiseAbs().maxCoeff());
   }
   std::printf("largest node coordinate difference over %d steps: %.3g m\n", plain.steps(), worst);
-  EXPECT_LT(worst, 1e-4 * model->body_length);
+  EXPECT_LT(worst, 1e-5 * model->body_length);  // 1.4 um on the Tripod; measured 0.03 um
 }
 
 }  // namespace
