@@ -89,9 +89,9 @@ int run_optimize(const OptimizeOptions& o) {
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
     const double speed = speed_body_lengths_per_minute(*model, tr, gait.timing, &gait.target);
-    std::printf("iteration %2d: objective %.5e (%s)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s\n", r.iteration,
+    std::printf("iteration %2d: objective %.5e (%s)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s%s\n", r.iteration,
                 r.objective, term_list(r.terms).c_str(), speed, r.step_norm, r.line_search_trials,
-                r.line_search_trials == 1 ? "" : "s", r.seconds);
+                r.line_search_trials == 1 ? "" : "s", r.seconds, r.quasi_newton ? "  (L-BFGS)" : "");
     std::fflush(stdout);
   };
   auto res = optimize(problem_ref, param, prepared->z0, opt);

@@ -32,6 +32,7 @@ void visit_iteration_fields(Visitor&& v, Report& it) {
   v("line_search_trials", it.line_search_trials);
   v("failed_rollouts", it.failed_rollouts);
   v("accepted", it.accepted);
+  v("quasi_newton", it.quasi_newton);
   v("seconds", it.seconds);
   v("sensitivity_seconds", it.sensitivity_seconds);
   v("rollout_seconds", it.rollout_seconds);

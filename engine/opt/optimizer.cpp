@@ -258,6 +258,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   double sens_time = 0, iter_time = 0;
   int iters_done = 0;
   res.stop = OptimizerStop::kIterationLimit;
+  bool lbfgs = opt.method == OptimizerMethod::kLbfgs;  // Gauss-Newton hands over when it crawls
   for (int it = 1; it <= opt.max_iterations; ++it) {
     if (cancelled()) {
       res.stop = OptimizerStop::kCancelled;
@@ -266,6 +267,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
     const auto t_it = Clock::now();
     IterationReport rep;
     rep.iteration = it;
+    rep.quasi_newton = lbfgs;
     bool accepted = false;
     // a trial that diverged is never accepted (its objective is +inf); count it and keep why
     std::string last_failure;
@@ -278,7 +280,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       else
         last_failure = "a non-finite objective";
     };
-    if (opt.method == OptimizerMethod::kLbfgs) {
+    if (lbfgs) {
       // adjoint gradient; L-BFGS direction on the free parameters; projected Armijo backtracking
       const auto ts = Clock::now();
       auto g_adj = objective_adjoint_gradient(prob.model, res.trajectory, param, prob.targets, g);
@@ -308,42 +310,49 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         res.stop = OptimizerStop::kStationary;
         break;
       }
-      // two-loop recursion on the projected gradient
-      Eigen::VectorXd q = pg;
-      std::vector<double> alphas(mem_s.size());
-      for (int i = static_cast<int>(mem_s.size()) - 1; i >= 0; --i) {
-        alphas[i] = mem_s[i].dot(q) / mem_y[i].dot(mem_s[i]);
-        q -= alphas[i] * mem_y[i];
-      }
-      double gamma = mem_s.empty() ? 1e-3 / std::max(pg.cwiseAbs().maxCoeff(), 1e-300)  // first step: 1 mm at most
-                                   : mem_s.back().dot(mem_y.back()) / mem_y.back().squaredNorm();
-      q *= gamma;
-      for (size_t i = 0; i < mem_s.size(); ++i) {
-        const double beta = mem_y[i].dot(q) / mem_y[i].dot(mem_s[i]);
-        q += (alphas[i] - beta) * mem_s[i];
-      }
-      Eigen::VectorXd dir = -q;
-      for (int p = 0; p < P; ++p)
-        if (pg[p] == 0) dir[p] = 0;
-      if (dir.dot(pg) >= 0) dir = -gamma * pg;  // not a descent direction: fall back to the gradient
-      double alpha = 1.0;
-      for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial, alpha *= 0.5) {
-        const Eigen::VectorXd z_try = (res.z + alpha * dir).cwiseMax(lo).cwiseMin(hi);
-        if ((z_try - res.z).norm() == 0) break;
-        ++rep.line_search_trials;
-        Trajectory tr = simulate(z_try);
-        const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
-        note_failure(tr, v);
-        if (v.total <= res.objective.total + 1e-4 * grad.dot(z_try - res.z) && v.total < res.objective.total) {
-          z_prev = res.z;
-          grad_prev = grad;
-          have_prev = true;
-          rep.step_norm = (z_try - res.z).norm();
-          res.z = z_try;
-          res.trajectory = std::move(tr);
-          res.objective = v;
-          accepted = true;
+      // a stale curvature pair can point the search the wrong way: when no trial along the
+      // direction decreases O, the memory is dropped and the search tried once more from the gradient
+      for (bool restarted = false;; restarted = true) {
+        // two-loop recursion on the projected gradient
+        Eigen::VectorXd q = pg;
+        std::vector<double> alphas(mem_s.size());
+        for (int i = static_cast<int>(mem_s.size()) - 1; i >= 0; --i) {
+          alphas[i] = mem_s[i].dot(q) / mem_y[i].dot(mem_s[i]);
+          q -= alphas[i] * mem_y[i];
         }
+        double gamma = mem_s.empty() ? 1e-3 / std::max(pg.cwiseAbs().maxCoeff(), 1e-300)  // first step: 1 mm at most
+                                     : mem_s.back().dot(mem_y.back()) / mem_y.back().squaredNorm();
+        q *= gamma;
+        for (size_t i = 0; i < mem_s.size(); ++i) {
+          const double beta = mem_y[i].dot(q) / mem_y[i].dot(mem_s[i]);
+          q += (alphas[i] - beta) * mem_s[i];
+        }
+        Eigen::VectorXd dir = -q;
+        for (int p = 0; p < P; ++p)
+          if (pg[p] == 0) dir[p] = 0;
+        if (dir.dot(pg) >= 0) dir = -gamma * pg;  // not a descent direction: fall back to the gradient
+        double alpha = 1.0;
+        for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial, alpha *= 0.5) {
+          const Eigen::VectorXd z_try = (res.z + alpha * dir).cwiseMax(lo).cwiseMin(hi);
+          if ((z_try - res.z).norm() == 0) break;
+          ++rep.line_search_trials;
+          Trajectory tr = simulate(z_try);
+          const ObjectiveValue v = evaluate_objective(m, tr, prob.targets, g);
+          note_failure(tr, v);
+          if (v.total <= res.objective.total + 1e-4 * grad.dot(z_try - res.z) && v.total < res.objective.total) {
+            z_prev = res.z;
+            grad_prev = grad;
+            have_prev = true;
+            rep.step_norm = (z_try - res.z).norm();
+            res.z = z_try;
+            res.trajectory = std::move(tr);
+            res.objective = v;
+            accepted = true;
+          }
+        }
+        if (accepted || restarted || mem_s.empty() || cancelled()) break;
+        mem_s.clear();
+        mem_y.clear();
       }
     } else {
       // sensitivities and the Gauss-Newton model at the current best
@@ -456,6 +465,10 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       res.stop = OptimizerStop::kCancelled;
       break;
     }
+    if (!accepted && !lbfgs && rep.failed_rollouts == 0 && opt.quasi_newton_below > 0 && !cancelled()) {
+      lbfgs = true;  // no Gauss-Newton step decreased O: L-BFGS may still
+      continue;
+    }
     if (!accepted) {
       if (rep.failed_rollouts > 0) {
         res.stop = OptimizerStop::kTrialsFailed;
@@ -467,6 +480,10 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
         res.stop = OptimizerStop::kNoDecrease;
       }
       break;
+    }
+    if (!lbfgs && previous - res.objective.total < opt.quasi_newton_below * previous) {
+      lbfgs = true;  // Gauss-Newton crawls: the rest of the iterations are L-BFGS's
+      continue;
     }
     if (previous - res.objective.total < opt.relative_tolerance * previous) {
       res.stop = OptimizerStop::kConverged;

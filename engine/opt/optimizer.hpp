@@ -39,6 +39,7 @@ struct IterationReport {
   double rollout_seconds = 0;     // mean rollout time of its trials
   double sensitivity_seconds = 0;
   bool accepted = false;
+  bool quasi_newton = false;      // an L-BFGS iteration (OptimizerMethod::kLbfgs, or after Gauss-Newton crawled)
 };
 
 struct OptimizationProblem {
@@ -68,6 +69,12 @@ struct OptimizerOptions {
   int max_iterations = 10;
   int max_line_search = 8;   // rollouts per iteration at most
   double relative_tolerance = 1e-4;    // stop when an iteration improves O by less than this fraction
+  // Gauss-Newton drops the residuals' second derivatives, which an objective with large
+  // residuals at its minimum needs (a turn's heading error: 10-20 degrees at every step), and
+  // then crawls (0.03% per iteration on the Puppy's turn). After a Gauss-Newton iteration that
+  // lowers O by less than this fraction, or finds no decrease, the remaining iterations use
+  // L-BFGS on adjoint gradients, whose curvature pairs see those terms (0: never switch)
+  double quasi_newton_below = 1e-3;
   int sensitivity_threads = 2;
   // gait discovery before the local method (opt/discovery.hpp): z0 is then only one of its
   // candidates; its cancel flag is `cancel`

@@ -66,6 +66,7 @@ TEST(ResultIo, RoundTripKeepsEveryIterationFieldAndTheGait) {
   it.rollout_seconds = 0.3;
   it.sensitivity_seconds = 0.6;
   it.accepted = true;
+  it.quasi_newton = true;
   r.iterations.push_back(it);
   GaitSettings& g = *r.gait;
   g.description = "a \"described\" gait";
@@ -91,6 +92,7 @@ TEST(ResultIo, RoundTripKeepsEveryIterationFieldAndTheGait) {
   EXPECT_EQ(b.rollout_seconds, it.rollout_seconds);
   EXPECT_EQ(b.sensitivity_seconds, it.sensitivity_seconds);
   EXPECT_EQ(b.accepted, it.accepted);
+  EXPECT_EQ(b.quasi_newton, it.quasi_newton);
   ASSERT_TRUE(back->gait.has_value());
   EXPECT_TRUE(*back->gait == g);
   EXPECT_EQ(back->gait_name, "walk");

@@ -195,6 +195,34 @@ TEST(Optimizer, LbfgsWithAdjointGradientsDecreasesTheObjective) {
   expect_descent_within_bounds(*res, param);
 }
 
+// after a Gauss-Newton iteration that lowers the objective by less than quasi_newton_below,
+// the remaining iterations are L-BFGS's (with 1, any decrease is "less": the switch comes
+// after the first); with 0 Gauss-Newton keeps every iteration
+TEST(Optimizer, GaussNewtonHandsOverToLbfgsWhenItCrawls) {
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  const ControlParameterization& param = t.param;
+  const Eigen::VectorXd z0 = Eigen::VectorXd::Constant(param.num_parameters(), 0.003);
+  OptimizerOptions opt;
+  opt.max_iterations = 3;
+  opt.relative_tolerance = 0;
+  opt.quasi_newton_below = 1.0;
+  auto res = optimize(*t.problem, param, z0, opt);
+  ASSERT_TRUE(res.ok()) << res.error().message;
+  expect_descent_within_bounds(*res, param);
+  ASSERT_GE(res->iterations.size(), 3u) << res->stop_message();
+  EXPECT_FALSE(res->iterations[1].quasi_newton);  // iteration 1: Gauss-Newton, with sensitivities
+  EXPECT_GT(res->iterations[1].sensitivity_seconds, 0);
+  for (size_t i = 2; i < res->iterations.size(); ++i) EXPECT_TRUE(res->iterations[i].quasi_newton) << "iteration " << i;
+  EXPECT_LT(res->iterations.back().objective, res->iterations[1].objective);  // L-BFGS went on decreasing
+
+  opt.quasi_newton_below = 0;
+  auto gn = optimize(*t.problem, param, z0, opt);
+  ASSERT_TRUE(gn.ok()) << gn.error().message;
+  for (const IterationReport& r : gn->iterations) EXPECT_FALSE(r.quasi_newton) << "iteration " << r.iteration;
+  EXPECT_EQ(gn->iterations[1].objective, res->iterations[1].objective);  // the same first Gauss-Newton step
+}
+
 TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
