@@ -87,6 +87,7 @@ int run_optimize(const OptimizeOptions& o) {
     std::fflush(stdout);
   };
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
+  if (o.method == "gauss-newton-only") opt.quasi_newton_below = 0;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
     const double speed = speed_body_lengths_per_minute(*model, tr, gait.timing, &gait.target);
     std::printf("iteration %2d: objective %.5e (%s)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s%s\n", r.iteration,
@@ -140,8 +141,9 @@ std::function<int()> attach_optimize(CLI::App& app) {
       ->check(CLI::ExistingFile);
   app.add_option("--threads", o->threads, "sensitivity workers (default 2)")->check(CLI::Range(1, 8));
   app.add_option("--method", o->method,
-                 "gauss-newton (forward sensitivities, the paper's method) or lbfgs (adjoint gradients)")
-      ->check(CLI::IsMember({"gauss-newton", "lbfgs"}))
+                 "gauss-newton (forward sensitivities, the paper's method; L-BFGS takes over when it crawls), "
+                 "gauss-newton-only (no hand-over) or lbfgs (adjoint gradients)")
+      ->check(CLI::IsMember({"gauss-newton", "gauss-newton-only", "lbfgs"}))
       ->capture_default_str();
   app.add_flag("--verbose", o->verbose, "also list gait discovery's structured seeds as screened");
   return [o] { return run_optimize(*o); };
