@@ -22,6 +22,30 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kTrialBatch = 2;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// the L-BFGS descent direction for the projected gradient pg (two-loop recursion over the
+// curvature pairs); parameters held at a bound (pg = 0) do not move
+Eigen::VectorXd lbfgs_direction(const std::vector<Eigen::VectorXd>& mem_s, const std::vector<Eigen::VectorXd>& mem_y,
+                                const Eigen::VectorXd& pg) {
+  Eigen::VectorXd q = pg;
+  std::vector<double> alphas(mem_s.size());
+  for (int i = static_cast<int>(mem_s.size()) - 1; i >= 0; --i) {
+    alphas[i] = mem_s[i].dot(q) / mem_y[i].dot(mem_s[i]);
+    q -= alphas[i] * mem_y[i];
+  }
+  const double gamma = mem_s.empty() ? 1e-3 / std::max(pg.cwiseAbs().maxCoeff(), 1e-300)  // first step: 1 mm at most
+                                     : mem_s.back().dot(mem_y.back()) / mem_y.back().squaredNorm();
+  q *= gamma;
+  for (size_t i = 0; i < mem_s.size(); ++i) {
+    const double beta = mem_y[i].dot(q) / mem_y[i].dot(mem_s[i]);
+    q += (alphas[i] - beta) * mem_s[i];
+  }
+  Eigen::VectorXd dir = -q;
+  for (Eigen::Index p = 0; p < pg.size(); ++p)
+    if (pg[p] == 0) dir[p] = 0;
+  if (dir.dot(pg) >= 0) dir = -gamma * pg;  // not a descent direction: fall back to the gradient
+  return dir;
+}
+
 }  // namespace
 
 const char* to_string(OptimizerStop r) {
@@ -313,24 +337,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       // a stale curvature pair can point the search the wrong way: when no trial along the
       // direction decreases O, the memory is dropped and the search tried once more from the gradient
       for (bool restarted = false;; restarted = true) {
-        // two-loop recursion on the projected gradient
-        Eigen::VectorXd q = pg;
-        std::vector<double> alphas(mem_s.size());
-        for (int i = static_cast<int>(mem_s.size()) - 1; i >= 0; --i) {
-          alphas[i] = mem_s[i].dot(q) / mem_y[i].dot(mem_s[i]);
-          q -= alphas[i] * mem_y[i];
-        }
-        double gamma = mem_s.empty() ? 1e-3 / std::max(pg.cwiseAbs().maxCoeff(), 1e-300)  // first step: 1 mm at most
-                                     : mem_s.back().dot(mem_y.back()) / mem_y.back().squaredNorm();
-        q *= gamma;
-        for (size_t i = 0; i < mem_s.size(); ++i) {
-          const double beta = mem_y[i].dot(q) / mem_y[i].dot(mem_s[i]);
-          q += (alphas[i] - beta) * mem_s[i];
-        }
-        Eigen::VectorXd dir = -q;
-        for (int p = 0; p < P; ++p)
-          if (pg[p] == 0) dir[p] = 0;
-        if (dir.dot(pg) >= 0) dir = -gamma * pg;  // not a descent direction: fall back to the gradient
+        const Eigen::VectorXd dir = lbfgs_direction(mem_s, mem_y, pg);
         double alpha = 1.0;
         for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial, alpha *= 0.5) {
           const Eigen::VectorXd z_try = (res.z + alpha * dir).cwiseMax(lo).cwiseMin(hi);
