@@ -54,7 +54,8 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
   }
   int failures = 0;
   long steps = 0, iterations = 0, factorizations = 0;
-  int max_iterations = 0;
+  int max_iterations = 0, done = 0;
+  const int progress_every = std::max(1, count / 20);  // long runs print as they go: a stopped run still tells
   std::map<std::string, int> causes;
   std::mutex mu;
   const auto t0 = Clock::now();
@@ -76,6 +77,10 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
         const StepReport& r = tr.reports.back();
         ++causes[to_string(r.status)];
         std::printf("  trajectory %d fails at step %d: %s (residual %.3g)\n", i, tr.steps(), to_string(r.status), r.residual);
+      }
+      if (++done % progress_every == 0 && done < count) {
+        std::printf("    %d of %d done, %d failures, %.0f s\n", done, count, failures, since(t0));
+        std::fflush(stdout);
       }
     }
   };

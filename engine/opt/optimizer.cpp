@@ -1,5 +1,7 @@
 #include "opt/optimizer.hpp"
 
+#include "opt/lbfgs.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,30 +23,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // result does not depend on the number of threads
 constexpr int kTrialBatch = 2;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// the L-BFGS descent direction for the projected gradient pg (two-loop recursion over the
-// curvature pairs); parameters held at a bound (pg = 0) do not move
-Eigen::VectorXd lbfgs_direction(const std::vector<Eigen::VectorXd>& mem_s, const std::vector<Eigen::VectorXd>& mem_y,
-                                const Eigen::VectorXd& pg) {
-  Eigen::VectorXd q = pg;
-  std::vector<double> alphas(mem_s.size());
-  for (int i = static_cast<int>(mem_s.size()) - 1; i >= 0; --i) {
-    alphas[i] = mem_s[i].dot(q) / mem_y[i].dot(mem_s[i]);
-    q -= alphas[i] * mem_y[i];
-  }
-  const double gamma = mem_s.empty() ? 1e-3 / std::max(pg.cwiseAbs().maxCoeff(), 1e-300)  // first step: 1 mm at most
-                                     : mem_s.back().dot(mem_y.back()) / mem_y.back().squaredNorm();
-  q *= gamma;
-  for (size_t i = 0; i < mem_s.size(); ++i) {
-    const double beta = mem_y[i].dot(q) / mem_y[i].dot(mem_s[i]);
-    q += (alphas[i] - beta) * mem_s[i];
-  }
-  Eigen::VectorXd dir = -q;
-  for (Eigen::Index p = 0; p < pg.size(); ++p)
-    if (pg[p] == 0) dir[p] = 0;
-  if (dir.dot(pg) >= 0) dir = -gamma * pg;  // not a descent direction: fall back to the gradient
-  return dir;
-}
 
 }  // namespace
 
@@ -145,8 +123,8 @@ std::string gait_verdict(const GaitVerdictInputs& in) {
       s += buf;
     }
     s += " These motors may not be able to make this design walk: check that the cables bend legs that touch the "
-         "ground, the motors' contraction bounds, and the material's stiffness against the robot's weight; a slower "
-         "target or another search seed may also help.";
+         "ground, the motors' contraction bounds, and the material's stiffness against the robot's weight; another "
+         "discovery seed may also help. A slower target does not: standing still is then already close to it.";
     return s;
   }
   std::snprintf(buf, sizeof buf, "walks at %.1f mm/s, %.0f%% of the target's %.1f mm/s", in.speed * 1e3, 100 * ratio,
@@ -276,7 +254,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
 
   double lambda = -1;  // Levenberg-Marquardt damping, set from the first Hessian
   // L-BFGS memory
-  std::vector<Eigen::VectorXd> mem_s, mem_y;
+  LbfgsMemory memory;
   Eigen::VectorXd z_prev, grad_prev;
   bool have_prev = false;
   double sens_time = 0, iter_time = 0;
@@ -317,14 +295,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       const Eigen::VectorXd grad = *g_adj;
       if (have_prev) {  // curvature pair from the last accepted step
         const Eigen::VectorXd sv = res.z - z_prev, yv = grad - grad_prev;
-        if (sv.dot(yv) > 1e-12 * sv.norm() * yv.norm()) {
-          mem_s.push_back(sv);
-          mem_y.push_back(yv);
-          if (mem_s.size() > 8) {
-            mem_s.erase(mem_s.begin());
-            mem_y.erase(mem_y.begin());
-          }
-        }
+        memory.add(sv, yv);
       }
       Eigen::VectorXd pg = grad;
       for (int p = 0; p < P; ++p)
@@ -337,7 +308,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
       // a stale curvature pair can point the search the wrong way: when no trial along the
       // direction decreases O, the memory is dropped and the search tried once more from the gradient
       for (bool restarted = false;; restarted = true) {
-        const Eigen::VectorXd dir = lbfgs_direction(mem_s, mem_y, pg);
+        const Eigen::VectorXd dir = memory.direction(pg);
         double alpha = 1.0;
         for (int trial = 0; trial < opt.max_line_search && !accepted && !cancelled(); ++trial, alpha *= 0.5) {
           const Eigen::VectorXd z_try = (res.z + alpha * dir).cwiseMax(lo).cwiseMin(hi);
@@ -357,9 +328,8 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
             accepted = true;
           }
         }
-        if (accepted || restarted || mem_s.empty() || cancelled()) break;
-        mem_s.clear();
-        mem_y.clear();
+        if (accepted || restarted || memory.empty() || cancelled()) break;
+        memory.clear();
       }
     } else {
       // sensitivities and the Gauss-Newton model at the current best

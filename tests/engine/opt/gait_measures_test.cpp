@@ -141,6 +141,8 @@ TEST(GaitVerdict, SaysWhenNothingWalksAndWhatTheSearchTried) {
   EXPECT_NE(v.find("18.6 mm/s"), std::string::npos) << v;
   EXPECT_NE(v.find("37 candidate"), std::string::npos) << v;
   EXPECT_NE(v.find("travelling wave"), std::string::npos) << v;
+  // measured on new designs: a slower target makes discovery settle for standing still, so it is not advice
+  EXPECT_NE(v.find("A slower target does not"), std::string::npos) << v;
 }
 
 TEST(GaitVerdict, WalksAndTurnsAgainstTheTarget) {
