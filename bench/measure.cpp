@@ -83,7 +83,7 @@ KernelTimes measure_kernels(const Model& model, const Eigen::VectorXd& x, const 
 }
 
 RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::VectorXd& x_prev,
-                             const Eigen::MatrixXd& controls) {
+                             const Eigen::MatrixXd& controls, Trajectory* out) {
   RolloutOptions opt;
   opt.stop_on_failure = false;
   const auto t0 = Clock::now();
@@ -91,7 +91,7 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
   RolloutFigures f;
   f.seconds = seconds_since(t0);
   f.steps = tr.steps();
-  long iterations = 0, halvings = 0, factorizations = 0;
+  long iterations = 0, halvings = 0, factorizations = 0, converged_factorizations = 0;
   double step_seconds = 0;
   for (int k = 0; k < f.steps; ++k) {
     const StepReport& r = tr.reports[k];
@@ -101,6 +101,7 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
                         std::to_string(r.residual) + ")";
     iterations += r.iterations;
     factorizations += r.factorizations;
+    converged_factorizations += r.converged_factorization ? 1 : 0;
     halvings += r.line_search_halvings;
     step_seconds += r.seconds;
     f.assembly_factor_seconds += r.factorization_seconds;
@@ -111,10 +112,12 @@ RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Ei
   if (f.steps > 0) {
     f.newton_mean = static_cast<double>(iterations) / f.steps;
     f.factorizations_mean = static_cast<double>(factorizations) / f.steps;
+    f.converged_factorizations_mean = static_cast<double>(converged_factorizations) / f.steps;
     f.halvings_mean = static_cast<double>(halvings) / f.steps;
     f.ms_per_step = 1e3 * step_seconds / f.steps;
   }
   f.final_state = tr.states.back();
+  if (out) *out = std::move(tr);
   return f;
 }
 

@@ -49,6 +49,7 @@ struct RolloutFigures {
   double seconds = 0;            // wall time of the whole rollout
   double newton_mean = 0;        // Newton iterations per step
   double factorizations_mean = 0;  // numeric factorizations per step (iterations reusing one need none)
+  double converged_factorizations_mean = 0;  // of which at the converged state (NewtonOptions::factorize_at_convergence)
   double ms_per_step = 0;        // mean wall time of a step
   double halvings_mean = 0;      // line-search halvings per step
   int projected_steps = 0;       // steps that needed the PSD projection
@@ -58,9 +59,10 @@ struct RolloutFigures {
   std::string first_failure;     // "step k: status" of the first non-converged step, empty if none
   Eigen::VectorXd final_state;
 };
-// a timed rollout from (x0, x_prev) that keeps going after a failed step
+// a timed rollout from (x0, x_prev) that keeps going after a failed step; the trajectory
+// goes to *out when given
 RolloutFigures timed_rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::VectorXd& x_prev,
-                             const Eigen::MatrixXd& controls);
+                             const Eigen::MatrixXd& controls, Trajectory* out = nullptr);
 
 // the benchmark's control trajectory: u_m(t) = A_m (0.5 - 0.5 cos(2 pi t / T + 2 pi m / M)),
 // A_m = 0.5 max_contraction_m, t = 0 .. steps-1 (row t drives step t+1)

@@ -10,11 +10,11 @@
 //   - the sensitivity pass on 1 worker (sequential, so its factorization share is its cost)
 //     and on 2 (as the optimizer runs it: factorizations overlap the recurrence);
 //   - the memory one factor per step would take.
-#include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "control/parameterization.hpp"
+#include "measure.hpp"
 #include "diff/sensitivity.hpp"
 #include "io/result_io.hpp"
 #include "model/compile.hpp"
@@ -23,34 +23,6 @@
 
 namespace sinew::bench {
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-struct RolloutCounts {
-  double seconds = 0, factorization_seconds = 0;
-  double iterations = 0, factorizations = 0, converged_factorizations = 0;  // per step
-  bool ok = false;
-};
-
-RolloutCounts timed(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::MatrixXd& u, Trajectory* out) {
-  RolloutCounts c;
-  sim.reset_warm_start();
-  const auto t0 = Clock::now();
-  Trajectory tr = rollout(sim, x0, x0, u);
-  c.seconds = since(t0);
-  c.ok = tr.ok();
-  for (const StepReport& r : tr.reports) {
-    c.iterations += r.iterations;
-    c.factorizations += r.factorizations;
-    c.converged_factorizations += r.converged_factorization ? 1 : 0;
-    c.factorization_seconds += r.factorization_seconds;
-  }
-  const double K = std::max(1, tr.steps());
-  c.iterations /= K, c.factorizations /= K, c.converged_factorizations /= K;
-  if (out) *out = std::move(tr);
-  return c;
-}
-
 bool reuse_on(const std::string& robot_path, const std::string& result_path, const char* label) {
   auto spec = load_robot(robot_path);
   if (!spec) {
@@ -87,11 +59,13 @@ bool reuse_on(const std::string& robot_path, const std::string& result_path, con
 
   Trajectory tr;
   sim.options().factorize_at_convergence = false;
-  const RolloutCounts plain = timed(sim, rest.x, u, &tr);
+  sim.reset_warm_start();
+  const RolloutFigures plain = timed_rollout(sim, rest.x, rest.x, u, &tr);
   sim.options().factorize_at_convergence = true;
-  const RolloutCounts extra = timed(sim, rest.x, u, nullptr);
+  sim.reset_warm_start();
+  const RolloutFigures extra = timed_rollout(sim, rest.x, rest.x, u);
   sim.options().factorize_at_convergence = false;
-  if (!plain.ok || !extra.ok) {
+  if (plain.converged < plain.steps || extra.converged < extra.steps) {
     std::printf("  %s: the walk does not simulate\n", label);
     return false;
   }
@@ -116,11 +90,12 @@ bool reuse_on(const std::string& robot_path, const std::string& result_path, con
 
   std::printf("  %s: %d nodes, %d steps, %d parameters\n", label, (*model)->num_nodes(), K, param.num_parameters());
   std::printf("    %-58s %7.2f s  %5.2f Newton it/step  %4.2f factorizations/step (%.2f s)\n",
-              "rollout as the optimizer runs it", plain.seconds, plain.iterations, plain.factorizations,
-              plain.factorization_seconds);
+              "rollout as the optimizer runs it", plain.seconds, plain.newton_mean, plain.factorizations_mean,
+              plain.assembly_factor_seconds);
   std::printf("    %-58s %7.2f s  %5.2f Newton it/step  %4.2f + %.2f factorizations/step (%.2f s)\n",
-              "rollout factorizing each converged state too", extra.seconds, extra.iterations, extra.factorizations,
-              extra.converged_factorizations, extra.factorization_seconds);
+              "rollout factorizing each converged state too", extra.seconds, extra.newton_mean,
+              extra.factorizations_mean, extra.converged_factorizations_mean,
+              extra.assembly_factor_seconds);
   std::printf("    %-58s %7.2f s  (%.2f s of it factorizing %d exact Hessians)\n", "sensitivity pass, 1 worker",
               pass_s[0], pass_fact_s[0], K);
   std::printf("    %-58s %7.2f s  (%.2f s factorizing, summed over workers)\n", "sensitivity pass, 2 workers (the optimizer's)",
