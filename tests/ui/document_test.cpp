@@ -124,9 +124,14 @@ TEST(Document, EditingOneGaitKeepsEveryGaitsDescription) {
   ASSERT_TRUE(text.ok());
   const auto gaits = nlohmann::json::parse(*text).at("gaits");
   EXPECT_EQ(gaits.at("walk").value("iterations", -1), 3);
-  EXPECT_EQ(gaits.at("walk").value("description", ""), "straight walk, bilateral symmetry");
-  EXPECT_EQ(gaits.at("incline").value("description", ""), "walking up a 12 degree incline");
-  EXPECT_EQ(gaits.at("turn").value("description", ""), "turning right on a quarter circle, symmetry off");
+  auto original = read_file(shipped("puppy"));
+  ASSERT_TRUE(original.ok());
+  const auto shipped_gaits = nlohmann::json::parse(*original).at("gaits");
+  for (const char* name : {"walk", "incline", "turn"}) {
+    const std::string want = shipped_gaits.at(name).value("description", "");
+    EXPECT_FALSE(want.empty()) << name;
+    EXPECT_EQ(gaits.at(name).value("description", ""), want) << name;
+  }
   fs::remove_all(dir);
 }
 
