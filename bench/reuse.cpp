@@ -14,12 +14,13 @@
 #include <string>
 
 #include "control/parameterization.hpp"
-#include "measure.hpp"
 #include "diff/sensitivity.hpp"
 #include "io/result_io.hpp"
 #include "model/compile.hpp"
 #include "sim/rollout.hpp"
 #include "spec/robot_spec.hpp"
+
+#include "measure.hpp"
 
 namespace sinew::bench {
 namespace {

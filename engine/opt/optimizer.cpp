@@ -1,7 +1,5 @@
 #include "opt/optimizer.hpp"
 
-#include "opt/lbfgs.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "opt/lbfgs.hpp"
 
 namespace sinew {
 namespace {

@@ -1,10 +1,13 @@
-// L-BFGS memory: the secant equation and the Newton step on a quadratic, the first step's
+// L-BFGS memory: the secant equation and the Newton step on a quadratic, the dense BFGS update
+// of the same pairs, the first step's
 // scale, pairs kept and dropped, parameters at a bound, descent for any kept memory.
 #include "opt/lbfgs.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -33,7 +36,7 @@ TEST(LbfgsMemory, SatisfiesTheNewestSecantEquation) {
     s_last = s;
   }
   const Eigen::VectorXd d = mem.direction(A * s_last);
-  EXPECT_LT((d + s_last).norm(), 1e-12 * s_last.norm() * 1e6) << d.transpose();
+  EXPECT_LT((d + s_last).norm(), 1e-6 * s_last.norm()) << d.transpose();
 }
 
 // with n independent pairs of a quadratic in n dimensions, BFGS's inverse is A^-1 exactly
@@ -50,6 +53,36 @@ TEST(LbfgsMemory, WithAFullMemoryOnAQuadraticGivesTheNewtonStep) {
   g << 0.3, -0.1, 0.7, 0.2, -0.4;
   const Eigen::VectorXd newton = -A.ldlt().solve(g);
   EXPECT_LT((mem.direction(g) - newton).norm(), 1e-10 * newton.norm()) << mem.direction(g).transpose();
+}
+
+// the two-loop recursion against the dense BFGS inverse update of the same pairs (Nocedal and
+// Wright, Eq. 6.17: H+ = (I - rho s y^T) H (I - rho y s^T) + rho s s^T, from H0 = gamma I with
+// gamma = s.y / y.y of the newest pair), on pairs that are not conjugate: with conjugate pairs
+// the first loop already leaves nothing for the second, so the Newton-step test above cannot see
+// the second loop
+TEST(LbfgsMemory, MatchesTheDenseBfgsUpdateOfItsPairs) {
+  const int n = 6;
+  const Eigen::MatrixXd A = spd(n);
+  LbfgsMemory mem;
+  std::vector<Eigen::VectorXd> ss, ys;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::VectorXd s(n);
+    for (int i = 0; i < n; ++i) s[i] = std::sin(1.0 + 3 * k + 0.7 * i);  // fixed, not conjugate
+    ss.push_back(s);
+    ys.push_back(A * s + 0.1 * Eigen::VectorXd::Constant(n, std::cos(k)));  // not exactly a quadratic's
+    ASSERT_TRUE(mem.add(ss.back(), ys.back()));
+  }
+  const double gamma = ss.back().dot(ys.back()) / ys.back().squaredNorm();
+  Eigen::MatrixXd H = gamma * Eigen::MatrixXd::Identity(n, n);
+  for (size_t k = 0; k < ss.size(); ++k) {
+    const double rho = 1.0 / ys[k].dot(ss[k]);
+    const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n) - rho * ys[k] * ss[k].transpose();
+    H = V.transpose() * H * V + rho * ss[k] * ss[k].transpose();
+  }
+  Eigen::VectorXd g(n);
+  g << 0.3, -0.1, 0.7, 0.2, -0.4, 0.5;
+  const Eigen::VectorXd want = -H * g;
+  EXPECT_LT((mem.direction(g) - want).norm(), 1e-12 * want.norm()) << mem.direction(g).transpose();
 }
 
 TEST(LbfgsMemory, FirstStepMovesNoParameterMoreThanOneMillimetre) {
