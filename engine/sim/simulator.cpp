@@ -132,9 +132,18 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     rep.residual = r_trial;
   };
   Eigen::VectorXd dx(x.size());
-  // max_iterations caps the (expensive) factorizations; cheap iterations that reuse
-  // one are capped at four times that
-  for (int it = 0; rep.factorizations < options_.max_iterations && it < 5 * options_.max_iterations; ++it) {
+  // max_iterations caps the (expensive) factorizations while Newton struggles; past it, a
+  // solve goes on (to four times the cap) as long as each factorized iteration still cuts
+  // the residual by a tenth: a step that crosses a contact or a cable going taut can spend
+  // twenty damped iterations finding the basin and then converge only linearly (a Puppy
+  // step converged at 32 factorizations, tests/engine/sim/random_controls_test.cpp), and
+  // stopping it there loses a state that was a few iterations away. Cheap iterations that
+  // reuse a factorization are capped at four times the factorizations.
+  const int hard_cap = 4 * options_.max_iterations;
+  bool progressing = true;  // the last factorized iteration cut the residual by a tenth or more
+  for (int it = 0; (rep.factorizations < options_.max_iterations || (progressing && rep.factorizations < hard_cap)) &&
+                   it < 5 * hard_cap;
+       ++it) {
     if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
     if (options_.cancel && options_.cancel->load(std::memory_order_relaxed)) return finish(StepStatus::kCancelled);
 
@@ -191,6 +200,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     zero_pinned(m, dx);
     if (!dx.allFinite()) return finish(StepStatus::kNonFinite);
     const double slope = g.dot(dx);
+    const double residual_before = rep.residual;
 
     // the full Newton step first, with its gradient (reused when accepted)
     x_trial = x + dx;
@@ -206,6 +216,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
       else if (std::abs(e_trial - energy) <= 1e-11 * std::abs(energy) && r_trial < rep.residual) accepted = true;
       if (accepted) {
         take_trial(e_trial, r_trial);
+        progressing = rep.residual <= 0.9 * residual_before;
         continue;
       }
     }
@@ -228,6 +239,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     zero_pinned(m, g);
     rep.energy = energy;
     rep.residual = residual(g);
+    progressing = rep.residual <= 0.9 * residual_before;
   }
   if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
   return finish(StepStatus::kIterationLimit);

@@ -110,8 +110,8 @@ TEST(HostileScenes, EveryStepConvergesOrSaysWhyAndNoStateIsInvertedOrNaN) {
       ++steps_total;
       ++outcomes[to_string(r.status)];
       all_converged &= succeeded(r.status);
-      EXPECT_LE(r.factorizations, cap) << s.text;
-      EXPECT_LE(r.iterations, 5 * cap) << s.text;
+      EXPECT_LE(r.factorizations, 4 * cap) << s.text;  // past the cap only while the residual falls
+      EXPECT_LE(r.iterations, 20 * cap) << s.text;
       EXPECT_TRUE(std::isfinite(r.residual) || r.status == StepStatus::kNonFinite) << s.text;
       if (succeeded(r.status)) {
         EXPECT_LE(r.residual, sim.options().tolerance) << s.text;

@@ -69,3 +69,33 @@ TEST(RandomControls, FactorizingAtConvergenceReachesTheSameStates) {
 
 }  // namespace
 }  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// in-bounds keyframes that the search around the Puppy's turn sampled (asymmetric, the
+// turn's timing) and that did not simulate: at step 148 Newton spent 22 damped
+// iterations (steps of 1/16 to 1/64) finding the basin, then converged linearly and hit
+// the cap of 30 factorizations at residual 5e-3; it converges at 32. Newton now goes
+// past the cap while each factorized iteration still cuts the residual by a tenth
+TEST(RandomControls, PuppyTurnSearchCandidateSimulates) {
+  auto model = testing::load_shipped("puppy");
+  ASSERT_TRUE(model);
+  Simulator sim(model);
+  const SettleResult rest = settle(sim, model->rest_positions());
+  ASSERT_TRUE(succeeded(rest.status));
+  GaitTiming timing;  // 24 prep + 2 x 72 steps, 4 keyframes: the turn's
+  const ControlParameterization param(*model, timing, false);
+  const std::vector<double> z = {0.0014699855858394863, 0.0092913136587129547, 0.029999999999999995, 0.0075533892963530165, 0.028140063957112677, 0.029803171710656318, -0.00045107122702177458, 0.025121516014878175, 0.028787883414345104, 0.029999999999999995, 0.010854380122735794, 0.029999999999999995, 0.029999999999999995, 0.0058084675630785459, 0.0041676073552182119, 0.029999999999999995, 0.029494562967320805, 0.005963923170117705, 0.00075773390911415377, -0.0025195620662690796, -0.0011455778274012569, 0.020966996338338682, 0.029082536692104196, 0.0285158778302349, 0.0021788473140552335, 0.0097003566275477744, 0.010742302116691384, -0.0020025918661757303, 0.00160917802916824, 0.027233370921338821, 0.0095214853170251315, -1.003023034605241e-05};
+  ASSERT_EQ(static_cast<int>(z.size()), param.num_parameters());
+  const Eigen::VectorXd zv = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
+  sim.reset_warm_start();
+  const Trajectory tr = rollout(sim, rest.x, rest.x, param.controls(zv));
+  int worst = 0;
+  for (const StepReport& r : tr.reports) worst = std::max(worst, r.iterations);
+  std::printf("most Newton iterations in a step: %d\n", worst);
+  EXPECT_TRUE(tr.ok()) << testing::describe(tr);
+}
+
+}  // namespace
+}  // namespace sinew
