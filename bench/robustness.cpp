@@ -3,7 +3,11 @@
 // failures (and why), Newton iterations and factorizations per step.
 // The trajectories are the optimizer's own kind: the gait parameterization (a
 // preparatory phase and two cycles of zero-tangent Hermite splines) with every
-// keyframe drawn uniformly within its bounds, symmetry off, 4 or 8 keyframes.
+// keyframe drawn uniformly within its bounds, symmetry off, 4 or 8 keyframes; then as
+// many again with each keyframe at its lower or its upper bound with probability 1/4 each
+// (uniform otherwise): what a search's samples projected onto the bounds look like, full
+// contractions and releases between neighbouring keyframes (the first failure the uniform
+// draws missed, an iteration limit at a Puppy step, came from such a sample).
 #include <chrono>
 #include <cstdio>
 #include <algorithm>
@@ -24,7 +28,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-bool robustness_on(const std::string& path, int count, unsigned seed, int workers) {
+bool robustness_on(const std::string& path, int count, unsigned seed, int workers, bool extremes) {
   auto spec = load_robot(path);
   if (!spec) {
     std::printf("  %s\n", spec.error().message.c_str());
@@ -50,7 +54,14 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
     const ControlParameterization param(**model, timings[i], false);
     const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
     zs[i].resize(param.num_parameters());
-    for (int p = 0; p < zs[i].size(); ++p) zs[i][p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
+    for (int p = 0; p < zs[i].size(); ++p) {
+      zs[i][p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
+      if (extremes) {
+        const double pick = std::uniform_real_distribution<double>(0, 1)(rng);
+        if (pick < 0.25) zs[i][p] = lo[p];
+        else if (pick < 0.5) zs[i][p] = hi[p];
+      }
+    }
   }
   int failures = 0;
   long steps = 0, iterations = 0, factorizations = 0;
@@ -89,9 +100,9 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
   work(0, workers);
   for (auto& t : pool) t.join();
   const double s = since(t0);
-  std::printf("  %-12s %5d trajectories  %4d failures  %6.2f Newton it/step  %5.2f factorizations/step  "
+  std::printf("  %-12s %-8s %5d trajectories  %4d failures  %6.2f Newton it/step  %5.2f factorizations/step  "
               "max %d it/step  %ld steps  %.1f s on %d workers\n",
-              spec->name.c_str(), count, failures, steps ? double(iterations) / steps : 0.0,
+              spec->name.c_str(), extremes ? "extremes" : "uniform", count, failures, steps ? double(iterations) / steps : 0.0,
               steps ? double(factorizations) / steps : 0.0, max_iterations, steps, s, workers);
   for (const auto& [cause, n] : causes) std::printf("    %d x %s\n", n, cause.c_str());
   return failures == 0;
@@ -100,14 +111,20 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
 }  // namespace
 
 bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only) {
-  std::printf("\nF) Random smooth in-bounds controls (gait parameterization, keyframes uniform in bounds)\n");
+  std::printf("\nF) Random smooth in-bounds controls (gait parameterization; keyframes uniform in bounds, then\n"
+              "   'extremes': each at its lower or upper bound with probability 1/4 each)\n");
   // one rollout per worker at a time; every rollout starts from an exact Hessian
   const int workers = 2;
   bool ok = true;
-  if (only.empty() || only == "tripod") ok = robustness_on(robots_dir + "/tripod.json", count, 1, workers) && ok;
-  if (only.empty() || only == "puppy") ok = robustness_on(robots_dir + "/puppy.json", count, 2, workers) && ok;
-  if (only.empty() || only == "puppy_fine")
-    ok = robustness_on(robots_dir + "/puppy_fine.json", std::max(1, count / 10), 3, workers) && ok;
+  for (bool extremes : {false, true}) {
+    const unsigned shift = extremes ? 100 : 0;  // the uniform draws are the earlier passes' own
+    if (only.empty() || only == "tripod")
+      ok = robustness_on(robots_dir + "/tripod.json", count, 1 + shift, workers, extremes) && ok;
+    if (only.empty() || only == "puppy")
+      ok = robustness_on(robots_dir + "/puppy.json", count, 2 + shift, workers, extremes) && ok;
+    if (only.empty() || only == "puppy_fine")
+      ok = robustness_on(robots_dir + "/puppy_fine.json", std::max(1, count / 10), 3 + shift, workers, extremes) && ok;
+  }
   return ok;
 }
 

@@ -56,6 +56,7 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
     vi.discovery_origin = result.discovery->best_origin;
     vi.discovery_speed = result.discovery->speed * model.body_length / 60;
   }
+  vi.optimized = gait.iterations > 0 || result.discovery.has_value();  // 0 iterations: only evaluated
   rec.verdict = gait_verdict(vi);
   return rec;
 }

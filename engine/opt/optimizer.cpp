@@ -110,7 +110,13 @@ std::string gait_verdict(const GaitVerdictInputs& in) {
   char buf[640];
   const double ratio = in.target_speed > 0 ? in.speed / in.target_speed : 0;
   std::string s;
-  if (in.target_speed > 0 && ratio < 0.25) {
+  if (!in.optimized) {  // controls evaluated as given (no iterations, no discovery): what they do, no advice
+    std::snprintf(buf, sizeof buf,
+                  "these controls (evaluated, not optimized) move the robot %.1f mm/s along the target path, %.0f%% of "
+                  "its %.1f mm/s",
+                  in.speed * 1e3, 100 * ratio, in.target_speed * 1e3);
+    s = buf;
+  } else if (in.target_speed > 0 && ratio < 0.25) {
     std::snprintf(buf, sizeof buf,
                   "no gait found: the best controls move the robot %.1f mm/s along the target path against its %.1f "
                   "mm/s (%.0f%%).",
@@ -125,10 +131,11 @@ std::string gait_verdict(const GaitVerdictInputs& in) {
          "ground, the motors' contraction bounds, and the material's stiffness against the robot's weight; another "
          "discovery seed may also help. A slower target does not: standing still is then already close to it.";
     return s;
+  } else {
+    std::snprintf(buf, sizeof buf, "walks at %.1f mm/s, %.0f%% of the target's %.1f mm/s", in.speed * 1e3, 100 * ratio,
+                  in.target_speed * 1e3);
+    s = buf;
   }
-  std::snprintf(buf, sizeof buf, "walks at %.1f mm/s, %.0f%% of the target's %.1f mm/s", in.speed * 1e3, 100 * ratio,
-                in.target_speed * 1e3);
-  s = buf;
   if (in.target_heading_change_deg != 0) {
     std::snprintf(buf, sizeof buf, "; turns %.0f of the target's %.0f degrees (%s)", in.heading_change_deg,
                   in.target_heading_change_deg,

@@ -151,6 +151,7 @@ struct GaitVerdictInputs {
   int discovery_evaluations = 0;  // 0 when discovery did not run
   std::string discovery_origin;
   double discovery_speed = 0;     // [m/s], the best candidate's
+  bool optimized = true;          // false: the controls were evaluated as given (no iterations, no discovery)
 };
 std::string gait_verdict(const GaitVerdictInputs& in);
 

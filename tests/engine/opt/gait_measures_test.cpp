@@ -157,5 +157,18 @@ TEST(GaitVerdict, WalksAndTurnsAgainstTheTarget) {
   EXPECT_NE(gait_verdict(in).find("(more than 15 off)"), std::string::npos);
 }
 
+// controls evaluated as given (optimize --iterations 0: the flat walk on the incline) are
+// described, not judged: no "no gait found" and no advice about the motors
+TEST(GaitVerdict, EvaluatedControlsAreDescribedNotJudged) {
+  GaitVerdictInputs in;
+  in.target_speed = 0.0186;
+  in.speed = 0.0045;  // 24%: below the no-gait line
+  in.optimized = false;
+  const std::string v = gait_verdict(in);
+  EXPECT_EQ(v, "these controls (evaluated, not optimized) move the robot 4.5 mm/s along the target path, 24% of its 18.6 mm/s") << v;
+  in.optimized = true;
+  EXPECT_EQ(gait_verdict(in).rfind("no gait found", 0), 0u);
+}
+
 }  // namespace
 }  // namespace sinew
