@@ -12,12 +12,28 @@
 namespace sinew {
 namespace {
 
-void all_simulate(const std::string& robot, int count, unsigned seed) {
+// a shipped robot and its settled rest state (model null when either fails: the caller asserts)
+struct SettledRobot {
+  std::shared_ptr<const Model> model;
+  Eigen::VectorXd rest;
+};
+SettledRobot settled(const std::string& robot) {
+  SettledRobot out;
   auto model = testing::load_shipped(robot);
-  ASSERT_TRUE(model);
+  if (!model) return out;
   Simulator sim(model);
   const SettleResult rest = settle(sim, model->rest_positions());
-  ASSERT_TRUE(succeeded(rest.status));
+  if (!succeeded(rest.status)) return out;
+  out.model = model;
+  out.rest = rest.x;
+  return out;
+}
+
+void all_simulate(const std::string& robot, int count, unsigned seed) {
+  const SettledRobot r = settled(robot);
+  ASSERT_TRUE(r.model) << robot << " does not load or settle";
+  const auto& model = r.model;
+  Simulator sim(model);
   std::mt19937 rng(seed);
   for (int i = 0; i < count; ++i) {
     GaitTiming timing;
@@ -26,7 +42,7 @@ void all_simulate(const std::string& robot, int count, unsigned seed) {
     const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
     Eigen::VectorXd z(param.num_parameters());
     for (int p = 0; p < z.size(); ++p) z[p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
-    const Trajectory tr = rollout(sim, rest.x, rest.x, param.controls(z));
+    const Trajectory tr = rollout(sim, r.rest, r.rest, param.controls(z));
     EXPECT_TRUE(tr.ok()) << robot << " trajectory " << i << ": " << testing::describe(tr);
   }
 }
@@ -38,11 +54,10 @@ TEST(RandomControls, PuppySimulatesEveryInBoundsTrajectory) { all_simulate("pupp
 // converged state of every step and hands that factor to the next step as its preconditioner:
 // the steps it takes still converge to the same states, within what Newton's tolerance allows
 TEST(RandomControls, FactorizingAtConvergenceReachesTheSameStates) {
-  auto model = testing::load_shipped("tripod");
-  ASSERT_TRUE(model);
+  const SettledRobot r = settled("tripod");
+  ASSERT_TRUE(r.model) << "the Tripod does not load or settle";
+  const auto& model = r.model;
   Simulator sim(model);
-  const SettleResult rest = settle(sim, model->rest_positions());
-  ASSERT_TRUE(succeeded(rest.status));
   GaitTiming timing;
   const ControlParameterization param(*model, timing, false);
   std::mt19937 rng(21);
@@ -51,10 +66,10 @@ TEST(RandomControls, FactorizingAtConvergenceReachesTheSameStates) {
   for (int p = 0; p < z.size(); ++p) z[p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
   const Eigen::MatrixXd u = param.controls(z).topRows(60);
   sim.reset_warm_start();
-  const Trajectory plain = rollout(sim, rest.x, rest.x, u);
+  const Trajectory plain = rollout(sim, r.rest, r.rest, u);
   sim.options().factorize_at_convergence = true;
   sim.reset_warm_start();
-  const Trajectory extra = rollout(sim, rest.x, rest.x, u);
+  const Trajectory extra = rollout(sim, r.rest, r.rest, u);
   ASSERT_TRUE(plain.ok()) << testing::describe(plain);
   ASSERT_TRUE(extra.ok()) << testing::describe(extra);
   double worst = 0;
@@ -67,30 +82,23 @@ TEST(RandomControls, FactorizingAtConvergenceReachesTheSameStates) {
   EXPECT_LT(worst, 1e-5 * model->body_length);  // 1.4 um on the Tripod; measured 0.03 um
 }
 
-}  // namespace
-}  // namespace sinew
-
-namespace sinew {
-namespace {
-
 // in-bounds keyframes that the search around the Puppy's turn sampled (asymmetric, the
 // turn's timing) and that did not simulate: at step 148 Newton spent 22 damped
 // iterations (steps of 1/16 to 1/64) finding the basin, then converged linearly and hit
 // the cap of 30 factorizations at residual 5e-3; it converges at 32. Newton now goes
 // past the cap while each factorized iteration still cuts the residual by a tenth
 TEST(RandomControls, PuppyTurnSearchCandidateSimulates) {
-  auto model = testing::load_shipped("puppy");
-  ASSERT_TRUE(model);
+  const SettledRobot r = settled("puppy");
+  ASSERT_TRUE(r.model) << "the Puppy does not load or settle";
+  const auto& model = r.model;
   Simulator sim(model);
-  const SettleResult rest = settle(sim, model->rest_positions());
-  ASSERT_TRUE(succeeded(rest.status));
   GaitTiming timing;  // 24 prep + 2 x 72 steps, 4 keyframes: the turn's
   const ControlParameterization param(*model, timing, false);
   const std::vector<double> z = {0.0014699855858394863, 0.0092913136587129547, 0.029999999999999995, 0.0075533892963530165, 0.028140063957112677, 0.029803171710656318, -0.00045107122702177458, 0.025121516014878175, 0.028787883414345104, 0.029999999999999995, 0.010854380122735794, 0.029999999999999995, 0.029999999999999995, 0.0058084675630785459, 0.0041676073552182119, 0.029999999999999995, 0.029494562967320805, 0.005963923170117705, 0.00075773390911415377, -0.0025195620662690796, -0.0011455778274012569, 0.020966996338338682, 0.029082536692104196, 0.0285158778302349, 0.0021788473140552335, 0.0097003566275477744, 0.010742302116691384, -0.0020025918661757303, 0.00160917802916824, 0.027233370921338821, 0.0095214853170251315, -1.003023034605241e-05};
   ASSERT_EQ(static_cast<int>(z.size()), param.num_parameters());
   const Eigen::VectorXd zv = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
   sim.reset_warm_start();
-  const Trajectory tr = rollout(sim, rest.x, rest.x, param.controls(zv));
+  const Trajectory tr = rollout(sim, r.rest, r.rest, param.controls(zv));
   int worst = 0;
   for (const StepReport& r : tr.reports) worst = std::max(worst, r.iterations);
   std::printf("most Newton iterations in a step: %d\n", worst);
