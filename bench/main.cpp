@@ -8,7 +8,7 @@
 //   G) time to a gait from the default start (only with --only gaits);
 //   H) sweeps: a 16-task Tripod sweep's speedup on local processes, Slurm's overhead per task (only with --only sweep)
 //   I) calibration: the Puppy's walk from synthetic markers, 3 parameters (only with --only calibration)
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--robots DIR] [--json FILE] [--blas-threads N]
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -56,6 +56,7 @@ struct Options {
 #endif
   int trajectories = 1000;       // --only robustness: random trajectories per robot (a tenth on the fine Puppy)
   std::string robustness_robot;  // --only robustness: only this robot (tripod, puppy, puppy_fine); empty: all
+  std::string robustness_draws;  // --only robustness: only these draws (uniform, extremes); empty: both
   std::string robots_dir = std::string(SINEW_SOURCE_DIR) + "/robots";
   std::string json_path;
   int blas_threads = 1;          // openblas_set_num_threads(n) before measuring (sinew itself uses 1)
@@ -63,12 +64,13 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
       "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
       "  --robot NAME    with --only robustness: only tripod, puppy or puppy_fine\n"
+      "  --draws WHICH   with --only robustness: only the uniform or only the extreme draws\n"
       "  --robots DIR    where tripod.json, puppy.json, puppy_fine.json live (default %s/robots)\n"
       "  --json FILE     also write the figures as JSON\n"
       "  --blas-threads N  set OpenBLAS's thread count (openblas_set_num_threads) before measuring\n",
@@ -140,6 +142,14 @@ std::optional<Options> parse_args(int argc, char** argv) {
       o.robustness_robot = v;
       if (o.robustness_robot != "tripod" && o.robustness_robot != "puppy" && o.robustness_robot != "puppy_fine") {
         std::fprintf(stderr, "--robot takes tripod, puppy or puppy_fine, not '%s'\n", v);
+        return std::nullopt;
+      }
+    } else if (a == "--draws") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.robustness_draws = v;
+      if (o.robustness_draws != "uniform" && o.robustness_draws != "extremes") {
+        std::fprintf(stderr, "--draws takes uniform or extremes, not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--robots") {
@@ -556,7 +566,7 @@ Json to_json(const CaseFigures& c) {
 namespace sinew::bench {
 bool run_optimization_bench(const std::string& robots_dir, bool quick);
 bool run_motors_bench(const std::string& robots_dir, bool quick);
-bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only);
+bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only, const std::string& draws);
 bool run_reuse_bench(const std::string& robots_dir);
 bool run_gaits_bench(const std::string& robots_dir);
 bool run_designs_bench(const std::string& out, bool files_only);
@@ -611,7 +621,7 @@ int main(int argc, char** argv) {
 
   if (opt->optimization && !run_optimization_bench(opt->robots_dir, opt->quick)) failed = true;
   if (opt->motors && !run_motors_bench(opt->robots_dir, opt->quick)) failed = true;
-  if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories, opt->robustness_robot)) failed = true;
+  if (opt->robustness && !run_robustness_bench(opt->robots_dir, opt->trajectories, opt->robustness_robot, opt->robustness_draws)) failed = true;
   if (opt->reuse && !run_reuse_bench(opt->robots_dir)) failed = true;
   if (opt->gaits && !run_gaits_bench(opt->robots_dir)) failed = true;
   if (opt->designs && !run_designs_bench(opt->designs_out, opt->designs_files_only)) failed = true;

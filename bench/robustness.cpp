@@ -110,13 +110,14 @@ bool robustness_on(const std::string& path, int count, unsigned seed, int worker
 
 }  // namespace
 
-bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only) {
+bool run_robustness_bench(const std::string& robots_dir, int count, const std::string& only, const std::string& draws) {
   std::printf("\nF) Random smooth in-bounds controls (gait parameterization; keyframes uniform in bounds, then\n"
               "   'extremes': each at its lower or upper bound with probability 1/4 each)\n");
   // one rollout per worker at a time; every rollout starts from an exact Hessian
   const int workers = 2;
   bool ok = true;
   for (bool extremes : {false, true}) {
+    if (!draws.empty() && draws != (extremes ? "extremes" : "uniform")) continue;
     const unsigned shift = extremes ? 100 : 0;  // the uniform draws are the earlier passes' own
     if (only.empty() || only == "tripod")
       ok = robustness_on(robots_dir + "/tripod.json", count, 1 + shift, workers, extremes) && ok;

@@ -133,14 +133,18 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   };
   Eigen::VectorXd dx(x.size());
   // max_iterations caps the (expensive) factorizations while Newton struggles; past it, a
-  // solve goes on (to four times the cap) as long as each factorized iteration still cuts
-  // the residual by a tenth: a step that crosses a contact or a cable going taut can spend
-  // twenty damped iterations finding the basin and then converge only linearly (a Puppy
-  // step converged at 32 factorizations, tests/engine/sim/random_controls_test.cpp), and
-  // stopping it there loses a state that was a few iterations away. Cheap iterations that
-  // reuse a factorization are capped at four times the factorizations.
+  // solve goes on (to four times the cap) as long as it still makes progress: an iteration
+  // that lowers the energy by the line search's sufficient decrease (every damped step, and
+  // every full step away from the floating-point floor), or that cuts the residual by a
+  // tenth (a full step at the floor, where the energy no longer resolves the decrease). A
+  // step that crosses a contact or a cable going taut can spend thirty damped iterations
+  // finding the basin and then converge (Puppy steps converged at 32, 35 and 48
+  // factorizations, tests/engine/sim/random_controls_test.cpp), and stopping it there loses
+  // a state that was a few iterations away. What still stops at the cap is a solve stalled
+  // at round-off. Cheap iterations that reuse a factorization are capped at four times the
+  // factorizations.
   const int hard_cap = 4 * options_.max_iterations;
-  bool progressing = true;  // the last factorized iteration cut the residual by a tenth or more
+  bool progressing = true;  // the last factorized iteration lowered the energy or cut the residual by a tenth
   for (int it = 0; (rep.factorizations < options_.max_iterations || (progressing && rep.factorizations < hard_cap)) &&
                    it < 5 * hard_cap;
        ++it) {
@@ -210,13 +214,13 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     if (std::isfinite(e_trial) && g_trial.allFinite()) {
       zero_pinned(m, g_trial);
       const double r_trial = residual(g_trial);
-      if (e_trial <= energy + options_.armijo * slope) accepted = true;
+      const bool decrease = e_trial <= energy + options_.armijo * slope;
       // at the floating-point floor the energy no longer resolves the decrease
       // (its change is roundoff); Newton's step is then judged by the residual
-      else if (std::abs(e_trial - energy) <= 1e-11 * std::abs(energy) && r_trial < rep.residual) accepted = true;
-      if (accepted) {
+      const bool at_floor = std::abs(e_trial - energy) <= 1e-11 * std::abs(energy);
+      if (decrease || (at_floor && r_trial < rep.residual)) {
         take_trial(e_trial, r_trial);
-        progressing = rep.residual <= 0.9 * residual_before;
+        progressing = (decrease && !at_floor) || rep.residual <= 0.9 * residual_before;
         continue;
       }
     }
@@ -232,6 +236,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
       }
     }
     if (!accepted) return finish(StepStatus::kLineSearchFailed);
+    const double energy_before = energy;
     x.swap(x_trial);
     g.setZero();
     energy = p.evaluate(x, &g, nullptr);
@@ -239,7 +244,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     zero_pinned(m, g);
     rep.energy = energy;
     rep.residual = residual(g);
-    progressing = rep.residual <= 0.9 * residual_before;
+    progressing = energy_before - energy > 1e-11 * std::abs(energy_before) || rep.residual <= 0.9 * residual_before;
   }
   if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
   return finish(StepStatus::kIterationLimit);

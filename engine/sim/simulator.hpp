@@ -42,8 +42,8 @@ struct StepReport {
 };
 
 struct NewtonOptions {
-  int max_iterations = 30;      // numeric factorizations per step while Newton struggles (up to 4x while each cuts
-                                // the residual by a tenth; cheap reuse iterations: 4x the factorizations)
+  int max_iterations = 30;      // numeric factorizations per step while Newton struggles (up to 4x while each lowers
+                                // the energy; cheap reuse iterations: 4x the factorizations)
   // checked before every Newton iteration: a hard step can take hundreds of iterations,
   // and a user's cancel should not wait for them
   const std::atomic<bool>* cancel = nullptr;

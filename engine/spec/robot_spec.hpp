@@ -121,7 +121,7 @@ struct SimulationSpec {
   double time_step = 0.033;        // h [s]
   int steps = 168;                 // default rollout length
   double gravity = 9.81;           // [m/s^2]
-  int max_newton_iterations = 30;  // factorizations per step while Newton struggles (to 4x while each cuts the residual by a tenth)
+  int max_newton_iterations = 30;  // factorizations per step while Newton struggles (to 4x while each still lowers the energy)
   double newton_tolerance = 1e-6;  // residual force per node relative to the robot's weight
 };
 

@@ -86,7 +86,7 @@ TEST(RandomControls, FactorizingAtConvergenceReachesTheSameStates) {
 // turn's timing) and that did not simulate: at step 148 Newton spent 22 damped
 // iterations (steps of 1/16 to 1/64) finding the basin, then converged linearly and hit
 // the cap of 30 factorizations at residual 5e-3; it converges at 32. Newton now goes
-// past the cap while each factorized iteration still cuts the residual by a tenth
+// past the cap (to four times it) while each iteration still lowers the energy
 TEST(RandomControls, PuppyTurnSearchCandidateSimulates) {
   const SettledRobot r = settled("puppy");
   ASSERT_TRUE(r.model) << "the Puppy does not load or settle";
@@ -103,6 +103,42 @@ TEST(RandomControls, PuppyTurnSearchCandidateSimulates) {
   for (const StepReport& r : tr.reports) worst = std::max(worst, r.iterations);
   std::printf("most Newton iterations in a step: %d\n", worst);
   EXPECT_TRUE(tr.ok()) << testing::describe(tr);
+}
+
+// two of the robustness bench's "extreme" draws on the Puppy (each keyframe at its lower or
+// upper bound with probability 1/4 each, else uniform; `sinew_bench --only robustness
+// --trajectories 200 --robot puppy`, seed 102, trajectories 121 and 127) that stopped on the
+// iteration limit while Newton was still damped (140 and 91 halvings in 30 and 32
+// factorizations, residuals 1.87 and 0.081), because the continuation past the cap asked
+// each iteration to cut the residual by a tenth. Past the cap Newton now follows the
+// energy: they converge at 48 and 35 factorizations
+TEST(RandomControls, PuppyExtremeDrawsStillDampedAtTheCapSimulate) {
+  const SettledRobot r = settled("puppy");
+  ASSERT_TRUE(r.model) << "the Puppy does not load or settle";
+  const auto& model = r.model;
+  Simulator sim(model);
+  std::mt19937 rng(102);  // the bench's draws, in its order
+  for (int i = 0; i <= 127; ++i) {
+    GaitTiming timing;
+    timing.keyframes = i % 2 == 0 ? 4 : 8;
+    const ControlParameterization param(*model, timing, false);
+    const Eigen::VectorXd lo = param.lower_bounds(), hi = param.upper_bounds();
+    Eigen::VectorXd z(param.num_parameters());
+    for (int p = 0; p < z.size(); ++p) {
+      z[p] = std::uniform_real_distribution<double>(lo[p], hi[p])(rng);
+      const double pick = std::uniform_real_distribution<double>(0, 1)(rng);
+      if (pick < 0.25) z[p] = lo[p];
+      else if (pick < 0.5) z[p] = hi[p];
+    }
+    if (i != 121 && i != 127) continue;
+    sim.reset_warm_start();
+    const Trajectory tr = rollout(sim, r.rest, r.rest, param.controls(z));
+    int worst = 0;
+    for (const StepReport& rep : tr.reports) worst = std::max(worst, rep.factorizations);
+    std::printf("trajectory %d: most factorizations in a step %d (cap %d)\n", i, worst, model->max_newton_iterations);
+    EXPECT_TRUE(tr.ok()) << "trajectory " << i << ": " << testing::describe(tr);
+    EXPECT_GT(worst, model->max_newton_iterations) << "trajectory " << i << " no longer needs the continuation: it tests nothing";
+  }
 }
 
 }  // namespace
