@@ -25,6 +25,7 @@ struct OptimizeOptions {
   std::string robot, gait, out, warm_start;
   int iterations = -1;
   int threads = 2;
+  double turn_per_stage_deg = -1;  // < 0: the optimizer's default
   std::string method = "gauss-newton";
   bool verbose = false;
 };
@@ -88,7 +89,17 @@ int run_optimize(const OptimizeOptions& o) {
   };
   opt.method = o.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
   if (o.method == "gauss-newton-only") opt.quasi_newton_below = 0;
+  if (o.turn_per_stage_deg >= 0) opt.turn_per_stage_deg = o.turn_per_stage_deg;
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
+    if (r.stages > 1 && r.iteration == 0) {
+      if (r.stage == 0)
+        std::printf("direct run: the target path turns %.0f degrees; then a continuation in %d stages of at most %.0f "
+                    "degrees each, from the same start (the lower objective is kept)\n",
+                    r.stage_turn_deg, r.stages, opt.turn_per_stage_deg);
+      else
+        std::printf("continuation stage %d of %d: the target path %s %.0f degrees\n", r.stage, r.stages,
+                    r.stage == r.stages ? "as given, turning" : "partly turned, by", r.stage_turn_deg);
+    }
     const double speed = speed_body_lengths_per_minute(*model, tr, gait.timing, &gait.target);
     std::printf("iteration %2d: objective %.5e (%s)  speed %.2f BL/min  step %.2e  %d trial%s  %.2f s%s\n", r.iteration,
                 r.objective, term_list(r.terms).c_str(), speed, r.step_norm, r.line_search_trials,
@@ -121,6 +132,17 @@ int run_optimize(const OptimizeOptions& o) {
   std::printf("  speed over the cyclic phase: %.2f body lengths per minute (%.1f mm/s)\n", rec.speed_body_lengths_per_min,
               rec.speed_body_lengths_per_min * rec.body_length / 60 * 1e3);
   std::printf("  heading change: %.1f deg\n", rec.heading_change_deg);
+  if (const auto& c = res->continuation) {
+    std::printf("  direct run: objective %.5e, heading change %.1f deg, %.1f s\n", c->direct_objective,
+                c->direct_heading_change_deg, c->direct_seconds);
+    for (size_t i = 0; i < c->stages.size(); ++i)
+      std::printf("  continuation stage %zu (target turning %.0f deg): %d iterations, objective %.5e, heading change "
+                  "%.1f deg, %.1f s\n",
+                  i + 1, c->stages[i].target_turn_deg, c->stages[i].iterations, c->stages[i].objective,
+                  c->stages[i].heading_change_deg, c->stages[i].seconds);
+    if (!c->failure.empty()) std::printf("  the continuation stopped: %s\n", c->failure.c_str());
+    std::printf("  kept: %s\n", c->kept ? "the continuation's result (lower objective)" : "the direct run's result");
+  }
   std::printf("  %s\n", rec.verdict.c_str());
   std::printf("  seconds per iteration %.2f (rollout %.2f, sensitivity pass %.2f), total %.1f s\n",
               res->mean_iteration_seconds, res->mean_rollout_seconds, res->mean_sensitivity_seconds, res->total_seconds);
@@ -145,6 +167,11 @@ std::function<int()> attach_optimize(CLI::App& app) {
                  "gauss-newton-only (no hand-over) or lbfgs (adjoint gradients)")
       ->check(CLI::IsMember({"gauss-newton", "gauss-newton-only", "lbfgs"}))
       ->capture_default_str();
+  app.add_option("--turn-per-stage", o->turn_per_stage_deg,
+                 "a target path that turns further is also optimized in stages (gentler turns first) turning at most "
+                 "this many degrees more each, after the direct run, keeping the lower objective (default 30; 0: the "
+                 "direct run only)")
+      ->check(CLI::Range(0.0, 360.0));
   app.add_flag("--verbose", o->verbose, "also list gait discovery's structured seeds as screened");
   return [o] { return run_optimize(*o); };
 }

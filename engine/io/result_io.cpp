@@ -36,6 +36,28 @@ void visit_iteration_fields(Visitor&& v, Report& it) {
   v("seconds", it.seconds);
   v("sensitivity_seconds", it.sensitivity_seconds);
   v("rollout_seconds", it.rollout_seconds);
+  v("stage", it.stage);
+  v("stages", it.stages);
+  v("stage_turn_deg", it.stage_turn_deg);
+}
+
+// every field of a continuation stage, and of the continuation's report, with its key in
+// the file (written and read the same way)
+template <class Visitor, class Stage>
+void visit_stage_fields(Visitor&& v, Stage& s) {
+  v("target_turn_deg", s.target_turn_deg);
+  v("iterations", s.iterations);
+  v("objective", s.objective);
+  v("heading_change_deg", s.heading_change_deg);
+  v("seconds", s.seconds);
+}
+template <class Visitor, class Report>
+void visit_continuation_fields(Visitor&& v, Report& c) {
+  v("direct_objective", c.direct_objective);
+  v("direct_heading_change_deg", c.direct_heading_change_deg);
+  v("direct_seconds", c.direct_seconds);
+  v("kept", c.kept);
+  v("failure", c.failure);
 }
 
 // the gait's figures beyond speed and heading, under "report" (written and read the same way)
@@ -100,6 +122,17 @@ std::string result_to_json(const ResultRecord& r) {
   j["objective_terms"] = r.objective_terms;
   j["report"] = json::object();
   visit_report_fields([&](const char* key, const auto& v) { j["report"][key] = v; }, r);
+  if (r.continuation) {
+    json c;
+    visit_continuation_fields([&](const char* key, const auto& v) { c[key] = v; }, *r.continuation);
+    c["stages"] = json::array();
+    for (const auto& st : r.continuation->stages) {
+      json o;
+      visit_stage_fields([&](const char* key, const auto& v) { o[key] = v; }, st);
+      c["stages"].push_back(std::move(o));
+    }
+    j["report"]["continuation"] = c;
+  }
   j["parameters"] = {{"symmetric", r.symmetric}, {"z", std::vector<double>(r.z.data(), r.z.data() + r.z.size())}};
   json kf = json::array();
   for (int m = 0; m < r.keyframes.rows(); ++m) {
@@ -150,6 +183,21 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
         if (it->is_number()) r.objective_terms[it.key()] = it->get<double>();
     if (j.contains("report") && j["report"].is_object())
       visit_report_fields([&](const char* key, auto& v) { v = j["report"].value(key, v); }, r);
+    if (j.contains("report") && j["report"].is_object() && j["report"].contains("continuation")) {
+      const json& c = j["report"]["continuation"];
+      if (!c.is_object() || (c.contains("stages") && !c["stages"].is_array()))
+        return Error::invalid(source + ": report.continuation: expected an object with a \"stages\" array");
+      ContinuationReport rep;
+      visit_continuation_fields([&](const char* key, auto& v) { v = c.value(key, v); }, rep);
+      if (c.contains("stages"))
+        for (const json& o : c["stages"]) {
+          if (!o.is_object()) return Error::invalid(source + ": report.continuation.stages: expected an array of objects");
+          ContinuationStage st;
+          visit_stage_fields([&](const char* key, auto& v) { v = o.value(key, v); }, st);
+          rep.stages.push_back(st);
+        }
+      r.continuation = std::move(rep);
+    }
     r.symmetric = j["parameters"].value("symmetric", false);
     const auto z = j["parameters"]["z"].get<std::vector<double>>();
     r.z = Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));

@@ -48,6 +48,8 @@ struct ResultRecord {
   int discovery_evaluations = 0;
   std::string discovery_origin;          // which candidate started Gauss-Newton
   std::string verdict;                   // in words: walks (how fast against the target), turns, or no gait found
+  // the continuation towards a sharp turn, when it ran (OptimizerOptions::turn_per_stage_deg)
+  std::optional<ContinuationReport> continuation;
 };
 
 std::string fnv1a_hex(const std::string& bytes);

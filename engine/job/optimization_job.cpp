@@ -169,12 +169,27 @@ void OptimizationJob::run_guarded(OptimizationRequest request) {
     publish_copy(JobState::kRunning, msg);
   };
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd& z, const Trajectory& best) {
+    // each run of a continuation towards a sharp turn starts its own history: its objective is on other targets
+    if (r.iteration == 0) {
+      work.iterations.clear();
+      work.speeds.clear();
+    }
     work.iterations.push_back(r);
     work.speeds.push_back(speed_body_lengths_per_minute(model, best, gait.timing, &gait.target));
     work.best = std::make_shared<const Trajectory>(best);
     work.controls = prepared->param->controls(z);
-    publish_copy(JobState::kRunning, "iteration " + std::to_string(r.iteration) + " of at most " +
-                                         std::to_string(gait.iterations));
+    std::string msg = "iteration " + std::to_string(r.iteration) + " of at most " + std::to_string(gait.iterations);
+    if (r.stages > 1) {
+      char stage[120];
+      if (r.stage == 0)
+        std::snprintf(stage, sizeof stage, "direct run (then %d continuation stages towards the %.0f degree turn), ",
+                      r.stages, r.stage_turn_deg);
+      else
+        std::snprintf(stage, sizeof stage, "continuation stage %d of %d (target turning %.0f degrees), ", r.stage,
+                      r.stages, r.stage_turn_deg);
+      msg = stage + msg;
+    }
+    publish_copy(JobState::kRunning, msg);
   };
   auto res = optimize(prepared->problem, *prepared->param, prepared->z0, opt);
   if (!res) {

@@ -46,6 +46,7 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
     rec.discovery_evaluations = result.discovery->evaluations;
     rec.discovery_origin = result.discovery->best_origin;
   }
+  rec.continuation = result.continuation;
   GaitVerdictInputs vi;
   vi.target_speed = gait.target.speed;
   vi.speed = rec.speed_body_lengths_per_min * model.body_length / 60;

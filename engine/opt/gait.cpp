@@ -58,4 +58,48 @@ std::vector<Eigen::Vector3d> target_com(const TargetPath& path, const Eigen::Vec
   return out;
 }
 
+namespace {
+// the moves between successive targets in the ground plane (x, z), skipping those that do not move
+constexpr double kStill = 1e-12;  // [m]
+Eigen::Vector2d ground_move(const std::vector<Eigen::Vector3d>& t, size_t k) {
+  return Eigen::Vector2d(t[k].x() - t[k - 1].x(), t[k].z() - t[k - 1].z());
+}
+// the angle from a to b, in (-pi, pi], positive to the left (+z)
+double turn_between(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+}
+}  // namespace
+
+double target_turn_deg(const std::vector<Eigen::Vector3d>& targets) {
+  double turn = 0;
+  Eigen::Vector2d last(0, 0);
+  for (size_t k = 1; k < targets.size(); ++k) {
+    const Eigen::Vector2d d = ground_move(targets, k);
+    if (d.norm() <= kStill) continue;
+    if (last.norm() > 0) turn += turn_between(last, d);
+    last = d;
+  }
+  return turn * 180 / M_PI;
+}
+
+std::vector<Eigen::Vector3d> partly_turned_targets(const std::vector<Eigen::Vector3d>& targets, double fraction) {
+  std::vector<Eigen::Vector3d> out = targets;
+  double first = 0, turned = 0;  // the first move's direction, and how far the path has turned since [rad]
+  Eigen::Vector2d last(0, 0), at(targets.empty() ? 0.0 : targets[0].x(), targets.empty() ? 0.0 : targets[0].z());
+  for (size_t k = 1; k < targets.size(); ++k) {
+    const Eigen::Vector2d d = ground_move(targets, k);
+    if (d.norm() > kStill) {
+      if (last.norm() > 0) turned += turn_between(last, d);
+      else first = std::atan2(d.y(), d.x());
+      last = d;
+      const double a = first + fraction * turned;
+      at += d.norm() * Eigen::Vector2d(std::cos(a), std::sin(a));
+    } else {
+      at += d;
+    }
+    out[k] = Eigen::Vector3d(at.x(), targets[k].y(), at.y());
+  }
+  return out;
+}
+
 }  // namespace sinew

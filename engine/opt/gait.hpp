@@ -25,4 +25,16 @@ Result<Eigen::VectorXd> initial_parameters(const Model& model, const ControlPara
 std::vector<Eigen::Vector3d> target_com(const TargetPath& path, const Eigen::Vector3d& rest_com, const GaitTiming& timing,
                                         double time_step);
 
+// how far the targets turn [deg]: the sum of the (wrapped) angles between successive moves
+// in the ground plane, positive to the left (+z); 0 for a line or a target that never moves
+double target_turn_deg(const std::vector<Eigen::Vector3d>& targets);
+
+// the targets turned only `fraction` (0..1) of the way: each move keeps its length and its
+// step, but its direction has turned `fraction` times as far from the first move's as the
+// path's has (an arc becomes the arc of radius r / fraction, a polyline's corners turn
+// `fraction` as much; 0 is the straight line along the first move, covering the same
+// distance by each step); the COM height is the path's. A continuation stage towards a
+// sharp turn (OptimizerOptions::turn_per_stage_deg)
+std::vector<Eigen::Vector3d> partly_turned_targets(const std::vector<Eigen::Vector3d>& targets, double fraction);
+
 }  // namespace sinew

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -172,8 +173,12 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
   return p;
 }
 
-Result<OptimizationResult> optimize(const OptimizationProblem& prob, const ControlParameterization& param,
-                                    const Eigen::VectorXd& z0, const OptimizerOptions& opt) {
+namespace {
+
+// the local method (after discovery, if asked) on the problem's own targets; `last_stage`
+// false skips what only the final result needs (the four-cycle rollout)
+Result<OptimizationResult> optimize_targets(const OptimizationProblem& prob, const ControlParameterization& param,
+                                            const Eigen::VectorXd& z0, const OptimizerOptions& opt, bool last_stage) {
   const auto t_start = Clock::now();
   const Model& m = *prob.model;
   const GaitSettings& g = prob.gait;
@@ -478,7 +483,7 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
                           ? zero_slack_controls(m, res.controls, res.trajectory.states)
                           : res.controls;
   // does it keep walking? the best controls over prep + four cycles
-  if (!cancelled()) {
+  if (last_stage && !cancelled()) {
     const Trajectory four = simulate_controls(repeat_cycles(res.controls, param.timing(), 4));
     if (four.ok()) {
       res.speed_cycles_12 = speed_over_cycles(m, four, param.timing(), 1, 2, &g.target);
@@ -493,6 +498,89 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   res.mean_sensitivity_seconds = iters_done ? sens_time / iters_done : 0;
   res.mean_iteration_seconds = iters_done ? iter_time / iters_done : 0;
   return res;
+}
+
+}  // namespace
+
+Result<OptimizationResult> optimize(const OptimizationProblem& prob, const ControlParameterization& param,
+                                    const Eigen::VectorXd& z0, const OptimizerOptions& opt) {
+  const auto t_start = Clock::now();
+  const double turn = target_turn_deg(prob.targets);
+  const int stages = opt.turn_per_stage_deg > 0
+                         ? std::max(1, static_cast<int>(std::ceil(std::abs(turn) / opt.turn_per_stage_deg - 1e-9)))
+                         : 1;
+  if (stages == 1) return optimize_targets(prob, param, z0, opt, true);
+
+  // reports carry the run they belong to: stage 0 the direct run, 1..stages the continuation
+  OptimizerOptions o = opt;
+  auto label = [&](int stage, double stage_turn) {
+    if (opt.on_iteration)
+      o.on_iteration = [&, stage, stage_turn](const IterationReport& r, const Eigen::VectorXd& zr, const Trajectory& best) {
+        IterationReport staged = r;
+        staged.stage = stage;
+        staged.stages = stages;
+        staged.stage_turn_deg = stage_turn;
+        opt.on_iteration(staged, zr, best);
+      };
+  };
+  auto mark = [&](OptimizationResult& r, int stage, double stage_turn) {
+    for (IterationReport& it : r.iterations) {
+      it.stage = stage;
+      it.stages = stages;
+      it.stage_turn_deg = stage_turn;
+    }
+  };
+  // the direct run first: the gait's own targets from the start (after discovery, if asked)
+  label(0, turn);
+  auto direct = optimize_targets(prob, param, z0, o, true);
+  if (!direct) return direct;
+  mark(*direct, 0, turn);
+  direct->total_seconds = since(t_start);
+  if (direct->stop == OptimizerStop::kCancelled) return direct;
+  ContinuationReport cont;
+  cont.direct_objective = direct->objective.total;
+  cont.direct_heading_change_deg = heading_change_deg(*prob.model, direct->trajectory, prob.gait.timing);
+  cont.direct_seconds = direct->total_seconds;
+
+  // then the continuation, from the same start (discovery's pick when it ran)
+  Eigen::VectorXd z = direct->discovery ? direct->discovery->z : z0;
+  o.discover = false;
+  for (int stage = 1; stage <= stages; ++stage) {
+    const bool last = stage == stages;
+    OptimizationProblem p = prob;
+    if (!last) p.targets = partly_turned_targets(prob.targets, static_cast<double>(stage) / stages);
+    const double stage_turn = last ? turn : target_turn_deg(p.targets);
+    label(stage, stage_turn);
+    const auto t_stage = Clock::now();
+    auto res = optimize_targets(p, param, z, o, last);
+    if (!res) {  // cannot happen from controls that simulated, but the direct result stands
+      cont.failure = "stage " + std::to_string(stage) + ": " + res.error().message;
+      break;
+    }
+    cont.stages.push_back({stage_turn, static_cast<int>(res->iterations.size()) - 1, res->objective.total,
+                           heading_change_deg(*prob.model, res->trajectory, prob.gait.timing), since(t_stage)});
+    if (res->stop == OptimizerStop::kCancelled) {
+      direct->stop = OptimizerStop::kCancelled;
+      direct->stop_detail = "during the continuation's stage " + std::to_string(stage) + "; the direct run's result is kept";
+      break;
+    }
+    if (!last) {
+      z = res->z;
+      continue;
+    }
+    // the better of the two on the gait's own targets
+    if (res->objective.total < direct->objective.total) {
+      mark(*res, stage, stage_turn);
+      res->discovery = direct->discovery;
+      cont.kept = true;
+      res->continuation = std::move(cont);
+      res->total_seconds = since(t_start);
+      return res;
+    }
+  }
+  direct->continuation = std::move(cont);
+  direct->total_seconds = since(t_start);
+  return direct;
 }
 
 }  // namespace sinew

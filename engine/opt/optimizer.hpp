@@ -40,6 +40,11 @@ struct IterationReport {
   double sensitivity_seconds = 0;
   bool accepted = false;
   bool quasi_newton = false;      // an L-BFGS iteration (OptimizerMethod::kLbfgs, or after Gauss-Newton crawled)
+  // the run this iteration belongs to when a continuation towards a sharp turn ran
+  // (OptimizerOptions::turn_per_stage_deg): stage 0 the direct run, 1..stages the
+  // continuation, whose last stage is on the gait's own targets; 1 of 1 without one
+  int stage = 1, stages = 1;
+  double stage_turn_deg = 0;      // how far that run's targets turn [deg]
 };
 
 struct OptimizationProblem {
@@ -75,6 +80,16 @@ struct OptimizerOptions {
   // lowers O by less than this fraction, or finds no decrease, the remaining iterations use
   // L-BFGS on adjoint gradients, whose curvature pairs see those terms (0: never switch)
   double quasi_newton_below = 1e-3;
+  // continuation towards a sharp turn: for a target path that turns by more than this
+  // [deg], after the direct run (the gait's own targets from the start) the optimizer runs
+  // again from the same start in stages, each turning at most this much more (the path with
+  // its turns scaled down, opt/gait.hpp partly_turned_targets: gentler arcs), each from the
+  // last stage's result and the last on the gait's own targets; the lower objective of the
+  // two is kept, so the result is never worse than the direct run's. Warm started from a
+  // straight walk, the Puppy's quarter circle at once stops in a slow turn (-74 degrees),
+  // and in three stages ends at -78 (BENCHMARKS.md); it is not always better (in two stages:
+  // -56), hence both. 0: the direct run only
+  double turn_per_stage_deg = 30;
   int sensitivity_threads = 2;
   // gait discovery before the local method (opt/discovery.hpp): z0 is then only one of its
   // candidates; its cancel flag is `cancel`
@@ -97,6 +112,22 @@ enum class OptimizerStop {
 };
 const char* to_string(OptimizerStop reason);
 
+// the continuation towards a sharp turn (OptimizerOptions::turn_per_stage_deg): the direct
+// run's figures, each stage's, and which was kept
+struct ContinuationStage {
+  double target_turn_deg = 0;     // how far this stage's targets turn
+  int iterations = 0;
+  double objective = 0;           // on this stage's targets (the last stage's: the gait's own)
+  double heading_change_deg = 0;  // of its best controls
+  double seconds = 0;
+};
+struct ContinuationReport {
+  double direct_objective = 0, direct_heading_change_deg = 0, direct_seconds = 0;
+  std::vector<ContinuationStage> stages;
+  bool kept = false;    // the last stage's objective was lower than the direct run's: its result is the one returned
+  std::string failure;  // why a stage could not run, if one could not (the direct result is then kept)
+};
+
 struct OptimizationResult {
   Eigen::VectorXd z;                      // best parameters found
   Eigen::MatrixXd controls, controls_post;  // K by #motors: u(z) and zero-slack u_post
@@ -107,6 +138,9 @@ struct OptimizationResult {
   std::string stop_detail;                // what the reason alone does not say (which trial failed, ...)
   std::string stop_message() const;       // to_string(stop), with the detail
   std::optional<DiscoveryReport> discovery;  // when discovery ran
+  // the continuation towards a sharp turn, when it ran (OptimizerOptions::turn_per_stage_deg);
+  // `iterations` above are those of the run kept: the direct one, or the continuation's last stage
+  std::optional<ContinuationReport> continuation;
   // the best controls with the cycle played four times (prep + 4 cycles): speeds of cycles
   // 1-2 and 3-4 [body lengths / min]; a gait that keeps walking has sustained >= 0.9 first
   double speed_cycles_12 = 0, speed_cycles_34 = 0;

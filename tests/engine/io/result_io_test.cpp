@@ -67,6 +67,9 @@ TEST(ResultIo, RoundTripKeepsEveryIterationFieldAndTheGait) {
   it.sensitivity_seconds = 0.6;
   it.accepted = true;
   it.quasi_newton = true;
+  it.stage = 2;
+  it.stages = 3;
+  it.stage_turn_deg = -60.5;
   r.iterations.push_back(it);
   GaitSettings& g = *r.gait;
   g.description = "a \"described\" gait";
@@ -93,6 +96,9 @@ TEST(ResultIo, RoundTripKeepsEveryIterationFieldAndTheGait) {
   EXPECT_EQ(b.sensitivity_seconds, it.sensitivity_seconds);
   EXPECT_EQ(b.accepted, it.accepted);
   EXPECT_EQ(b.quasi_newton, it.quasi_newton);
+  EXPECT_EQ(b.stage, it.stage);
+  EXPECT_EQ(b.stages, it.stages);
+  EXPECT_EQ(b.stage_turn_deg, it.stage_turn_deg);
   ASSERT_TRUE(back->gait.has_value());
   EXPECT_TRUE(*back->gait == g);
   EXPECT_EQ(back->gait_name, "walk");
@@ -101,6 +107,49 @@ TEST(ResultIo, RoundTripKeepsEveryIterationFieldAndTheGait) {
   back = parse_result_json(result_to_json(r));
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_FALSE(back->gait.has_value());
+}
+
+// the continuation's report comes back, its stages in order; a file without one has none
+TEST(ResultIo, RoundTripKeepsTheContinuation) {
+  ResultRecord r = sample();
+  ContinuationReport c;
+  c.direct_objective = 3.75;
+  c.direct_heading_change_deg = -74.25;
+  c.direct_seconds = 130.5;
+  c.kept = true;
+  c.failure = "a \"quoted\" reason";
+  c.stages = {{-29.75, 12, 0.5, -27.25, 61.5}, {-59.5, 7, 0.75, -55.125, 40.25}, {-89.25, 60, 3.0, -78.125, 300.5}};
+  r.continuation = c;
+  auto back = parse_result_json(result_to_json(r));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_TRUE(back->continuation.has_value());
+  const ContinuationReport& b = *back->continuation;
+  EXPECT_EQ(b.direct_objective, c.direct_objective);
+  EXPECT_EQ(b.direct_heading_change_deg, c.direct_heading_change_deg);
+  EXPECT_EQ(b.direct_seconds, c.direct_seconds);
+  EXPECT_EQ(b.kept, c.kept);
+  EXPECT_EQ(b.failure, c.failure);
+  ASSERT_EQ(b.stages.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(b.stages[i].target_turn_deg, c.stages[i].target_turn_deg);
+    EXPECT_EQ(b.stages[i].iterations, c.stages[i].iterations);
+    EXPECT_EQ(b.stages[i].objective, c.stages[i].objective);
+    EXPECT_EQ(b.stages[i].heading_change_deg, c.stages[i].heading_change_deg);
+    EXPECT_EQ(b.stages[i].seconds, c.stages[i].seconds);
+  }
+  // stages that are not objects are refused, with where
+  std::string text = result_to_json(r);
+  const std::string key = "\"stages\": [";
+  const size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + key.size(), "3,");
+  back = parse_result_json(text);
+  ASSERT_FALSE(back.ok());
+  EXPECT_NE(back.error().message.find("report.continuation.stages"), std::string::npos) << back.error().message;
+  r.continuation.reset();
+  back = parse_result_json(result_to_json(r));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_FALSE(back->continuation.has_value());
 }
 
 TEST(ResultIo, RefusesOtherFilesAndBadNumbers) {

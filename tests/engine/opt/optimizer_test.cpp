@@ -3,6 +3,8 @@
 // respected, cancellation honoured, progress reported.
 #include "opt/optimizer.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <random>
 
 #include <Eigen/Dense>
@@ -251,6 +253,111 @@ TEST(Optimizer, CancellationStopsBeforeTheFirstIteration) {
     EXPECT_EQ(res->iterations.size(), 1u);
     EXPECT_TRUE(res->trajectory.ok());
   }
+}
+
+// a target path that turns by more than OptimizerOptions::turn_per_stage_deg: after the
+// direct run, a continuation from the same start, each earlier stage on a partly turned
+// path handing its result on, the last on the gait's own targets; the lower objective of
+// the direct run and the last stage is kept, measured on the gait's own targets
+TEST(Optimizer, ASharpTurnIsAlsoApproachedInStagesAndTheBetterResultKept) {
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  GaitSettings g = t.gait;  // a right arc sweeping 100 degrees over the two cycles
+  g.target.kind = TargetPath::Kind::kArc;
+  g.target.turn_left = false;
+  g.target.radius = g.target.speed * 2 * g.timing.cycle_steps * t.model->time_step / (100 * M_PI / 180);
+  auto problem = make_problem(t.model, g);
+  ASSERT_TRUE(problem.ok()) << problem.error().message;
+  const double turn = target_turn_deg(problem->targets);
+  ASSERT_LT(turn, -90);
+  ASSERT_GT(turn, -100);
+  const ControlParameterization& param = t.param;
+  const Eigen::VectorXd z0 = Eigen::VectorXd::Constant(param.num_parameters(), 0.003);
+  OptimizerOptions opt;
+  opt.max_iterations = 1;
+  opt.turn_per_stage_deg = 45;
+  std::vector<IterationReport> seen;
+  opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory&) { seen.push_back(r); };
+  auto res = optimize(*problem, param, z0, opt);
+  ASSERT_TRUE(res.ok()) << res.error().message;
+  // 45 degrees a stage: three, turning a third, two thirds and all of the path's turn
+  ASSERT_TRUE(res->continuation.has_value());
+  const ContinuationReport& c = *res->continuation;
+  ASSERT_EQ(c.stages.size(), 3u);
+  EXPECT_NEAR(c.stages[0].target_turn_deg, turn / 3, 1e-9);
+  EXPECT_NEAR(c.stages[1].target_turn_deg, 2 * turn / 3, 1e-9);
+  EXPECT_DOUBLE_EQ(c.stages[2].target_turn_deg, turn);
+  for (const ContinuationStage& st : c.stages) {
+    EXPECT_GE(st.iterations, 0);
+    EXPECT_TRUE(std::isfinite(st.objective) && std::isfinite(st.heading_change_deg));
+    EXPECT_GT(st.seconds, 0);
+  }
+  EXPECT_TRUE(c.failure.empty()) << c.failure;
+  // the kept result is the better of the two, on the gait's own targets
+  EXPECT_DOUBLE_EQ(res->objective.total, std::min(c.direct_objective, c.stages[2].objective));
+  EXPECT_EQ(c.kept, c.stages[2].objective < c.direct_objective);
+  EXPECT_DOUBLE_EQ(res->objective.total, evaluate_objective(*t.model, res->trajectory, problem->targets, g).total);
+  EXPECT_TRUE((res->z.array() >= param.lower_bounds().array()).all() && (res->z.array() <= param.upper_bounds().array()).all());
+  // every run was reported live from its iteration 0, in order: direct (0), then stages 1-3
+  ASSERT_FALSE(seen.empty());
+  int stage = -1;
+  for (const IterationReport& r : seen) {
+    EXPECT_EQ(r.stages, 3);
+    if (r.iteration == 0) {
+      EXPECT_EQ(r.stage, ++stage);
+    }
+    EXPECT_EQ(r.stage, stage);
+  }
+  EXPECT_EQ(stage, 3);
+  // the result's iterations are the kept run's
+  const int kept = c.kept ? 3 : 0;
+  ASSERT_FALSE(res->iterations.empty());
+  for (const IterationReport& r : res->iterations) EXPECT_EQ(r.stage, kept);
+  EXPECT_EQ(res->iterations.size(), static_cast<size_t>(std::count_if(seen.begin(), seen.end(), [&](const IterationReport& r) {
+              return r.stage == kept;
+            })));
+  // the direct run is what optimizing without the continuation gives
+  opt.turn_per_stage_deg = 0;
+  seen.clear();
+  auto direct = optimize(*problem, param, z0, opt);
+  ASSERT_TRUE(direct.ok()) << direct.error().message;
+  EXPECT_FALSE(direct->continuation.has_value());
+  for (const IterationReport& r : seen) EXPECT_EQ(r.stages, 1);
+  EXPECT_DOUBLE_EQ(direct->objective.total, c.direct_objective);
+  // and a path that turns less than a stage runs only that
+  opt.turn_per_stage_deg = 120;
+  auto one = optimize(*problem, param, z0, opt);
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  EXPECT_FALSE(one->continuation.has_value());
+  EXPECT_DOUBLE_EQ(one->objective.total, c.direct_objective);
+}
+
+// a cancel during the continuation keeps the direct run's result, marked cancelled
+TEST(Optimizer, ACancelledContinuationKeepsTheDirectRunsResult) {
+  const TripodSetup t;
+  ASSERT_TRUE(t.problem.ok());
+  GaitSettings g = t.gait;
+  g.target.kind = TargetPath::Kind::kArc;
+  g.target.radius = g.target.speed * 2 * g.timing.cycle_steps * t.model->time_step / (90 * M_PI / 180);
+  auto problem = make_problem(t.model, g);
+  ASSERT_TRUE(problem.ok()) << problem.error().message;
+  const ControlParameterization& param = t.param;
+  std::atomic<bool> cancel{false};
+  OptimizerOptions opt;
+  opt.max_iterations = 2;
+  opt.cancel = &cancel;
+  opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory&) {
+    if (r.stage == 1 && r.iteration == 0) cancel = true;
+  };
+  auto res = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.003), opt);
+  ASSERT_TRUE(res.ok()) << res.error().message;
+  EXPECT_EQ(res->stop, OptimizerStop::kCancelled);
+  ASSERT_TRUE(res->continuation.has_value());
+  EXPECT_FALSE(res->continuation->kept);
+  ASSERT_FALSE(res->iterations.empty());
+  EXPECT_EQ(res->iterations.back().stage, 0);
+  EXPECT_DOUBLE_EQ(res->objective.total, res->continuation->direct_objective);
+  EXPECT_DOUBLE_EQ(res->objective.total, evaluate_objective(*t.model, res->trajectory, problem->targets, g).total);
 }
 
 TEST(Optimizer, NonFiniteStartIsRefused) {
