@@ -3,6 +3,8 @@
 #include "model/compile.hpp"
 
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #ifdef __linux__
 #include <sys/resource.h>
@@ -168,12 +170,25 @@ void OptimizationJob::run_guarded(OptimizationRequest request) {
                   p.stage.c_str(), p.generation, p.evaluations, p.failed, p.best_objective, p.best_speed);
     publish_copy(JobState::kRunning, msg);
   };
+  // each run of a continuation towards a sharp turn has its own history (its objective is on
+  // other targets): the snapshot shows the run under way and, at the end, the run kept
+  struct History {
+    std::vector<IterationReport> iterations;
+    std::vector<double> speeds;
+  };
+  std::vector<History> runs;  // by stage: the runs before the one under way
+  int shown = -1;              // the stage of the history in `work`
+  auto put_away = [&] {
+    if (shown < 0) return;
+    if (runs.size() <= static_cast<size_t>(shown)) runs.resize(shown + 1);
+    runs[shown] = {std::move(work.iterations), std::move(work.speeds)};
+    work.iterations.clear();
+    work.speeds.clear();
+    shown = -1;
+  };
   opt.on_iteration = [&](const IterationReport& r, const Eigen::VectorXd& z, const Trajectory& best) {
-    // each run of a continuation towards a sharp turn starts its own history: its objective is on other targets
-    if (r.iteration == 0) {
-      work.iterations.clear();
-      work.speeds.clear();
-    }
+    if (r.iteration == 0) put_away();
+    shown = r.stage;
     work.iterations.push_back(r);
     work.speeds.push_back(speed_body_lengths_per_minute(model, best, gait.timing, &gait.target));
     work.best = std::make_shared<const Trajectory>(best);
@@ -203,8 +218,25 @@ void OptimizationJob::run_guarded(OptimizationRequest request) {
   work.result = std::make_shared<const ResultRecord>(
       make_result_record(model, gait, *prepared->param, prepared->problem, *res, request.source));
   const bool cancelled = res->stop == OptimizerStop::kCancelled;
-  publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished,
-               (cancelled ? std::string("cancelled; best result so far kept") : "done: " + res->stop_message()));
+  std::string msg = cancelled ? std::string("cancelled; best result so far kept") : "done: " + res->stop_message();
+  if (const auto& c = res->continuation) {
+    // the history shown is the kept run's: its iterations are the result's
+    const int kept = res->iterations.empty() ? 0 : res->iterations.front().stage;
+    if (shown != kept) {
+      put_away();
+      if (static_cast<size_t>(kept) < runs.size()) {
+        work.iterations = std::move(runs[kept].iterations);
+        work.speeds = std::move(runs[kept].speeds);
+      }
+    }
+    char buf[200];
+    const double last = c->stages.empty() ? 0.0 : c->stages.back().heading_change_deg;
+    std::snprintf(buf, sizeof buf, "; %s result kept (heading change: direct run %.1f deg, continuation in %d stages %.1f deg)",
+                  c->kept ? "the continuation's" : "the direct run's", c->direct_heading_change_deg,
+                  static_cast<int>(c->stages.size()), last);
+    msg += buf;
+  }
+  publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished, msg);
   busy_.store(false);
 }
 

@@ -4,6 +4,7 @@
 #include "job/optimization_job.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -104,6 +105,62 @@ TEST(OptimizationJob, CancelStopsMidIterationAndKeepsTheBest) {
   s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
   EXPECT_EQ(s->state, JobState::kFinished) << s->message;
   EXPECT_EQ(s->design_revision, 8u);
+}
+
+// a sharp turn runs directly, then as a continuation in stages (OptimizerOptions::turn_per_stage_deg):
+// the status names the run under way, and the history the snapshot ends on is the kept run's,
+// the result's iterations, not whichever run came last
+OptimizationRequest sharp_turn_request(std::uint64_t revision) {
+  OptimizationRequest r = tripod_request(1, revision);
+  r.gait.target.kind = TargetPath::Kind::kArc;  // a right arc sweeping 60 degrees: two stages of 30
+  r.gait.target.radius = r.gait.target.speed * 2 * r.gait.timing.cycle_steps * r.spec.simulation.time_step / (M_PI / 3);
+  return r;
+}
+
+TEST(OptimizationJob, AContinuationEndsOnTheKeptRunsHistory) {
+  OptimizationJob job;
+  // cancelled during the continuation: the direct run's result and its history
+  ASSERT_TRUE(job.start(sharp_turn_request(5)).ok());
+  bool saw_direct = false;
+  auto s = wait_until(job, [&](const OptimizationSnapshot& s) {
+    saw_direct |= s.message.find("direct run (then 2 continuation stages") != std::string::npos;
+    return s.message.find("continuation stage 1 of 2") != std::string::npos || s.finished();
+  });
+  EXPECT_TRUE(saw_direct);
+  ASSERT_FALSE(s->finished()) << s->message;
+  ASSERT_FALSE(s->iterations.empty());
+  EXPECT_EQ(s->iterations.front().stage, 1) << "the snapshot shows the run under way";
+  job.cancel();
+  s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); }, 60);
+  ASSERT_EQ(s->state, JobState::kCancelled) << s->message;
+  ASSERT_TRUE(s->result);
+  ASSERT_TRUE(s->result->continuation.has_value());
+  EXPECT_FALSE(s->result->continuation->kept);
+  ASSERT_FALSE(s->iterations.empty());
+  EXPECT_EQ(s->iterations.size(), s->result->iterations.size());
+  EXPECT_EQ(s->speeds.size(), s->iterations.size());
+  for (size_t i = 0; i < s->iterations.size(); ++i) {
+    EXPECT_EQ(s->iterations[i].stage, 0) << "iteration " << i;
+    EXPECT_DOUBLE_EQ(s->iterations[i].objective, s->result->iterations[i].objective) << "iteration " << i;
+  }
+  EXPECT_NE(s->message.find("the direct run's result kept"), std::string::npos) << s->message;
+
+  // run to the end: the kept run's history, whichever it is
+  ASSERT_TRUE(job.start(sharp_turn_request(6)).ok());
+  s = wait_until(job, [](const OptimizationSnapshot& s) { return s.finished(); });
+  ASSERT_EQ(s->state, JobState::kFinished) << s->message;
+  ASSERT_TRUE(s->result && s->result->continuation.has_value());
+  const ContinuationReport& c = *s->result->continuation;
+  ASSERT_EQ(c.stages.size(), 2u);
+  const int kept = c.kept ? 2 : 0;
+  ASSERT_EQ(s->iterations.size(), s->result->iterations.size());
+  for (size_t i = 0; i < s->iterations.size(); ++i) {
+    EXPECT_EQ(s->iterations[i].stage, kept) << "iteration " << i;
+    EXPECT_DOUBLE_EQ(s->iterations[i].objective, s->result->iterations[i].objective) << "iteration " << i;
+  }
+  EXPECT_NE(s->message.find(c.kept ? "the continuation's result kept" : "the direct run's result kept"), std::string::npos)
+      << s->message;
+  std::printf("kept: %s; %s\n", c.kept ? "continuation" : "direct run", s->message.c_str());
 }
 
 TEST(OptimizationJob, InvalidDesignEndsInAFailedStateWithTheReason) {
