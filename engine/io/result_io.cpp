@@ -181,9 +181,9 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
     if (j.contains("objective_terms") && j["objective_terms"].is_object())
       for (auto it = j["objective_terms"].begin(); it != j["objective_terms"].end(); ++it)
         if (it->is_number()) r.objective_terms[it.key()] = it->get<double>();
-    if (j.contains("report") && j["report"].is_object())
-      visit_report_fields([&](const char* key, auto& v) { v = j["report"].value(key, v); }, r);
-    if (j.contains("report") && j["report"].is_object() && j["report"].contains("continuation")) {
+    const bool has_report = j.contains("report") && j["report"].is_object();
+    if (has_report) visit_report_fields([&](const char* key, auto& v) { v = j["report"].value(key, v); }, r);
+    if (has_report && j["report"].contains("continuation")) {
       const json& c = j["report"]["continuation"];
       if (!c.is_object() || (c.contains("stages") && !c["stages"].is_array()))
         return Error::invalid(source + ": report.continuation: expected an object with a \"stages\" array");

@@ -512,23 +512,22 @@ Result<OptimizationResult> optimize(const OptimizationProblem& prob, const Contr
   if (stages == 1) return optimize_targets(prob, param, z0, opt, true);
 
   // reports carry the run they belong to: stage 0 the direct run, 1..stages the continuation
+  auto stamp = [stages](IterationReport& it, int stage, double stage_turn) {
+    it.stage = stage;
+    it.stages = stages;
+    it.stage_turn_deg = stage_turn;
+  };
   OptimizerOptions o = opt;
-  auto label = [&](int stage, double stage_turn) {
+  auto label = [&](int stage, double stage_turn) {  // the live reports
     if (opt.on_iteration)
       o.on_iteration = [&, stage, stage_turn](const IterationReport& r, const Eigen::VectorXd& zr, const Trajectory& best) {
         IterationReport staged = r;
-        staged.stage = stage;
-        staged.stages = stages;
-        staged.stage_turn_deg = stage_turn;
+        stamp(staged, stage, stage_turn);
         opt.on_iteration(staged, zr, best);
       };
   };
-  auto mark = [&](OptimizationResult& r, int stage, double stage_turn) {
-    for (IterationReport& it : r.iterations) {
-      it.stage = stage;
-      it.stages = stages;
-      it.stage_turn_deg = stage_turn;
-    }
+  auto mark = [&](OptimizationResult& r, int stage, double stage_turn) {  // the stored ones
+    for (IterationReport& it : r.iterations) stamp(it, stage, stage_turn);
   };
   // the direct run first: the gait's own targets from the start (after discovery, if asked)
   label(0, turn);

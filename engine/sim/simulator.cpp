@@ -144,6 +144,8 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   // at round-off. Cheap iterations that reuse a factorization are capped at four times the
   // factorizations.
   const int hard_cap = 4 * options_.max_iterations;
+  // an energy change within this fraction of the energy is round-off: the floating-point floor
+  constexpr double kEnergyFloor = 1e-11;
   bool progressing = true;  // the last factorized iteration lowered the energy or cut the residual by a tenth
   for (int it = 0; (rep.factorizations < options_.max_iterations || (progressing && rep.factorizations < hard_cap)) &&
                    it < 5 * hard_cap;
@@ -167,7 +169,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
           zero_pinned(m, g_trial);
           const double r_trial = residual(g_trial);
           const bool decrease = e_trial <= energy + options_.armijo * slope ||
-                                std::abs(e_trial - energy) <= 1e-11 * std::abs(energy);
+                                std::abs(e_trial - energy) <= kEnergyFloor * std::abs(energy);
           if (decrease && r_trial <= 0.5 * rep.residual) {
             ++rep.iterations;
             take_trial(e_trial, r_trial);
@@ -204,7 +206,12 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     zero_pinned(m, dx);
     if (!dx.allFinite()) return finish(StepStatus::kNonFinite);
     const double slope = g.dot(dx);
-    const double residual_before = rep.residual;
+    const double residual_before = rep.residual, energy_before = energy;
+    // progress, judged once this iteration has moved x: the energy fell beyond round-off, or
+    // (at the floor) the residual fell by a tenth
+    auto made_progress = [&] {
+      return energy_before - energy > kEnergyFloor * std::abs(energy_before) || rep.residual <= 0.9 * residual_before;
+    };
 
     // the full Newton step first, with its gradient (reused when accepted)
     x_trial = x + dx;
@@ -217,10 +224,10 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
       const bool decrease = e_trial <= energy + options_.armijo * slope;
       // at the floating-point floor the energy no longer resolves the decrease
       // (its change is roundoff); Newton's step is then judged by the residual
-      const bool at_floor = std::abs(e_trial - energy) <= 1e-11 * std::abs(energy);
+      const bool at_floor = std::abs(e_trial - energy) <= kEnergyFloor * std::abs(energy);
       if (decrease || (at_floor && r_trial < rep.residual)) {
         take_trial(e_trial, r_trial);
-        progressing = (decrease && !at_floor) || rep.residual <= 0.9 * residual_before;
+        progressing = made_progress();
         continue;
       }
     }
@@ -236,7 +243,6 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
       }
     }
     if (!accepted) return finish(StepStatus::kLineSearchFailed);
-    const double energy_before = energy;
     x.swap(x_trial);
     g.setZero();
     energy = p.evaluate(x, &g, nullptr);
@@ -244,7 +250,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     zero_pinned(m, g);
     rep.energy = energy;
     rep.residual = residual(g);
-    progressing = energy_before - energy > 1e-11 * std::abs(energy_before) || rep.residual <= 0.9 * residual_before;
+    progressing = made_progress();
   }
   if (rep.residual <= options_.tolerance) return finish(StepStatus::kConverged);
   return finish(StepStatus::kIterationLimit);
