@@ -88,5 +88,10 @@ if(TARGET sinew_ui AND TARGET sinew)
     # leak-checked in test_ui_document)
     set_tests_properties(editor_gui editor_self_test PROPERTIES
                          ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    # the GUI scenarios wait on rollouts (gait discovery, Gauss-Newton) that run about
+    # 4-6x slower under ASan + UBSan: their waits and the test's time limit stretch with them
+    # (the four scenarios took 1,870 s under the sanitizers on 2 cores, 312 s in Release)
+    target_compile_definitions(test_ui PRIVATE SINEW_TEST_TIME_SCALE=6)
+    set_tests_properties(editor_gui PROPERTIES TIMEOUT 3600)
   endif()
 endif()

@@ -44,6 +44,13 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using Json = nlohmann::json;
 
+// A sanitizer build runs the editor's rollouts several times slower; its waits are
+// the Release build's, stretched (tests/CMakeLists.txt sets the factor)
+#ifndef SINEW_TEST_TIME_SCALE
+#define SINEW_TEST_TIME_SCALE 1
+#endif
+constexpr double kTimeScale = SINEW_TEST_TIME_SCALE;
+
 // ---------------------------------------------------------------- processes
 
 pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env, const std::string& log) {
@@ -122,6 +129,7 @@ class EditorSession {
   // waits until the probe satisfies `ok`
   Json wait_for(const std::string& what, const std::function<bool(const Json&)>& ok, double seconds = 60) {
     const auto t0 = Clock::now();
+    seconds *= kTimeScale;
     while (std::chrono::duration<double>(Clock::now() - t0).count() < seconds) {
       Json j = probe();
       if (j.contains("state") && ok(j)) return j;
@@ -210,6 +218,7 @@ class EditorSession {
   }
   int wait_exit(double seconds) {
     const auto t0 = Clock::now();
+    seconds *= kTimeScale;
     while (std::chrono::duration<double>(Clock::now() - t0).count() < seconds) {
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
