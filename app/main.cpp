@@ -39,6 +39,7 @@ const Command kCommands[] = {
     {"sweep-task", "run one task of a sweep folder (what each local process and Slurm array task runs)", attach_sweep_task},
     {"sweep-status", "what is done, failed, running and queued in a sweep folder", attach_sweep_status},
     {"sweep-collect", "write a sweep folder's table.csv (a row per task) and plots of its figures", attach_sweep_collect},
+    {"reference", "print the robot file's reference (every field, its unit, range and default)", attach_reference},
 };
 
 std::string command_list() {
@@ -65,6 +66,7 @@ std::string usage_examples() {
          "  sinew --headless sweep-task DIR --index I\n"
          "  sinew --headless sweep-status DIR\n"
          "  sinew --headless sweep-collect DIR\n"
+         "  sinew --headless reference [--out docs/robot-file.md]\n"
          "Run 'sinew --headless <command> --help' for the options of a command.";
 }
 

@@ -7,6 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+bash scripts/check_includes.sh
 
 build=build
 flags=(-DCMAKE_BUILD_TYPE=Release)

@@ -17,30 +17,13 @@
 
 #include "calib/tracking.hpp"
 #include "common/result.hpp"
-#include "energy/energy_term.hpp"  // ModelParameter
+#include "model/parameters.hpp"
 #include "mesh/mesh.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
 
-// names as on the command line and in CAL.json: youngs_modulus, poisson_ratio, density,
-// motor_mass, friction, damping, contact_stiffness, cable_stiffness
-const char* parameter_name(ModelParameter p);
-std::optional<ModelParameter> parameter_from_name(const std::string& name);
-// for people: "Young's modulus", "Poisson's ratio", "motor mass", ...
-const char* parameter_title(ModelParameter p);
-std::vector<ModelParameter> all_parameters();
-// "youngs_modulus,friction" -> parameters (error names the unknown one and lists the known)
-Result<std::vector<ModelParameter>> parse_parameter_list(const std::string& list);
-// the robot file field the parameter is (depends on the friction law for `friction`)
-std::string parameter_field(const RobotSpec& spec, ModelParameter p);
-const char* parameter_unit(const RobotSpec& spec, ModelParameter p);
-// its value in a spec, and a copy of the spec with it set
-double parameter_value(const RobotSpec& spec, ModelParameter p);
-RobotSpec with_parameter(const RobotSpec& spec, ModelParameter p, double value);
-// the range a fit keeps it in
-struct ParameterBounds { double lo = 0, hi = 0; };
-ParameterBounds parameter_bounds(const RobotSpec& spec, ModelParameter p);
+// the fitted parameters, their names, fields, bounds and values: the rows of model/parameters.hpp
 
 // how the tracking frame maps to the robot's: p_robot = rotation * p_track + translation
 struct RigidAlignment {

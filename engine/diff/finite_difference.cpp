@@ -89,20 +89,6 @@ Eigen::MatrixXd hessian_columns(const BlockMatrix& H, const std::vector<int>& co
 
 }  // namespace
 
-const char* parameter_label(ModelParameter p) {
-  switch (p) {
-    case ModelParameter::kYoungsModulus: return "youngs_modulus";
-    case ModelParameter::kPoissonRatio: return "poisson_ratio";
-    case ModelParameter::kDensity: return "density";
-    case ModelParameter::kMotorMass: return "motor_mass";
-    case ModelParameter::kFriction: return "friction";
-    case ModelParameter::kDamping: return "damping";
-    case ModelParameter::kContactStiffness: return "contact_stiffness";
-    case ModelParameter::kCableStiffness: return "cable_stiffness";
-  }
-  return "?";
-}
-
 std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const DerivativeCheckOptions& opt) {
   std::mt19937 rng(opt.seed);
   const int n = model.num_dofs();
@@ -190,9 +176,7 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
                      opt.hessian_tolerance});
     }
     // derivatives with respect to the model's parameters (calibration), where positive
-    for (ModelParameter mp : {ModelParameter::kYoungsModulus, ModelParameter::kPoissonRatio, ModelParameter::kDensity,
-                              ModelParameter::kMotorMass, ModelParameter::kFriction, ModelParameter::kDamping,
-                              ModelParameter::kContactStiffness, ModelParameter::kCableStiffness}) {
+    for (ModelParameter mp : all_parameters()) {
       const double v = model_parameter(model, mp);
       if (!(v > 0)) continue;
       Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
@@ -208,7 +192,7 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
         return gq;
       };
       const Eigen::VectorXd fd = (grad_at_parameter(v + hp) - grad_at_parameter(v - hp)) / (2 * hp);
-      out.push_back({name + ": d grad / d " + parameter_label(mp), relative_error(d, fd), opt.hessian_tolerance});
+      out.push_back({name + ": d grad / d " + parameter_name(mp), relative_error(d, fd), opt.hessian_tolerance});
     }
     if (term->add_gradient_prev_derivatives(in, x, d_prev, d_prev2)) {
       auto grad_of_prev = [&](const Eigen::VectorXd& xp) {

@@ -38,9 +38,6 @@ struct DerivativeCheckOptions {
 // tension; also the assembled step problem in both control modes
 std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const DerivativeCheckOptions& options = {});
 
-// the parameter's name in check labels and files ("youngs_modulus", "friction", ...)
-const char* parameter_label(ModelParameter p);
-
 // a deformed, in-contact test state: rest shape perturbed, squashed into the ground
 Eigen::VectorXd deformed_test_state(const Model& model, unsigned seed, double sink = 1.0e-3);
 

@@ -13,6 +13,7 @@
 
 #include "model/block_pattern.hpp"
 #include "model/model.hpp"
+#include "model/parameters.hpp"
 #include "spec/gait_spec.hpp"  // ControlMode
 
 namespace sinew {
@@ -30,18 +31,6 @@ struct StepInputs {
   const Eigen::VectorXd* anchor() const { return friction_anchor ? friction_anchor : x_prev; }
   // friction anchored at x^{k-1} itself (not a separate anchor): it then couples to x^{k-1}
   bool anchor_is_prev() const { return friction_anchor == nullptr && x_prev != nullptr; }
-};
-
-// model parameters a calibration may fit (derivatives of a term's gradient with respect to them)
-enum class ModelParameter {
-  kYoungsModulus,     // material.youngs_modulus [Pa]
-  kPoissonRatio,      // material.poisson_ratio
-  kDensity,           // material.density [kg/m^3]
-  kMotorMass,         // motor_mass.mass [kg]
-  kFriction,          // ground.friction [1/m] (paper law) or ground.coulomb_friction (Coulomb law)
-  kDamping,           // material.damping [Pa s]
-  kContactStiffness,  // ground.stiffness [N/m]
-  kCableStiffness,    // every cable's stiffness, scaled together [N/m]: the value is their mean
 };
 
 class EnergyTerm {

@@ -4,15 +4,21 @@
 // (Medit .mesh for stored tet meshes, VTU for ParaView).
 #include <array>
 #include <atomic>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "common/field.hpp"
 #include "common/result.hpp"
 #include "mesh/mesh.hpp"
 
 namespace sinew {
 
 enum class UpAxis { kY, kZ, kX };
+inline std::span<const EnumWord<UpAxis>> enum_words(UpAxis) {
+  static constexpr EnumWord<UpAxis> w[] = {{UpAxis::kX, "x"}, {UpAxis::kY, "y"}, {UpAxis::kZ, "z"}};
+  return w;
+}
 
 struct ImportOptions {
   double unit_scale = 1.0;   // multiply file coordinates by this to get metres (0.001 for mm files)
@@ -28,6 +34,7 @@ struct ImportOptions {
   bool isolate = true;
   double time_limit_s = 60.0;                // wall-clock cap with isolate [s]; 0 means none
   const std::atomic<bool>* cancel = nullptr;  // with isolate: set to true to stop the import (kCancelled)
+  bool operator==(const ImportOptions&) const = default;
 };
 
 // reads OBJ, STL, PLY, OFF (anything assimp reads); welds duplicate vertices
@@ -129,6 +136,7 @@ struct TetrahedralizeOptions {
   // nodes, and a surface with more vertices than about half of it is simplified first
   // (simplify_surface). The shipped robots have 400-800 nodes.
   int max_nodes = 0;
+  bool operator==(const TetrahedralizeOptions&) const = default;
 };
 
 // what tetrahedralize did to meet a node budget

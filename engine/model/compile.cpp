@@ -42,52 +42,6 @@ std::string resolve(const RobotSpec& spec, const std::string& path) {
 
 }  // namespace
 
-double model_parameter(const Model& m, ModelParameter p) {
-  switch (p) {
-    case ModelParameter::kYoungsModulus: return m.youngs_modulus;
-    case ModelParameter::kPoissonRatio: return m.poisson_ratio;
-    case ModelParameter::kDensity: return m.density;
-    case ModelParameter::kMotorMass: return m.motor_mass;
-    case ModelParameter::kFriction: return m.coulomb ? m.coulomb_friction : m.friction;
-    case ModelParameter::kDamping: return m.damping;
-    case ModelParameter::kContactStiffness: return m.contact.stiffness;
-    case ModelParameter::kCableStiffness: {
-      double mean = 0;
-      for (const auto& c : m.cables) mean += c.spring.stiffness / static_cast<double>(m.cables.size());
-      return mean;
-    }
-  }
-  return 0;
-}
-
-void set_model_parameter(Model& m, ModelParameter p, double v) {
-  switch (p) {
-    case ModelParameter::kYoungsModulus:
-    case ModelParameter::kPoissonRatio:
-      (p == ModelParameter::kYoungsModulus ? m.youngs_modulus : m.poisson_ratio) = v;
-      m.mu = lame_mu(m.youngs_modulus, m.poisson_ratio);
-      m.lambda = lame_lambda(m.youngs_modulus, m.poisson_ratio);
-      return;
-    case ModelParameter::kDensity:
-      m.node_mass += (v - m.density) * m.node_volume;
-      m.body_mass = v * m.node_volume.sum();
-      m.density = v;
-      return;
-    case ModelParameter::kMotorMass:
-      for (int n : m.motor_nodes) m.node_mass[n] += (v - m.motor_mass) / static_cast<double>(m.motor_nodes.size());
-      if (!m.motor_nodes.empty()) m.motor_mass = v;
-      return;
-    case ModelParameter::kFriction: (m.coulomb ? m.coulomb_friction : m.friction) = v; return;
-    case ModelParameter::kDamping: m.damping = v; return;
-    case ModelParameter::kContactStiffness: m.contact.stiffness = v; return;
-    case ModelParameter::kCableStiffness: {
-      const double mean = model_parameter(m, p);
-      for (auto& c : m.cables) c.spring.stiffness = mean > 0 ? c.spring.stiffness * v / mean : v;
-      return;
-    }
-  }
-}
-
 double lame_mu(double E, double nu) { return E / (2 * (1 + nu)); }
 double lame_lambda(double E, double nu) { return E * nu / ((1 + nu) * (1 - 2 * nu)); }
 

@@ -6,7 +6,7 @@
 
 #include "common/result.hpp"
 #include "mesh/mesh.hpp"
-#include "energy/energy_term.hpp"  // ModelParameter
+#include "model/parameters.hpp"
 #include "model/model.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -20,11 +20,6 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
 
 // load_body_mesh + compile_model
 Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec);
-
-// the model's value of a calibration parameter (energy/energy_term.hpp), and setting it in
-// a copy exactly as compile_model would have from the spec (masses, Lame parameters, ...)
-double model_parameter(const Model& model, ModelParameter parameter);
-void set_model_parameter(Model& model, ModelParameter parameter, double value);
 
 // Lame parameters from Young's modulus [Pa] and Poisson ratio
 double lame_mu(double youngs_modulus, double poisson_ratio);

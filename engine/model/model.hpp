@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "energy/penalty.hpp"
+#include "model/penalty.hpp"
 #include "mesh/mesh.hpp"
 
 namespace sinew {

@@ -5,7 +5,7 @@
 
 #include "diff/adjoint.hpp"
 #include "energy/cable.hpp"
-#include "energy/penalty.hpp"
+#include "model/penalty.hpp"
 
 namespace sinew {
 namespace {

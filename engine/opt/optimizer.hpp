@@ -74,21 +74,21 @@ struct OptimizerOptions {
   int max_iterations = 10;
   int max_line_search = 8;   // rollouts per iteration at most
   double relative_tolerance = 1e-4;    // stop when an iteration improves O by less than this fraction
-  // Gauss-Newton drops the residuals' second derivatives, which an objective with large
-  // residuals at its minimum needs (a turn's heading error: 10-20 degrees at every step), and
-  // then crawls (0.03% per iteration on the Puppy's turn). After a Gauss-Newton iteration that
-  // lowers O by less than this fraction, or finds no decrease, the remaining iterations use
-  // L-BFGS on adjoint gradients, whose curvature pairs see those terms (0: never switch)
+  // Gauss-Newton drops the residuals' second derivatives. An objective whose residuals stay
+  // large at its minimum needs them (a turn, whose heading lags the path at every step), and
+  // there Gauss-Newton crawls. After a Gauss-Newton iteration that lowers O by less than this
+  // fraction, or finds no decrease, the remaining iterations use L-BFGS on adjoint gradients,
+  // whose curvature pairs see those terms (0: never switch)
   double quasi_newton_below = 1e-3;
   // continuation towards a sharp turn: for a target path that turns by more than this
   // [deg], after the direct run (the gait's own targets from the start) the optimizer runs
   // again from the same start in stages, each turning at most this much more (the path with
   // its turns scaled down, opt/gait.hpp partly_turned_targets: gentler arcs), each from the
   // last stage's result and the last on the gait's own targets; the lower objective of the
-  // two is kept, so the result is never worse than the direct run's. Warm started from a
-  // straight walk, the Puppy's quarter circle at once stops in a slow turn (-74 degrees),
-  // and in three stages ends at -78 (BENCHMARKS.md); it is not always better (in two stages:
-  // -56), hence both. 0: the direct run only
+  // two is kept, so the result is never worse than the direct run's. Why stages: from a
+  // straight walk, the first direct steps trade the walk's stride for heading and the run
+  // stops in a slow turn, while gentler arcs first keep the stride. Why both runs: the
+  // continuation is not always the better one (BENCHMARKS.md). 0: the direct run only
   double turn_per_stage_deg = 30;
   int sensitivity_threads = 2;
   // gait discovery before the local method (opt/discovery.hpp): z0 is then only one of its

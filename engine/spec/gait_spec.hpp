@@ -2,14 +2,16 @@
 // GaitSpec: one gait of a robot (the robot file's "gaits" object, one entry per
 // name): the phases of the motion, what the centre of mass should follow and the
 // optimizer's weights (paper Eq. 5, 13; Fig. 3). Plain data, part of RobotSpec;
-// the optimizer (opt/) reads it, the robot-file reader and writer
-// (spec/robot_json.cpp) and validate_robot walk its fields with visit_gait_fields.
+// the optimizer (opt/) reads it; its fields are listed once, in visit_fields below.
 // All quantities are SI: metres, seconds, newtons.
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "common/field.hpp"
 
 namespace sinew {
 
@@ -56,7 +58,7 @@ struct GaitSpec {
                                   // scale-free like the COM term, 1 rad counting as one body length of COM error
                                   // (0: the paper's objective, COM only)
   double slack_weight = 1e-3;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13): takes in slack, small
-                                  // enough that tracking the path dominates (at 1e-2 it was half the objective)
+                                  // enough that tracking the path dominates the objective
   double slack_epsilon = 1e-3;    // eps [m]
   double initial_value = 0.002;   // initial keyframe value [m] (or [N] in tension mode)
   // optional initial guess per motor name: one value per keyframe (others start at initial_value)
@@ -73,53 +75,55 @@ struct GaitSpec {
 // the optimizer's name for it
 using GaitSettings = GaitSpec;
 
-// Every stored field of a gait, listed once: its key in the file, the member and
-// the range a number must lie in. The robot-file reader, its writer and
-// validate_robot each walk this list (Drake's Serialize(Archive*)), so a new field
-// is its declaration above and one line here. `Gait` is GaitSpec or const GaitSpec;
-// the visitor is called as v(key, member) or v(key, member, lo, hi).
-template <class Visitor, class Gait>
-void visit_gait_fields(Visitor& v, Gait& g) {
-  v("description", g.description);
-  v("prep_steps", g.timing.prep_steps, 1, 10000);
-  v("cycle_steps", g.timing.cycle_steps, 2, 10000);
-  v("keyframes", g.timing.keyframes, 1, 64);
-  v("symmetric", g.symmetric);
-  v("control", g.mode);
-  v("target", g.target);
-  v("incline_deg", g.incline_deg, -60.0, 60.0);
-  v("com_weight", g.com_weight, 0.0, 1e12);
-  v("com_height_weight", g.com_height_weight, 0.0, 1e12);
-  v("com_offset", g.com_offset_free, "free", "fixed");
-  v("heading_weight", g.heading_weight, 0.0, 1e12);
-  v("slack_weight", g.slack_weight, 0.0, 1e12);
-  v("slack_epsilon", g.slack_epsilon, 0.0, 1.0);
-  v("initial_value", g.initial_value, -1.0, 10.0);
-  v("initial_keyframes", g.initial_keyframes);  // after keyframes: one value per keyframe
-  v("max_tension", g.max_tension, 0.0, 1e4);
-  v("iterations", g.iterations, 0, 10000);
-  v("warm_start", g.warm_start);
-  v("search_seed", g.search_seed, 0, 1000000000);
-  v("search_generations", g.search_generations, 0, 1000);
+// the words of the file
+inline std::span<const EnumWord<ControlMode>> enum_words(ControlMode) {
+  static constexpr EnumWord<ControlMode> w[] = {{ControlMode::kContraction, "contraction"}, {ControlMode::kTension, "tension"}};
+  return w;
+}
+inline std::span<const EnumWord<TargetPath::Kind>> enum_words(TargetPath::Kind) {
+  static constexpr EnumWord<TargetPath::Kind> w[] = {
+      {TargetPath::Kind::kLine, "line"}, {TargetPath::Kind::kArc, "arc"}, {TargetPath::Kind::kPolyline, "polyline"}};
+  return w;
 }
 
-// the fields of a target path of its kind (the kind itself is the file's "type"),
-// walked the same way; v(key, flag, when_true, when_false) is a flag stored as one of two words
-template <class Visitor, class Target>
-void visit_target_fields(Visitor& v, Target& t) {
-  v("speed", t.speed, 0.0, 10.0);
-  switch (t.kind) {
-    case TargetPath::Kind::kLine:
-      v("heading_deg", t.heading_deg, -360.0, 360.0);
-      break;
-    case TargetPath::Kind::kArc:
-      v("radius", t.radius, 1e-3, 1e3);
-      v("turn", t.turn_left, "left", "right");
-      break;
-    case TargetPath::Kind::kPolyline:
-      v("points", t.polyline);  // at least two
-      break;
-  }
+// Every stored field of a gait, listed once (common/field.hpp): the robot-file reader,
+// its writer, validate_robot, the editor and the reference walk this list.
+template <class V, FieldsOf<GaitSpec> G>
+void visit_fields(V& v, G& g) {
+  v(Field("description").named("Description").omit_default(), g.description);
+  v(Field("prep_steps").named("Preparatory steps").within(1, 10000).about("steps before the cycles start (the robot gets into its gait)"), g.timing.prep_steps);
+  v(Field("cycle_steps").named("Cycle steps").within(2, 10000).about("steps in one cycle; the motion is the preparatory phase and two cycles"), g.timing.cycle_steps);
+  v(Field("keyframes").named("Keyframes per cycle").within(1, 64).about("spline keyframes per motor and cycle: the optimizer's parameters"), g.timing.keyframes);
+  v(Field("symmetric").named("Bilateral symmetry").about("mirror partners play the same signal half a period apart (fewer parameters, straighter gaits)"), g.symmetric);
+  v(Field("control").named("Controls").about("what the optimizer controls: cable contraction u (the paper), or cable tension"), g.mode);
+  v(Field("target").named("Target path"), g.target);
+  v(Field("incline_deg").named("Incline").in("deg").within(-60.0, 60.0).about("ground slope rising along +x for this gait (gravity is rotated); overrides the robot's incline"), g.incline_deg);
+  v(Field("com_weight").named("COM weight").within(0.0, 1e12).about("weight of tracking the target path (horizontal position)"), g.com_weight);
+  v(Field("com_height_weight").named("COM height weight").within(0.0, 1e12).about("weight of the COM's height error (0: height is free, as in the paper)"), g.com_height_weight);
+  v(Field("com_offset").named("COM offset").words("free", "fixed").about("free: track the path's shape and speed wherever along it the robot stands; fixed: from the rest position, as in the paper"), g.com_offset_free);
+  v(Field("heading_weight").named("Heading weight").within(0.0, 1e12).about("weight of the body's heading error against the path's direction, per rad^2 (0: the paper's objective)"), g.heading_weight);
+  v(Field("slack_weight").named("Slack weight").within(0.0, 1e12).about("weight of the slack-eating regularizer (keeps cables taut)"), g.slack_weight);
+  v(Field("slack_epsilon").named("Slack epsilon").in("m").within(0.0, 1.0).about("the regularizer pulls cables to at least this much stretch"), g.slack_epsilon);
+  v(Field("initial_value").named("Initial keyframe value").in("m").within(-1.0, 10.0).about("starting keyframe value for motors without an initial guess ([N] in tension mode)"), g.initial_value);
+  // after keyframes: one value per keyframe
+  v(Field("initial_keyframes").named("Initial keyframes").omit_default(), g.initial_keyframes);
+  v(Field("max_tension").named("Max tension").in("N").within(0.0, 1e4).about("upper bound on tension controls"), g.max_tension);
+  v(Field("iterations").named("Gauss-Newton iterations").within(0, 10000).about("the iteration cap"), g.iterations);
+  v(Field("warm_start").named("Warm start gait").omit_default(), g.warm_start);
+  v(Field("search_seed").named("Search seed").within(0, 1000000000).about("gait discovery's random seed (runs when there is no warm start and no initial guess)"), g.search_seed);
+  v(Field("search_generations").named("Search generations").within(0, 1000).about("CMA-ES generations of gait discovery at most (0: the structured seeds only)"), g.search_generations);
+}
+
+// a target path: its kind ("type") first, then the fields of that kind
+template <class V, FieldsOf<TargetPath> T>
+void visit_fields(V& v, T& t) {
+  using K = TargetPath::Kind;
+  v(Field("type").named("Path").required(), t.kind);
+  v(Field("speed").named("Speed").in("m/s").within(0.0, 10.0).about("how fast the target moves along the path during the cycles"), t.speed);
+  v(Field("heading_deg").named("Heading").in("deg").within(-360.0, 360.0).about("direction on the ground: 0 is +x (forward), 90 is +z (left)").only_if(t.kind == K::kLine, "only applies to a line target"), t.heading_deg);
+  v(Field("radius").named("Radius").in("m").within(1e-3, 1e3).about("of the turn, starting along +x").only_if(t.kind == K::kArc, "only applies to an arc target"), t.radius);
+  v(Field("turn").named("Turn").words("left", "right").about("towards the robot's left (+z) or right").only_if(t.kind == K::kArc, "only applies to an arc target"), t.turn_left);
+  v(Field("points").named("Points").in("m").shaped("[x, z] (metres, from the rest COM)").only_if(t.kind == K::kPolyline, "only applies to a polyline target"), t.polyline);
 }
 
 }  // namespace sinew

@@ -80,7 +80,7 @@ TEST(MotorHardware, ErrorsNameTheField) {
   EXPECT_EQ(error_of(j).rfind("motors[1].hardware.address: RoboClaw packet-serial addresses are 128..135", 0), 0u)
       << error_of(j);
   j["motors"][1]["hardware"] = {{"address", "eighty"}};
-  EXPECT_EQ(error_of(j).rfind("motors[1].hardware.address: expected an address like 128", 0), 0u) << error_of(j);
+  EXPECT_EQ(error_of(j).rfind("motors[1].hardware.address: expected an integer like 128", 0), 0u) << error_of(j);
   j["motors"][1]["hardware"] = {{"channel", 3}};
   EXPECT_EQ(error_of(j), "motors[1].hardware.channel: expected 1 (M1) or 2 (M2), got 3");
   j["motors"][1]["hardware"] = {{"direction", 0}};
@@ -97,9 +97,9 @@ TEST(MotorHardware, ErrorsNameTheField) {
       << error_of(j);
   j = robot();
   j["serial"] = {{"baud", 7}};
-  EXPECT_EQ(error_of(j).rfind("serial.baud: expected a baud rate", 0), 0u) << error_of(j);
+  EXPECT_EQ(error_of(j).rfind("serial.baud: must be in [1200, 4000000]", 0), 0u) << error_of(j);
   j["serial"] = {{"timeout", 30}};
-  EXPECT_EQ(error_of(j).rfind("serial.timeout: must be in [0, 25.5] seconds", 0), 0u) << error_of(j);
+  EXPECT_EQ(error_of(j).rfind("serial.timeout: must be <= 25.5", 0), 0u) << error_of(j);
   j["serial"] = {{"port", ""}};
   EXPECT_EQ(error_of(j), "serial.port: must not be empty");
   // nine motors by default: the ninth would be at 0x84, fine; seventeen would not be

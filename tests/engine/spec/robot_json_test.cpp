@@ -114,56 +114,9 @@ RobotSpec full_spec() {
   return s;
 }
 
+// every field, through the structs' operator== (robot_fields_test.cpp checks that each member is stored)
 void expect_same(const RobotSpec& a, const RobotSpec& b) {
-  EXPECT_EQ(a.version, b.version);
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.description, b.description);
-  EXPECT_EQ(a.body.tet_mesh_path, b.body.tet_mesh_path);
-  EXPECT_EQ(a.body.surface_mesh_path, b.body.surface_mesh_path);
-  EXPECT_EQ(a.body.import_options.unit_scale, b.body.import_options.unit_scale);
-  EXPECT_EQ(a.body.import_options.up_axis, b.body.import_options.up_axis);
-  EXPECT_EQ(a.body.tet_options.max_radius_edge_ratio, b.body.tet_options.max_radius_edge_ratio);
-  EXPECT_EQ(a.body.tet_options.max_volume, b.body.tet_options.max_volume);
-  EXPECT_EQ(a.body.tet_options.keep_surface, b.body.tet_options.keep_surface);
-  EXPECT_EQ(a.material.youngs_modulus, b.material.youngs_modulus);
-  EXPECT_EQ(a.material.poisson_ratio, b.material.poisson_ratio);
-  EXPECT_EQ(a.material.density, b.material.density);
-  EXPECT_EQ(a.motor_mass.mass, b.motor_mass.mass);
-  EXPECT_EQ(a.motor_mass.nodes, b.motor_mass.nodes);
-  EXPECT_EQ(a.motor_mass.top_band, b.motor_mass.top_band);
-  ASSERT_EQ(a.cables.size(), b.cables.size());
-  for (size_t i = 0; i < a.cables.size(); ++i) {
-    SCOPED_TRACE("cable " + std::to_string(i));
-    EXPECT_EQ(a.cables[i].name, b.cables[i].name);
-    EXPECT_EQ(a.cables[i].stiffness, b.cables[i].stiffness);
-    EXPECT_EQ(a.cables[i].assembly_length, b.cables[i].assembly_length);
-    ASSERT_EQ(a.cables[i].points.size(), b.cables[i].points.size());
-    for (size_t k = 0; k < a.cables[i].points.size(); ++k) {
-      EXPECT_EQ(a.cables[i].points[k].triangle, b.cables[i].points[k].triangle);
-      EXPECT_EQ(a.cables[i].points[k].barycentric, b.cables[i].points[k].barycentric);
-    }
-  }
-  ASSERT_EQ(a.motors.size(), b.motors.size());
-  for (size_t i = 0; i < a.motors.size(); ++i) {
-    SCOPED_TRACE("motor " + std::to_string(i));
-    EXPECT_EQ(a.motors[i].name, b.motors[i].name);
-    EXPECT_EQ(a.motors[i].cables, b.motors[i].cables);
-    EXPECT_EQ(a.motors[i].spool_radius, b.motors[i].spool_radius);
-    EXPECT_EQ(a.motors[i].min_contraction, b.motors[i].min_contraction);
-    EXPECT_EQ(a.motors[i].max_contraction, b.motors[i].max_contraction);
-    EXPECT_EQ(a.motors[i].mirror, b.motors[i].mirror);
-  }
-  EXPECT_EQ(a.ground.enabled, b.ground.enabled);
-  EXPECT_EQ(a.ground.friction, b.ground.friction);
-  EXPECT_EQ(a.ground.stiffness, b.ground.stiffness);
-  EXPECT_EQ(a.ground.incline_deg, b.ground.incline_deg);
-  EXPECT_EQ(a.simulation.time_step, b.simulation.time_step);
-  EXPECT_EQ(a.simulation.steps, b.simulation.steps);
-  EXPECT_EQ(a.simulation.gravity, b.simulation.gravity);
-  EXPECT_EQ(a.simulation.max_newton_iterations, b.simulation.max_newton_iterations);
-  EXPECT_EQ(a.simulation.newton_tolerance, b.simulation.newton_tolerance);
-  EXPECT_EQ(a.gaits, b.gaits);
-  EXPECT_EQ(a.base_dir, b.base_dir);
+  EXPECT_TRUE(a == b) << robot_to_json(a) << "\nis not\n" << robot_to_json(b);
 }
 
 // a small valid file: 4 cables, 2 mirrored motors (motor 0 drives a tendon pair)
@@ -343,7 +296,7 @@ TEST(RobotJson, BadGaitsAreNamed) {
   EXPECT_EQ(gait_error(R"({"walk": {"control": "speed"}})"),
             "gaits.walk.control: expected \"contraction\" or \"tension\", got string \"speed\"");
   EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "spiral"}}})"),
-            "gaits.walk.target.type: expected \"line\", \"arc\" or \"polyline\", got \"spiral\"");
+            "gaits.walk.target.type: expected \"line\", \"arc\" or \"polyline\", got string \"spiral\"");
   EXPECT_EQ(gait_error(R"({"walk": {"target": {"type": "arc", "turn": "up"}}})"),
             "gaits.walk.target.turn: expected \"left\" or \"right\", got string \"up\"");
   EXPECT_EQ(gait_error(R"({"walk": {"com_offset": "loose"}})"),
@@ -534,11 +487,11 @@ TEST(RobotJsonErrors, RangeChecks) {
             "material.youngs_modulus: must be > 0, got 0");
   EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"steps", 0}}; }), "simulation.steps: must be >= 1, got 0");
   EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", 0}}; }),
-            "simulation.time_step: must be in (0, 1] seconds, got 0");
+            "simulation.time_step: must be in (0, 1], got 0");
   EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", -0.01}}; }),
-            "simulation.time_step: must be in (0, 1] seconds, got -0.01");
+            "simulation.time_step: must be in (0, 1], got -0.01");
   EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"time_step", 1.5}}; }),
-            "simulation.time_step: must be in (0, 1] seconds, got 1.5");
+            "simulation.time_step: must be in (0, 1], got 1.5");
   EXPECT_TRUE(parse_robot_json([] {
                 Json j = base_json();
                 j["simulation"] = {{"time_step", 1}};
@@ -550,7 +503,7 @@ TEST(RobotJsonErrors, RangeChecks) {
   EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"newton_tolerance", 0}}; }),
             "simulation.newton_tolerance: must be > 0, got 0");
   EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["points"][1]["triangle"] = -1; }),
-            "cables[1].points[1].triangle: triangle index must be >= 0, got -1");
+            "cables[1].points[1].triangle: must be >= 0, got -1");
   EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["stiffness"] = -5; }), "cables[1].stiffness: must be > 0, got -5");
   EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["assembly_length"] = 0; }),
             "cables[1].assembly_length: must be > 0, got 0");
@@ -564,7 +517,7 @@ TEST(RobotJsonErrors, RangeChecks) {
   EXPECT_EQ(mutate_error([](Json& j) { j["motors"][1]["spool_radius"] = -0.005; }),
             "motors[1].spool_radius: must be > 0, got -0.005");
   EXPECT_EQ(mutate_error([](Json& j) { j["motor_mass"] = {{"nodes", {2, -3}}}; }),
-            "motor_mass.nodes[1]: node index must be >= 0, got -3");
+            "motor_mass.nodes[1]: must be >= 0, got -3");
   EXPECT_EQ(mutate_error([](Json& j) { j["ground"] = {{"incline_deg", 90}}; }),
             "ground.incline_deg: must be in (-90, 90), got 90");
   EXPECT_EQ(mutate_error([](Json& j) { j["ground"] = {{"friction", -1}}; }), "ground.friction: must be >= 0, got -1");
@@ -657,11 +610,11 @@ TEST(RobotJsonErrors, Body) {
   EXPECT_EQ(mutate_error([](Json& j) {
               j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"up_axis", "w"}}}};
             }),
-            "body.import.up_axis: expected \"x\", \"y\" or \"z\", got \"w\"");
+            "body.import.up_axis: expected \"x\", \"y\" or \"z\", got string \"w\"");
   EXPECT_EQ(mutate_error([](Json& j) {
               j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"unit_scale", 0}}}};
             }),
-            "body.import.unit_scale: must be > 0, got 0");
+            "body.import.unit_scale: must be >= 1e-09, got 0 (0.001 for files in mm, 1e-06 for files in micrometres)");
   EXPECT_EQ(mutate_error([](Json& j) {
               j["body"] = {{"surface_mesh", "a.obj"}, {"tetrahedralize", {{"max_radius_edge_ratio", 0.9}}}};
             }),

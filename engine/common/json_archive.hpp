@@ -1,0 +1,416 @@
+#pragma once
+// The JSON archive: reads, writes and range-checks any struct that lists its fields
+// (common/field.hpp), nested structs, arrays and maps of them included. Reading is
+// strict: unknown keys, wrong types, non-finite numbers, out-of-range values and (in
+// parse_json_text) duplicate keys are errors that name the field by its JSON path and,
+// where the parser knows it, the line. There is no other JSON reader for stored structs.
+#include <array>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "common/field.hpp"
+#include "common/result.hpp"
+
+namespace sinew {
+
+// the one JSON type: keeps key order, so files read the way they were written
+using Json = nlohmann::ordered_json;
+
+// thrown by the readers below and caught at the boundary (read_fields, the file readers)
+struct ArchiveFailure {
+  std::string message;
+};
+[[noreturn]] void archive_fail(const std::string& path, const std::string& reason);
+
+// parses `text` as JSON and finds what the DOM parser cannot report by field: duplicate
+// keys (nlohmann silently keeps the last) and numbers too large for a double (1e999);
+// syntax errors carry nlohmann's line and column. `what` names the file in the empty
+// case ("the robot file").
+Result<Json> parse_json_text(const std::string& text, const std::string& what);
+
+std::string json_key_path(const std::string& path, const std::string& key);
+std::string json_index_path(const std::string& path, size_t i);
+// "string \"x\"", "number 1.5", "true": a value for "got ..." in messages
+std::string describe_json(const Json& v);
+
+// scalar readers: each names `path` on failure
+const Json& json_object(const Json& v, const std::string& path);
+const Json& json_array(const Json& v, const std::string& path);
+double json_double(const Json& v, const std::string& path);
+int json_int(const Json& v, const std::string& path);
+bool json_bool(const Json& v, const std::string& path);
+std::string json_string(const Json& v, const std::string& path);
+
+template <class S>
+concept Archived = std::is_class_v<S> && requires(S& s, FieldCounter& c) { visit_fields(c, s); };
+
+namespace archive_detail {
+
+template <class T>
+struct is_optional : std::false_type {};
+template <class T>
+struct is_optional<std::optional<T>> : std::true_type {};
+template <class T>
+struct is_vector : std::false_type {};
+template <class T>
+struct is_vector<std::vector<T>> : std::true_type {};
+template <class T>
+struct is_std_array : std::false_type {};
+template <class T, size_t N>
+struct is_std_array<std::array<T, N>> : std::true_type {};
+template <class T>
+struct is_string_map : std::false_type {};
+template <class T>
+struct is_string_map<std::map<std::string, T>> : std::true_type {};
+
+// a field's settings for the elements of an array it holds: the range and shape carry over
+inline Field element_of(const Field& f) {
+  Field e = f;
+  e.is_required = false;
+  e.omit_if_default = false;
+  return e;
+}
+
+inline void check_range(const Field& f, double v, const std::string& path) {
+  if (f.has_range() || !std::isfinite(v))
+    if (std::string e = f.range_error(v); !e.empty()) archive_fail(path, e);
+}
+
+template <class T>
+void read_value(const Json& j, const std::string& path, const Field& f, T& out);
+
+// reads the fields of one object; unknown keys are refused when it finishes
+class JsonReader {
+ public:
+  JsonReader(const Json& j, std::string path, std::vector<std::string> extra_keys = {})
+      : j_(json_object(j, path)), path_(std::move(path)), keys_(std::move(extra_keys)) {}
+
+  template <class T>
+  void operator()(const Field& f, T& member) {
+    keys_.emplace_back(f.key);
+    const bool present = j_.contains(f.key);
+    const std::string p = json_key_path(path_, f.key);
+    if (!f.applies) {
+      if (present) archive_fail(p, f.not_applicable ? f.not_applicable : "does not apply here");
+      return;
+    }
+    if (!present) {
+      if (f.is_required) archive_fail(p, "missing");
+      return;
+    }
+    read_value(j_.at(f.key), p, f, member);
+  }
+
+  void finish() const {
+    for (const auto& item : j_.items()) {
+      bool known = false;
+      for (const std::string& k : keys_) known = known || item.key() == k;
+      if (known) continue;
+      std::string list;
+      for (const std::string& k : keys_) list += (list.empty() ? "" : ", ") + k;
+      archive_fail(json_key_path(path_, item.key()), "unknown key (expected one of: " + list + ")");
+    }
+  }
+
+ private:
+  const Json& j_;
+  std::string path_;
+  std::vector<std::string> keys_;
+};
+
+template <class T>
+void read_value(const Json& j, const std::string& path, const Field& f, T& out) {
+  if constexpr (std::is_same_v<T, double>) {
+    out = json_double(j, path);
+    check_range(f, out, path);
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (f.has_none && j.is_null()) {
+      out = static_cast<int>(f.none_value);
+      return;
+    }
+    if (f.hex_ok && j.is_string()) {
+      const std::string t = j.get<std::string>();
+      char* end = nullptr;
+      const long a = std::strtol(t.c_str(), &end, 0);
+      if (t.empty() || *end != '\0' || a < INT_MIN || a > INT_MAX)
+        archive_fail(path, "expected an integer like 128 or \"0x80\", got " + describe_json(j));
+      out = static_cast<int>(a);
+    } else {
+      out = json_int(j, path);
+    }
+    check_range(f, out, path);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (f.true_word) {
+      if (j == f.true_word) out = true;
+      else if (j == f.false_word) out = false;
+      else
+        archive_fail(path, std::string("expected \"") + f.true_word + "\" or \"" + f.false_word + "\", got " +
+                               describe_json(j));
+    } else {
+      out = json_bool(j, path);
+    }
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    out = json_string(j, path);
+    if (f.not_empty && out.empty()) archive_fail(path, "must not be empty");
+  } else if constexpr (WordEnum<T>) {
+    if (j.is_string())
+      for (const EnumWord<T>& w : enum_words(T{}))
+        if (j == w.word) {
+          out = w.value;
+          return;
+        }
+    archive_fail(path, "expected " + enum_word_list<T>() + ", got " + describe_json(j));
+  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+    if (!j.is_array() || j.size() != 2) archive_fail(path, std::string("expected ") + (f.shape ? f.shape : "[a, b]"));
+    out = Eigen::Vector2d(json_double(j[0], json_index_path(path, 0)), json_double(j[1], json_index_path(path, 1)));
+  } else if constexpr (is_optional<T>::value) {
+    if (j.is_null()) {
+      out.reset();
+      return;
+    }
+    typename T::value_type v{};
+    read_value(j, path, f, v);
+    out = std::move(v);
+  } else if constexpr (is_std_array<T>::value) {
+    const Json& a = json_array(j, path);
+    if (a.size() != out.size())
+      archive_fail(path, "expected " + (f.shape ? std::string(f.shape) : std::to_string(out.size()) + " numbers") +
+                             ", got " + std::to_string(a.size()) + " numbers");
+    const Field e = element_of(f);
+    for (size_t i = 0; i < out.size(); ++i) read_value(a[i], json_index_path(path, i), e, out[i]);
+  } else if constexpr (is_vector<T>::value) {
+    const Json& a = json_array(j, path);
+    T v;
+    v.reserve(a.size());
+    const Field e = element_of(f);
+    for (size_t i = 0; i < a.size(); ++i) {
+      typename T::value_type x{};
+      read_value(a[i], json_index_path(path, i), e, x);
+      v.push_back(std::move(x));
+    }
+    out = std::move(v);
+  } else if constexpr (is_string_map<T>::value) {
+    const Json& o = json_object(j, path);
+    T m;
+    const Field e = element_of(f);
+    for (const auto& item : o.items()) {
+      typename T::mapped_type x{};
+      // a keyed struct knows its key (a gait's name is its key in "gaits")
+      if constexpr (requires { x.name = item.key(); }) x.name = item.key();
+      read_value(item.value(), json_key_path(path, item.key()), e, x);
+      m[item.key()] = std::move(x);
+    }
+    out = std::move(m);
+  } else {
+    static_assert(Archived<T>, "a stored member's type must be a number, flag, string, word enum, array, map or a struct with visit_fields");
+    JsonReader r(j, path);
+    visit_fields(r, out);
+    r.finish();
+  }
+}
+
+template <class T>
+Json write_value(const Field& f, const T& v);
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(Json& j) : j_(j) {}
+  template <class T>
+  void operator()(const Field& f, const T& member) {
+    if (!f.applies) return;
+    if constexpr (is_optional<T>::value) {
+      if (!member) return;  // an absent optional stays absent
+    }
+    if (f.omit_if_default && member == T{}) return;
+    j_[f.key] = write_value(f, member);
+  }
+
+ private:
+  Json& j_;
+};
+
+template <class T>
+Json write_value(const Field& f, const T& v) {
+  if constexpr (std::is_same_v<T, int>) {
+    if (f.has_none && v == f.none_value) return Json(nullptr);
+    return Json(v);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (f.true_word) return Json(v ? f.true_word : f.false_word);
+    return Json(v);
+  } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::string>) {
+    return Json(v);
+  } else if constexpr (WordEnum<T>) {
+    const char* w = enum_word(v);
+    return w ? Json(w) : Json(nullptr);
+  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+    return Json::array({v.x(), v.y()});
+  } else if constexpr (is_optional<T>::value) {
+    return v ? write_value(f, *v) : Json(nullptr);
+  } else if constexpr (is_std_array<T>::value || is_vector<T>::value) {
+    Json a = Json::array();
+    const Field e = element_of(f);
+    for (const auto& x : v) a.push_back(write_value(e, x));
+    return a;
+  } else if constexpr (is_string_map<T>::value) {
+    Json o = Json::object();
+    const Field e = element_of(f);
+    for (const auto& [k, x] : v) o[k] = write_value(e, x);
+    return o;
+  } else {
+    static_assert(Archived<T>);
+    Json o = Json::object();
+    JsonWriter w(o);
+    visit_fields(w, v);
+    return o;
+  }
+}
+
+template <class T>
+void check_value(const std::string& path, const Field& f, const T& v);
+
+// range-checks the fields of an object in memory (an edited spec)
+class FieldChecker {
+ public:
+  explicit FieldChecker(std::string path) : path_(std::move(path)) {}
+  template <class T>
+  void operator()(const Field& f, const T& member) {
+    if (f.applies) check_value(json_key_path(path_, f.key), f, member);
+  }
+
+ private:
+  std::string path_;
+};
+
+template <class T>
+void check_value(const std::string& path, const Field& f, const T& v) {
+  if constexpr (std::is_same_v<T, double>) {
+    check_range(f, v, path);
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (!(f.has_none && v == f.none_value)) check_range(f, v, path);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    // an omitted-when-empty string is absent when empty: only a file can give it empty
+    if (f.not_empty && !f.omit_if_default && v.empty()) archive_fail(path, "must not be empty");
+  } else if constexpr (WordEnum<T>) {
+    if (!enum_word(v)) archive_fail(path, "expected " + enum_word_list<T>());
+  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+    if (!v.allFinite()) archive_fail(path, "not finite");
+  } else if constexpr (is_optional<T>::value) {
+    if (v) check_value(path, f, *v);
+  } else if constexpr (is_std_array<T>::value || is_vector<T>::value) {
+    const Field e = element_of(f);
+    for (size_t i = 0; i < v.size(); ++i) check_value(json_index_path(path, i), e, v[i]);
+  } else if constexpr (is_string_map<T>::value) {
+    const Field e = element_of(f);
+    for (const auto& [k, x] : v) check_value(json_key_path(path, k), e, x);
+  } else if constexpr (std::is_same_v<T, bool>) {
+  } else {
+    static_assert(Archived<T>);
+    FieldChecker c(path);
+    visit_fields(c, v);
+  }
+}
+
+}  // namespace archive_detail
+
+// the fields of `s` from the object `j` (at `path`); `extra_keys` are keys the caller
+// reads itself ("format", "version"). Throws ArchiveFailure; see read_fields for a Result.
+template <Archived S>
+void read_fields_or_throw(const Json& j, const std::string& path, S& s, std::vector<std::string> extra_keys = {}) {
+  archive_detail::JsonReader r(j, path, std::move(extra_keys));
+  visit_fields(r, s);
+  r.finish();
+}
+
+template <Archived S>
+Result<S> read_fields(const Json& j, const std::string& path, S s = S{}) {
+  try {
+    read_fields_or_throw(j, path, s);
+  } catch (const ArchiveFailure& f) {
+    return Error::invalid(f.message);
+  }
+  return s;
+}
+
+// the fields of `s` as a JSON object, in list order (defaults and absent optionals as each field says)
+template <Archived S>
+Json write_fields(const S& s) {
+  Json o = Json::object();
+  archive_detail::JsonWriter w(o);
+  visit_fields(w, s);
+  return o;
+}
+
+// every field's range, non-empty strings and enum words; the first problem names its path
+template <Archived S>
+Status check_fields(const S& s, const std::string& path = "") {
+  try {
+    archive_detail::FieldChecker c(path);
+    visit_fields(c, s);
+  } catch (const ArchiveFailure& f) {
+    return Error::invalid(f.message);
+  }
+  return ok_status();
+}
+
+// Calls fn(path, field, member) for every stored leaf of `s`: numbers, flags, strings,
+// enums and arrays of those; it descends into nested structs, arrays of structs and maps of
+// structs (paths "cables[0].stiffness", "gaits.walk.target.speed"). Only fields that apply
+// are visited. For the editor's "all fields" view, the generated reference and the tests.
+template <class S, class Fn>
+void for_each_leaf(S& s, const std::string& path, Fn&& fn);
+
+namespace archive_detail {
+template <class T>
+struct is_struct_vector : std::false_type {};
+template <class T>
+struct is_struct_vector<std::vector<T>> : std::bool_constant<Archived<T>> {};
+template <class T>
+struct is_struct_map : std::false_type {};
+template <class T>
+struct is_struct_map<std::map<std::string, T>> : std::bool_constant<Archived<T>> {};
+
+template <class T, class Fn>
+void leaf_value(T& v, const std::string& path, const Field& f, Fn& fn) {
+  using U = std::remove_const_t<T>;
+  if constexpr (Archived<U>) {
+    for_each_leaf(v, path, fn);
+  } else if constexpr (is_struct_vector<U>::value) {
+    for (size_t i = 0; i < v.size(); ++i) for_each_leaf(v[i], json_index_path(path, i), fn);
+  } else if constexpr (is_struct_map<U>::value) {
+    for (auto& [k, x] : v) for_each_leaf(x, json_key_path(path, k), fn);
+  } else {
+    fn(path, f, v);
+  }
+}
+template <class Fn>
+class LeafVisitor {
+ public:
+  LeafVisitor(std::string path, Fn& fn) : path_(std::move(path)), fn_(fn) {}
+  template <class T>
+  void operator()(const Field& f, T& member) {
+    if (f.applies) leaf_value(member, json_key_path(path_, f.key), f, fn_);
+  }
+
+ private:
+  std::string path_;
+  Fn& fn_;
+};
+}  // namespace archive_detail
+
+template <class S, class Fn>
+void for_each_leaf(S& s, const std::string& path, Fn&& fn) {
+  archive_detail::LeafVisitor<std::remove_reference_t<Fn>> v(path, fn);
+  visit_fields(v, s);
+}
+
+}  // namespace sinew
