@@ -1,6 +1,5 @@
 #pragma once
-// The editor's background calibration, on the optimization job's machinery
-// (job/optimization_job.hpp): the UI thread posts a request holding its own copy
+// The editor's background calibration, on the jobs' machinery (job/job_worker.hpp): the UI thread posts a request holding its own copy
 // of the design, the controls that were played and the tracking data; a worker
 // thread (at a lower priority) runs calibrate() (calib/calibrate.hpp) and
 // publishes an immutable snapshot after every Levenberg-Marquardt iteration: the
@@ -20,7 +19,7 @@
 #include "calib/calibrate.hpp"
 #include "calib/tracking.hpp"
 #include "common/result.hpp"
-#include "job/optimization_job.hpp"  // JobState
+#include "job/job_worker.hpp"
 #include "mesh/mesh.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -66,15 +65,9 @@ class CalibrationJob {
   std::shared_ptr<const CalibrationSnapshot> snapshot() const;  // never null
 
  private:
-  void run(CalibrationRequest request);
-  void publish(std::shared_ptr<CalibrationSnapshot> s);
+  void run(const CalibrationRequest& request);
 
-  mutable std::mutex mutex_;
-  std::shared_ptr<const CalibrationSnapshot> snapshot_;
-  std::atomic<bool> cancel_{false};
-  std::atomic<bool> busy_{false};
-  std::thread worker_;
-  std::uint64_t sequence_ = 0;
+  JobWorker<CalibrationSnapshot> worker_;
 };
 
 }  // namespace sinew

@@ -6,25 +6,8 @@
 #include <string>
 #include <vector>
 
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
 
 namespace sinew {
-
-const char* to_string(JobState state) {
-  switch (state) {
-    case JobState::kIdle: return "idle";
-    case JobState::kPreparing: return "preparing";
-    case JobState::kRunning: return "running";
-    case JobState::kFinished: return "finished";
-    case JobState::kFailed: return "failed";
-    case JobState::kCancelled: return "cancelled";
-  }
-  return "unknown";
-}
 
 Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
                                                   const std::optional<Eigen::MatrixXd>& warm_keyframes,
@@ -75,86 +58,45 @@ OptimizerOptions optimizer_options_for(const GaitSettings& gait, bool warm_start
   return opt;
 }
 
-OptimizationJob::OptimizationJob() : snapshot_(std::make_shared<OptimizationSnapshot>()) {}
+OptimizationJob::OptimizationJob() = default;
 
 OptimizationJob::~OptimizationJob() { cancel_and_wait(); }
 
 Status OptimizationJob::start(OptimizationRequest request) {
-  if (busy_.load()) return Error::invalid("an optimization is already running: cancel it first");
-  if (worker_.joinable()) worker_.join();
-  cancel_.store(false);
-  busy_.store(true);
   auto s = std::make_shared<OptimizationSnapshot>();
   s->state = JobState::kPreparing;
   s->message = "compiling and settling the robot";
   s->design_revision = request.design_revision;
-  publish(s);
-  worker_ = std::thread([this, r = std::move(request)]() mutable { run(std::move(r)); });
-  return Ok{};
+  const int nice = request.nice_increment;
+  return worker_.start(s, nice, [this, r = std::move(request)] { run(r); }, "an optimization",
+                       "the design is unchanged (free some memory and start again)");
 }
 
-void OptimizationJob::cancel() { cancel_.store(true); }
+void OptimizationJob::cancel() { worker_.cancel(); }
+void OptimizationJob::cancel_and_wait() { worker_.cancel_and_wait(); }
+bool OptimizationJob::busy() const { return worker_.busy(); }
+std::shared_ptr<const OptimizationSnapshot> OptimizationJob::snapshot() const { return worker_.snapshot(); }
 
-void OptimizationJob::cancel_and_wait() {
-  cancel_.store(true);
-  if (worker_.joinable()) worker_.join();
-}
-
-bool OptimizationJob::busy() const { return busy_.load(); }
-
-std::shared_ptr<const OptimizationSnapshot> OptimizationJob::snapshot() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return snapshot_;
-}
-
-void OptimizationJob::publish(std::shared_ptr<OptimizationSnapshot> s) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  s->sequence = ++sequence_;
-  snapshot_ = std::move(s);
-}
-
-void OptimizationJob::run(OptimizationRequest request) {
-  // nothing thrown below may end the process (a CHOLMOD allocation failure, std::bad_alloc):
-  // the run fails with the reason, and the design it was given is untouched
-  try {
-    run_guarded(std::move(request));
-  } catch (const std::exception& e) {
-    auto s = std::make_shared<OptimizationSnapshot>(*snapshot());
-    s->state = JobState::kFailed;
-    s->message = std::string("failed: ") + e.what() + "; the design is unchanged (free some memory and start again)";
-    publish(s);
-    busy_.store(false);
-  }
-}
-
-void OptimizationJob::run_guarded(OptimizationRequest request) {
-#ifdef __linux__
-  // nice is per thread on Linux, and the sensitivity workers started from here inherit it
-  if (request.nice_increment > 0) {
-    const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-    (void)setpriority(PRIO_PROCESS, tid, getpriority(PRIO_PROCESS, tid) + request.nice_increment);
-  }
-#endif
+void OptimizationJob::run(const OptimizationRequest& request) {
+  const std::atomic<bool>* cancel = &worker_.cancel_flag();
   // the worker's own working snapshot; every publish hands out an immutable copy
   OptimizationSnapshot work;
   work.design_revision = request.design_revision;
   auto publish_copy = [&](JobState state, std::string message) {
     work.state = state;
     work.message = std::move(message);
-    publish(std::make_shared<OptimizationSnapshot>(work));
+    worker_.publish(std::make_shared<OptimizationSnapshot>(work));
   };
-  auto prepared = prepare_optimization(request.spec, request.mesh.get(), request.gait, request.warm_keyframes, &cancel_);
+  auto prepared = prepare_optimization(request.spec, request.mesh.get(), request.gait, request.warm_keyframes, cancel);
   if (!prepared) {
     publish_copy(prepared.error().code == ErrorCode::kCancelled ? JobState::kCancelled : JobState::kFailed,
                  prepared.error().message);
-    busy_.store(false);
     return;
   }
   work.model = prepared->model;
   work.targets = prepared->problem.targets;
-  if (cancel_.load()) {
+  if (cancel->load()) {
     publish_copy(JobState::kCancelled, "cancelled before the first rollout");
-    busy_.store(false);
     return;
   }
   publish_copy(JobState::kRunning, "initial rollout");  // or gait discovery: its progress follows
@@ -163,7 +105,7 @@ void OptimizationJob::run_guarded(OptimizationRequest request) {
   const GaitSettings& gait = request.gait;
   OptimizerOptions opt = optimizer_options_for(gait, request.warm_keyframes.has_value(), request.sensitivity_threads);
   opt.method = request.method;
-  opt.cancel = &cancel_;
+  opt.cancel = cancel;
   opt.on_discovery = [&](const DiscoveryProgress& p) {
     char msg[160];
     std::snprintf(msg, sizeof msg, "gait discovery: %s %d, %d rollouts (%d did not simulate), best %.3g, %.2f BL/min",
@@ -210,7 +152,6 @@ void OptimizationJob::run_guarded(OptimizationRequest request) {
   if (!res) {
     publish_copy(res.error().code == ErrorCode::kCancelled ? JobState::kCancelled : JobState::kFailed,
                  res.error().message);
-    busy_.store(false);
     return;
   }
   work.best = std::make_shared<const Trajectory>(res->trajectory);
@@ -237,7 +178,6 @@ void OptimizationJob::run_guarded(OptimizationRequest request) {
     msg += buf;
   }
   publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished, msg);
-  busy_.store(false);
 }
 
 }  // namespace sinew

@@ -21,6 +21,7 @@
 
 #include "common/result.hpp"
 #include "io/result_io.hpp"
+#include "job/job_worker.hpp"
 #include "job/result_record.hpp"
 #include "mesh/mesh.hpp"
 #include "opt/gait.hpp"
@@ -40,9 +41,6 @@ struct OptimizationRequest {
   ResultSource source;                   // robot path and bytes for the result's hash
   int nice_increment = 0;                // lower the worker's CPU priority (Linux nice) so a UI stays smooth
 };
-
-enum class JobState { kIdle, kPreparing, kRunning, kFinished, kFailed, kCancelled };
-const char* to_string(JobState state);
 
 struct OptimizationSnapshot {
   JobState state = JobState::kIdle;
@@ -95,16 +93,9 @@ class OptimizationJob {
   std::shared_ptr<const OptimizationSnapshot> snapshot() const;
 
  private:
-  void run(OptimizationRequest request);
-  void run_guarded(OptimizationRequest request);
-  void publish(std::shared_ptr<OptimizationSnapshot> s);
+  void run(const OptimizationRequest& request);
 
-  mutable std::mutex mutex_;
-  std::shared_ptr<const OptimizationSnapshot> snapshot_;
-  std::atomic<bool> cancel_{false};
-  std::atomic<bool> busy_{false};
-  std::thread worker_;
-  std::uint64_t sequence_ = 0;
+  JobWorker<OptimizationSnapshot> worker_;
 };
 
 }  // namespace sinew
