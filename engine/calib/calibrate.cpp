@@ -38,7 +38,7 @@ std::string num(double v) {
 namespace {
 
 constexpr int kMaxSettleSteps = 400;
-constexpr double kSettleSpeed = 1e-4;  // [m/s], as rollout.hpp's settle
+constexpr double kSettleSpeed = 1e-4;  // [m/s], settle's default
 
 struct Simulated {
   int settle_steps = 0;
@@ -78,27 +78,13 @@ Result<Simulated> simulate(const Model& base, const std::vector<ModelParameter>&
   st.initial_prev = rest;
   st.states.push_back(rest);
   Simulated out;
-  {
-    Eigen::VectorXd prev = rest, cur = rest, next;
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Mo);
-    for (int k = 1; k <= kMaxSettleSteps; ++k) {
-      const StepReport r = sim.step(cur, prev, zero, next);
-      if (r.status == StepStatus::kCancelled) return Error{ErrorCode::kCancelled, "calibration cancelled"};
-      if (!succeeded(r.status))
-        return Error::solver("settling did not converge at step " + std::to_string(k) + " (" + to_string(r.status) +
-                             ") with " + describe());
-      st.reports.push_back(r);
-      st.states.push_back(next);
-      double vmax = 0;
-      for (int i = 0; i < m.num_nodes(); ++i)
-        vmax = std::max(vmax, (next.segment<3>(3 * i) - cur.segment<3>(3 * i)).norm() / m.time_step);
-      prev = cur;
-      cur = next;
-      out.settle_speed = vmax;
-      if (vmax < kSettleSpeed && k > 2) break;
-    }
-    st.controls = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(st.reports.size()), Mo);
-  }
+  const SettleResult settled = settle(sim, rest, kMaxSettleSteps, kSettleSpeed, cancel, &st);
+  if (settled.cancelled) return Error{ErrorCode::kCancelled, "calibration cancelled"};
+  if (!succeeded(settled.status))
+    return Error::solver("settling did not converge at step " + std::to_string(settled.steps) + " (" +
+                         to_string(settled.status) + ") with " + describe());
+  out.settle_speed = settled.max_speed;
+  st.controls = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(st.reports.size()), Mo);
   out.settle_steps = st.steps();
   const Eigen::VectorXd& xs = st.states.back();
 

@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "opt/optimizer.hpp"
+#include "sim/rollout_pool.hpp"
 
 namespace sinew {
 namespace {
@@ -34,7 +35,7 @@ struct Candidate {
 class Evaluator {
  public:
   Evaluator(const OptimizationProblem& prob, const ControlParameterization& param, const DiscoveryOptions& opt)
-      : prob_(prob), param_(param), opt_(opt) {
+      : prob_(prob), param_(param), opt_(opt), sims_(prob.model, opt.threads, opt.cancel) {
     const GaitTiming& t = param.timing();
     steps_ = std::min(t.total_steps(), t.prep_steps + std::max(1, opt.screening_cycles) * t.cycle_steps);
     cycles_ = (steps_ - t.prep_steps) / t.cycle_steps;
@@ -48,20 +49,10 @@ class Evaluator {
     // (the quadruped of sinew_bench --only designs).
     screening_gait_.com_offset_free = true;
     screening_gait_.heading_weight = 0;
-    for (int i = 0; i < std::max(1, opt.threads); ++i) sims_.push_back(std::make_unique<Simulator>(prob.model));
-    for (auto& s : sims_) s->options().cancel = opt.cancel;
   }
 
   void evaluate(std::vector<Candidate>& cs, int& evaluations, int& failed) {
-    const int n = static_cast<int>(cs.size());
-    const int T = std::min<int>(static_cast<int>(sims_.size()), n);
-    auto work = [&](int t) {
-      for (int i = t; i < n; i += T) score(*sims_[t], cs[i]);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < T; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
+    sims_.run(static_cast<int>(cs.size()), [&](Simulator& sim, int i) { score(sim, cs[i]); });
     for (const Candidate& c : cs) {
       ++evaluations;
       if (!std::isfinite(c.score)) ++failed;
@@ -96,7 +87,7 @@ class Evaluator {
   const ControlParameterization& param_;
   const DiscoveryOptions& opt_;
   int steps_ = 0, cycles_ = 0;
-  std::vector<std::unique_ptr<Simulator>> sims_;
+  RolloutPool sims_;
 };
 
 // the structured seeds: raised-cosine waves over the cycle's keyframes with phase lags

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include "opt/lbfgs.hpp"
+#include "sim/rollout_pool.hpp"
 
 namespace sinew {
 namespace {
@@ -190,11 +191,7 @@ Result<OptimizationResult> optimize_targets(const OptimizationProblem& prob, con
   // one simulator per trial worker; every rollout starts from an exact Hessian
   // (reset_warm_start), so a rollout depends only on its controls, not on which worker ran
   // it or what that worker solved before
-  std::vector<std::unique_ptr<Simulator>> sims;
-  for (int i = 0; i < std::max(1, std::min(opt.sensitivity_threads, kTrialBatch)); ++i) {
-    sims.push_back(std::make_unique<Simulator>(prob.model));
-    sims.back()->options().cancel = opt.cancel;  // a cancel also ends the step being solved
-  }
+  RolloutPool sims(prob.model, std::min(opt.sensitivity_threads, kTrialBatch), opt.cancel);
   std::mutex time_mutex;
   double rollout_time = 0;
   int rollouts = 0;
@@ -210,25 +207,18 @@ Result<OptimizationResult> optimize_targets(const OptimizationProblem& prob, con
     ++rollouts;
     return tr;
   };
-  auto simulate_controls = [&](const Eigen::MatrixXd& controls) { return simulate_on(*sims[0], controls); };
+  auto simulate_controls = [&](const Eigen::MatrixXd& controls) { return simulate_on(sims.simulator(0), controls); };
   auto simulate = [&](const Eigen::VectorXd& z) { return simulate_controls(param.controls(z)); };
   // rollouts of several parameter vectors at once, one worker each
   auto simulate_batch = [&](const std::vector<Eigen::VectorXd>& zs) {
     std::vector<Trajectory> out(zs.size());
-    const int n = static_cast<int>(zs.size()), T = std::min<int>(static_cast<int>(sims.size()), n);
-    auto work = [&](int t) {
-      for (int i = t; i < n; i += T) {
-        try {
-          out[i] = simulate_on(*sims[t], param.controls(zs[i]));
-        } catch (const std::exception&) {  // an allocation failure is this trial's failure
-          out[i] = Trajectory{};
-        }
+    sims.run(static_cast<int>(zs.size()), [&](Simulator& sim, int i) {
+      try {
+        out[i] = simulate_on(sim, param.controls(zs[i]));
+      } catch (const std::exception&) {  // an allocation failure is this trial's failure
+        out[i] = Trajectory{};
       }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < T; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
+    });
     return out;
   };
   auto cancelled = [&] { return opt.cancel && opt.cancel->load(); };

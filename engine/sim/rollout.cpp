@@ -44,7 +44,7 @@ Trajectory rollout(Simulator& sim, const Eigen::VectorXd& x0, const Eigen::Vecto
 }
 
 SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_steps, double velocity_tolerance,
-                    const std::atomic<bool>* cancel) {
+                    const std::atomic<bool>* cancel, Trajectory* record) {
   const Model& m = sim.model();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.num_motors());
   SettleResult out;
@@ -62,6 +62,10 @@ SettleResult settle(Simulator& sim, const Eigen::VectorXd& x_start, int max_step
       break;
     }
     if (!succeeded(r.status)) break;
+    if (record) {
+      record->reports.push_back(r);
+      record->states.push_back(next);
+    }
     double vmax = 0;
     for (int i = 0; i < m.num_nodes(); ++i)
       vmax = std::max(vmax, (next.segment<3>(3 * i) - cur.segment<3>(3 * i)).norm() / m.time_step);

@@ -49,9 +49,10 @@ struct SettleResult {
   StepStatus status = StepStatus::kConverged;
   bool cancelled = false;
 };
-// `cancel`, if given, is checked before every step
+// `cancel`, if given, is checked before every step; `record`, if given, gets every converged
+// step's report and state appended (calibration differentiates the settling)
 SettleResult settle(Simulator& sim, const Eigen::VectorXd& x, int max_steps = 400, double velocity_tolerance = 1e-4,
-                    const std::atomic<bool>* cancel = nullptr);
+                    const std::atomic<bool>* cancel = nullptr, Trajectory* record = nullptr);
 
 // what the body carries, on what, against its stiffness: a soft or small body, or a heavy
 // motor assembly, explained to a designer
