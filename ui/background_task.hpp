@@ -5,6 +5,7 @@
 // superseded task's result is dropped. Nothing is shared with the UI thread but
 // the finished value, handed over under a mutex.
 #include <atomic>
+#include <exception>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -34,7 +35,13 @@ class BackgroundTask {
     started_ = std::chrono::steady_clock::now();
     auto cancel = cancel_;
     thread_ = std::thread([this, cancel, work = std::move(work)] {
-      Result<T> r = work(*cancel);
+      // as the engine's jobs (job/job_worker.hpp): what the work throws fails it, never the editor
+      Result<T> r = Error{ErrorCode::kInternal, ""};
+      try {
+        r = work(*cancel);
+      } catch (const std::exception& e) {
+        r = Error{ErrorCode::kInternal, what_ + " failed: " + e.what() + "; the design is unchanged"};
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       if (!cancel->load()) done_.emplace(std::move(r));
       finished_ = true;

@@ -2,8 +2,9 @@
 //   lifetime: construction (which robot opens), exit
 //   frame: background polling, shortcuts, panels and their commands, file dialog
 //   answers, the unsaved-changes and recovery questions, the playback clock,
-//   autosave, the probe, the self test
-// The actions (files, optimization, exports) are in ui/editor_actions.cpp.
+//   autosave; each frame ends with the self test's step and the probe's state
+// The actions (files, optimization, exports) are in ui/editor_actions.cpp, the
+// probe's state in ui/editor_probe.cpp, the self test in ui/editor_self_test.cpp.
 #include "ui/editor.hpp"
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include <GL/gl.h>
 #include <imgui.h>
 
 #include "common/atomic_file.hpp"
@@ -216,11 +216,11 @@ void Editor::draw_panels(Commands& commands) {
   const OptimizationSnapshot* shown = optimization_.shown();
   const bool busy = optimization_.busy();
   ShowMenuBar({doc_, settings_, s.selection, shown, busy}, s.tool, open, dialog_, probe_, commands);
-  begin_column();  // the left column: Body, Material, Cables, Motors (widgets.hpp)
-  if (open.body) ShowBodyPanel(&open.body, doc_, meshing_, s.view, dialog_, probe_, log_);
-  if (open.material) ShowMaterialPanel(&open.material, doc_, s.tool, compiler_.model.get());
-  if (open.cables) ShowCablesPanel(&open.cables, doc_, s.selection, s.tool, probe_);
-  if (open.motors) ShowMotorsPanel(&open.motors, doc_, s.selection, probe_);
+  begin_column(s.column);  // the left column: Body, Material, Cables, Motors (widgets.hpp)
+  if (open.body) ShowBodyPanel(&open.body, s.column, doc_, meshing_, s.view, dialog_, probe_, log_);
+  if (open.material) ShowMaterialPanel(&open.material, s.column, doc_, s.tool, compiler_.model.get());
+  if (open.cables) ShowCablesPanel(&open.cables, s.column, doc_, s.selection, s.tool, probe_);
+  if (open.motors) ShowMotorsPanel(&open.motors, s.column, doc_, s.selection, probe_);
   if (open.path) ShowPathPanel(&open.path, doc_, s.selection, s.tool, probe_, log_);
   if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, probe_, log_);
   if (open.optimize)
@@ -230,6 +230,7 @@ void Editor::draw_panels(Commands& commands) {
   if (open.markers) ShowMarkersPanel(&open.markers, doc_, s.selection, s.tool, tracking_, probe_);
   if (open.calibrate) ShowCalibratePanel(&open.calibrate, doc_, calibration_, tracking_, shown, dialog_, probe_, log_);
   if (open.hardware) ShowHardwarePanel(&open.hardware, doc_, shown, s.playback.frame, motors_, probe_, log_);
+  if (open.fields) ShowAllFieldsPanel(&open.fields, doc_, s.field_filter, probe_);
   if (open.log) ShowLogPanel(&open.log, log_);
   if (open.help) ShowHelpWindow(&open.help);
   if (sweep_.open) ShowSweepPanel(sweep_, dialog_, probe_, commands);
@@ -343,101 +344,6 @@ void Editor::frame(int fb_w, int fb_h) {
   if (!offer_recovery_) autosave_.tick(doc_, now(), log_);
   if (options_.self_test) run_self_test_step();
   if (probe_.enabled()) write_probe_state();
-}
-
-// what a GUI test needs to know
-void Editor::write_probe_state() {
-  auto& st = probe_.state();
-  const Selection& sel = state_.selection;
-  const auto& cables = doc_.spec().cables;
-  const OptimizationSnapshot& snap = *optimization_.snapshot;
-  const OptimizationSnapshot* shown = optimization_.shown();
-  st["revision"] = doc_.revision();
-  st["dirty"] = doc_.dirty();
-  st["path"] = doc_.path();
-  st["tool"] = to_string(state_.tool);
-  st["cables"] = cables.size();
-  st["selected_cable"] = sel.cable;
-  st["selected_cable_points"] =
-      sel.cable >= 0 && sel.cable < static_cast<int>(cables.size()) ? static_cast<int>(cables[sel.cable].points.size()) : 0;
-  st["motors"] = doc_.spec().motors.size();
-  st["has_result"] = shown && shown->result;
-  st["screenshots"] = screenshots_;
-  st["job"] = to_string(snap.state);
-  st["job_message"] = snap.message;
-  st["iterations"] = snap.iterations.empty() ? 0 : static_cast<int>(snap.iterations.size()) - 1;
-  st["status"] = log_.status();
-  st["status_error"] = log_.status_is_error();
-  st["frame"] = state_.playback.frame;
-  st["recovery_offered"] = offer_recovery_;
-  st["dialog_open"] = dialog_.is_open();
-  st["design_problem"] = compiler_.problem;
-  st["meshing"] = meshing_.busy();
-  st["has_mesh"] = doc_.mesh() != nullptr;
-  st["nodes"] = doc_.mesh() ? static_cast<int>(doc_.mesh()->tets.nodes.rows()) : 0;
-  st["tets"] = doc_.mesh() ? static_cast<int>(doc_.mesh()->tets.tets.rows()) : 0;
-  st["imported"] = meshing_.imported.has_value() && !meshing_.imported_path.empty();
-  if (meshing_.imported) {
-    const Eigen::Vector3d size = meshing_.imported_report.bbox_max - meshing_.imported_report.bbox_min;
-    st["imported_size"] = {size.x(), size.y(), size.z()};
-    st["imported_scale"] = meshing_.placement.scale;
-    st["scale_applied"] = meshing_.scale_applied();
-  }
-  st["tet_budget"] = meshing_.tet_options.max_nodes;
-  st["markers"] = doc_.spec().markers.size();
-  st["youngs_modulus"] = doc_.spec().material.youngs_modulus;
-  st["selected_marker"] = sel.marker;
-  st["tracking_markers"] = tracking_.data ? static_cast<int>(tracking_.data->markers.size()) : 0;
-  st["tracking_mismatch"] = tracking_.mismatch;
-  st["calibration"] = to_string(calibration_.snapshot->state);
-  st["calibration_message"] = calibration_.snapshot->message;
-  st["calibration_iterations"] = calibration_.snapshot->iterations.size();
-  st["calibration_can_apply"] = calibration_.can_apply(doc_);
-  if (shown && tracking_.data && !shown->model->markers.empty()) {
-    const int k = std::clamp<int>(state_.playback.frame, 0, static_cast<int>(shown->best->states.size()) - 1);
-    const MarkerComparison cmp = compare_markers(*shown->model, shown->best->states[k], k, tracking_.data.get());
-    st["marker_rms"] = cmp.rms_m;
-    st["markers_compared"] = cmp.compared;
-  }
-  // the shown motion: its speed, and how far the COM went along x
-  if (shown && !shown->speeds.empty()) st["speed"] = shown->speeds.back();
-  if (shown && shown->result) st["result_speed"] = shown->result->speed_body_lengths_per_min;
-  if (shown && shown->best && shown->best->states.size() > 1) {
-    const Eigen::Vector3d a = center_of_mass(*shown->model, shown->best->states.front()),
-                          b = center_of_mass(*shown->model, shown->best->states.back());
-    st["com_dx"] = b.x() - a.x();
-    st["body_length"] = shown->model->body_length;
-  }
-  const auto g = selected_gait(doc_, sel);
-  st["gait"] = g.name;
-  st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included
-  probe_.flush(now());
-}
-
-// opens and closes every panel and menu, a few frames each; any GL error fails it
-void Editor::run_self_test_step() {
-  auto all = state_.panels.entries();
-  const int per_panel = 4;
-  const int n = static_cast<int>(all.size());
-  const int step = self_test_step_++;
-  if (step == 0)
-    for (auto& p : all) *p.open = false;
-  const int panel = step / per_panel, phase = step % per_panel;
-  if (panel < n) {
-    *all[panel].open = phase < 2;  // two frames open, two closed
-    if (phase == 0) std::printf("self-test: panel %s\n", all[panel].name);
-  } else if (panel == n) {
-    for (auto& p : all) *p.open = true;  // everything at once
-    state_.tool = static_cast<Tool>(phase % 5);
-  } else if (panel == n + 1) {
-    for (auto& p : all) *p.open = false;
-  } else {
-    self_test_done_ = true;
-  }
-  for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) {
-    std::printf("self-test: GL error 0x%x at step %d\n", e, step);
-    ++self_test_failures_;
-  }
 }
 
 }  // namespace sinew::ui

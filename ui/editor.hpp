@@ -77,9 +77,13 @@ class Editor {
   void on_file_chosen(FilePurpose purpose, const std::string& path);
   void draw_lifetime_modals();
   void advance_playback(double real_seconds);
-  void write_probe_state();
-  void run_self_test_step();
   double now() const;
+
+  // [SECTION] the probe's state (ui/editor_probe.cpp)
+  void write_probe_state();
+
+  // [SECTION] self test (ui/editor_self_test.cpp)
+  void run_self_test_step();
 
   // [SECTION] actions (ui/editor_actions.cpp)
   void new_design();

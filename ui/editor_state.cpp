@@ -20,7 +20,7 @@ std::vector<PanelVisibility::Entry> PanelVisibility::entries() {
   return {{"Body", &body},         {"Material", &material}, {"Cables", &cables},
           {"Motors", &motors},     {"Target path", &path},  {"Gait", &gait},
           {"Optimize", &optimize}, {"Playback", &playback}, {"Motor hardware", &hardware},
-          {"Markers", &markers},   {"Calibrate", &calibrate},
+          {"Markers", &markers},   {"Calibrate", &calibrate}, {"All fields", &fields},
           {"Log", &log},           {"Help", &help}};
 }
 

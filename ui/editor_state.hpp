@@ -44,10 +44,16 @@ struct Playback {
   void advance(double real_seconds, double time_step, int frames);
 };
 
+// the left column's layout this frame (ui/widgets.hpp: begin_column, begin_column_panel)
+struct PanelColumn {
+  float y = 0, bottom = 0;  // the next panel's top; the room's bottom (the status bar's top)
+};
+
 // the panels shown (the View menu); their order is the self-test's
 struct PanelVisibility {
   bool body = true, material = true, cables = true, motors = true, path = true, gait = false, optimize = true,
-       playback = true, hardware = false, log = false, help = false, markers = false, calibrate = false;
+       playback = true, hardware = false, log = false, help = false, markers = false, calibrate = false,
+       fields = false;
   struct Entry {
     const char* name;
     bool* open;
@@ -62,6 +68,8 @@ struct EditorState {
   ViewOptions view;
   Playback playback;
   PanelVisibility panels;
+  PanelColumn column;  // the left column's layout, started each frame
+  std::string field_filter;  // the All fields panel's filter
 };
 
 }  // namespace sinew::ui

@@ -8,6 +8,8 @@
 
 #include <imgui.h>
 
+#include "ui/editor_state.hpp"
+
 namespace sinew::ui {
 
 // a tooltip for the last item
@@ -92,26 +94,19 @@ inline bool begin_panel(const char* name, bool* open, float x, float y, float w,
 // The left column: Body, Material, Cables and Motors docked one below the other from the
 // menu bar down, each as tall as its content (up to max_height), the last one (fill)
 // taking the rest down to the status bar; a collapsed or closed panel gives its room to
-// the ones below. begin_column() starts it each frame.
-struct PanelColumn {
-  float y = 0, bottom = 0;  // the next panel's top; the room's bottom (the status bar's top)
-};
-inline PanelColumn& panel_column() {
-  static PanelColumn column;
-  return column;
-}
+// the ones below. begin_column() starts it each frame; its layout (PanelColumn,
+// ui/editor_state.hpp) is the editor state's, passed to the column's panels.
 inline constexpr float kColumnWidth = 330, kMenuBarHeight = 20, kStatusBarHeight = 24;
-inline void begin_column() {
-  panel_column() = {kMenuBarHeight, ImGui::GetIO().DisplaySize.y - kStatusBarHeight};
+inline void begin_column(PanelColumn& column) {
+  column = {kMenuBarHeight, ImGui::GetIO().DisplaySize.y - kStatusBarHeight};
 }
 // the room left below the panels placed so far [px]
-inline float column_room() { return panel_column().bottom - panel_column().y; }
-inline bool begin_column_panel(const char* name, bool* open, float max_height, bool fill = false) {
-  PanelColumn& column = panel_column();
+inline float column_room(const PanelColumn& column) { return column.bottom - column.y; }
+inline bool begin_column_panel(PanelColumn& column, const char* name, bool* open, float max_height, bool fill = false) {
   ImGui::SetNextWindowPos(ImVec2(0, column.y), ImGuiCond_Always);
   ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove;
   if (fill) {
-    ImGui::SetNextWindowSize(ImVec2(kColumnWidth, std::max(120.0f, column_room())), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(kColumnWidth, std::max(120.0f, column_room(column))), ImGuiCond_Always);
     flags |= ImGuiWindowFlags_NoResize;
   } else {
     ImGui::SetNextWindowSizeConstraints(ImVec2(kColumnWidth, 40), ImVec2(kColumnWidth, std::max(60.0f, max_height)));

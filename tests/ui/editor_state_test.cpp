@@ -47,10 +47,10 @@ TEST(KeyPresses, TellCtrlAndShiftApart) {
 TEST(PanelVisibility, ListsEveryPanelOnce) {
   PanelVisibility v;
   const auto entries = v.entries();
-  EXPECT_EQ(entries.size(), 13u);
+  EXPECT_EQ(entries.size(), 14u);
   for (const auto& e : entries) *e.open = false;
   EXPECT_FALSE(v.body || v.material || v.cables || v.motors || v.path || v.gait || v.optimize || v.playback ||
-               v.hardware || v.markers || v.calibrate || v.log || v.help);
+               v.hardware || v.markers || v.calibrate || v.fields || v.log || v.help);
 }
 
 TEST(SelectedGait, FallsBackToWalkThenTheFirst) {

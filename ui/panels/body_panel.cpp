@@ -1,6 +1,5 @@
 // Body: import a surface, see its report, tetrahedralize it (on a worker, with
-// cancel), see the tets. Material: elasticity, density, the motor assembly and
-// the ground.
+// cancel), see the tets.
 #include <imgui.h>
 
 #include "ui/panels/panels.hpp"
@@ -8,13 +7,13 @@
 
 namespace sinew::ui {
 
-void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOptions& view, FileDialog& dialog,
-                   Probe& probe, Log& log) {
+void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing& meshing, ViewOptions& view,
+                   FileDialog& dialog, Probe& probe, Log& log) {
   // the first panel of the left column (widgets.hpp): while an import waits to be meshed its
   // scale and meshing settings come first and it takes most of the column; with a body it
   // is as tall as its counts and views
   const bool setting_up = meshing.imported && !doc.mesh();
-  if (!begin_column_panel("Body", open, setting_up ? column_room() - 40 : 320)) return end_panel();
+  if (!begin_column_panel(column, "Body", open, setting_up ? column_room(column) - 40 : 320)) return end_panel();
   if (ImGui::Button("Import mesh...")) {
     dialog.open(FileDialog::Mode::kOpen, FilePurpose::kImportMesh, "Import body mesh", {".obj", ".stl", ".ply", ".off"},
                 design_folder(doc));
@@ -162,44 +161,6 @@ void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOption
   } else if (!meshing.imported) {
     ImGui::TextWrapped("No body yet: import a closed surface mesh.");
   }
-  end_panel();
-}
-
-void ShowMaterialPanel(bool* open, Document& doc, Tool& tool, const Model* design_model) {
-  // folded until opened (its title bar in the left column), so that the cables and motors below get the room
-  ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
-  if (!begin_column_panel("Material", open, 300)) return end_panel();
-  RobotSpec s = doc.spec();
-  if (edit_number("Young's modulus [kPa]", s.material.youngs_modulus, 1e-3, 1.0, 10000.0, "%.1f",
-                  "stiffness of the body material; the paper's foam is about 30 kPa"))
-    doc.edit("Young's modulus", [&](RobotSpec& d) { d.material.youngs_modulus = s.material.youngs_modulus; });
-  if (edit_number("Poisson ratio", s.material.poisson_ratio, 1.0, 0.0, 0.49, "%.3f",
-                  "compressibility: 0 compresses freely, 0.49 is nearly incompressible (slower to simulate)"))
-    doc.edit("Poisson ratio", [&](RobotSpec& d) { d.material.poisson_ratio = s.material.poisson_ratio; });
-  if (edit_number("density [kg/m^3]", s.material.density, 1.0, 1.0, 3000.0, "%.1f", "mass per volume of the body"))
-    doc.edit("Density", [&](RobotSpec& d) { d.material.density = s.material.density; });
-  section("motor assembly");
-  if (edit_number("mass [g]", s.motor_mass.mass, 1e3, 0.0, 2000.0, "%.1f",
-                  "motors, controllers and battery: spread evenly over the carrying nodes"))
-    doc.edit("Motor mass", [&](RobotSpec& d) { d.motor_mass.mass = s.motor_mass.mass; });
-  if (s.motor_mass.nodes.empty()) {
-    if (edit_number("top band [mm]", s.motor_mass.top_band, 1e3, 0.0, 100.0, "%.1f",
-                    "every node within this distance below the highest node carries the assembly"))
-      doc.edit("Motor band", [&](RobotSpec& d) { d.motor_mass.top_band = s.motor_mass.top_band; });
-  } else {
-    ImGui::Text("%d selected nodes carry it", static_cast<int>(s.motor_mass.nodes.size()));
-    ImGui::SameLine();
-    if (tipped(ImGui::SmallButton("use top band"), "carry the motor assembly on the nodes of the top band again, instead of the selected nodes"))
-      doc.edit("Motor nodes: top band", [](RobotSpec& d) { d.motor_mass.nodes.clear(); }, 0);
-  }
-  if (ImGui::RadioButton("box-select nodes (B)", tool == Tool::kSelectNodes)) tool = tool == Tool::kSelectNodes ? Tool::kNavigate : Tool::kSelectNodes;
-  tip("drag a rectangle in the viewport: the nodes inside carry the motor assembly (Shift adds to the selection)");
-  if (design_model) ImGui::TextDisabled("%d carrying nodes, total mass %.1f g", static_cast<int>(design_model->motor_nodes.size()),
-                                         design_model->total_mass() * 1e3);
-  section("ground");
-  if (edit_number("friction [1/m]", s.ground.friction, 1.0, 0.0, 1e5, "%.0f",
-                  "tangential penalty mu: energy mu * N_prev * |dx_t|^2 (0 is frictionless)"))
-    doc.edit("Friction", [&](RobotSpec& d) { d.ground.friction = s.ground.friction; });
   end_panel();
 }
 

@@ -1,4 +1,4 @@
-// The menu bar (files, edit, view, tools), the status bar, the log and help.
+// The menu bar: files, edit, view, tools.
 #include <filesystem>
 
 #include <imgui.h>
@@ -87,71 +87,6 @@ void ShowMenuBar(const MenuBarInput& in, Tool& tool, PanelVisibility& panels, Fi
   probe.item("menu.tools");
   ImGui::TextDisabled("  %s", doc.title().c_str());
   ImGui::EndMainMenuBar();
-}
-
-void ShowStatusBar(Tool tool, const Log& log, const OptimizationSnapshot& snapshot, bool optimizing,
-                   const Document& doc, const std::string& design_problem, bool* show_log) {
-  const ImVec2 d = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(0, d.y - 24));
-  ImGui::SetNextWindowSize(ImVec2(d.x, 24));
-  ImGui::Begin("##status", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoBringToFrontOnFocus);
-  ImGui::Text("tool: %s  |", to_string(tool));
-  ImGui::SameLine();
-  if (optimizing) {
-    ImGui::TextColored(ImVec4(0.5f, 0.9f, 1, 1), "optimizing: %s  |", snapshot.message.c_str());
-    ImGui::SameLine();
-  }
-  if (!design_problem.empty() && doc.mesh()) {
-    ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "design: %s  |", design_problem.c_str());
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", design_problem.c_str());
-    ImGui::SameLine();
-  }
-  if (log.status_is_error()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", log.status().c_str());
-  else ImGui::TextUnformatted(log.status().c_str());
-  // one line here: the whole message on hover, and every message in the log
-  if (ImGui::IsItemHovered() && !log.status().empty()) {
-    ImGui::BeginTooltip();
-    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40);
-    ImGui::TextUnformatted(log.status().c_str());
-    ImGui::TextDisabled("click for the log");
-    ImGui::PopTextWrapPos();
-    ImGui::EndTooltip();
-  }
-  if (ImGui::IsItemClicked()) *show_log = true;
-  ImGui::End();
-}
-
-void ShowLogPanel(bool* open, Log& log) {
-  if (!begin_panel("Log", open, 340, 560, 600, 200)) return end_panel();
-  if (tipped(ImGui::Button("Clear"), "empty the log")) log.clear();
-  ImGui::BeginChild("log");
-  for (const auto& [m, err] : log.lines()) {
-    if (err) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.45f, 0.4f, 1));
-    ImGui::TextWrapped("%s", m.c_str());  // in full, wrapped
-    if (err) ImGui::PopStyleColor();
-  }
-  if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
-  ImGui::EndChild();
-  end_panel();
-}
-
-void ShowHelpWindow(bool* open) {
-  if (!begin_panel("Help", open, 360, 60, 520, 420)) return end_panel();
-  ImGui::TextWrapped(
-      "From a surface mesh to a walking robot:\n"
-      "1. File > Import body mesh (or drop a file): check the report, then Tetrahedralize in the Body panel.\n"
-      "2. Material: stiffness, Poisson ratio, density; the motor assembly's mass and the nodes that carry it "
-      "(a band below the top, or box-select with B).\n"
-      "3. Cables: New cable, then click points on the body (tool C). Drag a point to move it along the surface, "
-      "Delete removes the selected one. Assign cables to motors in the Motors panel.\n"
-      "4. Target path: a line, a turn, or click points on the ground (tool P).\n"
-      "5. Optimize: Start (F5). The motion, its COM path and the controls update every iteration.\n"
-      "6. Playback: scrub, play (Space), export.\n\n"
-      "Camera: right drag orbits, middle drag or Shift + right drag pans, the wheel zooms, F frames the robot.\n"
-      "Ctrl+Z / Ctrl+Y undo and redo every design edit. Unsaved work is autosaved and offered back after a crash.");
-  end_panel();
 }
 
 }  // namespace sinew::ui

@@ -28,6 +28,7 @@ struct Command {
 };
 using Commands = std::vector<Command>;
 
+// [SECTION] ui/panels/panel_helpers.cpp (the look several panels share: ui/panels/panel_helpers.hpp)
 // the folder of the design's file, "" if it was never saved (file dialogs start there)
 std::string design_folder(const Document& doc);
 
@@ -45,27 +46,42 @@ struct MenuBarInput {
 };
 void ShowMenuBar(const MenuBarInput& in, Tool& tool, PanelVisibility& panels, FileDialog& dialog, Probe& probe,
                  Commands& commands);
+
+// [SECTION] ui/panels/status_bar.cpp
 void ShowStatusBar(Tool tool, const Log& log, const OptimizationSnapshot& snapshot, bool optimizing,
                    const Document& doc, const std::string& design_problem, bool* show_log);
+
+// [SECTION] ui/panels/log_panel.cpp
 void ShowLogPanel(bool* open, Log& log);
+
+// [SECTION] ui/panels/help_window.cpp
 void ShowHelpWindow(bool* open);
 
 // [SECTION] ui/panels/body_panel.cpp
-void ShowBodyPanel(bool* open, const Document& doc, Meshing& meshing, ViewOptions& view, FileDialog& dialog,
-                   Probe& probe, Log& log);
-void ShowMaterialPanel(bool* open, Document& doc, Tool& tool, const Model* design_model);
+// the left column's panels (Body, Material, Cables, Motors) place themselves in `column` (ui/widgets.hpp)
+void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing& meshing, ViewOptions& view,
+                   FileDialog& dialog, Probe& probe, Log& log);
 
-// [SECTION] ui/panels/cables_panel.cpp, ui/panels/motors_panel.cpp
-void ShowCablesPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe);
-void ShowMotorsPanel(bool* open, Document& doc, Selection& selection, Probe& probe);
+// [SECTION] ui/panels/material_panel.cpp
+void ShowMaterialPanel(bool* open, PanelColumn& column, Document& doc, Tool& tool, const Model* design_model);
+
+// [SECTION] ui/panels/cables_panel.cpp
+void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Tool& tool, Probe& probe);
+
+// [SECTION] ui/panels/motors_panel.cpp
+void ShowMotorsPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Probe& probe);
+
+// [SECTION] ui/panels/path_panel.cpp
+void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/gait_panel.cpp
-void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log);
 void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/optimize_panel.cpp
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& snapshot,
                        bool optimizing, bool* show_gait, Probe& probe, Commands& commands);
+
+// [SECTION] ui/panels/playback_panel.cpp
 void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* shown,
                        Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
                        const Tracking& tracking);
@@ -74,9 +90,16 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
 void ShowHardwarePanel(bool* open, const Document& doc, const OptimizationSnapshot* shown, int frame, Motors& motors,
                        Probe& probe, Log& log);
 
-// [SECTION] ui/panels/calibrate_panel.cpp
+// [SECTION] ui/panels/all_fields_panel.cpp
+// every field of the robot file (damping, the friction law, the simulation block, ...), drawn
+// from the field lists with a filter; each edit one undo step
+void ShowAllFieldsPanel(bool* open, Document& doc, std::string& filter, Probe& probe);
+
+// [SECTION] ui/panels/markers_panel.cpp
 void ShowMarkersPanel(bool* open, Document& doc, Selection& selection, Tool& tool, const Tracking& tracking,
                       Probe& probe);
+
+// [SECTION] ui/panels/calibrate_panel.cpp
 void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Tracking& tracking,
                         const OptimizationSnapshot* shown, FileDialog& dialog, Probe& probe, Log& log);
 

@@ -1,0 +1,77 @@
+// The editor's state for GUI tests: what the probe writes each frame (ui/probe.hpp).
+#include "ui/editor.hpp"
+
+#include <algorithm>
+
+namespace sinew::ui {
+
+// what a GUI test needs to know
+void Editor::write_probe_state() {
+  auto& st = probe_.state();
+  const Selection& sel = state_.selection;
+  const auto& cables = doc_.spec().cables;
+  const OptimizationSnapshot& snap = *optimization_.snapshot;
+  const OptimizationSnapshot* shown = optimization_.shown();
+  st["revision"] = doc_.revision();
+  st["dirty"] = doc_.dirty();
+  st["path"] = doc_.path();
+  st["tool"] = to_string(state_.tool);
+  st["cables"] = cables.size();
+  st["selected_cable"] = sel.cable;
+  st["selected_cable_points"] =
+      sel.cable >= 0 && sel.cable < static_cast<int>(cables.size()) ? static_cast<int>(cables[sel.cable].points.size()) : 0;
+  st["motors"] = doc_.spec().motors.size();
+  st["has_result"] = shown && shown->result;
+  st["screenshots"] = screenshots_;
+  st["job"] = to_string(snap.state);
+  st["job_message"] = snap.message;
+  st["iterations"] = snap.iterations.empty() ? 0 : static_cast<int>(snap.iterations.size()) - 1;
+  st["status"] = log_.status();
+  st["status_error"] = log_.status_is_error();
+  st["frame"] = state_.playback.frame;
+  st["recovery_offered"] = offer_recovery_;
+  st["dialog_open"] = dialog_.is_open();
+  st["design_problem"] = compiler_.problem;
+  st["meshing"] = meshing_.busy();
+  st["has_mesh"] = doc_.mesh() != nullptr;
+  st["nodes"] = doc_.mesh() ? static_cast<int>(doc_.mesh()->tets.nodes.rows()) : 0;
+  st["tets"] = doc_.mesh() ? static_cast<int>(doc_.mesh()->tets.tets.rows()) : 0;
+  st["imported"] = meshing_.imported.has_value() && !meshing_.imported_path.empty();
+  if (meshing_.imported) {
+    const Eigen::Vector3d size = meshing_.imported_report.bbox_max - meshing_.imported_report.bbox_min;
+    st["imported_size"] = {size.x(), size.y(), size.z()};
+    st["imported_scale"] = meshing_.placement.scale;
+    st["scale_applied"] = meshing_.scale_applied();
+  }
+  st["tet_budget"] = meshing_.tet_options.max_nodes;
+  st["markers"] = doc_.spec().markers.size();
+  st["youngs_modulus"] = doc_.spec().material.youngs_modulus;
+  st["selected_marker"] = sel.marker;
+  st["tracking_markers"] = tracking_.data ? static_cast<int>(tracking_.data->markers.size()) : 0;
+  st["tracking_mismatch"] = tracking_.mismatch;
+  st["calibration"] = to_string(calibration_.snapshot->state);
+  st["calibration_message"] = calibration_.snapshot->message;
+  st["calibration_iterations"] = calibration_.snapshot->iterations.size();
+  st["calibration_can_apply"] = calibration_.can_apply(doc_);
+  if (shown && tracking_.data && !shown->model->markers.empty()) {
+    const int k = std::clamp<int>(state_.playback.frame, 0, static_cast<int>(shown->best->states.size()) - 1);
+    const MarkerComparison cmp = compare_markers(*shown->model, shown->best->states[k], k, tracking_.data.get());
+    st["marker_rms"] = cmp.rms_m;
+    st["markers_compared"] = cmp.compared;
+  }
+  // the shown motion: its speed, and how far the COM went along x
+  if (shown && !shown->speeds.empty()) st["speed"] = shown->speeds.back();
+  if (shown && shown->result) st["result_speed"] = shown->result->speed_body_lengths_per_min;
+  if (shown && shown->best && shown->best->states.size() > 1) {
+    const Eigen::Vector3d a = center_of_mass(*shown->model, shown->best->states.front()),
+                          b = center_of_mass(*shown->model, shown->best->states.back());
+    st["com_dx"] = b.x() - a.x();
+    st["body_length"] = shown->model->body_length;
+  }
+  const auto g = selected_gait(doc_, sel);
+  st["gait"] = g.name;
+  st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included
+  probe_.flush(now());
+}
+
+}  // namespace sinew::ui

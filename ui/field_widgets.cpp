@@ -1,0 +1,212 @@
+#include "ui/field_widgets.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "ui/widgets.hpp"
+
+namespace sinew::ui {
+
+ShownUnit shown_unit(const char* si) {
+  struct Row {
+    const char* si;
+    ShownUnit shown;
+  };
+  static const Row rows[] = {
+      {"Pa", {"kPa", 1e-3}}, {"kg", {"g", 1e3}},          {"m", {"mm", 1e3}},
+      {"m/s", {"mm/s", 1e3}}, {"s", {"ms", 1e3}},         {"m^3", {"cm^3", 1e6}},
+  };
+  for (const Row& r : rows)
+    if (std::strcmp(si, r.si) == 0) return r.shown;
+  return {si, 1.0};
+}
+
+void field_tip(const Field& f) {
+  if (!ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) return;
+  std::string text = f.help ? f.help : f.title();
+  if (f.has_range()) text += std::string("\nrange ") + f.range_text() + (*f.unit ? std::string(" ") + f.unit : "");
+  text += std::string("\nfile key: ") + f.key;
+  ImGui::SetTooltip("%s", text.c_str());
+}
+
+// a row: the label (and unit) on the left, the widget drawn next in the right half, so that
+// the widget is the row's last item (the probe and ImGui's IsItem* see it)
+void field_label(const char* id, const Field& f, const char* unit_shown) {
+  (void)id;
+  ImGui::AlignTextToFramePadding();
+  if (*unit_shown) ImGui::Text("%s [%s]", f.title(), unit_shown);
+  else ImGui::TextUnformatted(f.title());
+  field_tip(f);
+  ImGui::SameLine(ImGui::GetWindowContentRegionMax().x * 0.5f);
+  ImGui::SetNextItemWidth(-FLT_MIN);
+}
+
+bool draw_field(const char* id, const Field& f, double& v) {
+  const ShownUnit u = shown_unit(f.unit);
+  double shown = v * u.scale;
+  field_label(id, f, u.label);
+  const bool edited = ImGui::InputScalar(id, ImGuiDataType_Double, &shown, nullptr, nullptr, "%.6g");
+  field_tip(f);
+  if (!edited || !std::isfinite(shown)) return false;
+  double si = shown / u.scale;
+  // keep it in its range: a closed bound is reached, an open one is not (the edit is dropped)
+  if (f.has_low()) si = std::max(si, f.lo);
+  if (f.has_high()) si = std::min(si, f.hi);
+  if (!f.in_range(si) || si == v) return false;
+  v = si;
+  return true;
+}
+
+bool draw_field(const char* id, const Field& f, int& v) {
+  int shown = v;
+  field_label(id, f, f.unit);
+  const bool edited = ImGui::InputScalar(id, ImGuiDataType_S32, &shown, nullptr, nullptr, "%d");
+  field_tip(f);
+  if (!edited) return false;
+  double d = shown;
+  if (f.has_low()) d = std::max(d, f.lo);
+  if (f.has_high()) d = std::min(d, f.hi);
+  const int next = static_cast<int>(d);
+  if (!(f.has_none && next == f.none_value) && !f.in_range(next)) return false;
+  if (next == v) return false;
+  v = next;
+  return true;
+}
+
+bool draw_words(const char* id, const Field& f, int& index, const char* const* words, int count) {
+  field_label(id, f, "");
+  const bool changed = ImGui::Combo(id, &index, words, count);
+  field_tip(f);
+  return changed;
+}
+
+bool draw_field(const char* id, const Field& f, bool& v) {
+  if (f.true_word) {
+    const char* words[] = {f.true_word, f.false_word};
+    int index = v ? 0 : 1;
+    if (!draw_words(id, f, index, words, 2)) return false;
+    v = index == 0;
+    return true;
+  }
+  const bool changed = ImGui::Checkbox((std::string(f.title()) + id).c_str(), &v);
+  field_tip(f);
+  return changed;
+}
+
+bool draw_field(const char* id, const Field& f, std::string& v) {
+  std::string text = v;
+  field_label(id, f, "");
+  const bool edited = ImGui::InputText(id, &text);
+  field_tip(f);
+  if (!edited || text == v) return false;
+  if (f.not_empty && text.empty() && !f.omit_if_default) return false;
+  v = text;
+  return true;
+}
+
+template <class T>
+bool draw_optional(const char* id, const Field& f, std::optional<T>& v) {
+  bool set = v.has_value();
+  if (ImGui::Checkbox((std::string("##set") + id).c_str(), &set)) {
+    if (set) {
+      T x{};
+      if (f.has_low()) x = static_cast<T>(f.lo_open ? (f.has_high() ? 0.5 * (f.lo + f.hi) : f.lo + 1) : f.lo);
+      v = x;
+    } else {
+      v.reset();
+    }
+    return true;
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("set: %s; unset: the default", f.title());
+  ImGui::SameLine();
+  if (!v) {
+    ImGui::TextDisabled("%s: default", f.title());
+    field_tip(f);
+    return false;
+  }
+  T x = *v;
+  if (!draw_field(id, f, x)) return false;
+  v = x;
+  return true;
+}
+bool draw_field(const char* id, const Field& f, std::optional<double>& v) { return draw_optional(id, f, v); }
+bool draw_field(const char* id, const Field& f, std::optional<int>& v) { return draw_optional(id, f, v); }
+
+bool draw_field(const char* id, const Field& f, std::array<double, 3>& v) {
+  const ShownUnit u = shown_unit(f.unit);
+  double shown[3] = {v[0] * u.scale, v[1] * u.scale, v[2] * u.scale};
+  field_label(id, f, u.label);
+  const bool edited = ImGui::InputScalarN(id, ImGuiDataType_Double, shown, 3, nullptr, nullptr, "%.4g");
+  field_tip(f);
+  if (!edited) return false;
+  std::array<double, 3> next;
+  for (int a = 0; a < 3; ++a) {
+    next[a] = shown[a] / u.scale;
+    if (!std::isfinite(next[a]) || (f.has_range() && !f.in_range(next[a]))) return false;
+  }
+  if (next == v) return false;
+  v = next;
+  return true;
+}
+
+void draw_summary(const char* id, const Field& f, size_t items, const char* what) {
+  (void)id;
+  ImGui::TextDisabled("%s: %zu %s", f.title(), items, what);
+  field_tip(f);
+}
+
+bool edit_spec_field(Document& doc, const std::string& path) {
+  RobotSpec s = doc.spec();
+  std::string label;
+  bool changed = false;
+  for_each_leaf(s, "", [&](const std::string& p, const Field& f, auto& member) {
+    if (p != path) return;
+    changed = draw_field(("##" + p).c_str(), f, member);
+    label = f.title();
+  });
+  // nothing else changed since the copy: the copy is the spec with this one field edited
+  if (changed) doc.edit(label, [&](RobotSpec& d) { d = s; });
+  return changed;
+}
+
+namespace {
+bool contains_folded(const std::string& text, const std::string& part) {
+  auto lower = [](std::string x) {
+    std::transform(x.begin(), x.end(), x.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return x;
+  };
+  return lower(text).find(lower(part)) != std::string::npos;
+}
+}  // namespace
+
+void edit_all_fields(Document& doc, const std::string& filter) {
+  RobotSpec s = doc.spec();
+  std::string section, group, label;
+  bool open = false, changed = false;
+  for_each_leaf(s, "", [&](const std::string& p, const Field& f, auto& member) {
+    const std::string top = p.substr(0, p.find_first_of(".["));
+    if (top != section) {
+      section = top;
+      group.clear();
+      open = ImGui::CollapsingHeader(top.c_str());
+    }
+    if (!open) return;
+    if (!filter.empty() && !contains_folded(p, filter) && !contains_folded(f.title(), filter)) return;
+    // the object the field belongs to ("cables[0]", "gaits.walk.target"), once above its fields
+    const size_t dot = p.rfind('.');
+    const std::string owner = dot == std::string::npos ? "" : p.substr(0, dot);
+    if (owner != group && owner != top) ImGui::TextDisabled("%s", owner.c_str());
+    group = owner;
+    if (draw_field(("##" + p).c_str(), f, member) && !changed) {
+      changed = true;
+      label = f.title();
+    }
+  });
+  if (changed) doc.edit(label, [&](RobotSpec& d) { d = s; });
+}
+
+}  // namespace sinew::ui
