@@ -38,10 +38,12 @@ void field_tip(const Field& f) {
 void field_label(const char* id, const Field& f, const char* unit_shown) {
   (void)id;
   ImGui::AlignTextToFramePadding();
-  if (*unit_shown) ImGui::Text("%s [%s]", f.title(), unit_shown);
-  else ImGui::TextUnformatted(f.title());
+  const std::string text = *unit_shown ? std::string(f.title()) + " [" + unit_shown + "]" : std::string(f.title());
+  const float label_end = ImGui::GetCursorPosX() + ImGui::CalcTextSize(text.c_str()).x + ImGui::GetStyle().ItemSpacing.x;
+  ImGui::TextUnformatted(text.c_str());
   field_tip(f);
-  ImGui::SameLine(ImGui::GetWindowContentRegionMax().x * 0.5f);
+  // the widgets line up at half the width; a longer label pushes its widget to the right
+  ImGui::SameLine(std::max(ImGui::GetWindowContentRegionMax().x * 0.5f, label_end));
   ImGui::SetNextItemWidth(-FLT_MIN);
 }
 
@@ -188,18 +190,23 @@ void edit_all_fields(Document& doc, const std::string& filter) {
   std::string section, group, label;
   bool open = false, changed = false;
   for_each_leaf(s, "", [&](const std::string& p, const Field& f, auto& member) {
-    const std::string top = p.substr(0, p.find_first_of(".["));
-    if (top != section) {
+    // a section per top-level key; the file's own top-level fields (name, description) under "robot"
+    const size_t cut = p.find_first_of(".[");
+    const std::string top = cut == std::string::npos ? "robot" : p.substr(0, cut);
+    if (!filter.empty()) {
+      // filtered: every match shown, under its section's name, without folding
+      if (!contains_folded(p, filter) && !contains_folded(f.title(), filter)) return;
+      open = true;
+    } else if (top != section) {
       section = top;
       group.clear();
       open = ImGui::CollapsingHeader(top.c_str());
     }
     if (!open) return;
-    if (!filter.empty() && !contains_folded(p, filter) && !contains_folded(f.title(), filter)) return;
     // the object the field belongs to ("cables[0]", "gaits.walk.target"), once above its fields
     const size_t dot = p.rfind('.');
     const std::string owner = dot == std::string::npos ? "" : p.substr(0, dot);
-    if (owner != group && owner != top) ImGui::TextDisabled("%s", owner.c_str());
+    if (owner != group && (owner != top || !filter.empty())) ImGui::TextDisabled("%s", owner.empty() ? "robot" : owner.c_str());
     group = owner;
     if (draw_field(("##" + p).c_str(), f, member) && !changed) {
       changed = true;

@@ -30,16 +30,6 @@ const Color kProblem{1.0f, 0.15f, 0.1f, 1.0f};
 
 Eigen::Vector3d node(const Eigen::VectorXd& x, int i) { return x.segment<3>(3 * i); }
 
-// Green strain magnitude |E|_F = |(F^T F - I) / 2|_F of each tet at positions x
-std::vector<double> tet_strain(const Model& m, const Eigen::VectorXd& x) {
-  std::vector<double> out(m.mesh.tets.rows());
-  for (Eigen::Index t = 0; t < m.mesh.tets.rows(); ++t) {
-    const Eigen::Matrix3d F = deformation_gradient(m, static_cast<int>(t), x);
-    out[t] = 0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity()).norm();
-  }
-  return out;
-}
-
 }  // namespace
 
 void build_scene(DrawList& L, const SceneInput& in) {
@@ -115,15 +105,8 @@ void build_scene(DrawList& L, const SceneInput& in) {
     const TetMesh& tets = m ? m->mesh : body->tets;
     std::vector<double> node_strain;
     if (m && state.view.coloring == BodyColoring::kStrain) {
-      const auto ts = tet_strain(*m, x);
-      node_strain.assign(m->num_nodes(), 0.0);
-      std::vector<int> count(m->num_nodes(), 0);
-      for (Eigen::Index t = 0; t < tets.tets.rows(); ++t)
-        for (int c = 0; c < 4; ++c) {
-          node_strain[tets.tets(t, c)] += ts[t];
-          ++count[tets.tets(t, c)];
-        }
-      for (int i = 0; i < m->num_nodes(); ++i) node_strain[i] /= std::max(count[i], 1);
+      const Eigen::VectorXd s = node_green_strain(*m, x);
+      node_strain.assign(s.data(), s.data() + s.size());
     }
     auto color_of = [&](int a, int b, int c) {
       if (node_strain.empty()) return m ? kBody : kBodyEdit;

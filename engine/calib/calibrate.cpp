@@ -1,3 +1,6 @@
+// One file, read whole: Levenberg-Marquardt on log-parameters and the simulation it
+// differentiates (settling and the played rollout, their parameter Jacobians) share one state;
+// the rigid alignment and the report are the small functions around it.
 #include "calib/calibrate.hpp"
 
 #include <algorithm>

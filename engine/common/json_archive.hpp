@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/field.hpp"
+#include "common/field_leaves.hpp"
 #include "common/result.hpp"
 
 namespace sinew {
@@ -38,8 +39,6 @@ struct ArchiveFailure {
 // case ("the robot file").
 Result<Json> parse_json_text(const std::string& text, const std::string& what);
 
-std::string json_key_path(const std::string& path, const std::string& key);
-std::string json_index_path(const std::string& path, size_t i);
 // "string \"x\"", "number 1.5", "true": a value for "got ..." in messages
 std::string describe_json(const Json& v);
 
@@ -50,9 +49,6 @@ double json_double(const Json& v, const std::string& path);
 int json_int(const Json& v, const std::string& path);
 bool json_bool(const Json& v, const std::string& path);
 std::string json_string(const Json& v, const std::string& path);
-
-template <class S>
-concept Archived = std::is_class_v<S> && requires(S& s, FieldCounter& c) { visit_fields(c, s); };
 
 namespace archive_detail {
 
@@ -360,57 +356,6 @@ Status check_fields(const S& s, const std::string& path = "") {
     return Error::invalid(f.message);
   }
   return ok_status();
-}
-
-// Calls fn(path, field, member) for every stored leaf of `s`: numbers, flags, strings,
-// enums and arrays of those; it descends into nested structs, arrays of structs and maps of
-// structs (paths "cables[0].stiffness", "gaits.walk.target.speed"). Only fields that apply
-// are visited. For the editor's "all fields" view, the generated reference and the tests.
-template <class S, class Fn>
-void for_each_leaf(S& s, const std::string& path, Fn&& fn);
-
-namespace archive_detail {
-template <class T>
-struct is_struct_vector : std::false_type {};
-template <class T>
-struct is_struct_vector<std::vector<T>> : std::bool_constant<Archived<T>> {};
-template <class T>
-struct is_struct_map : std::false_type {};
-template <class T>
-struct is_struct_map<std::map<std::string, T>> : std::bool_constant<Archived<T>> {};
-
-template <class T, class Fn>
-void leaf_value(T& v, const std::string& path, const Field& f, Fn& fn) {
-  using U = std::remove_const_t<T>;
-  if constexpr (Archived<U>) {
-    for_each_leaf(v, path, fn);
-  } else if constexpr (is_struct_vector<U>::value) {
-    for (size_t i = 0; i < v.size(); ++i) for_each_leaf(v[i], json_index_path(path, i), fn);
-  } else if constexpr (is_struct_map<U>::value) {
-    for (auto& [k, x] : v) for_each_leaf(x, json_key_path(path, k), fn);
-  } else {
-    fn(path, f, v);
-  }
-}
-template <class Fn>
-class LeafVisitor {
- public:
-  LeafVisitor(std::string path, Fn& fn) : path_(std::move(path)), fn_(fn) {}
-  template <class T>
-  void operator()(const Field& f, T& member) {
-    if (f.applies) leaf_value(member, json_key_path(path_, f.key), f, fn_);
-  }
-
- private:
-  std::string path_;
-  Fn& fn_;
-};
-}  // namespace archive_detail
-
-template <class S, class Fn>
-void for_each_leaf(S& s, const std::string& path, Fn&& fn) {
-  archive_detail::LeafVisitor<std::remove_reference_t<Fn>> v(path, fn);
-  visit_fields(v, s);
 }
 
 }  // namespace sinew

@@ -46,6 +46,20 @@ Eigen::Matrix3d deformation_gradient(const Model& model, int t, const Eigen::Vec
   return Ds * model.rest_shape_inverse[t];
 }
 
+Eigen::VectorXd node_green_strain(const Model& model, const Eigen::VectorXd& x) {
+  const int N = model.num_nodes();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(N), count = Eigen::VectorXd::Zero(N);
+  for (Eigen::Index t = 0; t < model.mesh.tets.rows(); ++t) {
+    const Eigen::Matrix3d F = deformation_gradient(model, static_cast<int>(t), x);
+    const double e = 0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity()).norm();
+    for (int c = 0; c < 4; ++c) {
+      sum[model.mesh.tets(t, c)] += e;
+      count[model.mesh.tets(t, c)] += 1;
+    }
+  }
+  return sum.cwiseQuotient(count.cwiseMax(1.0));
+}
+
 double min_volume_ratio(const Model& model, const Eigen::VectorXd& x) {
   double m = std::numeric_limits<double>::infinity();
   for (int t = 0; t < static_cast<int>(model.mesh.tets.rows()); ++t)

@@ -19,6 +19,9 @@ Eigen::Matrix<double, 9, 9> neo_hookean_tangent(const Eigen::Matrix3d& F, double
 
 // deformation gradient of tet t at positions x (3N)
 Eigen::Matrix3d deformation_gradient(const Model& model, int tet, const Eigen::VectorXd& x);
+// Green strain magnitude |E|_F = |(F^T F - I) / 2|_F per node at positions x: the mean over
+// the tets around it (the editor colours the body with it)
+Eigen::VectorXd node_green_strain(const Model& model, const Eigen::VectorXd& x);
 
 // E_FEM at x; adds its gradient (3N) and Hessian when given. Returns +inf if any
 // tet is inverted or flat (J <= 0), which Newton's line search rejects.

@@ -1,4 +1,7 @@
 // Control sequences (JSON, CSV), trajectory files (JSON) and ParaView animations.
+// Over 400 lines because each format has its own reader here; the controls and trajectory
+// records move onto field lists and the JSON archive (common/json_archive.hpp) next, as the robot
+// file did, and this file then keeps only the CSV and ParaView writers.
 #include "io/trajectory_io.hpp"
 
 #include <algorithm>

@@ -1,6 +1,8 @@
 // Surface import through assimp: triangulate, weld, merge every mesh of the
 // file into one surface, then convert units and the up axis. By default assimp
 // runs in a child process (isolate.hpp): a crash or hang inside it is an error.
+// One file, read whole: assimp's scene to one welded surface, in a child process, is one
+// sequence; the unit, axis and placement steps are the small functions after it.
 #include <algorithm>
 #include <array>
 #include <cctype>

@@ -2,6 +2,8 @@
 // validated first, TetGen runs in a child process (isolate.hpp) so that its crashes,
 // aborts and endless loops become errors, its error codes become readable reasons,
 // and the output is checked and cleaned up (positive orientation, no unused nodes).
+// One file, read whole: the guard around TetGen (validate, switch choice under a node budget,
+// the child process, the error codes, the output checks) is one sequence of fallbacks.
 #include <climits>
 #include <limits>
 #include <cmath>

@@ -1,3 +1,6 @@
+// One file, read whole: the Gauss-Newton iteration, its trial batch, the L-BFGS hand-over and
+// the continuation share the loop state (the best z, its trajectory, the stop rule); split, each
+// piece would take the whole of it as arguments.
 #include "opt/optimizer.hpp"
 
 #include <chrono>

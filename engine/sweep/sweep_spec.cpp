@@ -1,3 +1,5 @@
+// Over 400 lines because the sweep file has its own JSON reader here; it moves onto field
+// lists and the JSON archive (common/json_archive.hpp) next, as the robot file did.
 #include "sweep/sweep_spec.hpp"
 
 

@@ -78,22 +78,34 @@ TEST(AtomicSave, KilledMidSaveLeavesTheOldOrTheNewFileIntact) {
   const std::string path = dir.file("robot.json");
   ASSERT_TRUE(save_robot(path, v.a).ok());
 
-  // kill points spread over about three saves, however fast this machine (or sanitizer) saves
+  // kill points spread over about three saves of the larger version, however fast this
+  // machine (or sanitizer) saves, counted from when the child has started saving (so that a
+  // busy machine's late fork does not push every kill before the first save ends)
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 4; ++i) ASSERT_TRUE(save_robot(path, i % 2 ? v.a : v.b).ok());
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(save_robot(path, v.b).ok());
   const int save_us = static_cast<int>(
       std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count() / 4);
+  ASSERT_TRUE(save_robot(path, v.a).ok());
   std::mt19937 rng(20261213);
   std::uniform_int_distribution<int> delay_us(0, std::max(2000, 3 * save_us));
   constexpr int kKills = 200;
   int saw_a = 0, saw_b = 0, max_temporaries = 0;
   for (int kill_no = 0; kill_no < kKills; ++kill_no) {
+    int started[2];
+    ASSERT_EQ(pipe(started), 0);
     const pid_t child = fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-      // the saving process: alternate versions as fast as it can until it is killed
+      // the saving process: says it runs, then alternates versions as fast as it can until it is killed
+      close(started[0]);
+      const char go = 1;
+      (void)!write(started[1], &go, 1);
       for (long i = 0;; ++i) (void)save_robot(path, (i % 2) ? v.a : v.b);
     }
+    close(started[1]);
+    char go = 0;
+    ASSERT_EQ(read(started[0], &go, 1), 1);
+    close(started[0]);
     std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
     ASSERT_EQ(kill(child, SIGKILL), 0);
     int status = 0;

@@ -55,14 +55,14 @@ RobotSpec every_kind_spec() {
   s.markers = {{"head", {0.01, 0.02, 0.03}}, {"tail", {-0.01, 0.02, 0.0}}};
   for (int i = 0; i < 4; ++i) {
     CableSpec c;
-    c.name = "c" + std::to_string(i);
+    c.name = std::string("c").append(std::to_string(i));  // not "c" + ...: GCC 12 warns (-Wrestrict, a false positive)
     if (i == 0) c.assembly_length = 0.05;
     c.points = {CablePoint{i, {0.2, 0.5, 0.3}}, CablePoint{i + 1, {1, 0, 0}}};
     s.cables.push_back(c);
   }
   for (int i = 0; i < 3; ++i) {
     MotorSpec m;
-    m.name = "m" + std::to_string(i);
+    m.name = std::string("m").append(std::to_string(i));
     m.cables = {i};
     m.mirror = i == 0 ? 1 : (i == 1 ? 0 : -1);
     s.motors.push_back(m);
@@ -126,7 +126,7 @@ void each_change(const Field& f, const T& member, Try&& attempt) {
   } else if constexpr (std::is_same_v<T, std::string>) {
     for (const char* suffix : {"x", ""})
       attempt([suffix](const Field&, auto& m) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, std::string>) m = *suffix ? m + suffix : std::string();
+        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, std::string>) if (*suffix) m.append(suffix); else m.clear();
       });
   } else if constexpr (WordEnum<T>) {
     for (const auto& w : enum_words(T{}))
@@ -289,7 +289,9 @@ TEST(RobotFields, TheShippedReferenceIsWhatTheFieldListsSay) {
   RobotSpec probe = every_kind_spec();
   for_each_leaf(probe, "", [&](const std::string& path, const Field& f, const auto&) {
     const bool top = path == f.key;
-    EXPECT_NE(shipped->find((top ? "`" : ".") + std::string(f.key) + "`"), std::string::npos) << path;
+    std::string quoted(top ? "`" : ".");
+    quoted.append(f.key).append("`");
+    EXPECT_NE(shipped->find(quoted), std::string::npos) << path;
   });
 }
 
