@@ -6,9 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "common/atomic_file.hpp"
+#include "common/json_archive.hpp"
 
 namespace sinew::ui {
 
@@ -24,26 +23,22 @@ Settings::Settings(std::string dir) : dir_(std::move(dir)) {
   if (!in) return;
   std::stringstream ss;
   ss << in.rdbuf();
-  // a damaged settings file only loses the recent list
-  auto j = nlohmann::json::parse(ss.str(), nullptr, false);
-  if (j.is_object() && j.contains("recent") && j["recent"].is_array())
-    for (const auto& r : j["recent"])
-      if (r.is_string()) recent_.push_back(r.get<std::string>());
+  // lenient (JSON errors, unknown keys, a damaged field): the editor starts with what is readable
+  record_ = read_fields_lenient(Json::parse(ss.str(), nullptr, false), SettingsRecord{});
 }
 
 void Settings::add_recent(const std::string& path) {
   std::error_code ec;
   const std::string abs = std::filesystem::absolute(path, ec).lexically_normal().string();
-  recent_.erase(std::remove(recent_.begin(), recent_.end(), abs), recent_.end());
-  recent_.insert(recent_.begin(), abs);
-  if (recent_.size() > 10) recent_.resize(10);
+  std::vector<std::string>& recent = record_.recent;
+  recent.erase(std::remove(recent.begin(), recent.end(), abs), recent.end());
+  recent.insert(recent.begin(), abs);
+  if (recent.size() > 10) recent.resize(10);
   (void)save();
 }
 
 Status Settings::save() const {
-  nlohmann::json j;
-  j["recent"] = recent_;
-  return write_file_atomic(dir_ + "/settings.json", j.dump(2));
+  return write_file_atomic(dir_ + "/settings.json", write_fields(record_).dump(2));
 }
 
 }  // namespace sinew::ui

@@ -5,9 +5,20 @@
 #include <string>
 #include <vector>
 
+#include "common/field.hpp"
 #include "common/result.hpp"
 
 namespace sinew::ui {
+
+// settings.json: read leniently (a damaged file loses what is damaged, never the editor's start)
+struct SettingsRecord {
+  std::vector<std::string> recent;  // most recent first
+  bool operator==(const SettingsRecord&) const = default;
+};
+template <class V, FieldsOf<SettingsRecord> T>
+void visit_fields(V& v, T& s) {
+  v(Field("recent").named("Recent files"), s.recent);
+}
 
 class Settings {
  public:
@@ -16,14 +27,14 @@ class Settings {
   std::string layout_path() const { return dir_ + "/imgui.ini"; }
   std::string autosave_dir() const { return dir_ + "/autosave"; }
 
-  const std::vector<std::string>& recent() const { return recent_; }
+  const std::vector<std::string>& recent() const { return record_.recent; }
   void add_recent(const std::string& path);  // most recent first, 10 at most
-  std::string last_project() const { return recent_.empty() ? "" : recent_.front(); }
+  std::string last_project() const { return record_.recent.empty() ? "" : record_.recent.front(); }
   Status save() const;
 
  private:
   std::string dir_;
-  std::vector<std::string> recent_;
+  SettingsRecord record_;
 };
 
 }  // namespace sinew::ui

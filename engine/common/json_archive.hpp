@@ -85,11 +85,16 @@ inline void check_range(const Field& f, double v, const std::string& path) {
 template <class T>
 void read_value(const Json& j, const std::string& path, const Field& f, T& out);
 
+// strict: every problem is an error; lenient (settings, what a damaged file still holds):
+// unknown keys are skipped and a field that cannot be read keeps its default
+enum class ReadMode { kStrict, kLenient };
+
 // reads the fields of one object; unknown keys are refused when it finishes
 class JsonReader {
  public:
-  JsonReader(const Json& j, std::string path, std::vector<std::string> extra_keys = {})
-      : j_(json_object(j, path)), path_(std::move(path)), keys_(std::move(extra_keys)) {}
+  JsonReader(const Json& j, std::string path, std::vector<std::string> extra_keys = {},
+             ReadMode mode = ReadMode::kStrict)
+      : j_(json_object(j, path)), path_(std::move(path)), keys_(std::move(extra_keys)), mode_(mode) {}
 
   template <class T>
   void operator()(const Field& f, T& member) {
@@ -104,10 +109,17 @@ class JsonReader {
       if (f.is_required) archive_fail(p, "missing");
       return;
     }
-    read_value(j_.at(f.key), p, f, member);
+    if (mode_ == ReadMode::kStrict) return read_value(j_.at(f.key), p, f, member);
+    T value = member;
+    try {
+      read_value(j_.at(f.key), p, f, value);
+      member = std::move(value);
+    } catch (const ArchiveFailure&) {  // lenient: the field keeps its default
+    }
   }
 
   void finish() const {
+    if (mode_ == ReadMode::kLenient) return;
     for (const auto& item : j_.items()) {
       bool known = false;
       for (const std::string& k : keys_) known = known || item.key() == k;
@@ -122,6 +134,7 @@ class JsonReader {
   const Json& j_;
   std::string path_;
   std::vector<std::string> keys_;
+  ReadMode mode_;
 };
 
 template <class T>
@@ -334,6 +347,16 @@ Result<S> read_fields(const Json& j, const std::string& path, S s = S{}) {
   } catch (const ArchiveFailure& f) {
     return Error::invalid(f.message);
   }
+  return s;
+}
+
+// what `j` holds of the fields of `s`, skipping what it cannot read (settings: a damaged
+// file loses only what is damaged); a `j` that is not an object gives `s` unchanged
+template <Archived S>
+S read_fields_lenient(const Json& j, S s = S{}) {
+  if (!j.is_object()) return s;
+  archive_detail::JsonReader r(j, "", {}, archive_detail::ReadMode::kLenient);
+  visit_fields(r, s);
   return s;
 }
 

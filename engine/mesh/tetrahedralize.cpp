@@ -50,11 +50,7 @@ std::string tetgen_reason(int code) {
   }
 }
 
-std::string number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string number(double v) { return format_number(v); }
 
 std::mutex& tetgen_mutex() {
   static std::mutex m;  // TetGen keeps global state (exact predicates); one call at a time

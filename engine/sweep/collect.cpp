@@ -7,6 +7,7 @@
 
 #include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
+#include "common/field.hpp"
 
 namespace sinew {
 
@@ -19,11 +20,7 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
-std::string number_cell(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string number_cell(double v) { return format_number(v); }
 
 // a number under `key` of `j`, if there is one
 std::optional<double> figure(const SweepJson& j, const char* key) {

@@ -13,6 +13,7 @@
 
 #include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
+#include "common/field.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
@@ -462,11 +463,7 @@ Result<SweepJson> robot_for_task(const SweepSpec& spec, const SweepJson& base_ro
 std::string sweep_value_text(const SweepJson& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
-  if (v.is_number()) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.10g", v.get<double>());
-    return buf;
-  }
+  if (v.is_number()) return format_number(v.get<double>());
   return v.dump();
 }
 

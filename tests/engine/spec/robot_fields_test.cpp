@@ -126,7 +126,10 @@ void each_change(const Field& f, const T& member, Try&& attempt) {
   } else if constexpr (std::is_same_v<T, std::string>) {
     for (const char* suffix : {"x", ""})
       attempt([suffix](const Field&, auto& m) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, std::string>) if (*suffix) m.append(suffix); else m.clear();
+        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, std::string>) {
+          if (*suffix) m.append(suffix);
+          else m.clear();
+        }
       });
   } else if constexpr (WordEnum<T>) {
     for (const auto& w : enum_words(T{}))

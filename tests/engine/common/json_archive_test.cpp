@@ -1,0 +1,78 @@
+// The JSON archive (common/json_archive.hpp) on a struct of its own: strict reading names
+// the field, lenient reading keeps what it can, writing omits what each field says.
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/json_archive.hpp"
+
+namespace sinew {
+namespace {
+
+struct Probe {
+  double length = 0.1;
+  int count = 3;
+  std::vector<std::string> names;
+  std::optional<double> extra;
+  std::string note;
+  bool operator==(const Probe&) const = default;
+};
+template <class V, FieldsOf<Probe> T>
+void visit_fields(V& v, T& p) {
+  v(Field("length").in("m").gt(0).le(10, "check the unit, m"), p.length);
+  v(Field("count").within(1, 9).required(), p.count);
+  v(Field("names"), p.names);
+  v(Field("extra").ge(0), p.extra);
+  v(Field("note").omit_default(), p.note);
+}
+
+TEST(JsonArchive, StrictReadingNamesTheField) {
+  const auto read = [](const char* text) { return read_fields(Json::parse(text), "probe", Probe{}); };
+  EXPECT_TRUE(read(R"({"count": 2})").ok());
+  EXPECT_EQ(read(R"({})").error().message, "probe.count: missing");
+  EXPECT_EQ(read(R"({"count": 2, "length": 0})").error().message, "probe.length: must be > 0, got 0");
+  EXPECT_EQ(read(R"({"count": 2, "length": 20})").error().message,
+            "probe.length: must be <= 10, got 20 (check the unit, m)");
+  EXPECT_EQ(read(R"({"count": 10})").error().message, "probe.count: must be in [1, 9], got 10");
+  EXPECT_EQ(read(R"({"count": 2, "names": ["a", 3]})").error().message, "probe.names[1]: expected a string, got number");
+  EXPECT_EQ(read(R"({"count": 2, "lenght": 1})").error().message,
+            "probe.lenght: unknown key (expected one of: length, count, names, extra, note)");
+}
+
+TEST(JsonArchive, LenientReadingKeepsWhatItCan) {
+  const Probe p = read_fields_lenient(Json::parse(R"({"length": "long", "count": 4, "names": ["a"], "new_key": 1})"), Probe{});
+  EXPECT_EQ(p.length, 0.1);  // unreadable: the default
+  EXPECT_EQ(p.count, 4);
+  EXPECT_EQ(p.names, (std::vector<std::string>{"a"}));
+  EXPECT_TRUE(read_fields_lenient(Json::parse("[1, 2]"), Probe{}) == Probe{});
+}
+
+TEST(JsonArchive, WritesWhatEachFieldSaysAndReadsItBack) {
+  Probe p;
+  Json j = write_fields(p);
+  EXPECT_FALSE(j.contains("extra"));  // an absent optional stays absent
+  EXPECT_FALSE(j.contains("note"));   // omitted at its default
+  p.extra = 2.5;
+  p.note = "n";
+  p.names = {"x", "y"};
+  j = write_fields(p);
+  EXPECT_EQ(j["extra"], 2.5);
+  EXPECT_EQ(j["note"], "n");
+  auto back = read_fields(j, "probe", Probe{});
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_TRUE(*back == p);
+}
+
+TEST(JsonArchive, DuplicateKeysAndOverflowAreFoundInTheText) {
+  EXPECT_EQ(parse_json_text(R"({"a": {"b": 1, "b": 2}})", "the file").error().message,
+            "a.b: duplicate key (each key may appear only once)");
+  const std::string e = parse_json_text("{\n  \"a\": [1, 1e999]\n}", "the file").error().message;
+  EXPECT_EQ(e.rfind("a[1]: must be a finite number, got 1e999", 0), 0u) << e;
+  EXPECT_NE(e.find("line 2"), std::string::npos) << e;
+  EXPECT_EQ(parse_json_text("  ", "the file").error().message, "the file is empty (expected a JSON object)");
+}
+
+}  // namespace
+}  // namespace sinew
