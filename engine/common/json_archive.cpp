@@ -179,3 +179,20 @@ Result<Json> parse_json_text(const std::string& text, const std::string& what) {
 }
 
 }  // namespace sinew
+
+namespace sinew {
+
+void check_file_format(const Json& j, const char* format, int max_version, const char* what) {
+  json_object(j, "");
+  if (!j.contains("format") || j["format"] != format)
+    archive_fail("format", std::string("not ") + what + " (expected \"format\": \"" + format + "\", got " +
+                               (j.contains("format") ? describe_json(j["format"]) : std::string("none")) + ")");
+  if (j.contains("version")) {
+    const int v = json_int(j["version"], "version");
+    if (v > max_version)
+      archive_fail("version", "written by a newer Sinew (version " + std::to_string(v) + ", this one reads up to " +
+                                  std::to_string(max_version) + "): update Sinew to read it");
+  }
+}
+
+}  // namespace sinew

@@ -50,7 +50,28 @@ int json_int(const Json& v, const std::string& path);
 bool json_bool(const Json& v, const std::string& path);
 std::string json_string(const Json& v, const std::string& path);
 
+// A stored type whose JSON shape the field list cannot say (a matrix stored by columns, a
+// value that is a word or an object) archives itself: it provides, found by ADL,
+//   void archive_read(const Json& j, const std::string& path, T& out);  // archive_fail on error
+//   Json archive_write(const T& v);
+// and is then a member type like any other.
+template <class T>
+concept SelfArchived = requires(const Json& j, const std::string& path, T& out, const T& v) {
+  archive_read(j, path, out);
+  { archive_write(v) } -> std::convertible_to<Json>;
+};
+
+// checks a file's "format" and "version" keys: `format` must match, and a version above
+// `max_version` was written by a newer Sinew (then the message says so)
+void check_file_format(const Json& j, const char* format, int max_version, const char* what);
+
 namespace archive_detail {
+
+// a fixed-size Eigen column vector of doubles (Vector2d, Vector3d): stored as [x, y(, z)]
+template <class T>
+struct is_fixed_vector : std::false_type {};
+template <int N>
+struct is_fixed_vector<Eigen::Matrix<double, N, 1>> : std::bool_constant<(N > 0)> {};
 
 template <class T>
 struct is_optional : std::false_type {};
@@ -179,9 +200,25 @@ void read_value(const Json& j, const std::string& path, const Field& f, T& out) 
           return;
         }
     archive_fail(path, "expected " + enum_word_list<T>() + ", got " + describe_json(j));
-  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
-    if (!j.is_array() || j.size() != 2) archive_fail(path, std::string("expected ") + (f.shape ? f.shape : "[a, b]"));
-    out = Eigen::Vector2d(json_double(j[0], json_index_path(path, 0)), json_double(j[1], json_index_path(path, 1)));
+  } else if constexpr (SelfArchived<T>) {
+    archive_read(j, path, out);
+  } else if constexpr (std::is_same_v<T, Json>) {
+    out = j;
+  } else if constexpr (is_fixed_vector<T>::value) {
+    if (!j.is_array() || j.size() != static_cast<size_t>(T::RowsAtCompileTime))
+      archive_fail(path, std::string("expected ") +
+                             (f.shape ? f.shape : std::to_string(T::RowsAtCompileTime) + " numbers in an array"));
+    for (int i = 0; i < T::RowsAtCompileTime; ++i) {
+      out[i] = json_double(j[static_cast<size_t>(i)], json_index_path(path, static_cast<size_t>(i)));
+      check_range(f, out[i], json_index_path(path, static_cast<size_t>(i)));
+    }
+  } else if constexpr (std::is_same_v<T, Eigen::VectorXd>) {
+    const Json& a = json_array(j, path);
+    out.resize(static_cast<Eigen::Index>(a.size()));
+    for (size_t i = 0; i < a.size(); ++i) {
+      out[static_cast<Eigen::Index>(i)] = json_double(a[i], json_index_path(path, i));
+      check_range(f, out[static_cast<Eigen::Index>(i)], json_index_path(path, i));
+    }
   } else if constexpr (is_optional<T>::value) {
     if (j.is_null()) {
       out.reset();
@@ -261,8 +298,14 @@ Json write_value(const Field& f, const T& v) {
   } else if constexpr (WordEnum<T>) {
     const char* w = enum_word(v);
     return w ? Json(w) : Json(nullptr);
-  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
-    return Json::array({v.x(), v.y()});
+  } else if constexpr (SelfArchived<T>) {
+    return archive_write(v);
+  } else if constexpr (std::is_same_v<T, Json>) {
+    return v;
+  } else if constexpr (is_fixed_vector<T>::value || std::is_same_v<T, Eigen::VectorXd>) {
+    Json a = Json::array();
+    for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+    return a;
   } else if constexpr (is_optional<T>::value) {
     return v ? write_value(f, *v) : Json(nullptr);
   } else if constexpr (is_std_array<T>::value || is_vector<T>::value) {
@@ -311,8 +354,10 @@ void check_value(const std::string& path, const Field& f, const T& v) {
     if (f.not_empty && !f.omit_if_default && v.empty()) archive_fail(path, "must not be empty");
   } else if constexpr (WordEnum<T>) {
     if (!enum_word(v)) archive_fail(path, "expected " + enum_word_list<T>());
-  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
-    if (!v.allFinite()) archive_fail(path, "not finite");
+  } else if constexpr (is_fixed_vector<T>::value || std::is_same_v<T, Eigen::VectorXd>) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) check_range(f, v[i], json_index_path(path, static_cast<size_t>(i)));
+  } else if constexpr (SelfArchived<T> || std::is_same_v<T, Json>) {
+    // a self-archived value is checked by its reader
   } else if constexpr (is_optional<T>::value) {
     if (v) check_value(path, f, *v);
   } else if constexpr (is_std_array<T>::value || is_vector<T>::value) {

@@ -28,6 +28,71 @@ void visit_fields(V& v, T& p) {
   v(Field("note").omit_default(), p.note);
 }
 
+// a value whose shape the field list cannot say: a word or an object
+struct Design {
+  int samples = 0;  // 0: the word "grid"
+  bool operator==(const Design&) const = default;
+};
+void archive_read(const Json& j, const std::string& path, Design& d) {
+  if (j == "grid") d.samples = 0;
+  else if (j.is_object() && j.contains("samples")) d.samples = json_int(j["samples"], json_key_path(path, "samples"));
+  else archive_fail(path, "expected \"grid\" or {\"samples\": n}");
+}
+Json archive_write(const Design& d) { return d.samples ? Json{{"samples", d.samples}} : Json("grid"); }
+
+struct Shapes {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::VectorXd z;
+  Design design;
+  Json anything;
+  bool operator==(const Shapes&) const = default;
+};
+template <class V, FieldsOf<Shapes> T>
+void visit_fields(V& v, T& s) {
+  v(Field("point").le(1e6), s.point);
+  v(Field("z"), s.z);
+  v(Field("design"), s.design);
+  v(Field("anything"), s.anything);
+}
+
+TEST(JsonArchive, EigenVectorsSelfArchivedTypesAndRawJson) {
+  Shapes s;
+  s.point = Eigen::Vector3d(1, 2, 3);
+  s.z = Eigen::VectorXd::LinSpaced(4, 0, 1);
+  s.design.samples = 7;
+  s.anything = Json::parse(R"({"a": [1, "b"]})");
+  const Json j = write_fields(s);
+  EXPECT_EQ(j["point"], Json::parse("[1.0, 2.0, 3.0]"));
+  EXPECT_EQ(j["design"], Json::parse(R"({"samples": 7})"));
+  auto back = read_fields(j, "s", Shapes{});
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_TRUE(*back == s);
+  const auto read = [](const char* text) { return read_fields(Json::parse(text), "s", Shapes{}); };
+  EXPECT_EQ(read(R"({"point": [1, 2]})").error().message, "s.point: expected 3 numbers in an array");
+  EXPECT_EQ(read(R"({"point": [1, 2, 1e7]})").error().message, "s.point[2]: must be <= 1000000, got 10000000");
+  EXPECT_EQ(read(R"({"z": [1, "x"]})").error().message, "s.z[1]: expected a number, got string");
+  EXPECT_EQ(read(R"({"design": "grid"})")->design.samples, 0);
+  EXPECT_EQ(read(R"({"design": 3})").error().message, "s.design: expected \"grid\" or {\"samples\": n}");
+  EXPECT_EQ(read(R"({"design": {"samples": "x"}})").error().message, "s.design.samples: expected an integer, got string");
+}
+
+TEST(JsonArchive, FileFormatAndVersion) {
+  const auto check = [](const char* text) -> std::string {
+    try {
+      check_file_format(Json::parse(text), "sinew-thing", 2, "a Sinew thing file");
+    } catch (const ArchiveFailure& f) {
+      return f.message;
+    }
+    return "";
+  };
+  EXPECT_EQ(check(R"({"format": "sinew-thing", "version": 2})"), "");
+  EXPECT_EQ(check(R"({"format": "sinew-thing"})"), "");
+  EXPECT_EQ(check(R"({"format": "other"})"),
+            "format: not a Sinew thing file (expected \"format\": \"sinew-thing\", got string \"other\")");
+  EXPECT_EQ(check(R"({"format": "sinew-thing", "version": 3})"),
+            "version: written by a newer Sinew (version 3, this one reads up to 2): update Sinew to read it");
+}
+
 TEST(JsonArchive, StrictReadingNamesTheField) {
   const auto read = [](const char* text) { return read_fields(Json::parse(text), "probe", Probe{}); };
   EXPECT_TRUE(read(R"({"count": 2})").ok());
