@@ -83,6 +83,7 @@ struct Field {
 
   constexpr Field(const char* k) : key(k) {}
 
+  constexpr Field rekey(const char* k) const { Field f = *this; f.key = k; return f; }  // a shared field's key
   constexpr Field named(const char* l) const { Field f = *this; f.label = l; return f; }
   constexpr Field in(const char* u) const { Field f = *this; f.unit = u; return f; }
   constexpr Field about(const char* h) const { Field f = *this; f.help = h; return f; }
@@ -135,6 +136,16 @@ struct Field {
     return "must be " + bound + ", got " + format_number(v) + (why ? std::string(" (") + why + ")" : "");
   }
 };
+
+// Fields of one struct that the file keeps together in an object of their own (a result's
+// "robot": {"path", "name", ...}): `fn(g)` lists them with the group's visitor `g`. The
+// archive's visitors and the leaf walk nest them under `f.key`; a visitor without a
+// group() (a counter) sees them as fields of the struct itself.
+template <class V, class Fn>
+void field_group(V& v, const Field& f, Fn&& fn) {
+  if constexpr (requires { v.group(f, fn); }) v.group(f, fn);
+  else fn(v);
+}
 
 // the number of members of an aggregate (brace-initialization probing): a test compares it
 // with the number of fields a struct lists, so a member without a line fails a test

@@ -56,6 +56,12 @@ class LeafVisitor {
   void operator()(const Field& f, T& member) {
     if (f.applies) leaf_value(member, json_key_path(path_, f.key), f, fn_);
   }
+  template <class G>
+  void group(const Field& f, G&& g) {
+    if (!f.applies) return;
+    LeafVisitor sub(json_key_path(path_, f.key), fn_);
+    g(sub);
+  }
 
  private:
   std::string path_;

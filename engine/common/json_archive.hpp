@@ -54,12 +54,16 @@ std::string json_string(const Json& v, const std::string& path);
 // value that is a word or an object) archives itself: it provides, found by ADL,
 //   void archive_read(const Json& j, const std::string& path, T& out);  // archive_fail on error
 //   Json archive_write(const T& v);
-// and is then a member type like any other.
+// and is then a member type like any other. (A view of const members, written only,
+// needs only archive_write.)
 template <class T>
-concept SelfArchived = requires(const Json& j, const std::string& path, T& out, const T& v) {
-  archive_read(j, path, out);
+concept SelfReadable = requires(const Json& j, const std::string& path, T& out) { archive_read(j, path, out); };
+template <class T>
+concept SelfWritable = requires(const T& v) {
   { archive_write(v) } -> std::convertible_to<Json>;
 };
+template <class T>
+concept SelfArchived = SelfReadable<T> || SelfWritable<T>;
 
 // checks a file's "format" and "version" keys: `format` must match, and a version above
 // `max_version` was written by a newer Sinew (then the message says so)
@@ -131,12 +135,32 @@ class JsonReader {
       return;
     }
     if (mode_ == ReadMode::kStrict) return read_value(j_.at(f.key), p, f, member);
-    T value = member;
-    try {
-      read_value(j_.at(f.key), p, f, value);
-      member = std::move(value);
-    } catch (const ArchiveFailure&) {  // lenient: the field keeps its default
+    if constexpr (!std::is_copy_assignable_v<T>) {  // a view of other members: read in place
+      try {
+        read_value(j_.at(f.key), p, f, member);
+      } catch (const ArchiveFailure&) {
+      }
+    } else {
+      T value = member;
+      try {
+        read_value(j_.at(f.key), p, f, value);
+        member = std::move(value);
+      } catch (const ArchiveFailure&) {  // lenient: the field keeps its default
+      }
     }
+  }
+
+  template <class Fn>
+  void group(const Field& f, Fn&& fn) {
+    keys_.emplace_back(f.key);
+    if (!f.applies || !j_.contains(f.key)) {
+      if (f.applies && f.is_required) archive_fail(json_key_path(path_, f.key), "missing");
+      return;
+    }
+    if (mode_ == ReadMode::kLenient && !j_.at(f.key).is_object()) return;
+    JsonReader sub(j_.at(f.key), json_key_path(path_, f.key), {}, mode_);
+    fn(sub);
+    sub.finish();
   }
 
   void finish() const {
@@ -200,7 +224,7 @@ void read_value(const Json& j, const std::string& path, const Field& f, T& out) 
           return;
         }
     archive_fail(path, "expected " + enum_word_list<T>() + ", got " + describe_json(j));
-  } else if constexpr (SelfArchived<T>) {
+  } else if constexpr (SelfReadable<T>) {
     archive_read(j, path, out);
   } else if constexpr (std::is_same_v<T, Json>) {
     out = j;
@@ -218,6 +242,21 @@ void read_value(const Json& j, const std::string& path, const Field& f, T& out) 
     for (size_t i = 0; i < a.size(); ++i) {
       out[static_cast<Eigen::Index>(i)] = json_double(a[i], json_index_path(path, i));
       check_range(f, out[static_cast<Eigen::Index>(i)], json_index_path(path, i));
+    }
+  } else if constexpr (std::is_same_v<T, Eigen::MatrixXd>) {  // an array of rows
+    const Json& a = json_array(j, path);
+    const size_t cols = a.empty() ? 0 : json_array(a[0], json_index_path(path, 0)).size();
+    out.resize(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(cols));
+    for (size_t r = 0; r < a.size(); ++r) {
+      const std::string row = json_index_path(path, r);
+      if (json_array(a[r], row).size() != cols)
+        archive_fail(row, "every row needs the same number of values (" + std::to_string(cols) + ")" +
+                              (f.shape ? std::string("; expected ") + f.shape : std::string()));
+      for (size_t c = 0; c < cols; ++c) {
+        const std::string at = json_index_path(row, c);
+        out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = json_double(a[r][c], at);
+        check_range(f, out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)), at);
+      }
     }
   } else if constexpr (is_optional<T>::value) {
     if (j.is_null()) {
@@ -277,8 +316,18 @@ class JsonWriter {
     if constexpr (is_optional<T>::value) {
       if (!member) return;  // an absent optional stays absent
     }
-    if (f.omit_if_default && member == T{}) return;
+    if constexpr (std::default_initializable<T> && std::equality_comparable<T>) {
+      if (f.omit_if_default && member == T{}) return;
+    }
     j_[f.key] = write_value(f, member);
+  }
+  template <class Fn>
+  void group(const Field& f, Fn&& fn) {
+    if (!f.applies) return;
+    Json o = Json::object();
+    JsonWriter w(o);
+    fn(w);
+    j_[f.key] = std::move(o);
   }
 
  private:
@@ -298,13 +347,21 @@ Json write_value(const Field& f, const T& v) {
   } else if constexpr (WordEnum<T>) {
     const char* w = enum_word(v);
     return w ? Json(w) : Json(nullptr);
-  } else if constexpr (SelfArchived<T>) {
+  } else if constexpr (SelfWritable<T>) {
     return archive_write(v);
   } else if constexpr (std::is_same_v<T, Json>) {
     return v;
   } else if constexpr (is_fixed_vector<T>::value || std::is_same_v<T, Eigen::VectorXd>) {
     Json a = Json::array();
     for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+    return a;
+  } else if constexpr (std::is_same_v<T, Eigen::MatrixXd>) {
+    Json a = Json::array();
+    for (Eigen::Index r = 0; r < v.rows(); ++r) {
+      Json row = Json::array();
+      for (Eigen::Index c = 0; c < v.cols(); ++c) row.push_back(v(r, c));
+      a.push_back(std::move(row));
+    }
     return a;
   } else if constexpr (is_optional<T>::value) {
     return v ? write_value(f, *v) : Json(nullptr);
@@ -338,6 +395,12 @@ class FieldChecker {
   void operator()(const Field& f, const T& member) {
     if (f.applies) check_value(json_key_path(path_, f.key), f, member);
   }
+  template <class Fn>
+  void group(const Field& f, Fn&& fn) {
+    if (!f.applies) return;
+    FieldChecker c(json_key_path(path_, f.key));
+    fn(c);
+  }
 
  private:
   std::string path_;
@@ -356,6 +419,10 @@ void check_value(const std::string& path, const Field& f, const T& v) {
     if (!enum_word(v)) archive_fail(path, "expected " + enum_word_list<T>());
   } else if constexpr (is_fixed_vector<T>::value || std::is_same_v<T, Eigen::VectorXd>) {
     for (Eigen::Index i = 0; i < v.size(); ++i) check_range(f, v[i], json_index_path(path, static_cast<size_t>(i)));
+  } else if constexpr (std::is_same_v<T, Eigen::MatrixXd>) {
+    for (Eigen::Index r = 0; r < v.rows(); ++r)
+      for (Eigen::Index c = 0; c < v.cols(); ++c)
+        check_range(f, v(r, c), json_index_path(json_index_path(path, static_cast<size_t>(r)), static_cast<size_t>(c)));
   } else if constexpr (SelfArchived<T> || std::is_same_v<T, Json>) {
     // a self-archived value is checked by its reader
   } else if constexpr (is_optional<T>::value) {

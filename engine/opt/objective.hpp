@@ -18,6 +18,7 @@
 #include "diff/sensitivity.hpp"
 #include "model/model.hpp"
 #include "opt/gait.hpp"
+#include "opt/report.hpp"
 #include "sim/rollout.hpp"
 
 namespace sinew {
@@ -56,11 +57,6 @@ class ObjectiveTerm {
 
 // every objective term, in reporting order
 const std::vector<const ObjectiveTerm*>& objective_terms();
-
-struct ObjectiveTermValue {
-  std::string name;
-  double value = 0;
-};
 
 struct ObjectiveValue {
   double total = 0;

@@ -23,29 +23,10 @@
 #include "opt/gait.hpp"
 #include "opt/discovery.hpp"
 #include "opt/objective.hpp"
+#include "opt/report.hpp"
 #include "sim/rollout.hpp"
 
 namespace sinew {
-
-struct IterationReport {
-  int iteration = 0;              // 0 is the initial guess
-  double objective = 0, com = 0, slack = 0;
-  std::vector<ObjectiveTermValue> terms;  // every active objective term, in objective_terms() order
-  double step_norm = 0;           // |z_new - z_old|
-  double gradient_norm = 0;       // projected gradient
-  int line_search_trials = 0;
-  int failed_rollouts = 0;        // trials whose rollout did not simulate (diverged) or gave a non-finite objective
-  double seconds = 0;             // wall time of this iteration (sensitivities + line search)
-  double rollout_seconds = 0;     // mean rollout time of its trials
-  double sensitivity_seconds = 0;
-  bool accepted = false;
-  bool quasi_newton = false;      // an L-BFGS iteration (OptimizerMethod::kLbfgs, or after Gauss-Newton crawled)
-  // the run this iteration belongs to when a continuation towards a sharp turn ran
-  // (OptimizerOptions::turn_per_stage_deg): stage 0 the direct run, 1..stages the
-  // continuation, whose last stage is on the gait's own targets; 1 of 1 without one
-  int stage = 1, stages = 1;
-  double stage_turn_deg = 0;      // how far that run's targets turn [deg]
-};
 
 struct OptimizationProblem {
   std::shared_ptr<const Model> model;  // the robot with this gait's incline
@@ -111,22 +92,6 @@ enum class OptimizerStop {
   kCancelled,            // OptimizerOptions::cancel was set
 };
 const char* to_string(OptimizerStop reason);
-
-// the continuation towards a sharp turn (OptimizerOptions::turn_per_stage_deg): the direct
-// run's figures, each stage's, and which was kept
-struct ContinuationStage {
-  double target_turn_deg = 0;     // how far this stage's targets turn
-  int iterations = 0;
-  double objective = 0;           // on this stage's targets (the last stage's: the gait's own)
-  double heading_change_deg = 0;  // of its best controls
-  double seconds = 0;
-};
-struct ContinuationReport {
-  double direct_objective = 0, direct_heading_change_deg = 0, direct_seconds = 0;
-  std::vector<ContinuationStage> stages;
-  bool kept = false;    // the last stage's objective was lower than the direct run's: its result is the one returned
-  std::string failure;  // why a stage could not run, if one could not (the direct result is then kept)
-};
 
 struct OptimizationResult {
   Eigen::VectorXd z;                      // best parameters found

@@ -96,13 +96,13 @@ TEST(HostileFiles, ResultFilesRefuseBadNumbersAndRaggedArrays) {
     const char* expected;
   };
   const Case cases[] = {
-      {edited("\"keyframes\"", "[", "[[1, 2, 3], "), "keyframes[1]: every motor needs the same number"},
+      {edited("\"keyframes\"", "[", "[[1, 2, 3], "), "parameters.keyframes[1]: every row needs the same number of values (3)"},
       {edited("\"keyframes\"", "[", "[7, "), "keyframes"},
-      {edited("\"controls\"", "0.033", "0"), "controls.dt: must be a time step in (0, 1]"},
+      {edited("\"controls\"", "0.033", "0"), "controls.dt: must be > 0, got 0 (a time step in (0, 1] seconds)"},
       {edited("\"controls\"", "0.033", "1e300"), "controls.dt"},
-      {edited("\"controls\"", "0.033", "1e999"), "not valid JSON"},
-      {edited("\"com\"", "0.001", "1e300"), "com[1]: position out of range"},
-      {edited("\"u\"", "0.001", "\"x\""), "malformed result file"},
+      {edited("\"controls\"", "0.033", "1e999"), "controls.dt: must be a finite number, got 1e999 (too large for a double; line"},
+      {edited("\"com\"", "0.001", "1e300"), "com[1][0]: must be <= 1000000, got 1e+300 (a position beyond 1e6 m)"},
+      {edited("\"u\"", "0.001", "\"x\""), "controls.motors[0].u[0]: expected a number, got string"},
   };
   for (const Case& c : cases) {
     const std::string m = error_of(parse_result_json(c.text, "r.json"));

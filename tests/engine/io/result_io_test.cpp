@@ -169,3 +169,90 @@ TEST(ResultIo, HashIsStable) {
 
 }  // namespace
 }  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// every member of a result set away from its default
+ResultRecord full_result() {
+  ResultRecord r = sample();
+  r.mode = ControlMode::kTension;
+  r.symmetric = true;
+  r.iterations[0].terms = {{"com", 0.2}, {"slack", 0.05}};
+  r.iterations[0].accepted = true;
+  r.stop_reason = "converged";
+  r.rollout_seconds = 1;
+  r.sensitivity_seconds = 2;
+  r.iteration_seconds = 3;
+  r.total_seconds = 4;
+  r.heading_change_deg = 5;
+  r.body_length = 0.12;
+  r.objective_terms = {{"com", 0.2}, {"slack", 0.05}};
+  r.speed_cycles_1_2 = 6;
+  r.speed_cycles_3_4 = 7;
+  r.target_heading_change_deg = 8;
+  r.heading_error_deg = 9;
+  r.max_tilt_deg = 10;
+  r.settle_speed = 1e-4;
+  r.settle_note = "crept";
+  r.discovery_seconds = 11;
+  r.discovery_evaluations = 12;
+  r.discovery_origin = "phase 0.25";
+  r.verdict = "walks";
+  ContinuationReport c;
+  c.direct_objective = 1;
+  c.stages = {ContinuationStage{30, 2, 0.5, 29, 1.5}};
+  c.kept = true;
+  c.failure = "none";
+  r.continuation = c;
+  return r;
+}
+
+TEST(ResultIo, EveryFieldIsListedAndRoundTrips) {
+  // the motors' view covers three members (names, u, u_post): a member without its line fails here
+  EXPECT_EQ(member_count<ResultRecord>(), field_count<ResultRecord>() + 2);
+  const ResultRecord r = full_result();
+  const std::string text = result_to_json(r);
+  auto back = parse_result_json(text);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  // a field the reader dropped would come back at its default and be written differently
+  EXPECT_EQ(result_to_json(*back), text);
+  EXPECT_EQ(back->mode, ControlMode::kTension);
+  EXPECT_EQ(back->iterations[0].terms, r.iterations[0].terms);
+  EXPECT_EQ(back->total_seconds, 4);  // the timing block is read back too
+  EXPECT_TRUE(back->continuation == r.continuation);
+  EXPECT_EQ(back->controls_post.rows(), 3);
+  EXPECT_EQ((back->controls_post - r.controls_post).norm(), 0.0);
+}
+
+TEST(ResultIo, StrictReadingNamesTheFieldPath) {
+  const std::string text = result_to_json(full_result());
+  const auto error_with = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t p = t.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    t.replace(p, from.size(), to);
+    auto r = parse_result_json(t, "r.json");
+    return r.ok() ? std::string("(read)") : r.error().message;
+  };
+  EXPECT_EQ(error_with("\"stop_reason\"", "\"stop_raeson\""),
+            "r.json: stop_raeson: unknown key (expected one of: format, version, robot, gait, iterations, stop_reason, "
+            "objective, timing, com, target_com, speed_body_lengths_per_min, heading_change_deg, objective_terms, "
+            "report, parameters, controls)");
+  EXPECT_EQ(error_with("\"verdict\": \"walks\"", "\"verdict\": 3"), "r.json: report.verdict: expected a string, got number");
+  EXPECT_EQ(error_with("\"kept\"", "\"kept\": 1, \"kept\""),
+            "r.json: report.continuation.kept: duplicate key (each key may appear only once)");
+  EXPECT_EQ(error_with("\"sinew-result\"", "\"sinew-trajectory\""),
+            "r.json: format: not a Sinew result file (expected \"format\": \"sinew-result\", got string \"sinew-trajectory\")");
+}
+
+TEST(ResultIo, TheShippedResultLoads) {
+  auto r = load_result(std::string(SINEW_SOURCE_DIR) + "/robots/puppy_walk_result.json");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->motor_names.size(), 8u);
+  EXPECT_GT(r->speed_body_lengths_per_min, 8);
+  EXPECT_GT(r->total_seconds, 0);
+}
+
+}  // namespace
+}  // namespace sinew
