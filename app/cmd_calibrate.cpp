@@ -15,8 +15,7 @@
 #include "calib/calibrate.hpp"
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
-#include "io/trajectory_io.hpp"
-#include "model/compile.hpp"
+#include "job/calibrate_task.hpp"
 #include "svg_plot.hpp"
 
 namespace sinew::cli {
@@ -47,25 +46,17 @@ int run_calibrate(const CalibrateOptions& o) {
     if (auto st = check_output_file(o.apply, "--apply"); !st) return report_error(kName, st.error());
   if (o.align != "none" && o.align != "rigid")
     return report_error(kName, "--align takes 'rigid' or 'none', not '" + o.align + "'", kExitBadInput);
-  auto tracking = read_tracking_file(o.tracking);
-  if (!tracking) return report_error(kName, tracking.error());
-  auto mesh = load_body_mesh(*spec);
-  if (!mesh) return report_error(kName, mesh.error());
-  auto model = compile_model(*spec, *mesh);
-  if (!model) return report_error(kName, model.error());
-  auto seq = load_controls(o.controls);
-  if (!seq) return report_error(kName, seq.error());
-  // a result file's zero-slack controls are what `play` sends, unless --use-u
-  ControlSequence played = *seq;
-  if (!o.use_u && !seq->values_post.empty() && !seq->values_post.front().empty()) played.values = seq->values_post;
-  auto u = match_controls(played, **model, played.length(), o.controls);
-  if (!u) return report_error(kName, u.error());
+  auto inputs = load_calibration_inputs(*spec, o.tracking, o.controls, o.use_u);
+  if (!inputs) return report_error(kName, inputs.error());
+  const TrackingData* tracking = &inputs->tracking;
+  const Eigen::MatrixXd* u = &inputs->controls;
+  const std::shared_ptr<const Model>* model = &inputs->model;
   std::printf("robot '%s': %d nodes, %zu markers; tracking %s (%s): %zu markers, %d frames over %.2f s, %d observations\n",
               spec->name.c_str(), (*model)->num_nodes(), spec->markers.size(), o.tracking.c_str(), tracking->format.c_str(),
               tracking->markers.size(), tracking->frames(), tracking->times.back() - tracking->times.front(),
               tracking->observations());
   std::printf("controls: %s (%d steps, %s)\n", o.controls.c_str(), static_cast<int>(u->rows()),
-              !o.use_u && !seq->values_post.empty() && !seq->values_post.front().empty() ? "u_post" : "u");
+              inputs->used_post ? "u_post" : "u");
   std::string names;
   for (ModelParameter p : *fit)
     names += format("%s%s = %s", names.empty() ? "" : ", ", parameter_name(p),
@@ -78,12 +69,8 @@ int run_calibrate(const CalibrateOptions& o) {
   opt.time_offset = o.time_offset;
   opt.max_iterations = o.iterations;
   opt.threads = o.threads;
-  auto rep = calibrate(*spec, *mesh, *u, *tracking, opt, [&](const CalibrationIteration& it) {
-    std::string vals;
-    for (size_t j = 0; j < it.values.size(); ++j)
-      vals += format("  %s %.5g", parameter_name((*fit)[j]), it.values[j]);
-    std::printf("iteration %2d: rms marker error %.3f mm%s  (%.1f s)\n", it.iteration, it.rms_error_m * 1e3, vals.c_str(),
-                it.seconds);
+  auto rep = calibrate(*spec, inputs->mesh, *u, *tracking, opt, [&](const CalibrationIteration& it) {
+    std::printf("%s\n", calibration_progress_text(it, *fit).c_str());
     std::fflush(stdout);
   });
   if (!rep) return report_error(kName, rep.error());

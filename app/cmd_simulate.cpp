@@ -4,14 +4,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
 #include "io/trajectory_io.hpp"
-#include "model/compile.hpp"
-#include "sim/rollout.hpp"
+#include "job/simulate_task.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew::cli {
@@ -69,64 +69,47 @@ int run_simulate(const SimulateOptions& o) {
 
   Result<RobotSpec> spec = load_robot(o.robot);
   if (!spec) return report_error(kName, spec.error());
-  auto compiled = compile_model(*spec);
-  if (!compiled)
-    return report_error(kName, Error{compiled.error().code, o.robot + ": " + compiled.error().message +
-                                                                " (fix the robot file, then try again)"});
-  const std::shared_ptr<const Model> model = *compiled;
-  std::printf("robot '%s': %d nodes, %d tets, %d motors, time step %g s\n", model->name.c_str(), model->num_nodes(),
-              static_cast<int>(model->mesh.tets.rows()), model->num_motors(), model->time_step);
-
-  // controls: from the file, or zero
-  int steps = o.steps > 0 ? o.steps : model->default_steps;
-  Eigen::MatrixXd controls;
-  ControlMode mode = ControlMode::kContraction;
-  if (!o.controls.empty()) {
-    Result<ControlSequence> seq = load_controls(o.controls);
-    if (!seq) return report_error(kName, seq.error());
-    if (o.steps <= 0 && seq->length() > 0) steps = seq->length();
-    Result<Eigen::MatrixXd> u = match_controls(*seq, *model, steps, o.controls);
-    if (!u) return report_error(kName, u.error());
-    controls = std::move(*u);
-    mode = seq->mode;
-    std::printf("controls: %s (%d steps in the file%s)\n", o.controls.c_str(), seq->length(),
-                seq->length() < steps ? ", the last values are held" : "");
-  } else {
-    controls = Eigen::MatrixXd::Zero(steps, model->num_motors());
-    std::printf("controls: none (all motors at zero)\n");
-  }
-
-  Simulator sim(model);
-  Eigen::VectorXd x0 = model->rest_positions();
-  if (!o.no_settle) {
-    const Stopwatch t;
-    const SettleResult settled = settle(sim, x0);
-    // a body whose centre of mass sank by 30% of its height under its load did not stand: it collapsed
-    if (const LoadReport load = load_report(*model, settled.x); !succeeded(settled.status) || load.sag > 0.3 * load.height)
-      return report_error(kName, settle_failure_message(*model, settled) + " (or skip settling with --no-settle)",
-                          kExitFailed);
-    x0 = settled.x;
-    std::printf("settled in %d steps (%.2f s), fastest node %.2g m/s\n", settled.steps, t.seconds(), settled.max_speed);
-  }
-
-  // the rollout
-  std::printf("simulating %d steps (%.3f s of robot time)\n", steps, steps * model->time_step);
-  std::fflush(stdout);
-  Progress progress(steps);
+  SimulateTaskRequest req;
+  req.spec = std::move(*spec);
+  req.robot_path = o.robot;
+  req.controls_path = o.controls;
+  req.steps = o.steps > 0 ? o.steps : 0;
+  req.settle = !o.no_settle;
+  SimulateTaskSink sink;
+  std::optional<Progress> progress;
   double step_seconds = 0;
-  RolloutOptions ro;
-  ro.on_step = [&](int k, const StepReport& r) {
-    step_seconds += r.seconds;
-    progress.update(k, r, 1e3 * step_seconds / k);
-    return true;
+  sink.loaded = [&](const Model& model, int steps, int controls_length) {
+    std::printf("robot '%s': %d nodes, %d tets, %d motors, time step %g s\n", model.name.c_str(), model.num_nodes(),
+                static_cast<int>(model.mesh.tets.rows()), model.num_motors(), model.time_step);
+    if (!o.controls.empty())
+      std::printf("controls: %s (%d steps in the file%s)\n", o.controls.c_str(), controls_length,
+                  controls_length < steps ? ", the last values are held" : "");
+    else
+      std::printf("controls: none (all motors at zero)\n");
+    std::fflush(stdout);
   };
-  const Stopwatch sim_time;
-  const Trajectory tr = rollout(sim, x0, x0, controls, ro, mode);
-  const double sim_seconds = sim_time.seconds();
-  progress.finish();
+  sink.settled = [&](const SettleResult& settled, double seconds) {
+    std::printf("settled in %d steps (%.2f s), fastest node %.2g m/s\n", settled.steps, seconds, settled.max_speed);
+  };
+  sink.rolling_out = [&](int steps) {
+    std::printf("simulating %d steps (%.3f s of robot time)\n", steps, steps * req.spec.simulation.time_step);
+    std::fflush(stdout);
+    progress.emplace(steps);
+  };
+  auto outcome = run_simulate_task(req, sink);
+  if (progress) progress->finish();
+  if (!outcome) {
+    if (outcome.error().code == ErrorCode::kSolver)  // the robot did not settle
+      return report_error(kName, outcome.error().message + " (or skip settling with --no-settle)", kExitFailed);
+    return report_error(kName, outcome.error());
+  }
+  const std::shared_ptr<const Model>& model = outcome->model;
+  const Trajectory& tr = outcome->trajectory;
+  const int steps = outcome->steps;
+  const double sim_seconds = outcome->rollout_seconds;
 
   // write what was computed, complete or not
-  const TrajectoryRecord record = make_trajectory_record(*model, tr, o.robot, steps);
+  const TrajectoryRecord& record = outcome->record;
   int exit_code = kExitOk;
   if (Status s = save_trajectory(o.out, record); !s) exit_code = report_error(kName, s.error().message, kExitFailed);
   if (!o.vtu.empty()) {
@@ -159,14 +142,8 @@ int run_simulate(const SimulateOptions& o) {
   std::printf("total: %.2f s\n", total.seconds());
   std::fflush(stdout);
 
-  if (tr.failed_step > 0) {
-    const StepReport& r = tr.reports[static_cast<size_t>(tr.failed_step - 1)];
-    report_error(kName,
-                 format("step %d of %d did not converge: %s (residual %.3g after %d Newton iterations). The "
-                        "trajectory up to it was saved. Try smaller or smoother controls, a smaller "
-                        "simulation.time_step, or more simulation.max_newton_iterations in the robot file",
-                        tr.failed_step, steps, to_string(r.status), r.residual, r.iterations),
-                 kExitFailed);
+  if (const std::string failed = failed_step_message(*outcome); !failed.empty()) {
+    report_error(kName, failed, kExitFailed);
     return kExitFailed;
   }
   return exit_code;

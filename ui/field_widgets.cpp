@@ -1,6 +1,7 @@
 #include "ui/field_widgets.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstring>
 
@@ -161,18 +162,41 @@ void draw_summary(const char* id, const Field& f, size_t items, const char* what
   field_tip(f);
 }
 
+namespace {
+
+// sets the leaf at `path` of a spec to `value`: an edit copies only the one field drawn, not
+// the whole design, every frame
+template <class T>
+std::function<void(RobotSpec&)> leaf_setter(std::string path, T value) {
+  return [path = std::move(path), value = std::move(value)](RobotSpec& d) {
+    for_each_leaf(d, "", [&](const std::string& p, const Field&, auto& member) {
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(member)>, T>)
+        if (p == path) member = value;
+    });
+  };
+}
+
+// draws one leaf of the (unchanging) spec on a copy of its value; on an edit, its setter
+template <class T>
+bool draw_leaf(const std::string& p, const Field& f, const T& member, std::function<void(RobotSpec&)>& setter) {
+  T value = member;
+  if (!draw_field(("##" + p).c_str(), f, value)) return false;
+  setter = leaf_setter(p, std::move(value));
+  return true;
+}
+
+}  // namespace
+
 bool edit_spec_field(Document& doc, const std::string& path) {
-  RobotSpec s = doc.spec();
+  const RobotSpec& s = doc.spec();
   std::string label;
-  bool changed = false;
-  for_each_leaf(s, "", [&](const std::string& p, const Field& f, auto& member) {
+  std::function<void(RobotSpec&)> setter;
+  for_each_leaf(s, "", [&](const std::string& p, const Field& f, const auto& member) {
     if (p != path) return;
-    changed = draw_field(("##" + p).c_str(), f, member);
-    label = f.title();
+    if (draw_leaf(p, f, member, setter)) label = f.title();
   });
-  // nothing else changed since the copy: the copy is the spec with this one field edited
-  if (changed) doc.edit(label, [&](RobotSpec& d) { d = s; });
-  return changed;
+  if (setter) doc.edit(label, setter);
+  return static_cast<bool>(setter);
 }
 
 namespace {
@@ -186,10 +210,11 @@ bool contains_folded(const std::string& text, const std::string& part) {
 }  // namespace
 
 void edit_all_fields(Document& doc, const std::string& filter) {
-  RobotSpec s = doc.spec();
+  const RobotSpec& s = doc.spec();
   std::string section, group, label;
-  bool open = false, changed = false;
-  for_each_leaf(s, "", [&](const std::string& p, const Field& f, auto& member) {
+  bool open = false;
+  std::function<void(RobotSpec&)> setter;
+  for_each_leaf(s, "", [&](const std::string& p, const Field& f, const auto& member) {
     // a section per top-level key; the file's own top-level fields (name, description) under "robot"
     const size_t cut = p.find_first_of(".[");
     const std::string top = cut == std::string::npos ? "robot" : p.substr(0, cut);
@@ -208,12 +233,13 @@ void edit_all_fields(Document& doc, const std::string& filter) {
     const std::string owner = dot == std::string::npos ? "" : p.substr(0, dot);
     if (owner != group && (owner != top || !filter.empty())) ImGui::TextDisabled("%s", owner.empty() ? "robot" : owner.c_str());
     group = owner;
-    if (draw_field(("##" + p).c_str(), f, member) && !changed) {
-      changed = true;
+    std::function<void(RobotSpec&)> edited;
+    if (draw_leaf(p, f, member, edited) && !setter) {
+      setter = std::move(edited);
       label = f.title();
     }
   });
-  if (changed) doc.edit(label, [&](RobotSpec& d) { d = s; });
+  if (setter) doc.edit(label, setter);
 }
 
 }  // namespace sinew::ui

@@ -10,4 +10,5 @@
 #include "ui/services/meshing.hpp"
 #include "ui/services/motors.hpp"
 #include "ui/services/optimization.hpp"
+#include "ui/services/sweep_view.hpp"
 #include "ui/services/tracking.hpp"

@@ -1,6 +1,8 @@
 // The background calibration (job/calibration_job.hpp).
 #include "job/calibration_job.hpp"
 
+#include "job/calibrate_task.hpp"
+
 #include <cstdio>
 #include <utility>
 
@@ -41,9 +43,7 @@ void CalibrationJob::run(const CalibrationRequest& request) {
   options.cancel = &worker_.cancel_flag();
   const auto on_iteration = [&](const CalibrationIteration& it) {
     work.iterations.push_back(it);
-    char msg[160];
-    std::snprintf(msg, sizeof msg, "iteration %d: marker error %.2f mm RMS", it.iteration, it.rms_error_m * 1e3);
-    publish_copy(JobState::kRunning, msg);
+    publish_copy(JobState::kRunning, calibration_progress_text(it, request.options.fit));
   };
   Result<CalibrationReport> r =
       calibrate(request.spec, *request.mesh, request.controls, *request.tracking, options, on_iteration);

@@ -22,6 +22,7 @@
 #include "common/result.hpp"
 #include "io/result_io.hpp"
 #include "job/job_worker.hpp"
+#include "job/optimize_task.hpp"
 #include "job/result_record.hpp"
 #include "mesh/mesh.hpp"
 #include "opt/gait.hpp"
@@ -30,15 +31,9 @@
 
 namespace sinew {
 
-struct OptimizationRequest {
-  RobotSpec spec;                        // the design, copied
-  std::shared_ptr<const TetMesh> mesh;   // its body mesh (null: load it from spec.body)
-  GaitSettings gait;
-  OptimizerMethod method = OptimizerMethod::kGaussNewton;
-  int sensitivity_threads = 2;
-  std::optional<Eigen::MatrixXd> warm_keyframes;  // #motors by keyframes: start from an earlier result
+// a run of job/optimize_task.hpp, with what the editor adds
+struct OptimizationRequest : OptimizeTaskRequest {
   std::uint64_t design_revision = 0;     // the editor's edit counter when the request was made
-  ResultSource source;                   // robot path and bytes for the result's hash
   int nice_increment = 0;                // lower the worker's CPU priority (Linux nice) so a UI stays smooth
 };
 
@@ -56,24 +51,6 @@ struct OptimizationSnapshot {
   std::shared_ptr<const ResultRecord> result;  // when finished or cancelled after at least one rollout
   bool finished() const { return state == JobState::kFinished || state == JobState::kFailed || state == JobState::kCancelled; }
 };
-
-// the steps before optimizing, shared with the command line: compile with the
-// gait's incline, parameterize, initial (or warm-start) parameters, settle
-struct PreparedOptimization {
-  std::shared_ptr<const Model> model;
-  std::shared_ptr<const ControlParameterization> param;
-  Eigen::VectorXd z0;
-  OptimizationProblem problem;
-};
-// warm_motor_names, if not empty, names the warm start's motors: they must be this robot's, in order
-Result<PreparedOptimization> prepare_optimization(const RobotSpec& spec, const TetMesh* mesh, const GaitSettings& gait,
-                                                  const std::optional<Eigen::MatrixXd>& warm_keyframes,
-                                                  const std::atomic<bool>* cancel = nullptr,
-                                                  const std::vector<std::string>& warm_motor_names = {});
-
-// the optimizer's options for a gait: its iteration cap, and gait discovery when the start is
-// neither a warm start nor the gait's own initial_keyframes
-OptimizerOptions optimizer_options_for(const GaitSettings& gait, bool warm_start, int threads);
 
 class OptimizationJob {
  public:

@@ -41,6 +41,8 @@ class Checker {
   std::string message_;
 };
 
+Status gaits_cross_checks(const std::map<std::string, GaitSpec>& gaits);  // below
+
 }  // namespace
 
 Status validate_robot(const RobotSpec& spec, BodySource body) {
@@ -177,11 +179,13 @@ Status validate_robot(const RobotSpec& spec, BodySource body) {
   }
 
   if (c.failed()) return Error::invalid(c.message());
-  return validate_gaits(spec.gaits);
+  return gaits_cross_checks(spec.gaits);  // their ranges: check_fields(spec) above
 }
 
-Status validate_gait(const GaitSpec& gait, const std::string& path) {
-  if (Status st = check_fields(gait, path); !st) return st;
+namespace {
+
+// what relates a gait's fields to each other (its ranges are check_fields')
+Status gait_cross_checks(const GaitSpec& gait, const std::string& path) {
   Checker c;
   const std::string target = path + ".target";
   if (gait.target.kind == TargetPath::Kind::kPolyline && gait.target.polyline.size() < 2)
@@ -194,19 +198,33 @@ Status validate_gait(const GaitSpec& gait, const std::string& path) {
   return ok_status();
 }
 
-Status validate_gaits(const std::map<std::string, GaitSpec>& gaits) {
+// the gaits of a robot whose fields check_fields has checked already
+Status gaits_cross_checks(const std::map<std::string, GaitSpec>& gaits) {
   Checker c;
   for (const auto& [name, g] : gaits) {
     const std::string path = "gaits." + name;
     if (name.empty()) c.fail("gaits", "a gait's name must not be empty");
     if (g.name != name) c.fail(path, "the gait is named " + quoted(g.name) + "; a gait's name is its key");
     if (c.failed()) break;
-    if (Status st = validate_gait(g, path); !st) return st;
+    if (Status st = gait_cross_checks(g, path); !st) return st;
     if (!g.warm_start.empty() && !gaits.count(g.warm_start))
       c.fail(path + ".warm_start", "no gait named " + quoted(g.warm_start));
   }
   if (c.failed()) return Error::invalid(c.message());
   return ok_status();
+}
+
+}  // namespace
+
+Status validate_gait(const GaitSpec& gait, const std::string& path) {
+  if (Status st = check_fields(gait, path); !st) return st;
+  return gait_cross_checks(gait, path);
+}
+
+Status validate_gaits(const std::map<std::string, GaitSpec>& gaits) {
+  for (const auto& [name, g] : gaits)
+    if (Status st = check_fields(g, "gaits." + name); !st) return st;
+  return gaits_cross_checks(gaits);
 }
 
 }  // namespace sinew

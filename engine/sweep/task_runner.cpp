@@ -17,8 +17,9 @@
 #include "common/atomic_file.hpp"
 #include "io/result_io.hpp"
 #include "io/trajectory_io.hpp"
-#include "job/optimization_job.hpp"
-#include "job/result_record.hpp"
+#include "job/calibrate_task.hpp"
+#include "job/optimize_task.hpp"
+#include "job/simulate_task.hpp"
 #include "model/compile.hpp"
 #include "opt/optimizer.hpp"
 #include "sim/rollout.hpp"
@@ -35,87 +36,66 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// the optimize command's path (app/cmd_optimize.cpp), single-threaded
+// the optimize command's run (job/optimize_task.hpp), single-threaded
 Status run_optimize_task(const SweepFolder& folder, int index, const RobotSpec& spec, const std::string& robot_bytes) {
   const SweepTaskSpec& task = folder.spec.task;
-  GaitSettings gait = spec.gaits.at(task.gait);
-  if (task.iterations) gait.iterations = *task.iterations;
-  std::optional<Eigen::MatrixXd> warm;
-  std::vector<std::string> warm_names;
-  if (!task.warm_start.empty()) {
-    auto prior = load_result(task.warm_start);
-    if (!prior) return prior.error();
-    warm = prior->keyframes;
-    warm_names = prior->motor_names;
-  }
+  OptimizeTaskRequest req;
+  req.spec = spec;
+  req.gait = spec.gaits.at(task.gait);
+  if (task.iterations) req.gait.iterations = *task.iterations;
+  req.method = task.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
+  req.threads = 1;  // each task single-threaded: the sweep runs tasks side by side
+  req.source = ResultSource{folder.robot_file(index), robot_bytes};
+  if (!task.warm_start.empty())
+    if (Status st = load_warm_start(task.warm_start, req); !st) return st;
+  const GaitSettings& gait = req.gait;
   std::printf("task %d: optimize gait '%s' of '%s' (%d iterations at most)\n", index, gait.name.c_str(), spec.name.c_str(),
               gait.iterations);
   std::fflush(stdout);
-  auto prepared = prepare_optimization(spec, nullptr, gait, warm, nullptr, warm_names);
-  if (!prepared) return prepared.error();
-  const int threads = 1;  // each task single-threaded: the sweep runs tasks side by side
-  OptimizerOptions opt = optimizer_options_for(gait, warm.has_value(), threads);
-  opt.method = task.method == "lbfgs" ? OptimizerMethod::kLbfgs : OptimizerMethod::kGaussNewton;
-  opt.on_discovery = [](const DiscoveryProgress& p) {
-    std::printf("discovery %-6s %2d: %3d rollouts (%d did not simulate)  best objective %.5e  speed %.2f BL/min  %.1f s\n",
-                p.stage.c_str(), p.generation, p.evaluations, p.failed, p.best_objective, p.best_speed, p.seconds);
+  std::shared_ptr<const Model> model;
+  OptimizeTaskSink sink;
+  sink.prepared = [&](const PreparedOptimization& p) { model = p.model; };
+  sink.discovery = [](const DiscoveryProgress& p) {
+    std::printf("%s\n", discovery_progress_text(p).c_str());
     std::fflush(stdout);
   };
-  opt.on_iteration = [](const IterationReport& r, const Eigen::VectorXd&, const Trajectory&) {
-    std::printf("iteration %2d: objective %.5e  %.2f s\n", r.iteration, r.objective, r.seconds);
+  sink.iteration = [&](const IterationReport& r, const Eigen::VectorXd&, const Trajectory& tr) {
+    const double speed = speed_body_lengths_per_minute(*model, tr, gait.timing, &gait.target);
+    std::printf("%s\n", iteration_progress_text(r, speed, gait.iterations).c_str());
     std::fflush(stdout);
   };
-  auto res = optimize(prepared->problem, *prepared->param, prepared->z0, opt);
-  if (!res) return res.error();
-  const ResultRecord rec = make_result_record(*prepared->model, gait, *prepared->param, prepared->problem, *res,
-                                              ResultSource{folder.robot_file(index), robot_bytes});
-  if (Status st = save_result(folder.result_file(index), rec); !st) return st;
-  const std::string csv = fs::path(folder.result_file(index)).replace_extension(".csv").string();
-  if (Status st = write_file_atomic(csv, result_controls_csv(rec)); !st) return st;
-  std::printf("task %d: objective %.6e, speed %.4f BL/min (%s)\n", index, rec.objective, rec.speed_body_lengths_per_min,
-              res->stop_message().c_str());
+  auto out = run_optimize_task(req, sink);
+  if (!out) return out.error();
+  if (Status st = save_optimization_result(folder.result_file(index), out->record); !st) return st;
+  std::printf("task %d: objective %.6e, speed %.4f BL/min (%s)\n", index, out->record.objective,
+              out->record.speed_body_lengths_per_min, out->result.stop_message().c_str());
   return ok_status();
 }
 
-// the simulate command's path (app/cmd_simulate.cpp): settle, roll out, write the trajectory
+// the simulate command's run (job/simulate_task.hpp)
 Status run_simulate_task(const SweepFolder& folder, int index, const RobotSpec& spec, const std::string& robot_bytes) {
   const SweepTaskSpec& task = folder.spec.task;
   const auto t0 = std::chrono::steady_clock::now();
-  auto compiled = compile_model(spec);
-  if (!compiled) return compiled.error();
-  const std::shared_ptr<const Model> model = *compiled;
-  int steps = task.steps ? *task.steps : model->default_steps;
-  Eigen::MatrixXd controls = Eigen::MatrixXd::Zero(steps, model->num_motors());
-  ControlMode mode = ControlMode::kContraction;
-  if (!task.controls.empty()) {
-    auto seq = load_controls(task.controls);
-    if (!seq) return seq.error();
-    if (!task.steps && seq->length() > 0) steps = seq->length();
-    auto u = match_controls(*seq, *model, steps, task.controls);
-    if (!u) return u.error();
-    controls = std::move(*u);
-    mode = seq->mode;
-  }
-  std::printf("task %d: simulate '%s' for %d steps\n", index, spec.name.c_str(), steps);
-  std::fflush(stdout);
-  Simulator sim(model);
-  Eigen::VectorXd x0 = model->rest_positions();
-  if (task.settle) {
-    const SettleResult settled = settle(sim, x0);
-    if (!succeeded(settled.status))
-      return Error::solver("settling under gravity failed at step " + std::to_string(settled.steps) + ": " +
-                           to_string(settled.status));
-    x0 = settled.x;
-  }
-  const Trajectory tr = rollout(sim, x0, x0, controls, {}, mode);
-  const TrajectoryRecord record = make_trajectory_record(*model, tr, folder.robot_file(index), steps);
+  SimulateTaskRequest req;
+  req.spec = spec;
+  req.robot_path = folder.robot_file(index);
+  req.controls_path = task.controls;
+  req.steps = task.steps ? *task.steps : 0;
+  req.settle = task.settle;
+  SimulateTaskSink sink;
+  sink.rolling_out = [&](int steps) {
+    std::printf("task %d: simulate '%s' for %d steps\n", index, spec.name.c_str(), steps);
+    std::fflush(stdout);
+  };
+  auto outcome = run_simulate_task(req, sink);
+  if (!outcome) return outcome.error();
+  const std::shared_ptr<const Model> model = outcome->model;
+  const TrajectoryRecord& record = outcome->record;
+  const Trajectory& tr = outcome->trajectory;
+  const int steps = outcome->steps;
   const std::string traj_path = folder.task_dir(index) + "/trajectory.json";
   if (Status st = save_trajectory(traj_path, record); !st) return st;
-  if (tr.failed_step > 0) {
-    const StepReport& r = tr.reports[static_cast<size_t>(tr.failed_step - 1)];
-    return Error::solver("step " + std::to_string(tr.failed_step) + " of " + std::to_string(steps) +
-                         " did not converge: " + to_string(r.status));
-  }
+  if (const std::string failed = failed_step_message(*outcome); !failed.empty()) return Error::solver(failed);
   // a summary under the names optimize's result files use
   const Eigen::Vector3d c0 = record.com.front(), c1 = record.com.back();
   const double duration = steps * model->time_step;
@@ -139,18 +119,8 @@ Status run_calibrate_task(const SweepFolder& folder, int index, const RobotSpec&
   const SweepTaskSpec& task = folder.spec.task;
   auto fit = parse_parameter_list(task.fit);
   if (!fit) return fit.error();
-  auto tracking = read_tracking_file(task.tracking);
-  if (!tracking) return tracking.error();
-  auto mesh = load_body_mesh(spec);
-  if (!mesh) return mesh.error();
-  auto model = compile_model(spec, *mesh);
-  if (!model) return model.error();
-  auto seq = load_controls(task.controls);
-  if (!seq) return seq.error();
-  ControlSequence played = *seq;  // a result's zero-slack controls, as `play` sends them
-  if (!seq->values_post.empty() && !seq->values_post.front().empty()) played.values = seq->values_post;
-  auto u = match_controls(played, **model, played.length(), task.controls);
-  if (!u) return u.error();
+  auto inputs = load_calibration_inputs(spec, task.tracking, task.controls);
+  if (!inputs) return inputs.error();
   CalibrationOptions opt;
   opt.fit = *fit;
   opt.align_rigid = task.align_rigid;
@@ -159,8 +129,8 @@ Status run_calibrate_task(const SweepFolder& folder, int index, const RobotSpec&
   opt.threads = 1;  // one core per task: the pool runs tasks side by side
   std::printf("task %d: calibrate '%s' (%s) on %s\n", index, spec.name.c_str(), task.fit.c_str(), task.tracking.c_str());
   std::fflush(stdout);
-  auto rep = calibrate(spec, *mesh, *u, *tracking, opt, [&](const CalibrationIteration& it) {
-    std::printf("task %d: iteration %d, rms marker error %.3f mm\n", index, it.iteration, it.rms_error_m * 1e3);
+  auto rep = calibrate(spec, inputs->mesh, inputs->controls, inputs->tracking, opt, [&](const CalibrationIteration& it) {
+    std::printf("task %d: %s\n", index, calibration_progress_text(it, *fit).c_str());
     std::fflush(stdout);
   });
   if (!rep) return rep.error();

@@ -105,17 +105,6 @@ void ShowCalibratePanel(bool* open, Document& doc, Calibration& cal, const Track
 
 // [SECTION] ui/panels/sweep_panel.cpp
 // a sweep folder shown as a table (its own open flag: opened by File > Open sweep folder)
-struct SweepView {
-  bool open = false;
-  std::string dir;
-  std::string error;
-  std::shared_ptr<const SweepTable> table;
-  std::vector<int> order;  // rows as sorted
-  int sort_column = 0;
-  bool sort_descending = false;
-  int selected = -1;       // row
-  void load(const std::string& folder_dir);
-};
 void ShowSweepPanel(SweepView& view, FileDialog& dialog, Probe& probe, Commands& commands);
 
 }  // namespace sinew::ui

@@ -14,22 +14,8 @@ namespace sinew::ui {
 
 namespace fs = std::filesystem;
 
-void SweepView::load(const std::string& folder_dir) {
-  dir = folder_dir;
-  open = true;
-  selected = -1;
-  auto folder = open_sweep_folder(folder_dir);
-  if (!folder) {
-    error = folder.error().message;
-    table.reset();
-    return;
-  }
-  error.clear();
-  table = std::make_shared<const SweepTable>(collect_sweep(*folder));
-  order = sorted_sweep_rows(*table, sort_column, sort_descending);
-}
-
 void ShowSweepPanel(SweepView& view, FileDialog& dialog, Probe& probe, Commands& commands) {
+  view.poll();
   if (!begin_panel("Sweep", &view.open, 332, 420, 596, 355, false)) return end_panel();
   if (tipped(ImGui::Button("Open folder..."), "a sweep's folder (sinew --headless sweep SWEEP.json --out DIR)"))
     dialog.open(FileDialog::Mode::kFolder, FilePurpose::kOpenSweep, "Open sweep folder", {}, view.dir);
@@ -41,6 +27,7 @@ void ShowSweepPanel(SweepView& view, FileDialog& dialog, Probe& probe, Commands&
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::TextDisabled("%s", view.dir.empty() ? "no folder" : view.dir.c_str());
+  if (view.loading()) ImGui::TextDisabled("reading the tasks' states and results...");
   if (!view.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", view.error.c_str());
   if (!view.table) return end_panel();
   const SweepTable& t = *view.table;
