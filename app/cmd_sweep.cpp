@@ -155,7 +155,7 @@ int run_sweep(const SweepOptions& o) {
     // every task's robot file through the strict reader, nothing written
     auto base = read_file(spec->robot_path);
     if (!base) return report_error(kName, base.error());
-    const SweepJson robot = SweepJson::parse(*base);
+    const Json robot = Json::parse(*base);
     for (const SweepPoint& pt : points)
       if (auto r = robot_for_task(*spec, robot, pt); !r) return report_error(kName, r.error());
     std::printf("%s: %d tasks, every one a valid robot file\n", o.sweep.c_str(), static_cast<int>(points.size()));

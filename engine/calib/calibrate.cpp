@@ -13,7 +13,6 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SVD>
-#include <nlohmann/json.hpp>
 
 #include "diff/sensitivity.hpp"
 #include "mesh/mesh_io.hpp"
@@ -577,58 +576,6 @@ std::vector<MarkerSpec> spread_markers(const TetMesh& mesh) {
       out.push_back({std::string(sides[d]) + (fy < 0.5 ? "_low" : "_high"), {p.x(), p.y(), p.z()}});
     }
   return out;
-}
-
-std::string calibration_to_json(const CalibrationReport& rep, const std::string& robot_path,
-                                const std::string& tracking_path) {
-  nlohmann::ordered_json j;
-  j["format"] = "sinew-calibration";
-  j["version"] = 1;
-  j["robot"] = robot_path;
-  j["tracking"] = tracking_path;
-  nlohmann::ordered_json params = nlohmann::ordered_json::object();
-  for (const ParameterFit& p : rep.parameters) {
-    nlohmann::ordered_json q;
-    q["value"] = p.value;
-    q["initial"] = p.initial;
-    q["std_error"] = std::isfinite(p.std_error) ? nlohmann::ordered_json(p.std_error) : nlohmann::ordered_json(nullptr);
-    q["field"] = p.field;
-    q["unit"] = p.unit;
-    q["identifiable"] = p.identifiable;
-    if (!p.note.empty()) q["note"] = p.note;
-    params[p.name] = q;
-  }
-  j["parameters"] = params;
-  j["rms_error_before_m"] = rep.rms_error_before_m;
-  j["rms_error_after_m"] = rep.rms_error_after_m;
-  j["observations"] = rep.observations;
-  nlohmann::ordered_json markers = nlohmann::ordered_json::array();
-  for (const MarkerError& m : rep.markers)
-    markers.push_back({{"name", m.name}, {"rms_before_m", m.rms_before_m}, {"rms_after_m", m.rms_after_m},
-                       {"observations", m.observations}});
-  j["markers"] = markers;
-  nlohmann::ordered_json its = nlohmann::ordered_json::array();
-  for (const CalibrationIteration& c : rep.iterations)
-    its.push_back({{"iteration", c.iteration}, {"objective", c.objective}, {"rms_error_m", c.rms_error_m},
-                   {"values", c.values}, {"damping", c.damping}, {"seconds", c.seconds}});
-  j["iterations"] = its;
-  j["settle_steps"] = rep.settle_steps;
-  j["time_offset_s"] = rep.time_offset;
-  if (rep.alignment) {
-    const auto& a = *rep.alignment;
-    j["alignment"] = {{"rotation", {{a.rotation(0, 0), a.rotation(0, 1), a.rotation(0, 2)},
-                                    {a.rotation(1, 0), a.rotation(1, 1), a.rotation(1, 2)},
-                                    {a.rotation(2, 0), a.rotation(2, 1), a.rotation(2, 2)}}},
-                      {"translation", {a.translation.x(), a.translation.y(), a.translation.z()}},
-                      {"rms_m", a.rms_m}};
-  }
-  j["stop_reason"] = rep.stop_reason;
-  j["warnings"] = rep.warnings;
-  j["cancelled"] = rep.cancelled;
-  j["seconds"] = rep.seconds;
-  j["error_over_time"] = {{"t", rep.frame_times}, {"rms_before_m", rep.frame_rms_before_m},
-                          {"rms_after_m", rep.frame_rms_after_m}};
-  return j.dump(2) + "\n";
 }
 
 }  // namespace sinew

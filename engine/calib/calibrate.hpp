@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "calib/tracking.hpp"
+#include "common/field.hpp"
 #include "common/result.hpp"
 #include "model/parameters.hpp"
 #include "mesh/mesh.hpp"
@@ -50,6 +51,7 @@ struct CalibrationIteration {
   std::vector<double> values;        // per fitted parameter, in options.fit order
   double damping = 0;                // Levenberg-Marquardt damping used for the step that led here
   double seconds = 0;                // since the start
+  bool operator==(const CalibrationIteration&) const = default;
 };
 
 struct ParameterFit {
@@ -65,7 +67,27 @@ struct MarkerError {
   std::string name;
   double rms_before_m = 0, rms_after_m = 0;
   int observations = 0;
+  bool operator==(const MarkerError&) const = default;
 };
+
+// an iteration and a marker's error are stored as they are, in the calibration file
+// (calib/calibration_file.hpp)
+template <class V, FieldsOf<CalibrationIteration> T>
+void visit_fields(V& v, T& c) {
+  v(Field("iteration").ge(0), c.iteration);
+  v(Field("objective").in("m^2").about("1/2 the sum of squared marker errors").ge(0), c.objective);
+  v(Field("rms_error_m").in("m").ge(0), c.rms_error_m);
+  v(Field("values").about("per fitted parameter, in the order of \"parameters\""), c.values);
+  v(Field("damping").about("the Levenberg-Marquardt damping of the step that led here").ge(0), c.damping);
+  v(Field("seconds").in("s").about("since the start").ge(0), c.seconds);
+}
+template <class V, FieldsOf<MarkerError> T>
+void visit_fields(V& v, T& m) {
+  v(Field("name").required().nonempty(), m.name);
+  v(Field("rms_before_m").in("m").ge(0), m.rms_before_m);
+  v(Field("rms_after_m").in("m").ge(0), m.rms_after_m);
+  v(Field("observations").ge(0), m.observations);
+}
 
 struct CalibrationReport {
   std::vector<ParameterFit> parameters;
@@ -113,7 +135,8 @@ Result<Eigen::MatrixXd> simulate_markers(const RobotSpec& spec, const TetMesh& m
 // right, at a third and four fifths of its height): a layout to start from
 std::vector<MarkerSpec> spread_markers(const TetMesh& mesh);
 
-// self-describing JSON (format "sinew-calibration")
+// self-describing JSON (format "sinew-calibration"); defined beside the file's record and
+// its reader, load_calibration_result, in calib/calibration_file.cpp
 std::string calibration_to_json(const CalibrationReport& report, const std::string& robot_path,
                                 const std::string& tracking_path);
 

@@ -1,13 +1,14 @@
 #include "sweep/collect.hpp"
 
-#include <cmath>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
-#include "calib/calibrate.hpp"
-#include "common/atomic_file.hpp"
+#include "calib/calibration_file.hpp"
 #include "common/field.hpp"
+#include "io/result_io.hpp"
+#include "model/parameters.hpp"
+#include "sweep/task_summary.hpp"
 
 namespace sinew {
 
@@ -22,14 +23,6 @@ std::string csv_cell(const std::string& s) {
 
 std::string number_cell(double v) { return format_number(v); }
 
-// a number under `key` of `j`, if there is one
-std::optional<double> figure(const SweepJson& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nullopt;
-  const double v = j[key].get<double>();
-  if (!std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
 }  // namespace
 
 const std::vector<std::string>& sweep_figure_names() {
@@ -39,6 +32,23 @@ const std::vector<std::string>& sweep_figure_names() {
 }
 
 namespace {
+
+// a figure of an optimize task's result file (io/result_io.hpp), by its name there
+std::optional<double> optimize_figure(const ResultRecord& r, const std::string& name) {
+  if (name == "speed_body_lengths_per_min") return r.speed_body_lengths_per_min;
+  if (name == "objective") return r.objective;
+  if (name == "heading_change_deg") return r.heading_change_deg;
+  if (name == "speed_cycles_3_4_body_lengths_per_min") return r.speed_cycles_3_4;
+  if (name == "max_tilt_deg") return r.max_tilt_deg;
+  return std::nullopt;
+}
+
+// a simulate task has only its speed among the figures
+std::optional<double> simulate_figure(const SimulationSummary& s, const std::string& name) {
+  if (name == "speed_body_lengths_per_min") return s.speed_body_lengths_per_min;
+  return std::nullopt;
+}
+
 // the figures of a calibration task: marker errors, then each fitted parameter and its standard error
 std::vector<std::string> calibration_figure_names(const SweepTaskSpec& task) {
   std::vector<std::string> names = {"rms_error_before_m", "rms_error_after_m"};
@@ -51,17 +61,39 @@ std::vector<std::string> calibration_figure_names(const SweepTaskSpec& task) {
   return names;
 }
 
-std::optional<double> calibration_figure(const SweepJson& j, const std::string& name) {
-  if (auto v = figure(j, name.c_str())) return v;
-  if (!j.is_object() || !j.contains("parameters") || !j["parameters"].is_object()) return std::nullopt;
-  const SweepJson& params = j["parameters"];
+std::optional<double> calibration_figure(const CalibrationFile& f, const std::string& name) {
+  if (name == "rms_error_before_m") return f.rms_error_before_m;
+  if (name == "rms_error_after_m") return f.rms_error_after_m;
   const std::string suffix = "_std_error";
   if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-    const std::string p = name.substr(0, name.size() - suffix.size());
-    return params.contains(p) ? figure(params[p], "std_error") : std::nullopt;
+    const CalibratedParameter* p = f.parameters.find(name.substr(0, name.size() - suffix.size()));
+    return p ? p->std_error.value : std::nullopt;
   }
-  return params.contains(name) ? figure(params[name], "value") : std::nullopt;
+  const CalibratedParameter* p = f.parameters.find(name);
+  return p ? std::optional<double>(p->value) : std::nullopt;
 }
+
+// the figures of a done task from its result file, read by the reader of the file its kind
+// writes; a file that cannot be read leaves them empty
+void read_figures(const SweepTaskSpec& task, const std::string& result_file, const std::vector<std::string>& names,
+                  std::vector<std::optional<double>>& figures) {
+  const auto fill = [&](const auto& record, auto figure) {
+    for (size_t f = 0; f < names.size(); ++f)
+      if (names[f] != "seconds") figures[f] = figure(record, names[f]);
+  };
+  switch (task.kind) {
+    case SweepTaskKind::kOptimize:
+      if (auto r = load_result(result_file)) fill(*r, optimize_figure);
+      break;
+    case SweepTaskKind::kSimulate:
+      if (auto s = load_simulation_summary(result_file)) fill(*s, simulate_figure);
+      break;
+    case SweepTaskKind::kCalibrate:
+      if (auto c = load_calibration_result(result_file)) fill(*c, calibration_figure);
+      break;
+  }
+}
+
 }  // namespace
 
 int SweepTable::count(TaskState state) const {
@@ -90,21 +122,9 @@ SweepTable collect_sweep(const SweepFolder& folder) {
     row.figures.assign(t.figure_names.size(), std::nullopt);
     if (row.state == TaskState::kDone) {
       row.result_file = folder.result_file(i);
-      SweepJson j;
-      if (auto text = read_file(row.result_file)) {
-        try {
-          j = SweepJson::parse(*text);
-        } catch (const std::exception&) {
-        }
-      }
-      const SweepJson report = j.is_object() && j.contains("report") ? j["report"] : SweepJson();
-      for (size_t f = 0; f < t.figure_names.size(); ++f) {
-        const std::string& name = t.figure_names[f];
-        if (name == "seconds") row.figures[f] = s.seconds;
-        else if (calibration) row.figures[f] = calibration_figure(j, name);
-        else if (auto v = figure(j, name.c_str())) row.figures[f] = v;
-        else row.figures[f] = figure(report, name.c_str());
-      }
+      read_figures(folder.spec.task, row.result_file, t.figure_names, row.figures);
+      for (size_t f = 0; f < t.figure_names.size(); ++f)
+        if (t.figure_names[f] == "seconds") row.figures[f] = s.seconds;
     }
     t.rows.push_back(std::move(row));
   }
@@ -131,7 +151,7 @@ std::optional<double> cell_number(const SweepTable& t, const SweepRow& r, int c)
   const int np = static_cast<int>(t.parameter_paths.size()), nf = static_cast<int>(t.figure_names.size());
   if (c == 0) return r.index;
   if (c <= np) {
-    const SweepJson& v = r.values[static_cast<size_t>(c - 1)];
+    const Json& v = r.values[static_cast<size_t>(c - 1)];
     if (v.is_number()) return v.get<double>();
     return std::nullopt;
   }

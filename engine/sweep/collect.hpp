@@ -12,7 +12,7 @@ namespace sinew {
 
 struct SweepRow {
   int index = 0;
-  std::vector<SweepJson> values;             // per parameter
+  std::vector<Json> values;                  // per parameter
   TaskState state = TaskState::kMissing;
   std::string reason;                        // failed / interrupted
   std::vector<std::optional<double>> figures;  // per SweepTable::figure_names; empty where the result has none

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "common/atomic_file.hpp"
+#include "common/json_archive.hpp"
 #include "io/result_io.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -40,8 +41,8 @@ class InputCopies {
     return "inputs/" + name;
   }
 
-  SweepJson hashes() const {
-    SweepJson h = SweepJson::object();
+  std::map<std::string, std::string> hashes() const {
+    std::map<std::string, std::string> h;
     for (const auto& [name, bytes] : files_) h[name] = fnv1a_hex(bytes);
     return h;
   }
@@ -69,11 +70,12 @@ std::string absolute_from(const std::string& base_dir, const std::string& path) 
   return ec ? p.lexically_normal().string() : c.string();
 }
 
-// the parts of a manifest that say which sweep it is (not where it was started from)
-SweepJson identity(const SweepJson& manifest) {
-  SweepJson id = SweepJson::object();
-  for (const char* k : {"version", "sweep", "parameters", "tasks", "inputs"})
-    if (manifest.contains(k)) id[k] = manifest[k];
+// the parts of a manifest that say which sweep it is (not where it was started from), as
+// this build writes them: a folder made by an earlier build that wrote defaults differently
+// is still the same sweep
+Json identity(const SweepManifest& manifest) {
+  Json id = write_fields(manifest);
+  id.erase("source");
   return id;
 }
 
@@ -111,28 +113,25 @@ Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::strin
   if (!base_bytes) return base_bytes.error();
   if (auto base = parse_robot_json(*base_bytes); !base)
     return Error::invalid(spec.robot_path + ": " + base.error().message);
-  SweepJson base_robot = SweepJson::parse(*base_bytes);
+  const Json base_robot = Json::parse(*base_bytes);
   const std::string robot_dir = fs::path(spec.robot_path).parent_path().string();
 
+  // the sweep as DIR holds it: every input a copy in DIR/inputs
   InputCopies inputs(dir);
-  SweepJson sweep = spec.text_json;
-  auto robot_copy = inputs.add(spec.robot_path, fs::path(spec.robot_path).filename().string());
-  if (!robot_copy) return robot_copy.error();
-  sweep["robot"] = *robot_copy;
-  if (!spec.task.controls.empty()) {
-    auto c = inputs.add(spec.task.controls, "controls" + fs::path(spec.task.controls).extension().string());
-    if (!c) return c.error();
-    sweep["task"]["controls"] = *c;
-  }
-  if (!spec.task.tracking.empty()) {
-    auto t = inputs.add(spec.task.tracking, "tracking" + fs::path(spec.task.tracking).extension().string());
-    if (!t) return t.error();
-    sweep["task"]["tracking"] = *t;
-  }
-  if (!spec.task.warm_start.empty()) {
-    auto w = inputs.add(spec.task.warm_start, "warm_start.json");
-    if (!w) return w.error();
-    sweep["task"]["warm_start"] = *w;
+  SweepManifest manifest;
+  manifest.source = spec.source_path;
+  manifest.sweep = spec;
+  manifest.sweep.source_path.clear();
+  const std::pair<std::string*, std::string> copies[] = {
+      {&manifest.sweep.robot_path, fs::path(spec.robot_path).filename().string()},
+      {&manifest.sweep.task.controls, "controls" + fs::path(spec.task.controls).extension().string()},
+      {&manifest.sweep.task.tracking, "tracking" + fs::path(spec.task.tracking).extension().string()},
+      {&manifest.sweep.task.warm_start, "warm_start.json"}};
+  for (const auto& [file, name] : copies) {
+    if (file->empty()) continue;
+    auto copy = inputs.add(*file, name);
+    if (!copy) return copy.error();
+    *file = *copy;
   }
 
   // every task's robot file, judged before anything is written
@@ -142,7 +141,7 @@ Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::strin
     auto robot = robot_for_task(spec, base_robot, pt);
     if (!robot) return robot.error();
     // the body mesh: a copy in DIR/inputs, named from the task's folder
-    SweepJson& body = (*robot)["body"];
+    Json& body = (*robot)["body"];
     for (const char* key : {"tet_mesh", "surface_mesh"}) {
       if (!body.contains(key)) continue;
       const std::string source = absolute_from(robot_dir, body[key].get<std::string>());
@@ -154,16 +153,9 @@ Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::strin
     robots.push_back(robot->dump(2) + "\n");
   }
 
-  SweepJson manifest;
-  manifest["format"] = kManifestFormat;
-  manifest["version"] = kSweepFolderVersion;
-  manifest["source"] = spec.source_path;
-  manifest["sweep"] = sweep;
-  manifest["parameters"] = SweepJson::array();
-  for (const auto& p : spec.parameters) manifest["parameters"].push_back(p.path.text);
-  manifest["tasks"] = SweepJson::array();
-  for (const SweepPoint& pt : points) manifest["tasks"].push_back({{"index", pt.index}, {"values", pt.values}});
-  manifest["inputs"] = inputs.hashes();
+  for (const auto& p : spec.parameters) manifest.parameters.push_back(p.path.text);
+  manifest.tasks = points;
+  manifest.inputs = inputs.hashes();
 
   const std::string manifest_path = (fs::path(dir) / "sweep.json").string();
   if (fs::exists(manifest_path, ec)) {
@@ -191,7 +183,9 @@ Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::strin
   }
   fs::create_directories(fs::path(dir) / "slurm", ec);
   // the manifest last: a folder with a manifest is complete
-  if (Status st = write_file_atomic(manifest_path, manifest.dump(2) + "\n"); !st) return st.error();
+  Json stored = {{"format", kManifestFormat}, {"version", kSweepFolderVersion}};
+  stored.update(write_fields(manifest));
+  if (Status st = write_file_atomic(manifest_path, stored.dump(2) + "\n"); !st) return st.error();
   return open_sweep_folder(dir);
 }
 
@@ -201,79 +195,43 @@ Result<SweepFolder> open_sweep_folder(const std::string& dir_in) {
   const std::string path = (fs::path(f.dir) / "sweep.json").string();
   auto text = read_file(path);
   if (!text) return Error::invalid(dir_in + " is not a sweep folder (" + text.error().message + ")");
+  Result<Json> j = parse_json_text(*text, "the manifest");
+  if (!j) return Error::invalid(path + ": " + j.error().message);
   try {
-    f.manifest = SweepJson::parse(*text);
-  } catch (const std::exception& e) {
-    return Error::invalid(path + ": not valid JSON (" + e.what() + ")");
+    check_file_format(*j, kManifestFormat, kSweepFolderVersion, "a sweep folder's manifest");
+    read_fields_or_throw(*j, "", f.manifest, {"format", "version"});
+  } catch (const ArchiveFailure& e) {
+    return Error::invalid(path + ": " + e.message);
   }
-  if (!f.manifest.is_object() || f.manifest.value("format", "") != kManifestFormat)
-    return Error::invalid(path + ": not a sweep folder's manifest (\"format\" is not \"" + std::string(kManifestFormat) + "\")");
-  if (f.manifest.value("version", 0) > kSweepFolderVersion)
-    return Error::invalid(path + ": written by a newer Sinew (version " + f.manifest["version"].dump() + ")");
-  auto spec = parse_sweep_json(f.manifest["sweep"].dump(), f.dir, path);
-  if (!spec) return spec.error();
-  f.spec = std::move(*spec);
+  f.spec = f.manifest.sweep;
+  if (Status st = check_sweep(f.spec, f.dir, "sweep"); !st) return Error::invalid(path + ": " + st.error().message);
+  f.spec.source_path = path;
   for (const auto& p : f.spec.parameters) f.parameter_paths.push_back(p.path.text);
   f.points = expand_sweep(f.spec);
   // the tasks as they were listed when the folder was made: indices mean the same everywhere
-  const SweepJson& tasks = f.manifest["tasks"];
-  bool same = tasks.is_array() && tasks.size() == f.points.size();
-  for (size_t i = 0; same && i < f.points.size(); ++i)
-    same = tasks[i].value("index", -1) == f.points[i].index && tasks[i]["values"] == SweepJson(f.points[i].values);
-  if (!same)
+  if (f.manifest.tasks != f.points)
     return Error::invalid(path + ": the tasks listed do not match the sweep's design as this build expands it; "
                           "the folder was made by a different Sinew");
   return f;
 }
 
 const char* to_string(TaskState state) {
-  switch (state) {
-    case TaskState::kMissing: return "missing";
-    case TaskState::kRunning: return "running";
-    case TaskState::kDone: return "done";
-    case TaskState::kFailed: return "failed";
-    case TaskState::kInterrupted: return "interrupted";
-  }
-  return "missing";
+  const char* w = enum_word(state);
+  return w ? w : "missing";
 }
 
 Status write_task_status(const SweepFolder& folder, int index, const TaskStatus& s) {
-  SweepJson j;
-  j["format"] = kStatusFormat;
-  j["index"] = index;
-  j["state"] = to_string(s.state);
-  if (!s.reason.empty()) j["reason"] = s.reason;
-  j["exit_code"] = s.exit_code;
-  j["seconds"] = s.seconds;
-  j["host"] = s.host;
-  if (s.pid) j["pid"] = s.pid;
-  j["started"] = s.started;
-  if (!s.finished.empty()) j["finished"] = s.finished;
-  if (!s.runner.empty()) j["runner"] = s.runner;
+  Json j = {{"format", kStatusFormat}, {"index", index}};
+  j.update(write_fields(s));
   return write_file_atomic(folder.status_file(index), j.dump(1) + "\n");
 }
 
 TaskStatus read_task_status(const SweepFolder& folder, int index) {
-  TaskStatus s;
   auto text = read_file(folder.status_file(index));
-  if (!text) return s;
-  try {
-    const SweepJson j = SweepJson::parse(*text);
-    if (j.value("format", "") != kStatusFormat) return s;
-    const std::string state = j.value("state", "");
-    for (TaskState t : {TaskState::kRunning, TaskState::kDone, TaskState::kFailed, TaskState::kInterrupted})
-      if (state == to_string(t)) s.state = t;
-    s.reason = j.value("reason", "");
-    s.exit_code = j.value("exit_code", 0);
-    s.seconds = j.value("seconds", 0.0);
-    s.host = j.value("host", "");
-    s.pid = j.value("pid", 0L);
-    s.started = j.value("started", "");
-    s.finished = j.value("finished", "");
-    s.runner = j.value("runner", "");
-  } catch (const std::exception&) {
-    return TaskStatus{};
-  }
+  if (!text) return TaskStatus{};
+  Result<Json> j = parse_json_text(*text, "the status file");
+  if (!j || !j->is_object() || j->value("format", Json()) != kStatusFormat) return TaskStatus{};
+  TaskStatus s = read_fields_lenient(*j, TaskStatus{});
   // done means the result is there too
   std::error_code ec;
   if (s.state == TaskState::kDone && !fs::exists(folder.result_file(index), ec)) s = TaskStatus{};

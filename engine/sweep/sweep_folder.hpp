@@ -6,14 +6,18 @@
 //   DIR/inputs/                  copies of the base robot, its mesh, a controls or warm-start file
 //   DIR/tasks/0007/robot.json    task 7's robot file (the base robot with task 7's values set)
 //   DIR/tasks/0007/result.json   its self-describing result (optimize: "sinew-result"; simulate:
-//                                "sinew-trajectory" in trajectory.json and a summary here), written atomically
+//                                "sinew-trajectory" in trajectory.json and a summary here, sweep/task_summary.hpp;
+//                                calibrate: "sinew-calibration"), written atomically
 //   DIR/tasks/0007/status.json   running, done, failed (with the reason) or interrupted, written atomically
 //   DIR/tasks/0007/log.txt       what the task printed
 //   DIR/slurm/                   sweep.sbatch's output files and the job ids submitted
 // Task i is always the i-th point of expand_sweep(), on every machine.
+#include <map>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "common/json_archive.hpp"
 #include "common/result.hpp"
 #include "sweep/sweep_spec.hpp"
 
@@ -21,9 +25,29 @@ namespace sinew {
 
 inline constexpr int kSweepFolderVersion = 1;
 
+// DIR/sweep.json ("format": "sinew-sweep-folder"), read strictly: a folder whose manifest
+// cannot be read is no sweep folder
+struct SweepManifest {
+  std::string source;                  // the sweep file as it was given
+  SweepSpec sweep;                     // its input paths relative to DIR (inputs/...)
+  std::vector<std::string> parameters; // the parameter paths, in order
+  std::vector<SweepPoint> tasks;       // as expand_sweep gave them when the folder was made
+  std::map<std::string, std::string> inputs;  // NAME of DIR/inputs/NAME -> FNV-1a 64 hash of its bytes
+  bool operator==(const SweepManifest&) const = default;
+};
+
+template <class V, FieldsOf<SweepManifest> T>
+void visit_fields(V& v, T& m) {
+  v(Field("source").about("the sweep file as it was given"), m.source);
+  v(Field("sweep").about("the sweep file, its input paths made DIR's").required(), m.sweep);
+  v(Field("parameters").required(), m.parameters);
+  v(Field("tasks").required(), m.tasks);
+  v(Field("inputs").about("the copies in DIR/inputs by name, with the hash of their bytes"), m.inputs);
+}
+
 struct SweepFolder {
   std::string dir;                          // absolute
-  SweepJson manifest;                       // DIR/sweep.json
+  SweepManifest manifest;                   // DIR/sweep.json as stored
   SweepSpec spec;                           // the sweep, its inputs resolved inside DIR
   std::vector<std::string> parameter_paths; // as written, in order
   std::vector<SweepPoint> points;           // task i = points[i]
@@ -45,21 +69,46 @@ Result<SweepFolder> prepare_sweep_folder(const SweepSpec& spec, const std::strin
 Result<SweepFolder> open_sweep_folder(const std::string& dir);
 
 enum class TaskState { kMissing, kRunning, kDone, kFailed, kInterrupted };
+inline std::span<const EnumWord<TaskState>> enum_words(TaskState) {
+  static constexpr EnumWord<TaskState> w[] = {{TaskState::kMissing, "missing"},
+                                              {TaskState::kRunning, "running"},
+                                              {TaskState::kDone, "done"},
+                                              {TaskState::kFailed, "failed"},
+                                              {TaskState::kInterrupted, "interrupted"}};
+  return w;
+}
 const char* to_string(TaskState state);
 
+// DIR/tasks/0007/status.json ("format": "sinew-sweep-task-status", with the task's "index")
 struct TaskStatus {
   TaskState state = TaskState::kMissing;
   std::string reason;      // failed / interrupted: why
   int exit_code = 0;       // of the task's worker process
   double seconds = 0;      // the task's own wall time (worker start to end)
   std::string host;        // where it ran
-  long pid = 0;            // running: the supervising process
+  int pid = 0;             // running: the supervising process
   std::string started, finished;  // UTC, ISO 8601
   std::string runner;      // "local" or "slurm <job>_<index>"
+  bool operator==(const TaskStatus&) const = default;
 };
 
+template <class V, FieldsOf<TaskStatus> T>
+void visit_fields(V& v, T& s) {
+  v(Field("state"), s.state);
+  v(Field("reason").omit_default(), s.reason);
+  v(Field("exit_code"), s.exit_code);
+  v(Field("seconds").in("s").ge(0), s.seconds);
+  v(Field("host"), s.host);
+  v(Field("pid").about("the supervising process while running").ge(0).omit_default(), s.pid);
+  v(Field("started"), s.started);
+  v(Field("finished").omit_default(), s.finished);
+  v(Field("runner").omit_default(), s.runner);
+}
+
 Status write_task_status(const SweepFolder& folder, int index, const TaskStatus& status);  // atomic
-TaskStatus read_task_status(const SweepFolder& folder, int index);  // kMissing if absent or unreadable
+// read leniently: a status file cut short or damaged counts as missing (the task runs again),
+// and a field it cannot read keeps its default. kMissing if absent, unreadable or of another format
+TaskStatus read_task_status(const SweepFolder& folder, int index);
 
 // whether a task still needs to run: not done and (unless retry_failed) not failed. A
 // "running" task counts as missing unless its process is alive on this host (then another

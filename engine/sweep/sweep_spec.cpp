@@ -1,19 +1,18 @@
-// Over 400 lines because the sweep file has its own JSON reader here; it moves onto field
-// lists and the JSON archive (common/json_archive.hpp) next, as the robot file did.
+// The sweep file (sweep/sweep_spec.hpp): read through its field lists and the JSON archive,
+// then check_sweep, which relates fields to each other; the field paths a sweep sets in a
+// robot file; and the designs that turn the parameters into tasks.
 #include "sweep/sweep_spec.hpp"
-
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <set>
+#include <utility>
 
-#include "calib/calibrate.hpp"
 #include "common/atomic_file.hpp"
-#include "common/field.hpp"
+#include "model/parameters.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
@@ -22,163 +21,140 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// internal: thrown by the readers below, caught in parse_sweep_json
-struct SweepFailure {
-  std::string message;
-};
-
-[[noreturn]] void fail(const std::string& where, const std::string& why) { throw SweepFailure{where + ": " + why}; }
-
-std::string type_of(const SweepJson& v) {
-  if (v.is_number()) return "number " + v.dump();
-  if (v.is_string()) return "string " + v.dump();
-  return v.type_name();
-}
-
-// an object whose keys must be among `allowed`
-void check_keys(const SweepJson& j, const std::string& where, std::initializer_list<const char*> allowed) {
-  if (!j.is_object()) fail(where, std::string("expected an object, got ") + type_of(j));
-  std::string list;
-  for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
-  for (const auto& item : j.items()) {
-    bool known = false;
-    for (const char* k : allowed) known = known || item.key() == k;
-    if (!known) fail(where.empty() ? item.key() : where + "." + item.key(), "unknown key (expected one of: " + list + ")");
-  }
-}
-
-double number(const SweepJson& v, const std::string& where) {
-  if (!v.is_number()) fail(where, "expected a number, got " + type_of(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) fail(where, "must be finite");
-  return d;
-}
-
-int integer(const SweepJson& v, const std::string& where, int lo, int hi) {
-  const double d = number(v, where);
-  if (d != std::floor(d)) fail(where, "expected an integer, got " + v.dump());
-  if (d < lo || d > hi) fail(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
-  return static_cast<int>(d);
-}
-
-std::string string(const SweepJson& v, const std::string& where) {
-  if (!v.is_string()) fail(where, "expected a string, got " + type_of(v));
-  return v.get<std::string>();
-}
+constexpr const char* kFormat = "sinew-sweep";
 
 // a path relative to the sweep file, made absolute; the file must exist
-std::string input_file(const SweepJson& v, const std::string& where, const std::string& base_dir) {
-  const std::string s = string(v, where);
-  if (s.empty()) fail(where, "must not be empty");
+std::string input_file(const std::string& s, const std::string& where, const std::string& base_dir) {
   fs::path p(s);
   if (p.is_relative()) p = fs::path(base_dir) / p;
   std::error_code ec;
   const fs::path abs = fs::weakly_canonical(p, ec);
   if (ec || !fs::is_regular_file(abs, ec))
-    fail(where, "'" + s + "' not found (looked for " + p.string() + "; paths are relative to the sweep file)");
+    archive_fail(where, "'" + s + "' not found (looked for " + p.string() + "; paths are relative to the sweep file)");
   return abs.string();
 }
 
-SweepTaskSpec parse_task(const SweepJson& j, const std::string& base_dir) {
-  if (!j.is_object() || !j.contains("kind")) fail("task", "expected an object with \"kind\": \"optimize\", \"simulate\" or \"calibrate\"");
-  const std::string kind = string(j["kind"], "task.kind");
-  SweepTaskSpec t;
-  if (kind == "optimize") {
-    check_keys(j, "task", {"kind", "gait", "iterations", "method", "warm_start"});
-    t.kind = SweepTaskKind::kOptimize;
-    if (!j.contains("gait")) fail("task.gait", "missing (the gait to optimize, by its name in the robot file)");
-    t.gait = string(j["gait"], "task.gait");
-    if (j.contains("iterations")) t.iterations = integer(j["iterations"], "task.iterations", 0, 10000);
-    if (j.contains("method")) {
-      t.method = string(j["method"], "task.method");
+// what a kind needs beyond the fields that apply to it, and its input files made absolute
+void check_task(SweepTaskSpec& t, const std::string& at, const std::string& base_dir) {
+  const auto need = [&at](const std::string& value, const char* key, const char* what) {
+    if (value.empty()) archive_fail(json_key_path(at, key), std::string("missing (") + what + ")");
+  };
+  switch (t.kind) {
+    case SweepTaskKind::kOptimize:
+      need(t.gait, "gait", "the gait to optimize, by its name in the robot file");
       if (t.method != "gauss-newton" && t.method != "lbfgs")
-        fail("task.method", "expected \"gauss-newton\" or \"lbfgs\", got \"" + t.method + "\"");
-    }
-    if (j.contains("warm_start")) t.warm_start = input_file(j["warm_start"], "task.warm_start", base_dir);
-  } else if (kind == "simulate") {
-    check_keys(j, "task", {"kind", "controls", "steps", "settle"});
-    t.kind = SweepTaskKind::kSimulate;
-    if (j.contains("controls")) t.controls = input_file(j["controls"], "task.controls", base_dir);
-    if (j.contains("steps")) t.steps = integer(j["steps"], "task.steps", 1, 100000000);
-    if (j.contains("settle")) {
-      if (!j["settle"].is_boolean()) fail("task.settle", "expected true or false");
-      t.settle = j["settle"].get<bool>();
-    }
-  } else if (kind == "calibrate") {
-    check_keys(j, "task", {"kind", "tracking", "controls", "fit", "align", "time_offset", "iterations"});
-    t.kind = SweepTaskKind::kCalibrate;
-    if (!j.contains("tracking")) fail("task.tracking", "missing (the tracking file the fit follows)");
-    t.tracking = input_file(j["tracking"], "task.tracking", base_dir);
-    if (!j.contains("controls")) fail("task.controls", "missing (the controls that were played: a result or controls file)");
-    t.controls = input_file(j["controls"], "task.controls", base_dir);
-    if (!j.contains("fit")) fail("task.fit", "missing (the parameters to fit, e.g. \"youngs_modulus,friction\")");
-    t.fit = string(j["fit"], "task.fit");
-    if (auto f = parse_parameter_list(t.fit); !f) fail("task.fit", f.error().message);
-    if (j.contains("align")) {
-      const std::string a = string(j["align"], "task.align");
-      if (a != "rigid" && a != "none") fail("task.align", "expected \"rigid\" or \"none\", got \"" + a + "\"");
-      t.align_rigid = a == "rigid";
-    }
-    if (j.contains("time_offset")) t.time_offset = number(j["time_offset"], "task.time_offset");
-    if (j.contains("iterations")) t.iterations = integer(j["iterations"], "task.iterations", 1, 1000);
-  } else {
-    fail("task.kind", "expected \"optimize\", \"simulate\" or \"calibrate\", got \"" + kind + "\"");
+        archive_fail(json_key_path(at, "method"), "expected \"gauss-newton\" or \"lbfgs\", got \"" + t.method + "\"");
+      break;
+    case SweepTaskKind::kSimulate: break;
+    case SweepTaskKind::kCalibrate:
+      need(t.tracking, "tracking", "the tracking file the fit follows");
+      need(t.controls, "controls", "the controls that were played: a result or controls file");
+      need(t.fit, "fit", "the parameters to fit, e.g. \"youngs_modulus,friction\"");
+      if (auto f = parse_parameter_list(t.fit); !f) archive_fail(json_key_path(at, "fit"), f.error().message);
+      break;
   }
-  return t;
+  const std::pair<std::string*, const char*> inputs[] = {
+      {&t.warm_start, "warm_start"}, {&t.controls, "controls"}, {&t.tracking, "tracking"}};
+  for (const auto& [file, key] : inputs)
+    if (!file->empty()) *file = input_file(*file, json_key_path(at, key), base_dir);
 }
 
-SweepParameter parse_parameter(const SweepJson& j, const std::string& where) {
-  check_keys(j, where, {"path", "values", "range", "n", "scale", "integer"});
-  SweepParameter p;
-  if (!j.contains("path")) fail(where + ".path", "missing (a robot-file field, e.g. \"material.youngs_modulus\")");
-  auto path = parse_field_path(string(j["path"], where + ".path"));
-  if (!path) fail(where + ".path", path.error().message);
-  p.path = *path;
-  const bool has_values = j.contains("values"), has_range = j.contains("range");
-  if (has_values == has_range) fail(where, "give exactly one of \"values\" (a list) or \"range\" ([lo, hi] with \"n\")");
-  if (j.contains("integer")) {
-    if (!j["integer"].is_boolean()) fail(where + ".integer", "expected true or false");
-    p.integer = j["integer"].get<bool>();
-  }
-  if (has_values) {
-    for (const char* k : {"n", "scale"})
-      if (j.contains(k)) fail(where + "." + k, "only applies to a \"range\"");
-    const SweepJson& v = j["values"];
-    if (!v.is_array() || v.empty()) fail(where + ".values", "expected a non-empty list of values");
-    for (size_t i = 0; i < v.size(); ++i) {
-      const std::string w = where + ".values[" + std::to_string(i) + "]";
-      if (v[i].is_number()) number(v[i], w);
-      else if (!v[i].is_string() && !v[i].is_boolean())
-        fail(w, "expected a number, a string or true/false, got " + std::string(v[i].type_name()));
-      p.values.push_back(p.integer && v[i].is_number() ? SweepJson(std::llround(v[i].get<double>())) : v[i]);
+// values xor range, the values' types (integers rounded) and what the design needs of a range
+void check_parameter(SweepParameter& p, const std::string& at, SweepDesign design) {
+  if (p.values.has_value() == p.range.has_value())
+    archive_fail(at, "give exactly one of \"values\" (a list) or \"range\" ([lo, hi] with \"n\")");
+  if (p.values) {
+    const std::string values = json_key_path(at, "values");
+    if (p.values->empty()) archive_fail(values, "expected a non-empty list of values");
+    for (size_t i = 0; i < p.values->size(); ++i) {
+      Json& v = (*p.values)[i];
+      if (v.is_number() && p.integer) v = Json(std::llround(v.get<double>()));
+      else if (!v.is_number() && !v.is_string() && !v.is_boolean())
+        archive_fail(json_index_path(values, i), std::string("expected a number, a string or true/false, got ") + v.type_name());
     }
-    return p;
+    return;
   }
-  p.has_range = true;
-  const SweepJson& r = j["range"];
-  if (!r.is_array() || r.size() != 2) fail(where + ".range", "expected [lo, hi]");
-  p.lo = number(r[0], where + ".range[0]");
-  p.hi = number(r[1], where + ".range[1]");
-  if (!(p.lo < p.hi)) fail(where + ".range", "expected lo < hi, got [" + r[0].dump() + ", " + r[1].dump() + "]");
-  if (j.contains("n")) p.n = integer(j["n"], where + ".n", 1, 100000);
-  if (j.contains("scale")) {
-    const std::string s = string(j["scale"], where + ".scale");
-    if (s != "linear" && s != "log") fail(where + ".scale", "expected \"linear\" or \"log\", got \"" + s + "\"");
-    p.log_scale = s == "log";
-    if (p.log_scale && !(p.lo > 0)) fail(where + ".range", "a log scale needs lo > 0");
-  }
-  return p;
+  const auto [lo, hi] = *p.range;
+  const std::string range = json_key_path(at, "range");
+  if (!(lo < hi)) archive_fail(range, "expected lo < hi, got [" + format_number(lo) + ", " + format_number(hi) + "]");
+  if (p.log_scale && !(lo > 0)) archive_fail(range, "a log scale needs lo > 0");
+  if (design != SweepDesign::kLatinHypercube && p.n < 1)
+    archive_fail(json_key_path(at, "n"), std::string("missing: a ") + (design == SweepDesign::kGrid ? "grid" : "zip") +
+                                             " needs the number of points of a range");
+  if (design == SweepDesign::kLatinHypercube && p.n != 0)
+    archive_fail(json_key_path(at, "n"),
+                 "a latin hypercube samples ranges itself: give the number of samples in design.latin_hypercube");
 }
 
-SweepJson range_value(const SweepParameter& p, double t) {
-  double v = p.log_scale ? std::exp(std::log(p.lo) + t * (std::log(p.hi) - std::log(p.lo))) : p.lo + t * (p.hi - p.lo);
-  if (t >= 1) v = p.hi;  // exact ends, no round-off
-  if (t <= 0) v = p.lo;
-  if (p.integer) return SweepJson(std::llround(v));
-  return SweepJson(v);
+Json range_value(const SweepParameter& p, double t) {
+  const double lo = (*p.range)[0], hi = (*p.range)[1];
+  double v = p.log_scale ? std::exp(std::log(lo) + t * (std::log(hi) - std::log(lo))) : lo + t * (hi - lo);
+  if (t >= 1) v = hi;  // exact ends, no round-off
+  if (t <= 0) v = lo;
+  return p.integer ? Json(std::llround(v)) : Json(v);
 }
 
 }  // namespace
+
+void archive_read(const Json& j, const std::string& path, SweepDesignSpec& out) {
+  if (j.is_object()) {
+    out.kind = SweepDesign::kLatinHypercube;
+    read_fields_or_throw(j, path, out.latin_hypercube);
+    return;
+  }
+  if (j == "latin_hypercube")
+    archive_fail(path, "a latin hypercube needs its number of samples: {\"latin_hypercube\": n, \"seed\": s}");
+  for (const EnumWord<SweepDesign>& w : enum_words(SweepDesign{}))
+    if (j == w.word) {
+      out.kind = w.value;
+      return;
+    }
+  archive_fail(path, "expected \"grid\", \"zip\" or {\"latin_hypercube\": n, \"seed\": s}, got " + describe_json(j));
+}
+
+Json archive_write(const SweepDesignSpec& d) {
+  if (d.kind == SweepDesign::kLatinHypercube) return write_fields(d.latin_hypercube);
+  return Json(enum_word(d.kind));
+}
+
+void archive_read(const Json& j, const std::string& path, FieldPath& out) {
+  auto p = parse_field_path(json_string(j, path));
+  if (!p) archive_fail(path, p.error().message);
+  out = std::move(*p);
+}
+
+Json archive_write(const FieldPath& p) { return Json(p.text); }
+
+Status check_sweep(SweepSpec& spec, const std::string& base_dir, const std::string& path) {
+  try {
+    spec.robot_path = input_file(spec.robot_path, json_key_path(path, "robot"), base_dir);
+    check_task(spec.task, json_key_path(path, "task"), base_dir);
+    const std::string params = json_key_path(path, "parameters");
+    if (spec.parameters.empty()) archive_fail(params, "expected a non-empty list of {\"path\", \"values\" | \"range\"}");
+    std::set<std::string> seen;
+    for (size_t i = 0; i < spec.parameters.size(); ++i) {
+      SweepParameter& p = spec.parameters[i];
+      check_parameter(p, json_index_path(params, i), spec.design.kind);
+      if (!seen.insert(p.path.text).second)
+        archive_fail(json_key_path(json_index_path(params, i), "path"), "'" + p.path.text + "' is swept twice");
+    }
+    if (spec.design.kind == SweepDesign::kZip) {
+      const size_t n = spec.parameters[0].levels().size();
+      for (size_t i = 1; i < spec.parameters.size(); ++i)
+        if (spec.parameters[i].levels().size() != n)
+          archive_fail(json_index_path(params, i), "a zip pairs the lists element by element, so every parameter needs " +
+                                                       std::to_string(n) + " values (as parameters[0]), got " +
+                                                       std::to_string(spec.parameters[i].levels().size()));
+    }
+    size_t tasks = 1;
+    if (spec.design.kind == SweepDesign::kGrid)
+      for (const auto& p : spec.parameters) tasks *= p.levels().size();
+    if (tasks > 1000000) archive_fail(params, "the grid has " + std::to_string(tasks) + " tasks (more than a million)");
+  } catch (const ArchiveFailure& f) {
+    return Error::invalid(f.message);
+  }
+  return ok_status();
+}
 
 // ---------------------------------------------------------------- field paths
 
@@ -224,13 +200,15 @@ Result<FieldPath> parse_field_path(const std::string& text) {
 namespace {
 
 // walks the path from step `s` below `node` (whose path so far is `at`)
-void set_at(SweepJson& node, const FieldPath& path, size_t s, const SweepJson& value, const std::string& at) {
+void set_at(Json& node, const FieldPath& path, size_t s, const Json& value, const std::string& at) {
   const FieldPath::Step& step = path.steps[s];
   const bool last = s + 1 == path.steps.size();
   switch (step.kind) {
     case FieldPath::Step::Kind::kKey: {
-      const std::string here = at.empty() ? step.key : at + "." + step.key;
-      if (!node.is_object()) fail(path.text, "'" + at + "' is " + std::string(node.type_name()) + ", not an object, so it has no key '" + step.key + "'");
+      const std::string here = json_key_path(at, step.key);
+      if (!node.is_object())
+        archive_fail(path.text, "'" + at + "' is " + std::string(node.type_name()) + ", not an object, so it has no key '" +
+                                    step.key + "'");
       if (last) {
         // an absent last key is a field left at its default; the robot reader judges it
         node[step.key] = value;
@@ -239,24 +217,24 @@ void set_at(SweepJson& node, const FieldPath& path, size_t s, const SweepJson& v
       if (!node.contains(step.key)) {
         std::string keys;
         for (const auto& item : node.items()) keys += (keys.empty() ? "" : ", ") + item.key();
-        fail(path.text, "the robot file has no '" + here + "' (" + (at.empty() ? "the top level" : "'" + at + "'") +
-                            " has: " + (keys.empty() ? "nothing" : keys) + ")");
+        archive_fail(path.text, "the robot file has no '" + here + "' (" + (at.empty() ? "the top level" : "'" + at + "'") +
+                                    " has: " + (keys.empty() ? "nothing" : keys) + ")");
       }
       set_at(node[step.key], path, s + 1, value, here);
       return;
     }
     case FieldPath::Step::Kind::kIndex:
     case FieldPath::Step::Kind::kEvery: {
-      if (!node.is_array()) fail(path.text, "'" + at + "' is " + std::string(node.type_name()) + ", not an array");
+      if (!node.is_array()) archive_fail(path.text, "'" + at + "' is " + std::string(node.type_name()) + ", not an array");
       if (step.kind == FieldPath::Step::Kind::kIndex) {
         if (step.index >= node.size())
-          fail(path.text, "'" + at + "' has " + std::to_string(node.size()) + " elements, so [" +
-                              std::to_string(step.index) + "] does not exist");
-        set_at(node[step.index], path, s + 1, value, at + "[" + std::to_string(step.index) + "]");
+          archive_fail(path.text, "'" + at + "' has " + std::to_string(node.size()) + " elements, so [" +
+                                      std::to_string(step.index) + "] does not exist");
+        set_at(node[step.index], path, s + 1, value, json_index_path(at, step.index));
         return;
       }
-      if (node.empty()) fail(path.text, "'" + at + "' is empty, so [*] names nothing");
-      for (size_t i = 0; i < node.size(); ++i) set_at(node[i], path, s + 1, value, at + "[" + std::to_string(i) + "]");
+      if (node.empty()) archive_fail(path.text, "'" + at + "' is empty, so [*] names nothing");
+      for (size_t i = 0; i < node.size(); ++i) set_at(node[i], path, s + 1, value, json_index_path(at, i));
       return;
     }
   }
@@ -264,10 +242,10 @@ void set_at(SweepJson& node, const FieldPath& path, size_t s, const SweepJson& v
 
 }  // namespace
 
-Status set_field(SweepJson& doc, const FieldPath& path, const SweepJson& value, const std::string& where) {
+Status set_field(Json& doc, const FieldPath& path, const Json& value, const std::string& where) {
   try {
     set_at(doc, path, 0, value, "");
-  } catch (const SweepFailure& f) {
+  } catch (const ArchiveFailure& f) {
     return Error::invalid(where + ": " + f.message);
   }
   return ok_status();
@@ -275,17 +253,17 @@ Status set_field(SweepJson& doc, const FieldPath& path, const SweepJson& value, 
 
 // ---------------------------------------------------------------- parameters and designs
 
-std::vector<SweepJson> SweepParameter::levels() const {
-  if (!has_range) return values;
-  std::vector<SweepJson> out;
+std::vector<Json> SweepParameter::levels() const {
+  if (!range) return values.value_or(std::vector<Json>{});
+  std::vector<Json> out;
   for (int i = 0; i < n; ++i) out.push_back(range_value(*this, n == 1 ? 0.0 : static_cast<double>(i) / (n - 1)));
   return out;
 }
 
-SweepJson SweepParameter::sample(double u) const {
-  if (has_range) return range_value(*this, u);
-  const size_t i = std::min(values.size() - 1, static_cast<size_t>(u * static_cast<double>(values.size())));
-  return values[i];
+Json SweepParameter::sample(double u) const {
+  if (range) return range_value(*this, u);
+  const std::vector<Json>& v = *values;  // check_sweep: values when there is no range
+  return v[std::min(v.size() - 1, static_cast<size_t>(u * static_cast<double>(v.size())))];
 }
 
 unsigned long long SplitMix64::next() {
@@ -306,68 +284,18 @@ size_t SplitMix64::below(size_t n) {
 }
 
 Result<SweepSpec> parse_sweep_json(const std::string& text, const std::string& base_dir, const std::string& source) {
-  SweepJson j;
-  try {
-    j = SweepJson::parse(text);
-  } catch (const std::exception& e) {
-    return Error::invalid(source + ": not valid JSON (" + e.what() + ")");
-  }
+  Result<Json> j = parse_json_text(text, "the sweep file");
+  if (!j) return Error::invalid(source + ": " + j.error().message);
   SweepSpec spec;
-  spec.source_path = source;
-  spec.text_json = j;
   try {
-    check_keys(j, "", {"format", "robot", "task", "design", "parameters"});
-    if (j.contains("format") && j["format"] != "sinew-sweep") fail("format", "expected \"sinew-sweep\"");
-    if (!j.contains("robot")) fail("robot", "missing (the base robot file, relative to the sweep file)");
-    spec.robot_path = input_file(j["robot"], "robot", base_dir);
-    if (!j.contains("task")) fail("task", "missing (e.g. {\"kind\": \"optimize\", \"gait\": \"walk\"})");
-    spec.task = parse_task(j["task"], base_dir);
-
-    const SweepJson design = j.value("design", SweepJson("grid"));
-    if (design.is_string()) {
-      const std::string d = design.get<std::string>();
-      if (d == "grid") spec.design = SweepDesign::kGrid;
-      else if (d == "zip") spec.design = SweepDesign::kZip;
-      else fail("design", "expected \"grid\", \"zip\" or {\"latin_hypercube\": n, \"seed\": s}, got \"" + d + "\"");
-    } else if (design.is_object()) {
-      check_keys(design, "design", {"latin_hypercube", "seed"});
-      if (!design.contains("latin_hypercube")) fail("design.latin_hypercube", "missing (the number of samples)");
-      spec.design = SweepDesign::kLatinHypercube;
-      spec.samples = integer(design["latin_hypercube"], "design.latin_hypercube", 1, 100000);
-      if (design.contains("seed")) spec.seed = static_cast<unsigned long long>(integer(design["seed"], "design.seed", 0, 2147483647));
-    } else {
-      fail("design", "expected \"grid\", \"zip\" or {\"latin_hypercube\": n, \"seed\": s}");
-    }
-
-    if (!j.contains("parameters") || !j["parameters"].is_array() || j["parameters"].empty())
-      fail("parameters", "expected a non-empty list of {\"path\", \"values\" | \"range\"}");
-    std::set<std::string> seen;
-    for (size_t i = 0; i < j["parameters"].size(); ++i) {
-      const std::string where = "parameters[" + std::to_string(i) + "]";
-      SweepParameter p = parse_parameter(j["parameters"][i], where);
-      if (!seen.insert(p.path.text).second) fail(where + ".path", "'" + p.path.text + "' is swept twice");
-      if (spec.design != SweepDesign::kLatinHypercube && p.has_range && p.n < 1)
-        fail(where + ".n", "missing: a " + std::string(spec.design == SweepDesign::kGrid ? "grid" : "zip") +
-                               " needs the number of points of a range");
-      if (spec.design == SweepDesign::kLatinHypercube && p.n != 0)
-        fail(where + ".n", "a latin hypercube samples ranges itself: give the number of samples in design.latin_hypercube");
-      spec.parameters.push_back(std::move(p));
-    }
-    if (spec.design == SweepDesign::kZip) {
-      const size_t n = spec.parameters[0].levels().size();
-      for (size_t i = 1; i < spec.parameters.size(); ++i)
-        if (spec.parameters[i].levels().size() != n)
-          fail("parameters[" + std::to_string(i) + "]", "a zip pairs the lists element by element, so every parameter needs " +
-                                                            std::to_string(n) + " values (as parameters[0]), got " +
-                                                            std::to_string(spec.parameters[i].levels().size()));
-    }
-    size_t tasks = 1;
-    if (spec.design == SweepDesign::kGrid)
-      for (const auto& p : spec.parameters) tasks *= p.levels().size();
-    if (tasks > 1000000) fail("parameters", "the grid has " + std::to_string(tasks) + " tasks (more than a million)");
-  } catch (const SweepFailure& f) {
+    json_object(*j, "");
+    if (j->contains("format") || j->contains("version")) check_file_format(*j, kFormat, kSweepFileVersion, "a sweep file");
+    read_fields_or_throw(*j, "", spec, {"format", "version"});
+  } catch (const ArchiveFailure& f) {
     return Error::invalid(source + ": " + f.message);
   }
+  if (Status st = check_sweep(spec, base_dir); !st) return Error::invalid(source + ": " + st.error().message);
+  spec.source_path = source;
   return spec;
 }
 
@@ -381,9 +309,9 @@ Result<SweepSpec> load_sweep(const std::string& path) {
 std::vector<SweepPoint> expand_sweep(const SweepSpec& spec) {
   std::vector<SweepPoint> points;
   const size_t np = spec.parameters.size();
-  std::vector<std::vector<SweepJson>> levels;
+  std::vector<std::vector<Json>> levels;
   for (const auto& p : spec.parameters) levels.push_back(p.levels());
-  switch (spec.design) {
+  switch (spec.design.kind) {
     case SweepDesign::kGrid: {
       // an odometer over the levels, the last parameter turning fastest
       std::vector<size_t> at(np, 0);
@@ -413,8 +341,8 @@ std::vector<SweepPoint> expand_sweep(const SweepSpec& spec) {
       break;
     case SweepDesign::kLatinHypercube: {
       // per parameter: a random permutation of the n strata, a random point in each
-      const size_t n = static_cast<size_t>(spec.samples);
-      SplitMix64 rng(spec.seed);
+      const size_t n = static_cast<size_t>(spec.design.latin_hypercube.samples);
+      SplitMix64 rng(static_cast<unsigned long long>(spec.design.latin_hypercube.seed));
       std::vector<std::vector<double>> u(np, std::vector<double>(n));
       for (size_t i = 0; i < np; ++i) {
         std::vector<size_t> perm(n);
@@ -434,8 +362,8 @@ std::vector<SweepPoint> expand_sweep(const SweepSpec& spec) {
   return points;
 }
 
-Result<SweepJson> robot_for_task(const SweepSpec& spec, const SweepJson& base_robot, const SweepPoint& point) {
-  SweepJson robot = base_robot;
+Result<Json> robot_for_task(const SweepSpec& spec, const Json& base_robot, const SweepPoint& point) {
+  Json robot = base_robot;
   const std::string task = "task " + std::to_string(point.index);
   for (size_t i = 0; i < spec.parameters.size(); ++i) {
     const std::string where = spec.source_path + ": " + task + ", parameters[" + std::to_string(i) + "] = " +
@@ -460,7 +388,7 @@ Result<SweepJson> robot_for_task(const SweepSpec& spec, const SweepJson& base_ro
   return robot;
 }
 
-std::string sweep_value_text(const SweepJson& v) {
+std::string sweep_value_text(const Json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
   if (v.is_number()) return format_number(v.get<double>());

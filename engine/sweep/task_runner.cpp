@@ -120,7 +120,7 @@ Status run_simulate_task(const SweepFolder& folder, int index, const RobotSpec& 
   const Eigen::Vector3d c0 = record.com.front(), c1 = record.com.back();
   const double duration = steps * model->time_step;
   const double distance = std::hypot(c1.x() - c0.x(), c1.z() - c0.z());
-  SweepJson j;
+  Json j;
   j["format"] = "sinew-sweep-simulation";
   j["version"] = 1;
   j["robot"] = {{"path", folder.robot_file(index)}, {"name", model->name}, {"hash_fnv1a64", fnv1a_hex(robot_bytes)},

@@ -1,5 +1,5 @@
-// The sweep folder (manifest, inputs, task robot files, statuses), the task
-// supervisor and the local pool with stand-in task processes (shell scripts that
+// The sweep folder (manifest, inputs, task robot files, statuses, their field lists), the
+// task supervisor and the local pool with stand-in task processes (shell scripts that
 // succeed, fail, crash or hang), the table, and the Slurm script.
 #include <signal.h>
 #include <unistd.h>
@@ -7,10 +7,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include <gtest/gtest.h>
 
+#include "../field_test_util.hpp"
 #include "common/atomic_file.hpp"
 #include "spec/robot_spec.hpp"
 #include "sweep/collect.hpp"
@@ -24,6 +26,7 @@ namespace sinew {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::expect_round_trip;
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -38,7 +41,7 @@ class SweepFolderTest : public ::testing::Test {
     fs::copy_file(std::string(SINEW_SOURCE_DIR) + "/assets/meshes/tripod.mesh", root_ / "robots" / "tripod.mesh");
     auto text = read_file(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
     ASSERT_TRUE(text.ok());
-    SweepJson robot = SweepJson::parse(*text);
+    Json robot = Json::parse(*text);
     robot["body"]["tet_mesh"] = "tripod.mesh";
     write("robots/tripod.json", robot.dump(2));
     write("sweep.json", R"({"robot": "robots/tripod.json", "task": {"kind": "simulate", "steps": 3},
@@ -183,6 +186,107 @@ TEST_F(SweepFolderTest, StatusFilesRoundTripAndDeadRunnersCountAsMissing) {
   EXPECT_TRUE(task_needs_run(read_task_status(f, 4), false));
 }
 
+TEST(SweepFolderFields, EveryMemberIsListedAndEveryFieldRoundTrips) {
+  EXPECT_EQ(member_count<TaskStatus>(), field_count<TaskStatus>());
+  EXPECT_EQ(member_count<SweepManifest>(), field_count<SweepManifest>());
+  TaskStatus s;
+  s.state = TaskState::kInterrupted;
+  s.reason = "stopped by SIGTERM";
+  s.exit_code = 143;
+  s.seconds = 2.5;
+  s.host = "node7";
+  s.pid = 4242;
+  s.started = "2026-01-02T03:04:05Z";
+  s.finished = "2026-01-02T03:04:08Z";
+  s.runner = "slurm 77_3";
+  expect_round_trip(s);
+  SweepManifest m;
+  m.source = "../six.sweep.json";
+  m.sweep.robot_path = "inputs/tripod.json";
+  m.sweep.task.gait = "walk";
+  SweepParameter p;
+  p.path = *parse_field_path("ground.friction");
+  p.values = std::vector<Json>{Json(100), Json(200)};
+  m.sweep.parameters = {p};
+  m.parameters = {"ground.friction"};
+  m.tasks = {SweepPoint{0, {Json(100)}}, SweepPoint{1, {Json(200)}}};
+  m.inputs = {{"tripod.json", "0123456789abcdef"}};
+  expect_round_trip(m);
+}
+
+TEST_F(SweepFolderTest, AStatusIsReadLenientlyAndADamagedOneCountsAsMissing) {
+  const SweepFolder f = prepare();
+  ASSERT_TRUE(write_file_atomic(f.result_file(1), "{}").ok());
+  TaskStatus s;
+  s.state = TaskState::kDone;
+  s.reason = "r";
+  s.exit_code = 3;
+  s.seconds = 2;
+  s.host = "h";
+  s.pid = 42;
+  s.started = "2026-01-02T03:04:05Z";
+  s.finished = "2026-01-02T03:04:08Z";
+  s.runner = "local";
+  ASSERT_TRUE(write_task_status(f, 1, s).ok());
+  EXPECT_TRUE(read_task_status(f, 1) == s);
+  // the format and the task's index first, then the fields
+  const Json j = Json::parse(*read_file(f.status_file(1)));
+  EXPECT_EQ(j.begin().key(), "format");
+  EXPECT_EQ(j["format"], "sinew-sweep-task-status");
+  EXPECT_EQ(j["index"], 1);
+  EXPECT_EQ(j["state"], "done");
+  // a field it cannot read keeps its default, a key it does not know is passed over
+  write("out/tasks/0001/status.json", R"({"format": "sinew-sweep-task-status", "index": 1, "state": "failed",
+    "reason": "r", "exit_code": "three", "seconds": -1, "from_a_newer_sinew": 1})");
+  TaskStatus r = read_task_status(f, 1);
+  EXPECT_EQ(r.state, TaskState::kFailed);
+  EXPECT_EQ(r.reason, "r");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.seconds, 0);
+  // cut short, of another format, not an object or in an unknown state: missing (the task runs again)
+  for (const char* text : {R"({"format": "sinew-sweep-task-status", "state": "fail)", R"({"format": "other", "state": "failed"})",
+                           R"(["failed"])", R"({"format": "sinew-sweep-task-status", "state": "finished"})", ""}) {
+    write("out/tasks/0001/status.json", text);
+    EXPECT_EQ(read_task_status(f, 1).state, TaskState::kMissing) << text;
+  }
+}
+
+TEST_F(SweepFolderTest, TheManifestIsReadStrictly) {
+  const SweepFolder f = prepare();
+  const std::string path = f.dir + "/sweep.json";
+  const Json m = Json::parse(*read_file(path));
+  std::vector<std::string> keys;
+  for (const auto& item : m.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "source", "sweep", "parameters", "tasks", "inputs"}));
+  EXPECT_EQ(m["sweep"]["robot"], "inputs/tripod.json");
+  const auto refused = [&](const std::function<void(Json&)>& change, const std::string& message) {
+    Json bad = m;
+    change(bad);
+    write("out/sweep.json", bad.dump(2));
+    auto r = open_sweep_folder(f.dir);
+    ASSERT_FALSE(r.ok()) << bad.dump();
+    EXPECT_EQ(r.error().message, path + ": " + message);
+  };
+  refused([](Json& j) { j["sweep"]["task"]["stpes"] = 3; },
+          "sweep.task.stpes: unknown key (expected one of: kind, gait, iterations, method, warm_start, controls, steps, "
+          "settle, tracking, fit, align, time_offset)");
+  refused([](Json& j) { j["extra"] = 1; },
+          "extra: unknown key (expected one of: format, version, source, sweep, parameters, tasks, inputs)");
+  refused([](Json& j) { j["tasks"] = Json::object(); }, "tasks: expected an array, got object");
+  refused([](Json& j) { j["tasks"][0]["index"] = "0"; }, "tasks[0].index: expected an integer, got string");
+  refused([](Json& j) { j["inputs"]["tripod.json"] = 7; }, "inputs.tripod.json: expected a string, got number");
+  refused([](Json& j) { j["sweep"]["robot"] = "inputs/gone.json"; },
+          "sweep.robot: 'inputs/gone.json' not found (looked for " + f.dir +
+              "/inputs/gone.json; paths are relative to the sweep file)");
+  refused([](Json& j) { j["tasks"][1]["values"][0] = 1; },
+          "the tasks listed do not match the sweep's design as this build expands it; the folder was made by a "
+          "different Sinew");
+  refused([](Json& j) { j["format"] = "sinew-sweep"; },
+          "format: not a sweep folder's manifest (expected \"format\": \"sinew-sweep-folder\", got string \"sinew-sweep\")");
+  write("out/sweep.json", m.dump(2));
+  EXPECT_TRUE(open_sweep_folder(f.dir).ok());
+}
+
 TEST_F(SweepFolderTest, TheSupervisorRecordsSuccessFailureCrashAndInterruption) {
   const SweepFolder f = prepare();
   // a stand-in worker (run as WORKER --headless sweep-task DIR --index I --worker): $3 is DIR, $5 the index
@@ -241,7 +345,7 @@ TEST_F(SweepFolderTest, TheLocalPoolRunsWhatIsMissingAndSurvivesCrashes) {
 d="$3/tasks/$(printf %04d "$5")"
 if [ "$5" = 1 ]; then kill -KILL $$; fi
 sleep 0.2
-echo '{"speed_body_lengths_per_min": 2.5, "objective": 0.125, "heading_change_deg": -1, "report": {"max_tilt_deg": 4}}' > "$d/result.json"
+echo '{"format": "sinew-sweep-simulation", "version": 1, "steps": 3, "complete": true, "speed_body_lengths_per_min": 2.5}' > "$d/result.json"
 echo "{\"format\": \"sinew-sweep-task-status\", \"index\": $5, \"state\": \"done\", \"seconds\": 0.25}" > "$d/status.json"
 )SH");
   LocalSweepOptions o;
@@ -270,7 +374,7 @@ echo "{\"format\": \"sinew-sweep-task-status\", \"index\": $5, \"state\": \"done
   EXPECT_EQ(s.skipped, 5);
   EXPECT_EQ(s.failed, 1);
 
-  // the table: figures under the result file's names, the reason of the failure
+  // the table: figures under the result file's names (a simulate task has only its speed), the reason of the failure
   const SweepTable t = collect_sweep(f);
   ASSERT_EQ(t.rows.size(), 6u);
   EXPECT_EQ(t.count(TaskState::kDone), 5);
@@ -282,19 +386,19 @@ echo "{\"format\": \"sinew-sweep-task-status\", \"index\": $5, \"state\": \"done
   std::getline(lines, row1);
   EXPECT_EQ(header, "index,material.youngs_modulus,motors[*].spool_radius,status,speed_body_lengths_per_min,objective,"
                     "heading_change_deg,speed_cycles_3_4_body_lengths_per_min,max_tilt_deg,seconds,reason");
-  EXPECT_EQ(row0, "0,20000,0.004,done,2.5,0.125,-1,,4,0.25,");
+  EXPECT_EQ(row0, "0,20000,0.004,done,2.5,,,,,0.25,");
   EXPECT_TRUE(contains(row1, "1,20000,0.005,failed,,,,,,")) << row1;
   EXPECT_TRUE(contains(row1, "killed by signal 9")) << row1;
 
   // the editor's table: sorted by a column, numbers as numbers, empty cells last either way
   ASSERT_EQ(sweep_column_count(t), 11);
   EXPECT_EQ(sweep_column_name(t, 2), "motors[*].spool_radius");
-  EXPECT_EQ(sweep_column_name(t, 5), "objective");
+  EXPECT_EQ(sweep_column_name(t, 4), "speed_body_lengths_per_min");
   EXPECT_EQ(sweep_cell_text(t, t.rows[4], 2), "0.005");
   EXPECT_EQ(sorted_sweep_rows(t, 2, true), (std::vector<int>{2, 5, 1, 4, 0, 3}));  // spool radius, largest first
-  const std::vector<int> by_objective = sorted_sweep_rows(t, 5, false);
-  EXPECT_EQ(by_objective.back(), 1);  // the failed task has none
-  EXPECT_EQ(sorted_sweep_rows(t, 5, true).back(), 1);
+  const std::vector<int> by_speed = sorted_sweep_rows(t, 4, false);
+  EXPECT_EQ(by_speed.back(), 1);  // the failed task has none
+  EXPECT_EQ(sorted_sweep_rows(t, 4, true).back(), 1);
   EXPECT_EQ(sorted_sweep_rows(t, 3, false).back(), 1);  // "done" < "failed"
 }
 

@@ -1,4 +1,5 @@
-// Sweep files: field paths, designs (grid, zip, latin hypercube), and the refusal
+// Sweep files: field paths, designs (grid, zip, latin hypercube), the field lists (every
+// field round-trips; unknown keys and wrong types are refused by path), and the refusal
 // of invalid paths and values before anything runs, naming the field.
 #include <filesystem>
 #include <fstream>
@@ -6,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../field_test_util.hpp"
 #include "common/atomic_file.hpp"
 #include "sweep/sweep_spec.hpp"
 
@@ -13,6 +15,7 @@ namespace sinew {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::expect_round_trip;
 
 const std::string kRobots = std::string(SINEW_SOURCE_DIR) + "/robots";
 
@@ -27,10 +30,10 @@ const char* kExample = R"({"robot": "tripod.json",
 
 Result<SweepSpec> parse(const std::string& text) { return parse_sweep_json(text, kRobots, "test.sweep.json"); }
 
-SweepJson tripod() {
+Json tripod() {
   auto text = read_file(kRobots + "/tripod.json");
   EXPECT_TRUE(text.ok());
-  return SweepJson::parse(*text);
+  return Json::parse(*text);
 }
 
 TEST(FieldPath, ParsesKeysIndicesAndEvery) {
@@ -54,7 +57,7 @@ TEST(FieldPath, ParsesKeysIndicesAndEvery) {
 }
 
 TEST(FieldPath, SetsEveryElementAndRefusesWhatIsNotThere) {
-  SweepJson robot = tripod();
+  Json robot = tripod();
   ASSERT_TRUE(set_field(robot, *parse_field_path("motors[*].spool_radius"), 0.007, "t").ok());
   for (const auto& m : robot["motors"]) EXPECT_EQ(m["spool_radius"], 0.007);
   // the last key may be absent: a field left at its default
@@ -88,7 +91,7 @@ TEST(SweepSpec, TheIssuesExampleIsSixTasksLastParameterFastest) {
     EXPECT_DOUBLE_EQ(points[i].values[1].get<double>(), i % 2 == 0 ? 0.01 : 0.02);
   }
   // every task's robot file is valid and carries its values
-  const SweepJson base = tripod();
+  const Json base = tripod();
   for (const auto& pt : points) {
     auto robot = robot_for_task(*spec, base, pt);
     ASSERT_TRUE(robot.ok()) << robot.error().message;
@@ -149,7 +152,7 @@ TEST(SweepSpec, LatinHypercubeHasOneSampleInEveryStratumAndIsReproducible) {
 }
 
 TEST(SweepSpec, InvalidPathsAndValuesAreRefusedNamingTheField) {
-  const SweepJson base = tripod();
+  const Json base = tripod();
   // judged by the robot reader, for the first task that breaks it
   const auto refused = [&](const std::string& parameter, const std::vector<std::string>& parts) {
     auto spec = parse(R"({"robot": "tripod.json", "task": {"kind": "optimize", "gait": "walk"},
@@ -193,7 +196,7 @@ TEST(SweepSpec, InvalidPathsAndValuesAreRefusedNamingTheField) {
   bad(R"({"robot": "tripod.json", "task": {"kind": "optimize"}, "parameters": [{"path": "a", "values": [1]}]})",
       "task.gait: missing");
   bad(R"({"robot": "tripod.json", "task": {"kind": "simulate", "gait": "walk"}, "parameters": [{"path": "a", "values": [1]}]})",
-      "task.gait: unknown key");
+      "task.gait: applies to \"kind\": \"optimize\" only");
 
   // a gait the robot does not have
   auto spec = parse(R"({"robot": "tripod.json", "task": {"kind": "optimize", "gait": "gallop"},
@@ -202,6 +205,156 @@ TEST(SweepSpec, InvalidPathsAndValuesAreRefusedNamingTheField) {
   auto r = robot_for_task(*spec, base, expand_sweep(*spec)[0]);
   ASSERT_FALSE(r.ok());
   EXPECT_TRUE(contains(r.error().message, "no gait named 'gallop' (it has: walk)")) << r.error().message;
+}
+
+// members a struct holds but does not store, each for a reason
+TEST(SweepFields, EveryMemberIsListedOrNamedAsNotStored) {
+  EXPECT_EQ(member_count<SweepTaskSpec>(), field_count<SweepTaskSpec>());
+  EXPECT_EQ(member_count<SweepParameter>(), field_count<SweepParameter>());
+  EXPECT_EQ(member_count<LatinHypercube>(), field_count<LatinHypercube>());
+  EXPECT_EQ(member_count<SweepPoint>(), field_count<SweepPoint>());
+  // source_path is where the file was read from
+  EXPECT_EQ(member_count<SweepSpec>(), field_count<SweepSpec>() + 1);
+}
+
+TEST(SweepFields, EveryFieldRoundTrips) {
+  // each kind of task has fields of its own
+  SweepTaskSpec optimize;
+  optimize.gait = "walk";
+  optimize.iterations = 7;
+  optimize.method = "lbfgs";
+  optimize.warm_start = "prior.json";
+  expect_round_trip(optimize, {"kind"});  // optimize is the default kind
+  SweepTaskSpec simulate;
+  simulate.kind = SweepTaskKind::kSimulate;
+  simulate.controls = "controls.json";
+  simulate.steps = 9;
+  simulate.settle = false;
+  expect_round_trip(simulate);
+  SweepTaskSpec calibrate;
+  calibrate.kind = SweepTaskKind::kCalibrate;
+  calibrate.iterations = 3;
+  calibrate.controls = "played.csv";
+  calibrate.tracking = "track.csv";
+  calibrate.fit = "youngs_modulus,friction";
+  calibrate.align_rigid = true;
+  calibrate.time_offset = 0.25;
+  expect_round_trip(calibrate);
+
+  // a parameter has values or a range
+  SweepParameter listed;
+  listed.path = *parse_field_path("motors[*].spool_radius");
+  listed.values = std::vector<Json>{Json(1), Json("x"), Json(true)};
+  listed.integer = true;
+  expect_round_trip(listed, {"range"});
+  SweepParameter ranged;
+  ranged.path = *parse_field_path("ground.friction");
+  ranged.range = std::array<double, 2>{100, 10000};
+  ranged.n = 3;
+  ranged.log_scale = true;
+  ranged.integer = true;
+  expect_round_trip(ranged, {"values"});
+
+  LatinHypercube lhs;
+  lhs.samples = 32;
+  lhs.seed = 5;
+  expect_round_trip(lhs);
+  SweepPoint point;
+  point.index = 3;
+  point.values = {Json(1.5), Json("x")};
+  expect_round_trip(point);
+
+  SweepSpec spec;
+  spec.robot_path = "robots/tripod.json";
+  spec.task = simulate;
+  spec.design.kind = SweepDesign::kLatinHypercube;
+  spec.design.latin_hypercube = lhs;
+  ranged.n = 0;  // a latin hypercube samples its ranges
+  spec.parameters = {ranged, listed};
+  expect_round_trip(spec);
+}
+
+TEST(SweepFields, TheDesignIsAWordOrAnObject) {
+  const auto read = [](const char* text) {
+    SweepDesignSpec d;
+    try {
+      archive_read(Json::parse(text), "design", d);
+    } catch (const ArchiveFailure& f) {
+      return f.message;
+    }
+    return std::string(enum_word(d.kind)) + " " + std::to_string(d.latin_hypercube.samples) + " " +
+           std::to_string(d.latin_hypercube.seed);
+  };
+  EXPECT_EQ(read(R"("grid")"), "grid 0 1");
+  EXPECT_EQ(read(R"("zip")"), "zip 0 1");
+  EXPECT_EQ(read(R"({"latin_hypercube": 8})"), "latin_hypercube 8 1");
+  EXPECT_EQ(read(R"({"latin_hypercube": 8, "seed": 3})"), "latin_hypercube 8 3");
+  EXPECT_EQ(read(R"("latin_hypercube")"),
+            "design: a latin hypercube needs its number of samples: {\"latin_hypercube\": n, \"seed\": s}");
+  EXPECT_EQ(read("3"), "design: expected \"grid\", \"zip\" or {\"latin_hypercube\": n, \"seed\": s}, got number 3");
+  EXPECT_EQ(read(R"({"seed": 3})"), "design.latin_hypercube: missing");
+  EXPECT_EQ(read(R"({"latin_hypercube": 0})"), "design.latin_hypercube: must be in [1, 100000], got 0");
+  for (const SweepDesign d : {SweepDesign::kGrid, SweepDesign::kZip}) {
+    SweepDesignSpec back;
+    archive_read(archive_write(SweepDesignSpec{d, {}}), "design", back);
+    EXPECT_EQ(back.kind, d);
+  }
+}
+
+// a parsed sweep written through its field lists reads back the same (its paths made absolute)
+TEST(SweepFields, AParsedSweepWrittenAndReadAgainIsTheSame) {
+  for (const std::string& text : {std::string(kExample), std::string(R"({"robot": "tripod.json",
+      "task": {"kind": "simulate", "steps": 4, "settle": false}, "design": {"latin_hypercube": 4, "seed": 9},
+      "parameters": [{"path": "ground.friction", "range": [100, 10000], "scale": "log", "integer": true},
+                     {"path": "gaits.walk.search_seed", "values": [1.4, 2.6], "integer": true}]})")}) {
+    auto spec = parse(text);
+    ASSERT_TRUE(spec.ok()) << spec.error().message;
+    auto again = parse(write_fields(*spec).dump());
+    ASSERT_TRUE(again.ok()) << again.error().message;
+    EXPECT_TRUE(*again == *spec) << write_fields(*spec).dump();
+    EXPECT_EQ(expand_sweep(*again), expand_sweep(*spec));
+  }
+}
+
+TEST(SweepFields, UnknownKeysAndWrongTypesAreRefusedByPath) {
+  const auto refused = [](const std::string& text, const std::string& message) {
+    auto r = parse(text);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_EQ(r.error().message, "test.sweep.json: " + message);
+  };
+  const std::string params = R"("parameters": [{"path": "ground.friction", "values": [1]}])";
+  refused(R"({"robot": "tripod.json", "task": {"kind": "optimize", "gait": "walk", "iteration": 3}, )" + params + "}",
+          "task.iteration: unknown key (expected one of: kind, gait, iterations, method, warm_start, controls, steps, "
+          "settle, tracking, fit, align, time_offset)");
+  refused(R"({"robot": "tripod.json", "task": {"kind": "simulate"}, "desing": "zip", )" + params + "}",
+          "desing: unknown key (expected one of: format, version, robot, task, design, parameters)");
+  refused(R"({"robot": "tripod.json", "task": {"kind": "simulate"}, "design": {"latin_hypercube": 4, "sed": 1}, )" +
+              params + "}",
+          "design.sed: unknown key (expected one of: latin_hypercube, seed)");
+  refused(R"({"robot": "tripod.json", "task": {"kind": "simulate", "steps": "many"}, )" + params + "}",
+          "task.steps: expected an integer, got string");
+  refused(R"({"robot": "tripod.json", "task": {"kind": "walk"}, )" + params + "}",
+          "task.kind: expected \"optimize\", \"simulate\" or \"calibrate\", got string \"walk\"");
+  refused(R"({"robot": 3, "task": {"kind": "simulate"}, )" + params + "}", "robot: expected a string, got number");
+  const std::string head = R"({"robot": "tripod.json", "task": {"kind": "simulate"}, "parameters": )";
+  refused(head + R"([{"path": 3, "values": [1]}]})", "parameters[0].path: expected a string, got number");
+  refused(head + R"([{"path": "ground.friction", "values": 1}]})", "parameters[0].values: expected an array, got number");
+  refused(head + R"([{"path": "ground.friction", "values": [1, {"a": 1}]}]})",
+          "parameters[0].values[1]: expected a number, a string or true/false, got object");
+  refused(head + R"([{"path": "ground.friction", "range": [1, 2, 3], "n": 2}]})",
+          "parameters[0].range: expected [lo, hi], got 3 numbers");
+  refused(head + R"([{"path": "ground.friction", "range": [1, 2], "n": 2, "scale": "cubic"}]})",
+          "parameters[0].scale: expected \"log\" or \"linear\", got string \"cubic\"");
+  refused(head + R"([{"path": "ground.friction", "values": [1], "integer": "yes"}]})",
+          "parameters[0].integer: expected true or false, got string");
+  refused(head + R"([{"path": "ground.friction", "values": [1], "n": 2}]})", "parameters[0].n: only applies to a \"range\"");
+  refused(head + R"([{"path": "ground.friction", "values": [1], "range": [1, 2]}]})",
+          "parameters[0]: give exactly one of \"values\" (a list) or \"range\" ([lo, hi] with \"n\")");
+  refused(head + R"({}})", "parameters: expected an array, got object");
+  refused(R"({"format": "sinew-robot", "robot": "tripod.json", "task": {"kind": "simulate"}, )" + params + "}",
+          "format: not a sweep file (expected \"format\": \"sinew-sweep\", got string \"sinew-robot\")");
+  refused(R"({"robot": "tripod.json", "task": {"kind": "optimize", "gait": "walk", "method": "newton"}, )" + params + "}",
+          "task.method: expected \"gauss-newton\" or \"lbfgs\", got \"newton\"");
 }
 
 }  // namespace
