@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "calib/calibrate.hpp"
+#include "calib/calibration_file.hpp"
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
 #include "job/calibrate_task.hpp"

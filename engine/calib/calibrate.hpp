@@ -135,9 +135,4 @@ Result<Eigen::MatrixXd> simulate_markers(const RobotSpec& spec, const TetMesh& m
 // right, at a third and four fifths of its height): a layout to start from
 std::vector<MarkerSpec> spread_markers(const TetMesh& mesh);
 
-// self-describing JSON (format "sinew-calibration"); defined beside the file's record and
-// its reader, load_calibration_result, in calib/calibration_file.cpp
-std::string calibration_to_json(const CalibrationReport& report, const std::string& robot_path,
-                                const std::string& tracking_path);
-
 }  // namespace sinew

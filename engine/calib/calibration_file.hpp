@@ -2,8 +2,8 @@
 // The calibration result file, CAL.json ("format": "sinew-calibration"), written by
 // `calibrate` and by a sweep's calibrate tasks and read by the sweep's table: the fitted
 // parameters (in the order they were fitted, by name), the marker errors before and after,
-// the iterations, the alignment and the error over time. calibration_to_json
-// (calib/calibrate.hpp) writes a report as this record.
+// the iterations, the alignment and the error over time. calibration_to_json writes a
+// report as this record.
 #include <array>
 #include <optional>
 #include <string>
@@ -131,5 +131,9 @@ std::string calibration_file_to_json(const CalibrationFile& file);
 // strict: the file names its format, and every key is known and of its type and range
 Result<CalibrationFile> parse_calibration_json(const std::string& text, const std::string& source);
 Result<CalibrationFile> load_calibration_result(const std::string& path);
+
+// a report as the file's self-describing JSON (format "sinew-calibration")
+std::string calibration_to_json(const CalibrationReport& report, const std::string& robot_path,
+                                const std::string& tracking_path);
 
 }  // namespace sinew

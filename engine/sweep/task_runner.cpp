@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "calib/calibrate.hpp"
+#include "calib/calibration_file.hpp"
 #include "common/atomic_file.hpp"
 #include "io/result_io.hpp"
 #include "io/trajectory_io.hpp"
@@ -25,6 +26,7 @@
 #include "sim/rollout.hpp"
 #include "spec/robot_spec.hpp"
 #include "sweep/process.hpp"
+#include "sweep/task_summary.hpp"
 
 namespace sinew {
 
@@ -100,19 +102,15 @@ Status run_simulate_task(const SweepFolder& folder, int index, const RobotSpec& 
   const Eigen::Vector3d c0 = record.com.front(), c1 = record.com.back();
   const double duration = steps * model->time_step;
   const double distance = std::hypot(c1.x() - c0.x(), c1.z() - c0.z());
-  Json j;
-  j["format"] = "sinew-sweep-simulation";
-  j["version"] = 1;
-  j["robot"] = {{"path", folder.robot_file(index)}, {"name", model->name}, {"hash_fnv1a64", fnv1a_hex(robot_bytes)},
-                {"body_length", model->body_length}};
-  j["trajectory"] = "trajectory.json";
-  j["steps"] = steps;
-  j["complete"] = tr.ok();
-  j["com_start"] = {c0.x(), c0.y(), c0.z()};
-  j["com_end"] = {c1.x(), c1.y(), c1.z()};
-  j["speed_body_lengths_per_min"] = distance / model->body_length / duration * 60.0;
-  j["timing"] = {{"total", seconds_since(t0)}};
-  return write_file_atomic(folder.result_file(index), j.dump(1) + "\n");
+  SimulationSummary summary;
+  summary.robot = {folder.robot_file(index), model->name, fnv1a_hex(robot_bytes), model->body_length};
+  summary.steps = steps;
+  summary.complete = tr.ok();
+  summary.com_start = c0;
+  summary.com_end = c1;
+  summary.speed_body_lengths_per_min = distance / model->body_length / duration * 60.0;
+  summary.timing.total = seconds_since(t0);
+  return save_simulation_summary(folder.result_file(index), summary);  // its trajectory: "trajectory.json"
 }
 
 Status run_calibrate_task(const SweepFolder& folder, int index, const RobotSpec& spec) {
@@ -170,7 +168,7 @@ Status run_sweep_task(const SweepFolder& folder, int index) {
 TaskStatus supervise_sweep_task(const SweepFolder& folder, int index, const SuperviseOptions& options) {
   TaskStatus status;
   status.host = host_name();
-  status.pid = static_cast<long>(getpid());
+  status.pid = static_cast<int>(getpid());
   status.started = utc_now_iso();
   status.runner = options.runner;
   status.state = TaskState::kRunning;
