@@ -96,6 +96,10 @@ int run_simulate(const SimulateOptions& o) {
     std::fflush(stdout);
     progress.emplace(steps);
   };
+  sink.step = [&](int k, const StepReport& r) {
+    step_seconds += r.seconds;
+    progress->update(k, r, 1e3 * step_seconds / k);
+  };
   auto outcome = run_simulate_task(req, sink);
   if (progress) progress->finish();
   if (!outcome) {

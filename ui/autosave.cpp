@@ -2,13 +2,11 @@
 #include "ui/autosave.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <imgui.h>
-#include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
+#include "common/json_archive.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
@@ -16,6 +14,18 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double kInterval = 5.0;  // [s] between autosaves
+
+// what the autosave knows about the design it saved; read leniently: a damaged file loses
+// only the path the recovery question shows
+struct AutosaveMeta {
+  std::string original_path;  // where the design was saved last ("" if never)
+  double revision = 0;        // the document's edit counter (a double holds it exactly to 2^53)
+};
+template <class V, FieldsOf<AutosaveMeta> T>
+void visit_fields(V& v, T& m) {
+  v(Field("original_path"), m.original_path);
+  v(Field("revision").ge(0), m.revision);
+}
 }  // namespace
 
 bool Autosave::exists() const {
@@ -48,23 +58,19 @@ void Autosave::tick(const Document& doc, double now, Log& log) {
     s.body.tet_mesh_path = "robot.mesh";
     s.body.surface_mesh_path.clear();
   }
-  nlohmann::json meta;
-  meta["original_path"] = doc.path();
-  meta["revision"] = doc.revision();
+  const AutosaveMeta meta{doc.path(), static_cast<double>(doc.revision())};
   if (auto st = write_file_atomic(dir_ + "/robot.json", robot_to_json(s)); !st) {
     log.add("autosave failed: " + st.error().message, true);
     return;
   }
-  (void)write_file_atomic(dir_ + "/meta.json", meta.dump(2));
+  (void)write_file_atomic(dir_ + "/meta.json", write_fields(meta).dump(2));
 }
 
 std::string Autosave::original_path() const {
-  std::ifstream in(dir_ + "/meta.json");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto j = nlohmann::json::parse(ss.str(), nullptr, false);
-  if (j.is_object() && j.contains("original_path") && j["original_path"].is_string()) return j["original_path"];
-  return "";
+  auto text = read_file(dir_ + "/meta.json");
+  if (!text) return "";
+  auto j = parse_json_text(*text, "the autosave's meta.json");
+  return j ? read_fields_lenient(*j, AutosaveMeta{}).original_path : "";
 }
 
 RecoveryChoice ShowRecoveryModal(const std::string& original, Probe& probe) {

@@ -49,7 +49,7 @@ Result<SimulateTaskOutcome> run_simulate_task(const SimulateTaskRequest& request
     if (settled.cancelled) return Error{ErrorCode::kCancelled, "cancelled while settling"};
     // a body whose centre of mass sank by 30% of its height under its load did not stand: it collapsed
     if (const LoadReport load = load_report(model, settled.x); !succeeded(settled.status) || load.sag > 0.3 * load.height)
-      return Error::solver(settle_failure_message(model, settled));
+      return Error::solver("settling under gravity failed: " + settle_failure_message(model, settled));
     x0 = settled.x;
     if (sink.settled) sink.settled(settled, seconds_since(t0));
   }
