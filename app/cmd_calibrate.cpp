@@ -15,7 +15,7 @@
 #include "calib/calibrate.hpp"
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
-#include "io/trajectory_io.hpp"
+#include "io/controls_io.hpp"
 #include "model/compile.hpp"
 #include "svg_plot.hpp"
 

@@ -9,7 +9,9 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "io/controls_io.hpp"
 #include "io/trajectory_io.hpp"
+#include "io/vtu_io.hpp"
 #include "model/compile.hpp"
 #include "sim/rollout.hpp"
 #include "spec/robot_spec.hpp"

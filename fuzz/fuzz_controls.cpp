@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "io/controls_io.hpp"
 #include "io/result_io.hpp"
-#include "io/trajectory_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

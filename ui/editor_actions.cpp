@@ -9,7 +9,7 @@
 
 #include "common/atomic_file.hpp"
 #include "io/result_io.hpp"
-#include "io/trajectory_io.hpp"
+#include "io/vtu_io.hpp"
 #include "ui/editor.hpp"
 #include "ui/viewport.hpp"
 

@@ -78,6 +78,10 @@ struct Field {
   bool hex_ok = false;         // an integer that may also be written as a string ("0x80")
   bool has_none = false;       // an integer stored as null when it equals none_value
   long long none_value = 0;
+  // a number (or each number of an array) JSON cannot always hold: a diverged state or a
+  // failed step's residual is NaN or infinite, and JSON has neither, so it is stored as null
+  // and null reads back as NaN (the range applies to the finite values)
+  bool null_nonfinite = false;
   bool applies = true;         // false: this field does not apply to this object (see only_if)
   const char* not_applicable = nullptr;
 
@@ -98,6 +102,7 @@ struct Field {
   constexpr Field nonempty() const { Field f = *this; f.not_empty = true; return f; }
   constexpr Field hex() const { Field f = *this; f.hex_ok = true; return f; }
   constexpr Field none(long long v) const { Field f = *this; f.has_none = true; f.none_value = v; return f; }
+  constexpr Field nonfinite_as_null() const { Field f = *this; f.null_nonfinite = true; return f; }
   // the field is stored only when `condition` holds; otherwise the reader refuses it with `why`
   constexpr Field only_if(bool condition, const char* why) const {
     Field f = *this;

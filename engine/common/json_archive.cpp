@@ -101,7 +101,9 @@ class Scanner {
     Frame& f = frames_.back();
     f.key = k;
     if (!f.keys.insert(k).second && duplicate_.empty())
-      duplicate_ = current_path() + ": duplicate key (each key may appear only once)";
+      duplicate_ = current_path() + ": duplicate key (each key may appear only once; " +
+                   line_column(key_position(keys_seen_) + 1) + ")";
+    ++keys_seen_;
     return true;
   }
   bool parse_error(std::size_t position, const std::string& last_token, const nlohmann::detail::exception& ex) {
@@ -142,6 +144,22 @@ class Scanner {
     for (const Frame& f : frames_) p = f.is_array ? json_index_path(p, f.index) : json_key_path(p, f.key);
     return p;
   }
+  // where the n-th key (from 0) of the text starts: SAX events carry no position, so on a
+  // duplicate this walks the text, which parsed this far, counting strings followed by ':'
+  std::size_t key_position(std::size_t n) const {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < text_.size(); ++i) {
+      if (text_[i] != '"') continue;
+      const std::size_t start = i;
+      for (++i; i < text_.size() && text_[i] != '"'; ++i)
+        if (text_[i] == '\\') ++i;
+      std::size_t next = i + 1;
+      while (next < text_.size() && (text_[next] == ' ' || text_[next] == '\t' || text_[next] == '\r' || text_[next] == '\n'))
+        ++next;
+      if (next < text_.size() && text_[next] == ':' && count++ == n) return start;
+    }
+    return text_.size();
+  }
   std::string line_column(std::size_t position) const {
     const std::size_t end = std::min(position, text_.size());
     std::size_t line = 1, column = 0;
@@ -158,6 +176,7 @@ class Scanner {
 
   const std::string& text_;
   std::vector<Frame> frames_;
+  std::size_t keys_seen_ = 0;
   std::string duplicate_;
   std::string error_;
 };

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -99,12 +100,25 @@ inline Field element_of(const Field& f) {
 }
 
 inline void check_range(const Field& f, double v, const std::string& path) {
+  if (f.null_nonfinite && !std::isfinite(v)) return;  // stored as null
   if (f.has_range() || !std::isfinite(v))
     if (std::string e = f.range_error(v); !e.empty()) archive_fail(path, e);
 }
 
 template <class T>
 void read_value(const Json& j, const std::string& path, const Field& f, T& out);
+
+// one number of a field (or of its array), range-checked; null is NaN where the field says so
+inline double read_number(const Json& j, const std::string& path, const Field& f) {
+  if (f.null_nonfinite && j.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  const double d = json_double(j, path);
+  check_range(f, d, path);
+  return d;
+}
+inline Json write_number(const Field& f, double v) {
+  // null in the DOM itself, not only in dumped text, so that what write_fields gives reads back
+  return f.null_nonfinite && !std::isfinite(v) ? Json(nullptr) : Json(v);
+}
 
 // strict: every problem is an error; lenient (settings, what a damaged file still holds):
 // unknown keys are skipped and a field that cannot be read keeps its default
@@ -161,8 +175,7 @@ class JsonReader {
 template <class T>
 void read_value(const Json& j, const std::string& path, const Field& f, T& out) {
   if constexpr (std::is_same_v<T, double>) {
-    out = json_double(j, path);
-    check_range(f, out, path);
+    out = read_number(j, path, f);
   } else if constexpr (std::is_same_v<T, int>) {
     if (f.has_none && j.is_null()) {
       out = static_cast<int>(f.none_value);
@@ -208,17 +221,12 @@ void read_value(const Json& j, const std::string& path, const Field& f, T& out) 
     if (!j.is_array() || j.size() != static_cast<size_t>(T::RowsAtCompileTime))
       archive_fail(path, std::string("expected ") +
                              (f.shape ? f.shape : std::to_string(T::RowsAtCompileTime) + " numbers in an array"));
-    for (int i = 0; i < T::RowsAtCompileTime; ++i) {
-      out[i] = json_double(j[static_cast<size_t>(i)], json_index_path(path, static_cast<size_t>(i)));
-      check_range(f, out[i], json_index_path(path, static_cast<size_t>(i)));
-    }
+    for (int i = 0; i < T::RowsAtCompileTime; ++i)
+      out[i] = read_number(j[static_cast<size_t>(i)], json_index_path(path, static_cast<size_t>(i)), f);
   } else if constexpr (std::is_same_v<T, Eigen::VectorXd>) {
     const Json& a = json_array(j, path);
     out.resize(static_cast<Eigen::Index>(a.size()));
-    for (size_t i = 0; i < a.size(); ++i) {
-      out[static_cast<Eigen::Index>(i)] = json_double(a[i], json_index_path(path, i));
-      check_range(f, out[static_cast<Eigen::Index>(i)], json_index_path(path, i));
-    }
+    for (size_t i = 0; i < a.size(); ++i) out[static_cast<Eigen::Index>(i)] = read_number(a[i], json_index_path(path, i), f);
   } else if constexpr (is_optional<T>::value) {
     if (j.is_null()) {
       out.reset();
@@ -293,7 +301,9 @@ Json write_value(const Field& f, const T& v) {
   } else if constexpr (std::is_same_v<T, bool>) {
     if (f.true_word) return Json(v ? f.true_word : f.false_word);
     return Json(v);
-  } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::string>) {
+  } else if constexpr (std::is_same_v<T, double>) {
+    return write_number(f, v);
+  } else if constexpr (std::is_same_v<T, std::string>) {
     return Json(v);
   } else if constexpr (WordEnum<T>) {
     const char* w = enum_word(v);
@@ -304,7 +314,7 @@ Json write_value(const Field& f, const T& v) {
     return v;
   } else if constexpr (is_fixed_vector<T>::value || std::is_same_v<T, Eigen::VectorXd>) {
     Json a = Json::array();
-    for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+    for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(write_number(f, v[i]));
     return a;
   } else if constexpr (is_optional<T>::value) {
     return v ? write_value(f, *v) : Json(nullptr);

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.hpp"
-#include "io/trajectory_io.hpp"
+#include "io/controls_io.hpp"
 #include "spec/gait_json.hpp"
 
 namespace sinew {
@@ -214,7 +214,7 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
         for (size_t c = 0; c < kf[m].size(); ++c) r.keyframes(m, c) = kf[m][c].get<double>();
       }
     }
-    // the controls block, read by the controls reader (io/trajectory_io.hpp), once its time step is one
+    // the controls block, read by the controls reader (io/controls_io.hpp), once its time step is one
     r.dt = j["controls"].at("dt").get<double>();
     if (!(std::isfinite(r.dt) && r.dt > 0 && r.dt <= 1))
       return Error::invalid(source + ": controls.dt: must be a time step in (0, 1] seconds, got " + std::to_string(r.dt));

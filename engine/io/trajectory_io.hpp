@@ -1,61 +1,25 @@
 #pragma once
-// File formats shared by the command line and the editor:
-//  - control sequences (what drives the motors): JSON
-//      {"dt": s, "mode": "contraction"|"tension" (optional), "motors": [{"name": .., "u": [..]}, ..]}
-//    (a motor of an optimization result also has "u_post": [..], the zero-slack controls)
-//    also found under the key "controls" of a larger object (an optimization result), or CSV
-//      step,<motor name>,<motor name>,...
-//      1,0.0,0.001
-//  - simulated trajectories (JSON, "format": "sinew-trajectory"), written atomically;
-//  - ParaView animations: one VTU file per state plus a PVD collection.
-// Every error message names the file, the place in it, and what to try.
+// Simulated trajectories: JSON ("format": "sinew-trajectory", "version"), written atomically
+// by 'sinew --headless simulate' and the sweeps, read strictly through the JSON archive
+// (common/json_archive.hpp). Every error message names the file and the place in it.
+// This header also brings in the controls (io/controls_io.hpp) and ParaView
+// (io/vtu_io.hpp) formats, which lived here before; new code includes those directly.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/field.hpp"
 #include "common/result.hpp"
-#include "mesh/mesh.hpp"
+#include "io/controls_io.hpp"
+#include "io/vtu_io.hpp"
 #include "model/model.hpp"
 #include "sim/rollout.hpp"
-#include "sim/step_problem.hpp"
+#include "sim/simulator.hpp"
 
 namespace sinew {
-
-// ---------------------------------------------------------------- controls
-
-struct ControlSequence {
-  std::optional<double> dt;                   // [s] the steps were made for; CSV files carry none
-  ControlMode mode = ControlMode::kContraction;
-  std::vector<std::string> motors;            // motor names, in file order
-  std::vector<std::vector<double>> values;    // values[m][k-1]: motor m at step k
-  // an optimization result's zero-slack controls "u_post", like values; empty where the file has none
-  std::vector<std::vector<double>> values_post;
-  int length() const;                         // the longest sequence (steps the file describes)
-};
-
-// `source` names the text in error messages (usually the file path)
-Result<ControlSequence> parse_controls_json(const std::string& text, const std::string& source = "controls");
-Result<ControlSequence> parse_controls_csv(const std::string& text, const std::string& source = "controls");
-// reads a file; ".csv" files are CSV, everything else JSON
-Result<ControlSequence> load_controls(const std::string& path);
-
-// the K by #motors control matrix (row k-1 drives step k) for a robot whose motors
-// are named `motor_names` and which steps with `time_step`: motors are matched by
-// name, every robot motor needs values and every file motor must exist, the file's dt
-// must equal the time step, and sequences shorter than `steps` hold their last value
-Result<Eigen::MatrixXd> match_controls(const ControlSequence& controls, const std::vector<std::string>& motor_names,
-                                       double time_step, int steps, const std::string& source = "controls");
-Result<Eigen::MatrixXd> match_controls(const ControlSequence& controls, const Model& model, int steps,
-                                       const std::string& source = "controls");
-
-// the inverse: a sequence from a control matrix, for writing with controls_to_json
-ControlSequence make_control_sequence(const Model& model, const Eigen::MatrixXd& controls,
-                                      ControlMode mode = ControlMode::kContraction);
-std::string controls_to_json(const ControlSequence& controls);
-
-// ---------------------------------------------------------------- trajectories
 
 inline constexpr int kTrajectoryFileVersion = 1;
 
@@ -73,6 +37,52 @@ struct TrajectoryRecord {
   int steps() const { return static_cast<int>(reports.size()); }
 };
 
+// ---------------------------------------------------------------- the file's fields
+
+// a step's status as the file stores it: to_string's words, so the file says what the
+// command line prints (and a cancelled run's last step reads back)
+inline std::span<const EnumWord<StepStatus>> enum_words(StepStatus) {
+  static const EnumWord<StepStatus> w[] = {
+      {StepStatus::kConverged, to_string(StepStatus::kConverged)},
+      {StepStatus::kIterationLimit, to_string(StepStatus::kIterationLimit)},
+      {StepStatus::kLineSearchFailed, to_string(StepStatus::kLineSearchFailed)},
+      {StepStatus::kNonFinite, to_string(StepStatus::kNonFinite)},
+      {StepStatus::kNotPositiveDefinite, to_string(StepStatus::kNotPositiveDefinite)},
+      {StepStatus::kCancelled, to_string(StepStatus::kCancelled)},
+  };
+  return w;
+}
+
+// what a trajectory file keeps of a step's report: enough to see where and how a run
+// struggled; the solver's internals (factorizations, halvings, energy) stay in memory
+template <class V, FieldsOf<StepReport> T>
+void visit_fields(V& v, T& r) {
+  v(Field("status").named("Status").required(), r.status);
+  v(Field("iterations").named("Newton iterations").required().ge(0), r.iterations);
+  // a failed step's residual can be infinite, and a cancelled one's NaN
+  v(Field("residual").named("Residual").about("max node residual force / robot weight").required().ge(0).nonfinite_as_null(), r.residual);
+  v(Field("seconds").named("Wall time").in("s").required().ge(0).nonfinite_as_null(), r.seconds);
+}
+
+// the file's top level, after "format" and "version", and "steps" (the number of reports,
+// which the reader checks the arrays against), all three handled in trajectory_io.cpp
+template <class V, FieldsOf<TrajectoryRecord> T>
+void visit_fields(V& v, T& r) {
+  v(Field("robot").named("Robot file").about("the robot file's path, as given to the simulation").required(), r.robot);
+  v(Field("robot_name").named("Robot").required(), r.robot_name);
+  v(Field("dt").named("Time step").in("s").required().gt(0), r.dt);
+  v(Field("requested_steps").named("Requested steps").about("steps asked for; absent in a file that ran them all").ge(0), r.requested_steps);
+  v(Field("nodes").named("Nodes").required().ge(0), r.nodes);
+  v(Field("complete").named("Complete").about("false when the rollout stopped early (a step failed or was cancelled)").required(), r.complete);
+  // a diverged state holds NaN and infinities, which the file keeps (as null) to show where
+  v(Field("com").named("Centre of mass").in("m").about("per state").required().shaped("[x, y, z] in metres").nonfinite_as_null(), r.com);
+  v(Field("reports").named("Step reports").required(), r.reports);
+  v(Field("states").named("States").in("m").about("3 numbers per node, node-major, per state; states[0] is the initial state")
+        .required().nonfinite_as_null(), r.states);
+}
+
+// ---------------------------------------------------------------- reading and writing
+
 TrajectoryRecord make_trajectory_record(const Model& model, const Trajectory& trajectory, const std::string& robot_path,
                                         int requested_steps = -1);
 std::string trajectory_to_json(const TrajectoryRecord& record);
@@ -82,14 +92,5 @@ Result<TrajectoryRecord> load_trajectory(const std::string& path);
 
 // parses to_string(StepStatus) back
 std::optional<StepStatus> step_status_from_string(const std::string& name);
-
-// ---------------------------------------------------------------- ParaView
-
-// dir/frame_0000.vtu ... (the tets at each state, with a "displacement" point field
-// relative to `rest`) and dir/motion.pvd, a collection with one timestep per state
-// (t = k dt). The folder must exist. Files are written atomically.
-Status write_vtu_animation(const std::string& dir, const TetMesh& rest, const std::vector<Eigen::VectorXd>& states,
-                           double dt);
-std::string vtu_frame_name(int frame);  // "frame_0000.vtu"
 
 }  // namespace sinew

@@ -39,6 +39,7 @@ struct StepReport {
   double seconds = 0;        // wall time of the step
   double factorization_seconds = 0;
   bool converged_factorization = false;  // NewtonOptions::factorize_at_convergence factorized the returned x
+  bool operator==(const StepReport&) const = default;
 };
 
 struct NewtonOptions {

@@ -28,8 +28,8 @@
 
 #include "calib/calibrate.hpp"
 #include "calib/tracking.hpp"
+#include "io/controls_io.hpp"
 #include "io/result_io.hpp"
-#include "io/trajectory_io.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"

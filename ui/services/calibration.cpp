@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "io/trajectory_io.hpp"
+#include "io/controls_io.hpp"
 
 namespace sinew::ui {
 

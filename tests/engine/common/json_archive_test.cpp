@@ -2,6 +2,8 @@
 // the field, lenient reading keeps what it can, writing omits what each field says.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +78,42 @@ TEST(JsonArchive, EigenVectorsSelfArchivedTypesAndRawJson) {
   EXPECT_EQ(read(R"({"design": {"samples": "x"}})").error().message, "s.design.samples: expected an integer, got string");
 }
 
+// numbers of a diverged simulation: JSON has no NaN or infinity, so they are stored as null
+struct Diverged {
+  double residual = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::vector<Eigen::VectorXd> states;
+  double strict = 0;
+};
+template <class V, FieldsOf<Diverged> T>
+void visit_fields(V& v, T& d) {
+  v(Field("residual").ge(0).nonfinite_as_null(), d.residual);
+  v(Field("point").nonfinite_as_null(), d.point);
+  v(Field("states").nonfinite_as_null(), d.states);
+  v(Field("strict"), d.strict);
+}
+
+TEST(JsonArchive, NonFiniteNumbersAsNull) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  Diverged d;
+  d.residual = inf;
+  d.point = Eigen::Vector3d(1, nan, 3);
+  d.states = {Eigen::Vector2d(-inf, 2)};
+  const Json j = write_fields(d);
+  EXPECT_EQ(j.dump(), R"({"residual":null,"point":[1.0,null,3.0],"states":[[null,2.0]],"strict":0.0})");
+  auto back = read_fields(Json::parse(j.dump()), "d", Diverged{});
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_TRUE(std::isnan(back->residual));
+  EXPECT_TRUE(std::isnan(back->point[1]));
+  EXPECT_EQ(back->point[2], 3.0);
+  EXPECT_TRUE(std::isnan(back->states[0][0]));
+  EXPECT_TRUE(check_fields(d).ok());  // the range applies to finite values only
+  const auto read = [](const char* text) { return read_fields(Json::parse(text), "d", Diverged{}); };
+  EXPECT_EQ(read(R"({"residual": -1})").error().message, "d.residual: must be >= 0, got -1");
+  EXPECT_EQ(read(R"({"strict": null})").error().message, "d.strict: expected a number, got null");
+  EXPECT_EQ(read(R"({"states": [[1, "x"]]})").error().message, "d.states[0][1]: expected a number, got string");
+}
+
 TEST(JsonArchive, FileFormatAndVersion) {
   const auto check = [](const char* text) -> std::string {
     try {
@@ -132,7 +170,10 @@ TEST(JsonArchive, WritesWhatEachFieldSaysAndReadsItBack) {
 
 TEST(JsonArchive, DuplicateKeysAndOverflowAreFoundInTheText) {
   EXPECT_EQ(parse_json_text(R"({"a": {"b": 1, "b": 2}})", "the file").error().message,
-            "a.b: duplicate key (each key may appear only once)");
+            "a.b: duplicate key (each key may appear only once; line 1, column 16)");
+  // the line of the second key, past a string value holding escaped quotes and a colon
+  EXPECT_EQ(parse_json_text("{\n  \"s\": \"a\\\"b\\\": c\",\n  \"t\": 1,\n  \"s\": 2\n}", "the file").error().message,
+            "s: duplicate key (each key may appear only once; line 4, column 3)");
   const std::string e = parse_json_text("{\n  \"a\": [1, 1e999]\n}", "the file").error().message;
   EXPECT_EQ(e.rfind("a[1]: must be a finite number, got 1e999", 0), 0u) << e;
   EXPECT_NE(e.find("line 2"), std::string::npos) << e;

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "../test_robots.hpp"
+#include "io/controls_io.hpp"
 #include "io/result_io.hpp"
-#include "io/trajectory_io.hpp"
 
 namespace sinew {
 namespace {

@@ -627,13 +627,14 @@ TEST(RobotJsonErrors, Body) {
 
 TEST(RobotJsonErrors, DuplicateKeys) {
   EXPECT_EQ(parse_error(R"({"format": "sinew-robot", "version": 1, "version": 1})"),
-            "version: duplicate key (each key may appear only once)");
+            "version: duplicate key (each key may appear only once; line 1, column 41)");
   std::string text = base_json().dump();
   const std::string from = "{\"triangle\":3,";
   const auto pos = text.find(from);
   ASSERT_NE(pos, std::string::npos);
   text.replace(pos, from.size(), "{\"triangle\":3,\"triangle\":4,");
-  EXPECT_EQ(parse_error(text), "cables[2].points[1].triangle: duplicate key (each key may appear only once)");
+  EXPECT_EQ(parse_error(text), "cables[2].points[1].triangle: duplicate key (each key may appear only once; line 1, column " +
+                                   std::to_string(pos + from.size() + 1) + ")");
 }
 
 TEST(RobotJsonErrors, MalformedJson) {
