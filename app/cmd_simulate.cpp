@@ -10,8 +10,10 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "io/controls_io.hpp"
 #include "io/trajectory_io.hpp"
 #include "job/simulate_task.hpp"
+#include "io/vtu_io.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew::cli {

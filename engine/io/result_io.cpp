@@ -6,25 +6,13 @@
 #include <cstdio>
 
 #include "common/atomic_file.hpp"
+#include "io/controls_io.hpp"  // MotorControls: the result's controls are in the control-file format
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
 namespace {
 
 constexpr const char* kFormat = "sinew-result";
-
-// one motor of the "controls" block, as the control-file format writes it
-struct MotorControls {
-  std::string name;
-  std::vector<double> u;
-  std::optional<std::vector<double>> u_post;  // the zero-slack controls; u when absent
-};
-template <class V, FieldsOf<MotorControls> T>
-void visit_fields(V& v, T& m) {
-  v(Field("name").required().nonempty(), m.name);
-  v(Field("u").required(), m.u);
-  v(Field("u_post"), m.u_post);
-}
 
 }  // namespace
 
