@@ -240,8 +240,9 @@ TEST(ResultIo, StrictReadingNamesTheFieldPath) {
             "objective, timing, com, target_com, speed_body_lengths_per_min, heading_change_deg, objective_terms, "
             "report, parameters, controls)");
   EXPECT_EQ(error_with("\"verdict\": \"walks\"", "\"verdict\": 3"), "r.json: report.verdict: expected a string, got number");
-  EXPECT_EQ(error_with("\"kept\"", "\"kept\": 1, \"kept\""),
-            "r.json: report.continuation.kept: duplicate key (each key may appear only once)");
+  EXPECT_EQ(error_with("\"kept\"", "\"kept\": 1, \"kept\"").rfind(
+                "r.json: report.continuation.kept: duplicate key (each key may appear only once; line ", 0),
+            0u);
   EXPECT_EQ(error_with("\"sinew-result\"", "\"sinew-trajectory\""),
             "r.json: format: not a Sinew result file (expected \"format\": \"sinew-result\", got string \"sinew-trajectory\")");
 }
