@@ -3,12 +3,12 @@
 
 #include <algorithm>
 
-#include <nlohmann/json.hpp>
+#include "common/json_archive.hpp"
 
 namespace sinew::ui {
 
 std::string FrameStats::to_json() const {
-  auto percentiles = [](std::vector<double> v, nlohmann::json& j) {
+  auto percentiles = [](std::vector<double> v, Json& j) {
     j["frames"] = v.size();
     if (v.empty()) return;
     std::sort(v.begin(), v.end());
@@ -18,7 +18,7 @@ std::string FrameStats::to_json() const {
     j["max_ms"] = v.back() * 1e3;
   };
   auto summary = [&](const Series& s) {
-    nlohmann::json j;
+    Json j;
     percentiles(s.frame, j["frame"]);
     percentiles(s.interval, j["interval"]);
     const std::pair<const char*, double FramePhases::*> fields[] = {
@@ -31,7 +31,7 @@ std::string FrameStats::to_json() const {
     }
     return j;
   };
-  nlohmann::json j;
+  Json j;
   j["idle"] = summary(idle);
   j["optimizing"] = summary(optimizing);
   j["optimizer_iteration_seconds"] = iteration_seconds;

@@ -33,13 +33,13 @@ void Probe::flush(double now, double interval) {
   ++frame_;
   if (!enabled() || now - last_ < interval) return;
   last_ = now;
-  nlohmann::json j;
+  Json j;
   j["frame"] = frame_;
   j["items"] = items_;
   j["camera"] = camera_;
   j["state"] = state_;
   (void)write_file_atomic(path_, j.dump(1));
-  items_ = nlohmann::json::object();  // only what was drawn since the last write
+  items_ = Json::object();  // only what was drawn since the last write
 }
 
 }  // namespace sinew::ui

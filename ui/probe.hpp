@@ -7,7 +7,8 @@
 #include <string>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+
+#include "common/json_archive.hpp"
 
 namespace sinew::ui {
 
@@ -20,13 +21,13 @@ class Probe {
   void rect(const std::string& id, double x0, double y0, double x1, double y1);
   void camera(const Eigen::Matrix4d& view, const Eigen::Matrix4d& projection, const Eigen::Matrix4d& model, int width,
               int height);
-  nlohmann::json& state() { return state_; }
+  Json& state() { return state_; }
   // writes the file (atomically) at most every `interval` seconds
   void flush(double now, double interval = 0.1);
 
  private:
   std::string path_;
-  nlohmann::json items_ = nlohmann::json::object(), camera_, state_ = nlohmann::json::object();
+  Json items_ = Json::object(), camera_, state_ = Json::object();
   double last_ = -1e9;
   long frame_ = 0;
 };

@@ -8,7 +8,6 @@
 
 #include "common/atomic_file.hpp"
 #include "common/json_archive.hpp"
-#include "spec/gait_json.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew {
@@ -66,17 +65,6 @@ std::string robot_to_json(const RobotSpec& spec) {
   const Json fields = write_fields(spec);
   for (const auto& item : fields.items()) j[item.key()] = item.value();
   return j.dump(2) + "\n";
-}
-
-Json gait_to_json(const GaitSpec& gait) { return write_fields(gait); }
-
-Result<GaitSpec> gait_from_json(const Json& j, const std::string& name, const std::string& path) {
-  GaitSpec g;
-  g.name = name;
-  Result<GaitSpec> r = read_fields(j, path, g);
-  if (!r) return r.error();
-  if (Status st = validate_gait(*r, path); !st) return st.error();
-  return r;
 }
 
 Result<RobotSpec> load_robot(const std::string& path) {

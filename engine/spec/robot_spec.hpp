@@ -243,7 +243,8 @@ void visit_fields(V& v, T& m) {
   v(Field("spool_radius").named("Spool radius").in("m").gt(0).le(10.0, "check the unit, m"), m.spool_radius);
   v(Field("min_contraction").named("Min contraction").in("m").within(-1e3, 1e3), m.min_contraction);
   v(Field("max_contraction").named("Max contraction").in("m").within(-1e3, 1e3), m.max_contraction);
-  v(Field("mirror").named("Mirror partner").about("motor index for bilateral symmetry; null: none").none(-1).ge(0), m.mirror);
+  v(Field("mirror").named("Mirror partner").about("motor index for bilateral symmetry; null or -1: none").none(-1)
+        .ge(-1, "a motor index, or -1 (or null) for none"), m.mirror);
   v(Field("hardware").named("Hardware").omit_default(), m.hardware);
 }
 

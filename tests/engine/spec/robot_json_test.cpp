@@ -345,6 +345,21 @@ TEST(RobotJson, OptionalSectionsTakeDefaults) {
   EXPECT_EQ(r->motors[0].min_contraction, MotorSpec{}.min_contraction);
   EXPECT_EQ(r->motors[0].mirror, -1);
   EXPECT_FALSE(r->cables[0].assembly_length.has_value());
+  // "mirror": -1, the value the header documents for none, reads as none too; -2 is refused
+  {
+    auto m = base_json();
+    m["motors"][0]["mirror"] = -1;
+    m["motors"][1]["mirror"] = -1;
+    auto rm = parse_robot_json(m.dump());
+    ASSERT_TRUE(rm.ok()) << rm.error().message;
+    EXPECT_EQ(rm->motors[0].mirror, -1);
+    m["motors"][0]["mirror"] = -2;
+    rm = parse_robot_json(m.dump());
+    ASSERT_FALSE(rm.ok());
+    EXPECT_NE(rm.error().message.find("motors[0].mirror: must be >= -1, got -2 (a motor index, or -1 (or null) for none)"),
+              std::string::npos)
+        << rm.error().message;
+  }
   EXPECT_EQ(r->cables[1].points[0].barycentric, CablePoint{}.barycentric);
   EXPECT_EQ(r->simulation.steps, 10);
   EXPECT_EQ(r->simulation.time_step, d.simulation.time_step);
