@@ -4,6 +4,8 @@
 // strict: unknown keys, wrong types, non-finite numbers, out-of-range values and (in
 // parse_json_text) duplicate keys are errors that name the field by its JSON path and,
 // where the parser knows it, the line. There is no other JSON reader for stored structs.
+// One file, read whole: the reader, the writer and the checker are the same switch over the
+// stored types three times, and they stay in step because they are read side by side.
 #include <array>
 #include <climits>
 #include <cmath>
