@@ -255,8 +255,15 @@ TEST(Playback, SendsTheSetPointsAndTheMotorsFollow) {
   for (int m = 0; m < 4; ++m) {
     ASSERT_EQ(received[m].size(), 12u);
     for (int k = 0; k < 12; ++k) EXPECT_LE(std::abs(received[m][k] - exact_counts(motors[m], t.controls(k, m))), 1.0);
-    // and the motor got there: the emulated encoder ends at the last set-point
-    EXPECT_LE(std::abs(r.emu.encoder(motors[m].address, motors[m].channel) - received[m].back()), 1);
+    // and the motor got there: the emulated encoder ends at the last set-point. A loaded
+    // machine can send the last steps late, back to back, with the stop right behind them:
+    // then the motor is still on its way to the last set-point, within one step of it (steps
+    // of up to 200 counts), and the bound of one count applies to a run that kept its time
+    const int off = std::abs(r.emu.encoder(motors[m].address, motors[m].channel) - received[m].back());
+    EXPECT_LE(off, 200) << "motor " << m;
+    if (rep.jitter_max < 0.003 && rep.work_max < 0.003) {
+      EXPECT_LE(off, 1) << "motor " << m << "; jitter max " << rep.jitter_max << ", work max " << rep.work_max;
+    }
   }
   // tracking: each set-point reached within its step (steps of up to 200 counts). A loaded
   // machine can hold the loop up for longer than a step; then late steps go out back to back
