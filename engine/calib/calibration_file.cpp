@@ -94,14 +94,7 @@ std::string calibration_to_json(const CalibrationReport& report, const std::stri
 Result<CalibrationFile> parse_calibration_json(const std::string& text, const std::string& source) {
   Result<Json> j = parse_json_text(text, "the calibration file");
   if (!j) return Error::invalid(source + ": " + j.error().message);
-  CalibrationFile f;
-  try {
-    check_file_format(*j, kFormat, kCalibrationFileVersion, "a calibration file");
-    read_fields_or_throw(*j, "", f, {"format", "version"});
-  } catch (const ArchiveFailure& e) {
-    return Error::invalid(source + ": " + e.message);
-  }
-  return f;
+  return read_document(*j, kFormat, kCalibrationFileVersion, "a calibration file", source, CalibrationFile{});
 }
 
 Result<CalibrationFile> load_calibration_result(const std::string& path) {

@@ -461,6 +461,20 @@ void read_fields_or_throw(const Json& j, const std::string& path, S& s, std::vec
   r.finish();
 }
 
+// a whole file: its "format" and "version" checked (check_file_format), then the fields of
+// `s`; an error starts with `source` (the file's path)
+template <Archived S>
+Result<S> read_document(const Json& j, const char* format, int max_version, const char* what,
+                        const std::string& source, S s = S{}) {
+  try {
+    check_file_format(j, format, max_version, what);
+    read_fields_or_throw(j, "", s, {"format", "version"});
+  } catch (const ArchiveFailure& f) {
+    return Error::invalid(source + ": " + f.message);
+  }
+  return s;
+}
+
 template <Archived S>
 Result<S> read_fields(const Json& j, const std::string& path, S s = S{}) {
   try {

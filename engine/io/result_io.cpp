@@ -74,20 +74,15 @@ Result<ResultRecord> parse_result_json(const std::string& text, const std::strin
   auto parsed = parse_json_text(text, source);
   if (!parsed) return Error::invalid(source + ": " + parsed.error().message);
   Json& j = *parsed;
-  ResultRecord r;
-  try {
-    check_file_format(j, kFormat, kResultFileVersion, "a Sinew result file");
-    // files written without the gait's settings have "settings": {}
-    if (j.contains("gait") && j["gait"].is_object() && j["gait"].contains("settings") &&
-        (j["gait"]["settings"].is_null() || j["gait"]["settings"] == Json::object()))
-      j["gait"].erase("settings");
-    read_fields_or_throw(j, "", r, {"format", "version"});
-  } catch (const ArchiveFailure& f) {
-    return Error::invalid(source + ": " + f.message);
-  }
-  if (r.gait) {
-    r.gait->name = r.gait_name;
-    if (Status st = validate_gait(*r.gait, "gait.settings"); !st) return Error::invalid(source + ": " + st.error().message);
+  // files written without the gait's settings have "settings": {}
+  if (j.is_object() && j.contains("gait") && j["gait"].is_object() && j["gait"].contains("settings") &&
+      (j["gait"]["settings"].is_null() || j["gait"]["settings"] == Json::object()))
+    j["gait"].erase("settings");
+  auto r = read_document(j, kFormat, kResultFileVersion, "a Sinew result file", source, ResultRecord{});
+  if (!r) return r.error();
+  if (r->gait) {
+    r->gait->name = r->gait_name;
+    if (Status st = validate_gait(*r->gait, "gait.settings"); !st) return Error::invalid(source + ": " + st.error().message);
   }
   return r;
 }

@@ -22,14 +22,7 @@ Status save_simulation_summary(const std::string& path, const SimulationSummary&
 Result<SimulationSummary> parse_simulation_summary(const std::string& text, const std::string& source) {
   Result<Json> j = parse_json_text(text, "the simulation summary");
   if (!j) return Error::invalid(source + ": " + j.error().message);
-  SimulationSummary s;
-  try {
-    check_file_format(*j, kFormat, kSimulationSummaryVersion, "a simulate task's summary");
-    read_fields_or_throw(*j, "", s, {"format", "version"});
-  } catch (const ArchiveFailure& f) {
-    return Error::invalid(source + ": " + f.message);
-  }
-  return s;
+  return read_document(*j, kFormat, kSimulationSummaryVersion, "a simulate task's summary", source, SimulationSummary{});
 }
 
 Result<SimulationSummary> load_simulation_summary(const std::string& path) {
