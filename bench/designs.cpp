@@ -31,7 +31,10 @@ namespace fs = std::filesystem;
 
 CablePoint bind_point(const TetMesh& mesh, const RowMatrixX3i& surface, const Eigen::Vector3d& p) {
   const SurfacePoint s = closest_surface_point(mesh.nodes, surface, p);
-  return CablePoint{s.triangle, s.barycentric};
+  CablePoint c;
+  c.triangle = s.triangle;
+  c.barycentric = s.barycentric;
+  return c;
 }
 
 // the robot file (and its mesh beside it) for a body with cables along the given polylines
@@ -49,11 +52,11 @@ bool write_design(const fs::path& dir, const std::string& name, const TetMesh& t
   const RowMatrixX3i surface = boundary_triangles(tets);
   for (size_t c = 0; c < cables.size(); ++c) {
     CableSpec cs;
-    cs.name = "cable" + std::to_string(c);
+    cs.name = std::string("cable").append(std::to_string(c));  // not "cable" + ...: GCC 12 warns (-Wrestrict, a false positive)
     for (const Eigen::Vector3d& p : cables[c]) cs.points.push_back(bind_point(tets, surface, p));
     spec.cables.push_back(cs);
     MotorSpec m;
-    m.name = "m" + std::to_string(c);
+    m.name = std::string("m").append(std::to_string(c));
     m.cables = {static_cast<int>(c)};
     double L = 0;  // as the editor's New motor does: bounds from the cable's length
     for (size_t i = 1; i < cables[c].size(); ++i) L += (cables[c][i] - cables[c][i - 1]).norm();

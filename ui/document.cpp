@@ -37,6 +37,7 @@ Document::Document() { spec_.name = "untitled"; }
 Document Document::blank(const std::string& name) {
   Document d;
   d.spec_.name = name;
+  d.mark_clean();
   return d;
 }
 
@@ -58,9 +59,20 @@ void Document::begin_edit(const std::string& label, double merge_seconds) {
 }
 
 void Document::end_edit() {
+  // cable points given by position: where each binds on this body now (the drawing reads it)
+  if (mesh_) refresh_cable_bindings(spec_, mesh_->tets, mesh_->surface);
   ++revision_;
-  dirty_ = true;
+  update_dirty();
 }
+
+void Document::mark_clean() {
+  clean_spec_ = spec_;
+  clean_mesh_ = mesh_;
+  has_clean_ = true;
+  dirty_ = false;
+}
+
+void Document::update_dirty() { dirty_ = !(has_clean_ && mesh_ == clean_mesh_ && spec_ == clean_spec_); }
 
 std::string free_marker_name(const RobotSpec& spec) {
   for (int i = 1;; ++i) {
@@ -84,12 +96,18 @@ void Document::set_mesh(std::shared_ptr<const BodyMesh> mesh, const std::string&
     const double l_old = box(old->tets.nodes, c_old), l_new = box(mesh_->tets.nodes, c_new);
     const double ratio = l_old > 0 ? l_new / l_old : 1.0;
     const auto map = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return c_new + ratio * (p - c_old); };
+    // cable points: where each was on the old body, mapped, onto the new surface, stored by position
     for (auto& c : spec_.cables)
       for (auto& p : c.points) {
-        if (p.triangle < 0 || p.triangle >= old->surface.rows()) continue;
-        const Eigen::Vector3d at = surface_point_position(
-            old->surface, p.triangle, p.barycentric, Eigen::Map<const Eigen::VectorXd>(old->tets.nodes.data(), old->tets.nodes.size()));
+        Eigen::Vector3d at;
+        if (p.position) at = Eigen::Vector3d((*p.position)[0], (*p.position)[1], (*p.position)[2]);
+        else if (p.triangle >= 0 && p.triangle < old->surface.rows())
+          at = surface_point_position(old->surface, p.triangle, p.barycentric,
+                                      Eigen::Map<const Eigen::VectorXd>(old->tets.nodes.data(), old->tets.nodes.size()));
+        else
+          continue;
         const SurfacePoint s = closest_surface_point(mesh_->tets.nodes, mesh_->surface, map(at));
+        p.position = std::array<double, 3>{s.position.x(), s.position.y(), s.position.z()};
         p.triangle = s.triangle;
         p.barycentric = s.barycentric;
       }
@@ -125,7 +143,7 @@ void Document::undo() {
   undo_.pop_back();
   last_label_.clear();
   ++revision_;
-  dirty_ = true;
+  update_dirty();
 }
 
 void Document::redo() {
@@ -136,7 +154,7 @@ void Document::redo() {
   redo_.pop_back();
   last_label_.clear();
   ++revision_;
-  dirty_ = true;
+  update_dirty();
 }
 
 Result<Document> Document::open(const std::string& path) {
@@ -147,7 +165,9 @@ Result<Document> Document::open(const std::string& path) {
   Document d;
   d.spec_ = std::move(*spec);
   d.mesh_ = make_body_mesh(std::move(*tets), std::nullopt, !d.spec_.body.tet_mesh_path.empty());
+  refresh_cable_bindings(d.spec_, d.mesh_->tets, d.mesh_->surface);
   d.path_ = path;
+  d.mark_clean();
   return d;
 }
 
@@ -163,6 +183,7 @@ Result<Document> Document::open_draft(const std::string& path) {
   Document d;
   d.spec_ = std::move(*spec);
   d.mesh_ = make_body_mesh(std::move(*tets), std::nullopt, true);
+  refresh_cable_bindings(d.spec_, d.mesh_->tets, d.mesh_->surface);
   d.path_ = path;
   return d;
 }
@@ -189,7 +210,7 @@ Status Document::save(const std::string& path) {
     mesh_ = m;
   }
   path_ = path;
-  dirty_ = false;
+  mark_clean();
   return Ok{};
 }
 

@@ -72,7 +72,7 @@ class Document {
   // an autosave: the design may be incomplete (not yet valid)
   static Result<Document> open_draft(const std::string& path);
   Status save(const std::string& path);    // atomic; writes <stem>.mesh beside it if the mesh is not on disk
-  void mark_clean_as(const std::string& path) { path_ = path, dirty_ = false; }
+  void mark_clean_as(const std::string& path) { path_ = path, mark_clean(); }
   // an empty design named `name` (no body yet)
   static Document blank(const std::string& name);
 
@@ -95,6 +95,12 @@ class Document {
   std::uint64_t revision_ = 1;
   std::string path_;
   bool dirty_ = false;
+  // the state last saved or opened: undoing back to it clears the unsaved mark
+  RobotSpec clean_spec_;
+  std::shared_ptr<const BodyMesh> clean_mesh_;
+  bool has_clean_ = false;
+  void mark_clean();
+  void update_dirty();
   std::vector<Snapshot> undo_, redo_;
   std::string last_label_;
   double last_edit_time_ = -1e9;

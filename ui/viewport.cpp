@@ -62,6 +62,8 @@ bool pick_surface(const Camera& camera, const Document& doc, const Eigen::Matrix
   const Eigen::Matrix3d R = world_from_robot.block<3, 3>(0, 0);
   const auto hit = ray_cast_surface(doc.mesh()->tets.nodes, doc.mesh()->surface, R.transpose() * o, R.transpose() * d);
   if (!hit) return false;
+  // a cable point is stored by its position (it survives re-meshing); the triangle is where it binds now
+  out.position = std::array<double, 3>{hit->position.x(), hit->position.y(), hit->position.z()};
   out.triangle = hit->triangle;
   out.barycentric = hit->barycentric;
   world = hit->position;
@@ -203,24 +205,61 @@ void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, co
   const bool have_cable = sel.cable >= 0 && sel.cable < static_cast<int>(spec.cables.size());
   if (tool == Tool::kRouteCable && doc.mesh()) {
     if (!over_ui && ImGui::IsMouseClicked(0)) {
-      // a press near a point of the selected cable grabs it; elsewhere on the body adds a point
+      // a press near a point of the selected cable grabs it; one on the cable's tube between two
+      // points inserts a point there; elsewhere on the body adds a point
       drag.cable_point = -1;
+      int insert_after = -1;        // the segment (from point i to i + 1) under the mouse
+      Eigen::Vector3d on_tube = Eigen::Vector3d::Zero();
       if (have_cable) {
         const auto& pts = spec.cables[sel.cable].points;
         const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(doc.mesh()->tets.nodes.data(), doc.mesh()->tets.nodes.size());
+        const int F = static_cast<int>(doc.mesh()->surface.rows());
+        std::vector<Eigen::Vector3d> p(pts.size());
+        std::vector<char> seen(pts.size(), 0);
+        std::vector<Eigen::Vector2d> px(pts.size());
+        double nearest = 9;  // [px]
         for (size_t i = 0; i < pts.size(); ++i) {
-          const Eigen::Vector3d p = surface_point_position(doc.mesh()->surface, pts[i].triangle, pts[i].barycentric, x);
-          Eigen::Vector2d px;
-          if (to_screen(p, px) && (px - mouse).norm() < 9) {
+          if (pts[i].triangle < 0 || pts[i].triangle >= F) continue;
+          p[i] = surface_point_position(doc.mesh()->surface, pts[i].triangle, pts[i].barycentric, x);
+          seen[i] = to_screen(p[i], px[i]);
+          if (seen[i] && (px[i] - mouse).norm() < nearest) {
+            nearest = (px[i] - mouse).norm();
             drag.cable_point = static_cast<int>(i);
             sel.point = static_cast<int>(i);
           }
         }
+        double nearest_tube = 6;  // [px] about the tube's drawn half-width and a little
+        for (size_t i = 0; drag.cable_point < 0 && i + 1 < pts.size(); ++i) {
+          if (!seen[i] || !seen[i + 1]) continue;
+          const Eigen::Vector2d ab = px[i + 1] - px[i];
+          const double L2 = ab.squaredNorm();
+          const double t = L2 > 0 ? std::clamp((mouse - px[i]).dot(ab) / L2, 0.0, 1.0) : 0.0;
+          const double d = (px[i] + t * ab - mouse).norm();
+          if (d < nearest_tube && t > 0 && t < 1) {
+            nearest_tube = d;
+            insert_after = static_cast<int>(i);
+            on_tube = p[i] + t * (p[i + 1] - p[i]);
+          }
+        }
       }
-      if (drag.cable_point < 0) {
+      if (drag.cable_point < 0 && insert_after >= 0) {
+        // the tube runs over the surface, or just above it: the surface point closest to it
+        const SurfacePoint sp = closest_surface_point(doc.mesh()->tets.nodes, doc.mesh()->surface, on_tube);
+        CablePoint cp;
+        cp.position = std::array<double, 3>{sp.position.x(), sp.position.y(), sp.position.z()};
+        cp.triangle = sp.triangle;
+        cp.barycentric = sp.barycentric;
+        const int c = sel.cable, at = insert_after + 1;
+        doc.edit("Insert cable point", [&](RobotSpec& s) { s.cables[c].points.insert(s.cables[c].points.begin() + at, cp); }, 0);
+        sel.point = at;
+        drag.cable_point = at;  // and it can be dragged on at once
+        log.add("inserted point " + std::to_string(at) + " into cable \"" + doc.spec().cables[c].name + "\"");
+      } else if (drag.cable_point < 0) {
         CablePoint cp;
         Eigen::Vector3d w;
-        if (pick_surface(camera, doc, world, mouse.x(), mouse.y(), cp, w)) {
+        if (!pick_surface(camera, doc, world, mouse.x(), mouse.y(), cp, w)) {
+          log.add("no point added: the click hit no part of the body (zoom in on thin parts, or click on the body)");
+        } else {
           int c = sel.cable;
           if (!have_cable) {
             c = static_cast<int>(spec.cables.size());

@@ -113,6 +113,52 @@ Eigen::VectorXd heading_angle_gradient(const Model& m, const Eigen::VectorXd& x)
   return g;
 }
 
+double binding_reach(const TetMesh& mesh) {
+  const double length = mesh.nodes.rows() ? mesh.nodes.col(0).maxCoeff() - mesh.nodes.col(0).minCoeff() : 0.0;
+  return std::max(0.1 * length, 5e-3);
+}
+
+Result<CablePoint> bind_cable_point(const CablePoint& point, const TetMesh& mesh, const RowMatrixX3i& surface,
+                                    const std::string& what) {
+  if (!point.position) {
+    if (point.triangle < 0 || point.triangle >= surface.rows())
+      return Error::invalid(what + ".triangle: " + std::to_string(point.triangle) + " does not exist (the body surface has " +
+                            std::to_string(surface.rows()) + " triangles); a point given by its \"position\" [x, y, z] "
+                            "survives re-meshing");
+    return point;
+  }
+  const auto& q = *point.position;
+  const Eigen::Vector3d p(q[0], q[1], q[2]);
+  const SurfacePoint sp = closest_surface_point(mesh.nodes, surface, p);
+  if (sp.triangle < 0) return Error::invalid(what + ": the body has no surface to bind it to");
+  const double reach = binding_reach(mesh), off = (sp.position - p).norm();
+  if (off > reach) {
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "%s.position (%.4f, %.4f, %.4f) is %.1f mm from the body's surface (the closest surface point is at "
+                  "%.4f, %.4f, %.4f m; at most %.1f mm off binds); cable points are given in the robot's rest frame, "
+                  "in metres, on the body",
+                  what.c_str(), p.x(), p.y(), p.z(), off * 1e3, sp.position.x(), sp.position.y(), sp.position.z(),
+                  reach * 1e3);
+    return Error::invalid(b);
+  }
+  CablePoint out = point;
+  out.triangle = sp.triangle;
+  out.barycentric = sp.barycentric;
+  return out;
+}
+
+void refresh_cable_bindings(RobotSpec& spec, const TetMesh& mesh, const RowMatrixX3i& surface) {
+  if (surface.rows() == 0) return;
+  for (CableSpec& c : spec.cables)
+    for (CablePoint& pt : c.points) {
+      if (!pt.position) continue;
+      const SurfacePoint sp = closest_surface_point(mesh.nodes, surface, Eigen::Vector3d((*pt.position)[0], (*pt.position)[1], (*pt.position)[2]));
+      pt.triangle = sp.triangle;
+      pt.barycentric = sp.barycentric;
+    }
+}
+
 Result<TetMesh> load_body_mesh(const RobotSpec& spec) {
   if (!spec.body.tet_mesh_path.empty()) {
     auto mesh = read_medit(resolve(spec, spec.body.tet_mesh_path));
@@ -217,7 +263,6 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
 
   // cables: surface-bound points -> node triples and weights
   const Eigen::VectorXd X = m.rest_positions();
-  const int F = static_cast<int>(m.surface.rows());
   for (size_t ci = 0; ci < spec.cables.size(); ++ci) {
     const CableSpec& cs = spec.cables[ci];
     CableModel c;
@@ -226,11 +271,10 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
     c.spring.delta = 1e-3;
     c.segment_smoothing = 1e-5 * std::max(m.body_length, 1e-3);
     for (size_t j = 0; j < cs.points.size(); ++j) {
-      const CablePoint& pt = cs.points[j];
-      if (pt.triangle < 0 || pt.triangle >= F)
-        return Error::invalid("cables[" + std::to_string(ci) + "].points[" + std::to_string(j) + "].triangle: " +
-                              std::to_string(pt.triangle) + " does not exist (the body surface has " +
-                              std::to_string(F) + " triangles)");
+      auto bound = bind_cable_point(cs.points[j], mesh, m.surface,
+                                    "cables[" + std::to_string(ci) + "].points[" + std::to_string(j) + "]");
+      if (!bound) return bound.error();
+      const CablePoint& pt = *bound;
       std::array<int, 3> tri{m.surface(pt.triangle, 0), m.surface(pt.triangle, 1), m.surface(pt.triangle, 2)};
       const Eigen::Vector3d w(pt.barycentric[0], pt.barycentric[1], pt.barycentric[2]);
       // a point on an edge or vertex shared with the previous point's triangle, at the same
@@ -274,7 +318,7 @@ Result<std::shared_ptr<const Model>> compile_model(const RobotSpec& spec, const 
     for (int a = 0; a < 3; ++a) mk.nodes[a] = m.surface(sp.triangle, a);
     mk.weights = Eigen::Vector3d(sp.barycentric[0], sp.barycentric[1], sp.barycentric[2]);
     mk.offset = (sp.position - p).norm();
-    const double reach = std::max(0.1 * m.body_length, 5e-3);
+    const double reach = binding_reach(mesh);
     if (mk.offset > reach) {
       char b[300];
       std::snprintf(b, sizeof b,

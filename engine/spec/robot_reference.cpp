@@ -21,6 +21,7 @@ std::string type_text(const Field& f) {
   else if constexpr (std::is_same_v<T, std::optional<double>>) return "number (optional)";
   else if constexpr (std::is_same_v<T, std::optional<int>>) return "integer (optional)";
   else if constexpr (std::is_same_v<T, std::array<double, 3>>) return "[3 numbers]";
+  else if constexpr (std::is_same_v<T, std::optional<std::array<double, 3>>>) return "[3 numbers] (optional)";
   else if constexpr (std::is_same_v<T, std::vector<int>>) return "[integers]";
   else if constexpr (std::is_same_v<T, std::vector<Eigen::Vector2d>>) return "[[x, z], ...]";
   else if constexpr (std::is_same_v<T, std::map<std::string, std::vector<double>>>) return "{motor: [numbers]}";
@@ -67,7 +68,7 @@ void collect(S& probe, const std::string& prefix, std::vector<Row>& rows, std::s
       r.fallback = j.is_string() && j.get<std::string>().empty() ? "\"\"" : j.dump();
     }
     std::string notes = f.help ? f.help : f.title();
-    if (f.is_required) notes += "; required";
+    if (f.is_required) notes += f.not_applicable ? "; required unless the field it excludes is given" : "; required";
     if (f.omit_if_default) notes += "; written only when set";
     r.notes = notes;
     rows.push_back(std::move(r));

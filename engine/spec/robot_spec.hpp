@@ -57,12 +57,26 @@ struct MotorMassSpec {
   bool operator==(const MotorMassSpec&) const = default;
 };
 
-// one point of a cable polyline, bound to a boundary triangle of the tet mesh
+// one point of a cable polyline, bound to the body's surface. Given either by a position
+// in the rest frame (bound when the model compiles to the closest surface point, like a
+// marker, so it survives re-meshing) or by a boundary triangle and barycentric weights.
 struct CablePoint {
-  int triangle = 0;                          // index into boundary_triangles(tet mesh)
+  // rest frame [m]; when set, triangle and barycentric are not stored: they hold where the
+  // position last bound (the editor draws from them; compile_model binds it afresh)
+  std::optional<std::array<double, 3>> position;
+  int triangle = -1;                         // index into boundary_triangles(tet mesh); -1: not bound
   std::array<double, 3> barycentric{1.0 / 3, 1.0 / 3, 1.0 / 3};  // sums to 1, each >= 0
-  bool operator==(const CablePoint&) const = default;
+  // a point given by position is that position: where it last bound is not part of it
+  bool operator==(const CablePoint& o) const {
+    return position == o.position && (position || (triangle == o.triangle && barycentric == o.barycentric));
+  }
 };
+// a cable point at a rest-frame position (bound when the model compiles)
+inline CablePoint cable_point_at(double x, double y, double z) {
+  CablePoint p;
+  p.position = std::array<double, 3>{x, y, z};
+  return p;
+}
 
 struct CableSpec {
   std::string name;
@@ -214,8 +228,13 @@ void visit_fields(V& v, T& m) {
 
 template <class V, FieldsOf<CablePoint> T>
 void visit_fields(V& v, T& p) {
-  v(Field("triangle").named("Boundary triangle").required().ge(0), p.triangle);
-  v(Field("barycentric").named("Barycentric weights").shaped("3 numbers summing to 1"), p.barycentric);
+  constexpr const char* kEither = "give a point either by its position or by a triangle and barycentric weights, not both";
+  v(Field("position").named("Position").in("m").shaped("[x, y, z] in metres")
+        .about("rest frame, on the body's surface: bound to the closest surface point when the model compiles (kept through re-meshing)").within(-1e3, 1e3),
+    p.position);
+  v(Field("triangle").named("Boundary triangle").about("instead of a position: an index into the tet mesh's boundary triangles (sorted by their node triples), renumbered when the body is re-meshed")
+        .required().ge(0, "an index into the boundary triangles; or give the point's position").only_if(!p.position, kEither), p.triangle);
+  v(Field("barycentric").named("Barycentric weights").shaped("3 numbers summing to 1").only_if(!p.position, kEither), p.barycentric);
 }
 
 template <class V, FieldsOf<CableSpec> T>

@@ -92,6 +92,10 @@ Status validate_robot(const RobotSpec& spec, BodySource body) {
     for (size_t k = 0; k < cable.points.size(); ++k) {
       const CablePoint& pt = cable.points[k];
       const std::string pp = at(p + ".points", k);
+      if (pt.position) {
+        for (size_t a = 0; a < 3; ++a) c.finite(at(pp + ".position", a), (*pt.position)[a]);
+        continue;
+      }
       double sum = 0;
       for (size_t a = 0; a < 3; ++a) {
         const double w = pt.barycentric[a];

@@ -16,7 +16,10 @@ namespace sinew::testing {
 // a cable point bound to the body surface closest to p
 inline CablePoint bind(const TetMesh& mesh, const RowMatrixX3i& surface, const Eigen::Vector3d& p) {
   const SurfacePoint s = closest_surface_point(mesh.nodes, surface, p);
-  return CablePoint{s.triangle, s.barycentric};
+  CablePoint c;
+  c.triangle = s.triangle;
+  c.barycentric = s.barycentric;
+  return c;
 }
 
 // a foam block of size (lx, ly, lz) with its lowest face at height `lift`,

@@ -104,7 +104,7 @@ TEST(Meshing, MeshingAgainAtAnotherScaleMovesTheCablesWithTheBody) {
   doc.edit("New cable", [&](RobotSpec& s) {
     CableSpec c;
     c.name = "c";
-    c.points.push_back({sp.triangle, sp.barycentric});
+    c.points.push_back(cable_point_at(sp.position.x(), sp.position.y(), sp.position.z()));
     s.cables.push_back(c);
   });
   // twice as long: the point moves to twice as far from the centre, still on the top face

@@ -1,6 +1,7 @@
 // Cables: create, select, route by clicking (tool C), reorder and delete their
 // points, stiffness.
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include <imgui.h>
@@ -62,8 +63,13 @@ void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& 
     for (int p = 0; p < static_cast<int>(cable.points.size()); ++p) {
       ImGui::PushID(p);
       const auto& pt = cable.points[p];
-      const std::string l = std::string("point ") + std::to_string(p) + std::string(": triangle ") + std::to_string(pt.triangle);
-      if (tipped(ImGui::Selectable(l.c_str(), selection.point == p, 0, ImVec2(170, 0)), "select this point (drag it in the viewport to slide it over the surface, Delete removes it)")) selection.point = p;
+      char l[96];
+      if (pt.position)
+        std::snprintf(l, sizeof l, "point %d: %.1f, %.1f, %.1f mm", p, (*pt.position)[0] * 1e3, (*pt.position)[1] * 1e3,
+                      (*pt.position)[2] * 1e3);
+      else
+        std::snprintf(l, sizeof l, "point %d: triangle %d", p, pt.triangle);
+      if (tipped(ImGui::Selectable(l, selection.point == p, 0, ImVec2(190, 0)), "select this point (drag it in the viewport to slide it over the surface, Delete removes it)")) selection.point = p;
       ImGui::SameLine();
       if (tipped(ImGui::SmallButton("up"), "move this point one place earlier along the cable") && p > 0) {
         doc.edit("Reorder cable points", [&](RobotSpec& s) { std::swap(s.cables[c].points[p], s.cables[c].points[p - 1]); }, 0);

@@ -23,9 +23,11 @@ double rest_length(const Document& doc, int cable) {
   const auto& pts = doc.spec().cables[cable].points;
   const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(doc.mesh()->tets.nodes.data(), doc.mesh()->tets.nodes.size());
   double L = 0;
+  const int F = static_cast<int>(doc.mesh()->surface.rows());
   for (size_t i = 1; i < pts.size(); ++i)
-    L += (surface_point_position(doc.mesh()->surface, pts[i].triangle, pts[i].barycentric, x) -
-          surface_point_position(doc.mesh()->surface, pts[i - 1].triangle, pts[i - 1].barycentric, x)).norm();
+    if (pts[i].triangle >= 0 && pts[i].triangle < F && pts[i - 1].triangle >= 0 && pts[i - 1].triangle < F)
+      L += (surface_point_position(doc.mesh()->surface, pts[i].triangle, pts[i].barycentric, x) -
+            surface_point_position(doc.mesh()->surface, pts[i - 1].triangle, pts[i - 1].barycentric, x)).norm();
   return L;
 }
 

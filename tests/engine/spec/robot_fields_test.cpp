@@ -57,7 +57,13 @@ RobotSpec every_kind_spec() {
     CableSpec c;
     c.name = std::string("c").append(std::to_string(i));  // not "c" + ...: GCC 12 warns (-Wrestrict, a false positive)
     if (i == 0) c.assembly_length = 0.05;
-    c.points = {CablePoint{i, {0.2, 0.5, 0.3}}, CablePoint{i + 1, {1, 0, 0}}};
+    CablePoint a, b;
+    a.triangle = i;
+    a.barycentric = {0.2, 0.5, 0.3};
+    b.triangle = i + 1;
+    b.barycentric = {1, 0, 0};
+    if (i == 3) b = cable_point_at(0.01, -0.02, 0.03);  // the other form of a point: by position
+    c.points = {a, b};
     s.cables.push_back(c);
   }
   for (int i = 0; i < 3; ++i) {
@@ -141,6 +147,13 @@ void each_change(const Field& f, const T& member, Try&& attempt) {
       attempt([x](const Field&, auto& m) { if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) m = static_cast<V>(x); });
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
     attempt([](const Field&, auto& m) { if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) m[0] += 0.001; });
+  } else if constexpr (std::is_same_v<T, std::optional<std::array<double, 3>>>) {
+    attempt([&member](const Field&, auto& m) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) {
+        if (member) (*m)[0] += 0.001;
+        else m = std::array<double, 3>{0.01, 0.02, 0.03};
+      }
+    });
   } else if constexpr (std::is_same_v<T, std::vector<int>>) {
     for (int x : {3, 7, 9})
       attempt([x](const Field&, auto& m) { if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) m.push_back(x); });
@@ -160,7 +173,7 @@ const std::set<std::string> kCrossChecked = {
     "body.tet_mesh",  // a surface body cannot also name a tet mesh
     "cables[0].points[0].barycentric", "cables[0].points[1].barycentric", "cables[1].points[0].barycentric",
     "cables[1].points[1].barycentric", "cables[2].points[0].barycentric", "cables[2].points[1].barycentric",
-    "cables[3].points[0].barycentric", "cables[3].points[1].barycentric",  // weights sum to 1
+    "cables[3].points[0].barycentric",  // weights sum to 1 (cables[3].points[1] is given by position)
     "motors[0].mirror", "motors[1].mirror", "motors[2].mirror",            // mirrors are reciprocal
     "gaits.walk.keyframes",                              // its initial_keyframes hold one value per keyframe
     "gaits.walk.warm_start", "gaits.drawn.warm_start",   // names another gait
@@ -229,6 +242,7 @@ TEST(RobotFields, EveryFieldOutOfItsRangeIsRefusedByName) {
         else if constexpr (std::is_same_v<T, int>) m = static_cast<int>(std::clamp(*bad, -2e9, 2e9));
         else if constexpr (std::is_same_v<T, std::optional<double>>) m = *bad;
         else if constexpr (std::is_same_v<T, std::array<double, 3>>) { m[1] = *bad; where += "[1]"; }
+        else if constexpr (std::is_same_v<T, std::optional<std::array<double, 3>>>) { m = std::array<double, 3>{0, *bad, 0}; where += "[1]"; }
         else if constexpr (std::is_same_v<T, std::vector<int>>) { m.at(0) = static_cast<int>(*bad); where += "[0]"; }
         else if constexpr (std::is_same_v<T, std::vector<Eigen::Vector2d>>) { m.at(0).x() = *bad; where += "[0]"; }
         else ADD_FAILURE() << path << ": a range on a type the generated test cannot set";

@@ -368,6 +368,28 @@ TEST(RobotJson, OptionalSectionsTakeDefaults) {
   EXPECT_EQ(r->body.tet_options.max_radius_edge_ratio, 1.414);
 }
 
+TEST(RobotJson, CablePointsByPosition) {
+  // a point by position reads and writes back without a triangle
+  Json j = base_json();
+  j["cables"][0]["points"][1] = {{"position", {0.01, 0.02, -0.003}}};
+  auto r = parse_robot_json(j.dump());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const CablePoint& p = r->cables[0].points[1];
+  ASSERT_TRUE(p.position.has_value());
+  EXPECT_EQ(*p.position, (std::array<double, 3>{0.01, 0.02, -0.003}));
+  EXPECT_EQ(p.triangle, -1);
+  const Json back = Json::parse(robot_to_json(*r));
+  EXPECT_EQ(back["cables"][0]["points"][1], (Json{{"position", {0.01, 0.02, -0.003}}}));
+  EXPECT_TRUE(back["cables"][0]["points"][0].contains("triangle"));
+  // both forms at once are refused, and so are a malformed position and an empty point
+  EXPECT_EQ(mutate_error([](Json& m) { m["cables"][0]["points"][0]["position"] = {0, 0, 0}; }),
+            "cables[0].points[0].triangle: give a point either by its position or by a triangle and barycentric weights, "
+            "not both");
+  EXPECT_EQ(mutate_error([](Json& m) { m["cables"][0]["points"][0] = {{"position", {0, 0}}}; }),
+            "cables[0].points[0].position: expected [x, y, z] in metres, got 2 numbers");
+  EXPECT_EQ(mutate_error([](Json& m) { m["cables"][0]["points"][0] = Json::object(); }), "cables[0].points[0].triangle: missing");
+}
+
 TEST(RobotJson, AcceptsBarycentricWithinTolerance) {
   Json j = base_json();
   j["cables"][0]["points"][0]["barycentric"] = {1 + 5e-10, -5e-10, 0};
@@ -518,7 +540,7 @@ TEST(RobotJsonErrors, RangeChecks) {
   EXPECT_EQ(mutate_error([](Json& j) { j["simulation"] = {{"newton_tolerance", 0}}; }),
             "simulation.newton_tolerance: must be > 0, got 0");
   EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["points"][1]["triangle"] = -1; }),
-            "cables[1].points[1].triangle: must be >= 0, got -1");
+            "cables[1].points[1].triangle: must be >= 0, got -1 (an index into the boundary triangles; or give the point's position)");
   EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["stiffness"] = -5; }), "cables[1].stiffness: must be > 0, got -5");
   EXPECT_EQ(mutate_error([](Json& j) { j["cables"][1]["assembly_length"] = 0; }),
             "cables[1].assembly_length: must be > 0, got 0");

@@ -1,0 +1,40 @@
+#pragma once
+// Feet: the patches of the body's surface that touch the ground (y = 0) in a given
+// state, found as edge-connected groups of surface nodes within a tolerance of the
+// ground. The stand check reads them on the settled state (contact areas, the support
+// polygon); rigging reads them on the rest shape (which legs to cable).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/mesh.hpp"
+
+namespace sinew {
+
+struct Foot {
+  std::vector<int> nodes;                          // surface nodes of the patch, sorted
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // mean of its nodes' positions [m]
+  // the patch's share of the surface projected onto the ground: each node carries a third
+  // of the xz-projected area of the surface triangles around it [m^2]
+  double area = 0.0;
+  Eigen::Vector2d min_xz = Eigen::Vector2d::Zero(), max_xz = Eigen::Vector2d::Zero();  // [m]
+  double lowest = 0.0;                             // the lowest node's height [m]
+};
+
+// the feet on positions x (3N), largest area first. A node is on the ground when its
+// height is at most `tolerance` [m]; nodes joined by a surface edge belong to one foot.
+std::vector<Foot> find_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& x, double tolerance);
+
+// each surface node's third of the xz-projected area of its triangles (0 for inner nodes) [m^2]
+Eigen::VectorXd projected_node_areas(const RowMatrixX3i& surface, const Eigen::VectorXd& x);
+
+// the convex hull in the ground plane (x, z) of the given points, counter-clockwise seen
+// from above; fewer than 3 points (or collinear ones) give what they span
+std::vector<Eigen::Vector2d> convex_hull_xz(std::vector<Eigen::Vector2d> points);
+
+// the signed distance from p to a convex polygon's boundary in the plane: > 0 inside (the
+// margin to the nearest edge), < 0 outside (how far out). A polygon of one or two points
+// is a point or a segment: everything is outside by its distance.
+double support_margin(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p);
+
+}  // namespace sinew
