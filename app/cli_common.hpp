@@ -56,6 +56,7 @@ struct Command {
 // the commands, one file each (cmd_*.cpp)
 std::function<int()> attach_simulate(CLI::App& app);
 std::function<int()> attach_mesh(CLI::App& app);
+std::function<int()> attach_check(CLI::App& app);
 std::function<int()> attach_check_derivatives(CLI::App& app);
 std::function<int()> attach_optimize(CLI::App& app);
 std::function<int()> attach_plot(CLI::App& app);

@@ -26,6 +26,8 @@ namespace {
 const Command kCommands[] = {
     {"simulate", "simulate a robot under motor controls and write its trajectory", attach_simulate},
     {"mesh", "import a surface mesh, tetrahedralize it and write a tet mesh or a robot file skeleton", attach_mesh},
+    {"check", "does the robot stand: settle it, say what it does (stands, squashes, tips, falls, slides) and what makes it stand",
+     attach_check},
     {"check-derivatives", "check every energy derivative of a robot against finite differences",
      attach_check_derivatives},
     {"optimize", "optimize a gait (Gauss-Newton on trajectory sensitivities) and write the result", attach_optimize},

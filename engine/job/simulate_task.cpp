@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "model/compile.hpp"
+#include "sim/stand_check.hpp"
 
 namespace sinew {
 namespace {
@@ -47,8 +48,8 @@ Result<SimulateTaskOutcome> run_simulate_task(const SimulateTaskRequest& request
     const auto t0 = std::chrono::steady_clock::now();
     const SettleResult settled = settle(sim, x0, 400, 1e-4, cancel);
     if (settled.cancelled) return Error{ErrorCode::kCancelled, "cancelled while settling"};
-    // a body whose centre of mass sank by 30% of its height under its load did not stand: it collapsed
-    if (const LoadReport load = load_report(model, settled.x); !succeeded(settled.status) || load.sag > 0.3 * load.height)
+    // a body that squashed (its centre of mass down by 30% of its height), fell over or did not settle did not stand
+    if (!stood_enough(classify_settling(model, settled)))
       return Error::solver("settling under gravity failed: " + settle_failure_message(model, settled));
     x0 = settled.x;
     if (sink.settled) sink.settled(settled, seconds_since(t0));

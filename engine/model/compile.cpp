@@ -159,6 +159,20 @@ void refresh_cable_bindings(RobotSpec& spec, const TetMesh& mesh, const RowMatri
     }
 }
 
+double tilt_deg(const Model& m, const Eigen::VectorXd& x) {
+  // Kabsch: R maximizing sum_i m_i q_i . R p_i, from the SVD of sum_i m_i q_i p_i^T
+  const Eigen::VectorXd X = m.rest_positions();
+  const Eigen::Vector3d c0 = center_of_mass(m, X), c1 = center_of_mass(m, x);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < m.num_nodes(); ++i)
+    A += m.node_mass[i] * (x.segment<3>(3 * i) - c1) * (X.segment<3>(3 * i) - c0).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
+  return std::acos(std::max(-1.0, std::min(1.0, R(1, 1)))) * 180 / M_PI;  // angle between R e_y and e_y
+}
+
 Result<TetMesh> load_body_mesh(const RobotSpec& spec) {
   if (!spec.body.tet_mesh_path.empty()) {
     auto mesh = read_medit(resolve(spec, spec.body.tet_mesh_path));

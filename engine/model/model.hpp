@@ -114,6 +114,10 @@ double heading_angle(const Model& model, const Eigen::VectorXd& x);
 // d psi / dx (3N)
 Eigen::VectorXd heading_angle_gradient(const Model& model, const Eigen::VectorXd& x);
 
+// tilt of a state from upright: the angle between the rest frame's up axis, carried by the
+// best-fit rotation of the body (mass-weighted, about the COM), and the ground normal [deg]
+double tilt_deg(const Model& model, const Eigen::VectorXd& x);
+
 // a marker's position at x (3N) [m]
 Eigen::Vector3d marker_position(const Model& model, int marker, const Eigen::VectorXd& x);
 

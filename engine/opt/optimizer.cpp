@@ -17,6 +17,7 @@
 
 #include "opt/lbfgs.hpp"
 #include "sim/rollout_pool.hpp"
+#include "sim/stand_check.hpp"
 
 namespace sinew {
 namespace {
@@ -91,20 +92,6 @@ double target_heading_change_deg(const TargetPath& t, const GaitTiming& timing, 
   return 0;
 }
 
-double tilt_deg(const Model& m, const Eigen::VectorXd& x) {
-  // Kabsch: R maximizing sum_i m_i q_i . R p_i, from the SVD of sum_i m_i q_i p_i^T
-  const Eigen::VectorXd X = m.rest_positions();
-  const Eigen::Vector3d c0 = center_of_mass(m, X), c1 = center_of_mass(m, x);
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < m.num_nodes(); ++i)
-    A += m.node_mass[i] * (x.segment<3>(3 * i) - c1) * (X.segment<3>(3 * i) - c0).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
-  return std::acos(std::max(-1.0, std::min(1.0, R(1, 1)))) * 180 / M_PI;  // angle between R e_y and e_y
-}
-
 double heading_change_deg(const Model& m, const Trajectory& tr, const GaitTiming& t) {
   if (tr.steps() < t.total_steps()) return 0;
   // heading is about +y; a left turn (towards +z) is a positive change
@@ -159,9 +146,8 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
   sim.options().cancel = cancel;
   const SettleResult rest = settle(sim, model->rest_positions(), 400, 1e-4, cancel);
   if (rest.cancelled) return Error{ErrorCode::kCancelled, "cancelled while the robot settled"};
-  // a body whose centre of mass sank by 30% of its height under its load did not stand: it collapsed
-  if (const LoadReport load = load_report(*model, rest.x); !succeeded(rest.status) || load.sag > 0.3 * load.height)
-    return Error::solver(settle_failure_message(*model, rest));
+  // a body that squashed (its centre of mass down by 30% of its height), fell over or did not settle did not stand
+  if (!stood_enough(classify_settling(*model, rest))) return Error::solver(settle_failure_message(*model, rest));
   p.rest_state = rest.x;
   p.settle_speed = rest.max_speed;
   p.settle_steps = rest.steps;

@@ -134,9 +134,6 @@ double speed_over_cycles(const Model& model, const Trajectory& tr, const GaitTim
 // the heading change the target path asks for over the cycles [deg]: an arc's swept angle
 // (negative to the right), a polyline's turn between its first and last segment, 0 for a line
 double target_heading_change_deg(const TargetPath& target, const GaitTiming& timing, double time_step);
-// tilt of a state from upright: the angle between the rest frame's up axis, carried by the
-// best-fit rotation of the body (mass-weighted, about the COM), and the ground normal [deg]
-double tilt_deg(const Model& model, const Eigen::VectorXd& x);
 // yaw of a state relative to the rest shape (mass-weighted 2D rotation fit in the ground plane) [rad]
 double yaw_angle(const Model& model, const Eigen::VectorXd& x);
 

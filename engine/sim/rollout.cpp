@@ -108,30 +108,4 @@ LoadReport load_report(const Model& m, const Eigen::VectorXd& x) {
   return r;
 }
 
-std::string settle_failure_message(const Model& m, const SettleResult& result) {
-  const LoadReport r = load_report(m, result.x);
-  char b[900];
-  if (r.too_soft()) {
-    // a modulus of four times the pressure keeps the feet's strain near 25%
-    std::snprintf(b, sizeof b,
-                  "the robot is too soft for its weight: it carries %.1f g (body %.1f g, motor assembly %.1f g) on "
-                  "feet of about %.3g mm^2, a pressure of %.3g kPa against a Young's modulus of %.3g kPa, which would "
-                  "squash them by about %.0f%% (its centre of mass had sunk %.1f mm of its %.1f mm height after %d settling "
-                  "steps%s%s). Give it a stiffer material (at least %.3g kPa), a lighter motor assembly, or wider feet",
-                  m.total_mass() * 1e3, r.body_mass * 1e3, r.motor_mass * 1e3, r.support_area * 1e6, r.pressure * 1e-3,
-                  r.youngs_modulus * 1e-3, 100 * r.squash, r.sag * 1e3, r.height * 1e3, result.steps,
-                  succeeded(result.status) ? "" : ", then the solver stopped: ",
-                  succeeded(result.status) ? "" : to_string(result.status),
-                  std::max(4 * r.pressure, 1.5 * r.youngs_modulus) * 1e-3);
-  } else {
-    std::snprintf(b, sizeof b,
-                  "the robot does not come to rest under gravity (%s at step %d), although its load looks bearable "
-                  "(%.1f g on about %.3g mm^2 of feet, %.0f%% of its Young's modulus of %.3g kPa): check the mesh for "
-                  "flat tets and the cables for points that pull across the body",
-                  to_string(result.status), result.steps, m.total_mass() * 1e3, r.support_area * 1e6, 100 * r.squash,
-                  r.youngs_modulus * 1e-3);
-  }
-  return b;
-}
-
 }  // namespace sinew

@@ -68,8 +68,6 @@ struct LoadReport {
 };
 // x: the state to measure the sag at (the last state settle reached)
 LoadReport load_report(const Model& model, const Eigen::VectorXd& x);
-// why settling failed: "too soft for its weight" with the load it carries and what would
-// let it stand, or, when the load is moderate, the solver's failure and what to check
-std::string settle_failure_message(const Model& model, const SettleResult& result);
+
 
 }  // namespace sinew

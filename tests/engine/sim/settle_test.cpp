@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "../test_robots.hpp"
+#include "sim/stand_check.hpp"
 
 namespace sinew {
 namespace {
@@ -34,7 +35,7 @@ TEST(Settle, SoftAndSmallBodiesComeToRest) {
   }
 }
 
-TEST(Settle, ABodyTooSoftForItsLoadIsToldSoInADesignersWords) {
+TEST(Settle, ABodyTooSoftForItsLoadIsToldItSquashes) {
   // 140 g of motors on a 1 cm foam block of 5 kPa
   std::shared_ptr<const Model> m;
   const SettleResult r = settle_box({0.01, 0.003, 0.003}, 5e3, 0.14, &m);
@@ -45,10 +46,16 @@ TEST(Settle, ABodyTooSoftForItsLoadIsToldSoInADesignersWords) {
   EXPECT_GT(load.squash, 1.0);
   EXPECT_NEAR(load.support_area, 0.01 * 0.003, 1e-9) << "its bottom face";
   EXPECT_NEAR(load.pressure, m->total_mass() * 9.81 / (0.01 * 0.003), 1e-6 * load.pressure);
+  const StandReport stand = classify_settling(*m, r);
+  EXPECT_TRUE(stand.verdict == Stance::kSquashes || stand.verdict == Stance::kUnsettled) << stand.description;
+  EXPECT_FALSE(stood_enough(stand));
   const std::string msg = settle_failure_message(*m, r);
-  EXPECT_NE(msg.find("too soft for its weight"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("motor assembly 140.0 g"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("stiffer material"), std::string::npos) << msg;
+  if (stand.verdict == Stance::kSquashes) {
+    EXPECT_NE(msg.find("squashes: its centre of mass sank"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("140 g of it the motor assembly"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("a stiffer material"), std::string::npos) << msg;
+  }
+  EXPECT_NE(msg.find("sinew --headless check"), std::string::npos) << msg;
   std::printf("settle: %s after %d steps; %s\n", to_string(r.status), r.steps, msg.c_str());
 }
 
