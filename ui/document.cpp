@@ -7,6 +7,7 @@
 #include "common/atomic_file.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
+#include "spec/motor_defaults.hpp"
 
 namespace sinew::ui {
 namespace {
@@ -36,7 +37,7 @@ Document::Document() { spec_.name = "untitled"; }
 
 Document Document::blank(const std::string& name) {
   Document d;
-  d.spec_.name = name;
+  d.spec_ = new_design_spec(name);  // the paper's foam, ground and motor assembly (spec/motor_defaults.hpp)
   d.mark_clean();
   return d;
 }

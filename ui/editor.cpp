@@ -158,6 +158,8 @@ void Editor::poll_background() {
   // an opened robot's own surface is the source for meshing it again (or at another scale)
   if (doc_.mesh() && !meshing_.raw && !meshing_.busy()) meshing_.adopt_body(*doc_.mesh());
   compiler_.poll(doc_);
+  stand_.poll(doc_, log_);
+  if (stand_.apply_requested) stand_.apply(doc_, log_);
 }
 
 void Editor::handle_shortcuts() {
@@ -217,7 +219,7 @@ void Editor::draw_panels(Commands& commands) {
   const bool busy = optimization_.busy();
   ShowMenuBar({doc_, settings_, s.selection, shown, busy}, s.tool, open, dialog_, probe_, commands);
   begin_column(s.column);  // the left column: Body, Material, Cables, Motors (widgets.hpp)
-  if (open.body) ShowBodyPanel(&open.body, s.column, doc_, meshing_, s.view, dialog_, probe_, log_);
+  if (open.body) ShowBodyPanel(&open.body, s.column, doc_, meshing_, stand_, s.view, dialog_, probe_, log_);
   if (open.material) ShowMaterialPanel(&open.material, s.column, doc_, s.tool, compiler_.model.get());
   if (open.cables) ShowCablesPanel(&open.cables, s.column, doc_, s.selection, s.tool, probe_);
   if (open.motors) ShowMotorsPanel(&open.motors, s.column, doc_, s.selection, probe_);

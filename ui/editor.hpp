@@ -112,6 +112,7 @@ class Editor {
   // services
   Log log_;
   Meshing meshing_;
+  StandCheck stand_;  // the Body panel's "Check stand"
   DesignCompiler compiler_;
   Optimization optimization_;
   Tracking tracking_;        // File > Open tracking: beside the playback, and what Calibrate fits to

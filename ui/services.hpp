@@ -10,5 +10,6 @@
 #include "ui/services/meshing.hpp"
 #include "ui/services/motors.hpp"
 #include "ui/services/optimization.hpp"
+#include "ui/services/stand.hpp"
 #include "ui/services/sweep_view.hpp"
 #include "ui/services/tracking.hpp"

@@ -18,6 +18,8 @@
 #include <system_error>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include <assimp/Importer.hpp>
 #include <assimp/ai_assert.h>
 #include <assimp/config.h>
@@ -260,11 +262,10 @@ Result<SurfaceMesh> import_scene(const std::string& path, const void* memory, si
   SurfaceMesh surface;
   surface.vertices.resize(static_cast<Eigen::Index>(welded.size()), 3);
   const double s = options.unit_scale;
+  const Result<Eigen::Matrix3d> rotation = file_rotation(options.up_axis, options.forward_axis);
+  if (!rotation) return Error::invalid("importing '" + path + "': " + rotation.error().message);
   for (size_t i = 0; i < welded.size(); ++i) {
-    const double x = welded[i][0] * s, y = welded[i][1] * s, z = welded[i][2] * s;
-    Eigen::Vector3d q(x, y, z);  // UpAxis::kY: the file's axes are the engine's
-    if (options.up_axis == UpAxis::kZ) q = {x, z, -y};  // rotation about x: file +z becomes +y
-    if (options.up_axis == UpAxis::kX) q = {-y, x, z};  // rotation about z: file +x becomes +y
+    const Eigen::Vector3d q = *rotation * Eigen::Vector3d(welded[i][0] * s, welded[i][1] * s, welded[i][2] * s);
     if (!q.allFinite()) {
       return Error::invalid("importing '" + path + "': vertex " + std::to_string(i) +
                             " overflows after scaling by " + std::to_string(s) + "; check the unit scale");
@@ -392,6 +393,35 @@ Result<SurfaceMesh> import_surface_from_memory(const void* data, size_t size, co
 }
 
 // ---------------------------------------------------------------- scale and placement
+
+Eigen::Vector3d axis_vector(UpAxis a) {
+  switch (a) {
+    case UpAxis::kX: return Eigen::Vector3d::UnitX();
+    case UpAxis::kY: return Eigen::Vector3d::UnitY();
+    case UpAxis::kZ: return Eigen::Vector3d::UnitZ();
+    case UpAxis::kNegX: return -Eigen::Vector3d::UnitX();
+    case UpAxis::kNegY: return -Eigen::Vector3d::UnitY();
+    case UpAxis::kNegZ: return -Eigen::Vector3d::UnitZ();
+  }
+  return Eigen::Vector3d::UnitY();
+}
+
+Result<Eigen::Matrix3d> file_rotation(UpAxis up, std::optional<UpAxis> forward) {
+  const Eigen::Vector3d u = axis_vector(up);
+  // the imports before a forward axis could be chosen kept the file's x forward (its -y for x up)
+  const Eigen::Vector3d f = forward ? axis_vector(*forward)
+                            : up == UpAxis::kX      ? Eigen::Vector3d(-Eigen::Vector3d::UnitY())
+                            : up == UpAxis::kNegX   ? Eigen::Vector3d(Eigen::Vector3d::UnitY())
+                                                    : Eigen::Vector3d(Eigen::Vector3d::UnitX());
+  if (std::abs(f.dot(u)) > 0.5)
+    return Error::invalid(std::string("the forward axis must be square to the up axis (up is ") +
+                          enum_word(up) + ", forward " + enum_word(*forward) + "): choose one of the other two axes");
+  Eigen::Matrix3d R;
+  R.row(0) = f.transpose();            // forward becomes +x
+  R.row(1) = u.transpose();            // up becomes +y
+  R.row(2) = f.cross(u).transpose();   // and +z completes the right-handed frame
+  return R;
+}
 
 double horizontal_extent(const SurfaceMesh& surface) {
   if (surface.vertices.rows() == 0) return 0.0;

@@ -4,6 +4,7 @@
 // (Medit .mesh for stored tet meshes, VTU for ParaView).
 #include <array>
 #include <atomic>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,15 +15,25 @@
 
 namespace sinew {
 
-enum class UpAxis { kY, kZ, kX };
+// an axis of a mesh file, with its sign (what points up, what points forward)
+enum class UpAxis { kY, kZ, kX, kNegY, kNegZ, kNegX };
 inline std::span<const EnumWord<UpAxis>> enum_words(UpAxis) {
-  static constexpr EnumWord<UpAxis> w[] = {{UpAxis::kX, "x"}, {UpAxis::kY, "y"}, {UpAxis::kZ, "z"}};
+  static constexpr EnumWord<UpAxis> w[] = {{UpAxis::kX, "x"},   {UpAxis::kY, "y"},   {UpAxis::kZ, "z"},
+                                           {UpAxis::kNegX, "-x"}, {UpAxis::kNegY, "-y"}, {UpAxis::kNegZ, "-z"}};
   return w;
 }
+Eigen::Vector3d axis_vector(UpAxis a);  // the file axis as a unit vector of the file's frame
+// the rotation from a file's frame to the engine's (+y up, +x forward, the walking direction):
+// `up` becomes +y and `forward` +x; without a forward axis, the file's x (its y for an x-up
+// file) stays forward, as imports always did. Refused when forward is not square to up.
+Result<Eigen::Matrix3d> file_rotation(UpAxis up, std::optional<UpAxis> forward);
 
 struct ImportOptions {
   double unit_scale = 1.0;   // multiply file coordinates by this to get metres (0.001 for mm files)
   UpAxis up_axis = UpAxis::kY;  // which file axis points up; the engine's up is +y
+  // which file axis points forward (turned about the vertical to the engine's +x, the
+  // direction the robot walks); absent: the file's x, or -y for an x-up file
+  std::optional<UpAxis> forward_axis = std::nullopt;
   // > 0: scale the surface instead so that its longest horizontal extent (x or z, once
   // turned upright) is this long [m] (unit_scale is then ignored): for unit-less files
   double fit_length = 0.0;

@@ -22,6 +22,7 @@ std::string type_text(const Field& f) {
   else if constexpr (std::is_same_v<T, std::optional<int>>) return "integer (optional)";
   else if constexpr (std::is_same_v<T, std::array<double, 3>>) return "[3 numbers]";
   else if constexpr (std::is_same_v<T, std::optional<std::array<double, 3>>>) return "[3 numbers] (optional)";
+  else if constexpr (archive_detail::is_optional<T>::value && WordEnum<typename T::value_type>) return enum_word_list<typename T::value_type>() + " (optional)";
   else if constexpr (std::is_same_v<T, std::vector<int>>) return "[integers]";
   else if constexpr (std::is_same_v<T, std::vector<Eigen::Vector2d>>) return "[[x, z], ...]";
   else if constexpr (std::is_same_v<T, std::map<std::string, std::vector<double>>>) return "{motor: [numbers]}";

@@ -185,7 +185,8 @@ void visit_fields(V& v, T& o) {
   v(Field("unit_scale").named("Unit scale").about("file units to metres (0.001 for files in mm)")
         .ge(1e-9, "0.001 for files in mm, 1e-06 for files in micrometres").le(1e3, "file units larger than a kilometre?"),
     o.unit_scale);
-  v(Field("up_axis").named("Up axis").about("the file axis that points up"), o.up_axis);
+  v(Field("up_axis").named("Up axis").about("the file axis that points up, with its sign"), o.up_axis);
+  v(Field("forward_axis").named("Forward axis").about("the file axis turned to +x, the walking direction; absent: the file's x (its -y when x is up)"), o.forward_axis);
 }
 template <class V, FieldsOf<TetrahedralizeOptions> T>
 void visit_fields(V& v, T& o) {

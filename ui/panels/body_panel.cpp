@@ -6,14 +6,59 @@
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
+namespace {
 
-void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing& meshing, ViewOptions& view,
+// does it stand: the check's verdict, its advice (tried) and the button that applies it
+void ShowStandSection(const Document& doc, StandCheck& stand, Probe& probe) {
+  section("stand");
+  ImGui::BeginDisabled(stand.task.busy());
+  if (ImGui::Button("Check stand")) stand.start(doc);
+  ImGui::EndDisabled();
+  probe.item("body.check_stand");
+  tip("settle it with the motors off: does it stand, squash, tip, fall or slide?\nA design that does not stand gets changes\nthat were tried and made it stand.");
+  if (stand.task.busy()) {
+    ImGui::SameLine();
+    ImGui::Text("settling ... %.1f s", stand.task.seconds());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("cancel##stand")) stand.task.cancel();
+  }
+  if (!stand.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", stand.error.c_str());
+  if (!stand.report) return;
+  const StandReport& r = *stand.report;
+  const bool stands = r.verdict == Stance::kStands;
+  if (stand.stale(doc)) ImGui::TextDisabled("(the design changed since this check)");
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextColored(stands ? ImVec4(0.55f, 0.9f, 0.55f, 1) : ImVec4(1, 0.7f, 0.35f, 1), "It %s", r.description.c_str());
+  if (!r.advice.empty()) {
+    ImGui::TextUnformatted(r.advice_verified ? "Tried, and with it the robot stands:" : "Tried, but it still does not stand:");
+    for (const StandAdvice& a : r.advice) ImGui::BulletText("%s = %s: %s", a.field.c_str(), a.value.dump().c_str(), a.why.c_str());
+    if (!r.advice_verified) ImGui::TextWrapped("with it: %s", r.stance_after_advice.c_str());
+  } else if (!stands) {
+    ImGui::TextWrapped("No change of the robot file made it stand: change the body in your mesh tool (wider feet, a lower body).");
+  }
+  ImGui::PopTextWrapPos();
+  if (!r.advice.empty()) {
+    ImGui::BeginDisabled(stand.task.busy() || stand.stale(doc));
+    if (ImGui::Button("Apply advice")) stand.apply_requested = true;
+    ImGui::EndDisabled();
+    probe.item("body.apply_stand_advice");
+    tip("make these changes to the design (one undo step) and check again");
+  }
+  if (ImGui::TreeNode("details##stand")) {
+    ImGui::TextUnformatted(r.summary().c_str());
+    ImGui::TreePop();
+  }
+}
+
+}  // namespace
+
+void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing& meshing, StandCheck& stand, ViewOptions& view,
                    FileDialog& dialog, Probe& probe, Log& log) {
   // the first panel of the left column (widgets.hpp): while an import waits to be meshed its
   // scale and meshing settings come first and it takes most of the column; with a body it
   // is as tall as its counts and views
   const bool setting_up = meshing.imported && !doc.mesh();
-  if (!begin_column_panel(column, "Body", open, setting_up ? column_room(column) - 40 : 320)) return end_panel();
+  if (!begin_column_panel(column, "Body", open, setting_up ? column_room(column) - 40 : (stand.report ? 470 : 340))) return end_panel();
   if (ImGui::Button("Import mesh...")) {
     dialog.open(FileDialog::Mode::kOpen, FilePurpose::kImportMesh, "Import body mesh", {".obj", ".stl", ".ply", ".off"},
                 design_folder(doc));
@@ -22,11 +67,21 @@ void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing
   tip("a closed triangle surface: OBJ, STL, PLY or OFF (or drop the file on the window)");
   ImGui::SameLine();
   {
-    static const char* axes[] = {"y up", "z up", "x up"};
+    static const char* axes[] = {"y up", "z up", "x up", "-y up", "-z up", "-x up"};
     int a = static_cast<int>(meshing.up_axis);
     ImGui::SetNextItemWidth(70);
-    if (ImGui::Combo("##up", &a, axes, 3)) meshing.up_axis = static_cast<UpAxis>(a);
+    if (ImGui::Combo("##up", &a, axes, 6)) meshing.up_axis = static_cast<UpAxis>(a);
     tip("which axis of the file points up (Sinew's up is +y); used by the next import");
+    ImGui::SameLine();
+    // the walking direction: the file axis turned to +x (the order of UpAxis after "file x")
+    static const char* forward[] = {"x fwd", "y fwd", "z fwd", "-x fwd", "-y fwd", "-z fwd"};
+    static const UpAxis forward_axis[] = {UpAxis::kX, UpAxis::kY, UpAxis::kZ, UpAxis::kNegX, UpAxis::kNegY, UpAxis::kNegZ};
+    int fw = 0;
+    for (int i = 0; i < 6; ++i)
+      if (meshing.forward_axis && *meshing.forward_axis == forward_axis[i]) fw = i;
+    ImGui::SetNextItemWidth(70);
+    if (ImGui::Combo("##forward", &fw, forward, 6)) meshing.forward_axis = forward_axis[fw];
+    tip("which axis of the file the robot walks along: the body is turned so it points along +x\n(body lengths and speeds are measured along it); used by the next import");
   }
   if (meshing.import_task.busy()) ImGui::Text("importing ... %.1f s", meshing.import_task.seconds());
 
@@ -161,6 +216,7 @@ void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing
   } else if (!meshing.imported) {
     ImGui::TextWrapped("No body yet: import a closed surface mesh.");
   }
+  if (doc.mesh()) ShowStandSection(doc, stand, probe);
   end_panel();
 }
 

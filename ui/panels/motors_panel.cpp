@@ -63,6 +63,7 @@ void ShowMotorsPanel(bool* open, PanelColumn& column, Document& doc, Selection& 
         m.max_contraction = b.max;
       }
       s.motors.push_back(m);
+      follow_motor_count(s, n);  // the paper's assembly mass for one more motor, unless it was set
     }, 0);
     selection.motor = n;
   }
@@ -199,6 +200,7 @@ void ShowMotorsPanel(bool* open, PanelColumn& column, Document& doc, Selection& 
           if (o.mirror == m) o.mirror = -1;
           else if (o.mirror > m) --o.mirror;
         }
+        follow_motor_count(s, n);
       }, 0);
       selection.motor = -1;
     }

@@ -59,7 +59,7 @@ void ShowHelpWindow(bool* open);
 
 // [SECTION] ui/panels/body_panel.cpp
 // the left column's panels (Body, Material, Cables, Motors) place themselves in `column` (ui/widgets.hpp)
-void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing& meshing, ViewOptions& view,
+void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing& meshing, StandCheck& stand, ViewOptions& view,
                    FileDialog& dialog, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/material_panel.cpp

@@ -27,7 +27,8 @@ TetrahedralizeOptions Meshing::default_tet_options() {
 void Meshing::start_import(const std::string& path, Log& log) {
   imported_path = path;
   ImportOptions opts;
-  opts.up_axis = up_axis;  // the scale is applied afterwards, so it can change without reading the file again
+  opts.up_axis = up_axis;
+  opts.forward_axis = forward_axis;  // the scale is applied afterwards, so it can change without reading the file again
   import_task.start("importing " + path, [path, opts](const std::atomic<bool>& cancel) {
     ImportOptions o = opts;
     o.cancel = &cancel;

@@ -46,6 +46,7 @@ struct Meshing {
   std::uint64_t meshed_source_id = 0;   // the source of the body meshed last
   SurfacePlacement meshed_placement;    // and its placement (what the body is now)
   UpAxis up_axis = UpAxis::kY;
+  std::optional<UpAxis> forward_axis;  // the file axis turned to +x (the walking direction); none: the file's x
   TetrahedralizeOptions tet_options = default_tet_options();
   TetrahedralizeReport last_report;
 

@@ -147,6 +147,10 @@ void each_change(const Field& f, const T& member, Try&& attempt) {
       attempt([x](const Field&, auto& m) { if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) m = static_cast<V>(x); });
   } else if constexpr (std::is_same_v<T, std::array<double, 3>>) {
     attempt([](const Field&, auto& m) { if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) m[0] += 0.001; });
+  } else if constexpr (archive_detail::is_optional<T>::value && WordEnum<typename T::value_type>) {
+    for (const auto& w : enum_words(typename T::value_type{}))
+      if (!member || w.value != *member)
+        attempt([w](const Field&, auto& m) { if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) m = w.value; });
   } else if constexpr (std::is_same_v<T, std::optional<std::array<double, 3>>>) {
     attempt([&member](const Field&, auto& m) {
       if constexpr (std::is_same_v<std::decay_t<decltype(m)>, T>) {

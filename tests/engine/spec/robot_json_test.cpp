@@ -647,7 +647,7 @@ TEST(RobotJsonErrors, Body) {
   EXPECT_EQ(mutate_error([](Json& j) {
               j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"up_axis", "w"}}}};
             }),
-            "body.import.up_axis: expected \"x\", \"y\" or \"z\", got string \"w\"");
+            "body.import.up_axis: expected \"x\", \"y\", \"z\", \"-x\", \"-y\" or \"-z\", got string \"w\"");
   EXPECT_EQ(mutate_error([](Json& j) {
               j["body"] = {{"surface_mesh", "a.obj"}, {"import", {{"unit_scale", 0}}}};
             }),
