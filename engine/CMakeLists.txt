@@ -9,6 +9,10 @@ target_link_libraries(sinew_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_
 file(GLOB SINEW_MESH_SOURCES CONFIGURE_DEPENDS mesh/*.cpp)
 add_library(sinew_mesh STATIC ${SINEW_MESH_SOURCES})
 target_link_libraries(sinew_mesh PUBLIC sinew_common PRIVATE assimp::assimp sinew::tetgen)
+# CGAL (the alpha wrap) is in one translation unit, mesh/wrap.cpp: its headers take about a
+# minute to compile, and GCC needs -frounding-math for CGAL's interval arithmetic there
+target_link_libraries(sinew_mesh PRIVATE sinew::cgal)
+set_source_files_properties(mesh/wrap.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-frounding-math>")
 
 file(GLOB SINEW_SPEC_SOURCES CONFIGURE_DEPENDS spec/*.cpp)
 add_library(sinew_spec STATIC ${SINEW_SPEC_SOURCES})

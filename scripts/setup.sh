@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ninja-build
   libeigen3-dev libsuitesparse-dev libopenblas-dev libopenblas0-pthread
-  libtet1.5-dev libassimp-dev
+  libtet1.5-dev libassimp-dev libcgal-dev libgmp-dev libmpfr-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libimgui-dev libstb-dev libglfw3-dev libgl1-mesa-dev

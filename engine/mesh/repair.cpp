@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/wrap.hpp"
 
 namespace sinew {
 
@@ -174,6 +175,24 @@ std::string RepairReport::summary() const {
   if (unresolved_orientation > 0)
     s += "repair: " + std::to_string(unresolved_orientation) +
          " edges could not be oriented consistently (a one-sided part); fix it in your mesh tool\n";
+  return s;
+}
+
+}  // namespace sinew
+
+namespace sinew {
+
+std::string needs_wrap(const SurfaceReport& r) {
+  std::string s;
+  auto add = [&s](int n, const char* what) {
+    if (n <= 0) return;
+    if (!s.empty()) s += ", ";
+    s += std::to_string(n) + what;
+  };
+  add(r.self_intersections, r.self_intersections_capped ? "+ pairs of crossing triangles" : " pairs of crossing triangles");
+  add(r.open_edges, " open edges (holes)");
+  add(r.non_manifold_edges, " non-manifold edges");
+  add(r.components > 1 ? r.components : 0, " separate parts");
   return s;
 }
 

@@ -126,6 +126,28 @@ inline SurfaceMesh merged(const SurfaceMesh& a, const SurfaceMesh& b) {
   return s;
 }
 
+// an icosphere stretched into an ellipsoid with these radii about `centre`
+inline SurfaceMesh ellipsoid(int levels, const Eigen::Vector3d& centre, const Eigen::Vector3d& radii) {
+  SurfaceMesh s = icosphere(levels, 1.0);
+  for (Eigen::Index i = 0; i < s.vertices.rows(); ++i)
+    s.vertices.row(i) = (centre + radii.cwiseProduct(s.vertices.row(i).transpose())).transpose();
+  return s;
+}
+
+// a four-legged animal of overlapping ellipsoids in one surface (it crosses itself where the
+// parts meet, as an export of separate parts does): a body along x, four thin legs standing
+// on y = 0 (their lowest points all at the same height), a head, and a tail that crosses the
+// rump. `gap` is the room between the left and the right legs [m].
+inline SurfaceMesh quadruped_parts(int levels = 3, double gap = 0.01) {
+  const double leg_z = 0.5 * gap + 0.006;  // legs 12 mm thick
+  SurfaceMesh s = ellipsoid(levels, {0, 0.055, 0}, {0.05, 0.018, 0.022});
+  for (double x : {-0.03, 0.03})
+    for (double z : {-leg_z, leg_z}) s = merged(s, ellipsoid(levels, {x, 0.03, z}, {0.006, 0.03, 0.006}));
+  s = merged(s, ellipsoid(levels, {0.055, 0.068, 0}, {0.016, 0.012, 0.012}));      // head
+  s = merged(s, ellipsoid(levels, {-0.055, 0.06, 0.004}, {0.022, 0.004, 0.004}));  // tail through the rump
+  return s;
+}
+
 inline std::string to_obj(const SurfaceMesh& s) {
   std::string out = "# test mesh\n";
   for (Eigen::Index i = 0; i < s.vertices.rows(); ++i)

@@ -1,0 +1,329 @@
+// Repair into a solid: CGAL's 3D alpha wrapping (CGAL 5.5, header-only, Debian's
+// libcgal-dev) puts a watertight, manifold, non-self-intersecting surface around any
+// triangles: overlapping parts, crossing faces, holes, soups. It is the only file that
+// includes CGAL: one translation unit takes about a minute to compile.
+//
+// The wrap runs `offset` outside the input; it is moved back inward by the offset when
+// that keeps it clean, and the distance between the two surfaces is measured by sampling
+// both (a two-sided Hausdorff distance; the input's faces that lie inside the solid, the
+// overlapping parts of crossing pieces, are not part of its outside and are left out).
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/alpha_wrap_3.h>
+
+#include "mesh/wrap.hpp"
+
+namespace sinew {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Triangle = Kernel::Triangle_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using TriangleIterator = std::vector<Triangle>::const_iterator;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, TriangleIterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+struct Stopped {
+  ErrorCode code;
+  std::string why;
+};
+
+// called by the wrapper for every facet it treats and every point it inserts: the cancel
+// flag and the size cap stop it there (an exception unwinds the wrapper's own objects)
+struct CancelVisitor : CGAL::Alpha_wraps_3::internal::Wrapping_default_visitor {
+  const std::atomic<bool>* cancel = nullptr;
+  long long max_points = 0;
+  long long points = 0;
+  long long facets = 0;
+  template <typename W, typename G>
+  void before_facet_treatment(const W&, const G&) {
+    if (cancel && (++facets & 1023) == 0 && cancel->load()) throw Stopped{ErrorCode::kCancelled, "cancelled"};
+  }
+  template <typename W, typename P>
+  void before_Steiner_point_insertion(const W&, const P&) {
+    if (max_points > 0 && ++points > max_points)
+      throw Stopped{ErrorCode::kMeshing, "the wrap needs more than " + std::to_string(max_points) +
+                                             " points at this alpha; give a larger alpha (a coarser wrap)"};
+  }
+};
+
+std::vector<Triangle> triangles_of(const SurfaceMesh& s) {
+  std::vector<Triangle> out;
+  out.reserve(static_cast<size_t>(s.triangles.rows()));
+  auto p = [&s](int v) { return Point(s.vertices(v, 0), s.vertices(v, 1), s.vertices(v, 2)); };
+  for (Eigen::Index f = 0; f < s.triangles.rows(); ++f) {
+    const Triangle t(p(s.triangles(f, 0)), p(s.triangles(f, 1)), p(s.triangles(f, 2)));
+    if (!t.is_degenerate()) out.push_back(t);
+  }
+  return out;
+}
+
+// points on a surface with their (unit) normals: its vertices (at most `count`, a random
+// subset) and `count` more spread over it by area
+struct Sample {
+  Eigen::Vector3d p, n;
+};
+std::vector<Sample> sample_surface(const SurfaceMesh& s, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<Sample> out;
+  const int nv = static_cast<int>(s.vertices.rows());
+  RowMatrixX3d vertex_normals = RowMatrixX3d::Zero(nv, 3);
+  std::vector<double> cumulative;
+  double total = 0;
+  for (Eigen::Index f = 0; f < s.triangles.rows(); ++f) {
+    const Eigen::Vector3d a = s.vertices.row(s.triangles(f, 0)), b = s.vertices.row(s.triangles(f, 1)),
+                          c = s.vertices.row(s.triangles(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) vertex_normals.row(s.triangles(f, k)) += n.transpose();
+    total += 0.5 * n.norm();
+    cumulative.push_back(total);
+  }
+  const auto vertex = [&](int i) {
+    return Sample{s.vertices.row(i).transpose(), vertex_normals.row(i).transpose().normalized()};
+  };
+  if (nv <= count) {
+    for (int i = 0; i < nv; ++i) out.push_back(vertex(i));
+  } else {
+    std::uniform_int_distribution<int> pick(0, nv - 1);
+    for (int i = 0; i < count; ++i) out.push_back(vertex(pick(rng)));
+  }
+  if (!(total > 0)) return out;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < count; ++i) {
+    const auto f = std::lower_bound(cumulative.begin(), cumulative.end(), u(rng) * total) - cumulative.begin();
+    const Eigen::Index t = std::min<Eigen::Index>(f, s.triangles.rows() - 1);
+    double r1 = u(rng), r2 = u(rng);
+    if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+    const Eigen::Vector3d a = s.vertices.row(s.triangles(t, 0)), b = s.vertices.row(s.triangles(t, 1)),
+                          c = s.vertices.row(s.triangles(t, 2));
+    out.push_back({a + r1 * (b - a) + r2 * (c - a), (b - a).cross(c - a).normalized()});
+  }
+  return out;
+}
+
+// the generalized winding number of a surface at p (Jacobson et al. 2013): 0 outside, 1
+// inside a closed part. Just outside a face it is about 0 on the body's outside and about 1
+// on a face that lies inside another part.
+double winding_number(const SurfaceMesh& s, const Eigen::Vector3d& p) {
+  double sum = 0;
+  for (Eigen::Index f = 0; f < s.triangles.rows(); ++f) {
+    const Eigen::Vector3d a = s.vertices.row(s.triangles(f, 0)).transpose() - p,
+                          b = s.vertices.row(s.triangles(f, 1)).transpose() - p,
+                          c = s.vertices.row(s.triangles(f, 2)).transpose() - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double det = a.dot(b.cross(c));
+    const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    sum += 2.0 * std::atan2(det, den);  // the solid angle (Van Oosterom and Strackee)
+  }
+  return sum / (4.0 * 3.14159265358979323846);
+}
+
+double farthest(const std::vector<Sample>& samples, const Tree& tree) {
+  double worst = 0;
+  for (const auto& s : samples) worst = std::max(worst, tree.squared_distance(Point(s.p.x(), s.p.y(), s.p.z())));
+  return std::sqrt(worst);
+}
+
+SurfaceMesh to_surface(const Mesh& m) {
+  SurfaceMesh s;
+  s.vertices.resize(static_cast<Eigen::Index>(m.number_of_vertices()), 3);
+  std::vector<int> index(m.num_vertices(), -1);
+  int n = 0;
+  for (const auto v : m.vertices()) {
+    const Point& p = m.point(v);
+    index[static_cast<size_t>(v.idx())] = n;
+    s.vertices.row(n++) << p.x(), p.y(), p.z();
+  }
+  s.triangles.resize(static_cast<Eigen::Index>(m.number_of_faces()), 3);
+  int f = 0;
+  for (const auto face : m.faces()) {
+    int k = 0;
+    for (const auto v : CGAL::vertices_around_face(m.halfedge(face), m)) {
+      if (k < 3) s.triangles(f, k) = index[static_cast<size_t>(v.idx())];
+      ++k;
+    }
+    if (k == 3) ++f;
+  }
+  s.triangles.conservativeResize(f, 3);
+  return s;
+}
+
+// the surface moved `distance` along its (area-weighted) vertex normals: inward for a
+// positive distance on an outward surface
+SurfaceMesh moved_along_normals(const SurfaceMesh& s, double distance) {
+  RowMatrixX3d normals = RowMatrixX3d::Zero(s.vertices.rows(), 3);
+  for (Eigen::Index f = 0; f < s.triangles.rows(); ++f) {
+    const Eigen::RowVector3d a = s.vertices.row(s.triangles(f, 0)), b = s.vertices.row(s.triangles(f, 1)),
+                             c = s.vertices.row(s.triangles(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) normals.row(s.triangles(f, k)) += n;
+  }
+  SurfaceMesh out = s;
+  for (Eigen::Index i = 0; i < s.vertices.rows(); ++i) {
+    const double len = normals.row(i).norm();
+    if (len > 0) out.vertices.row(i) -= distance * normals.row(i) / len;
+  }
+  return out;
+}
+
+bool clean_solid(const SurfaceMesh& s) {
+  const SurfaceReport r = analyze_surface(s);
+  return r.closed && r.outward && !r.zero_volume && r.inconsistent_edges == 0 && r.degenerate_triangles == 0 &&
+         r.self_intersections_checked && r.self_intersections == 0 && r.components == 1;
+}
+
+std::string mm(double metres) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.2f mm", metres * 1000.0);
+  return buf;
+}
+
+std::string percent(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f%%", 100.0 * v);
+  return buf;
+}
+
+}  // namespace
+
+Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out) {
+  const auto start = std::chrono::steady_clock::now();
+  WrapReport rep;
+  rep.vertices_before = static_cast<int>(surface.vertices.rows());
+  rep.triangles_before = static_cast<int>(surface.triangles.rows());
+  if (surface.triangles.rows() == 0 || surface.vertices.rows() < 3)
+    return Error::invalid("wrap: the surface has no triangles to wrap");
+  if (!surface.vertices.allFinite()) return Error::invalid("wrap: the surface has NaN or infinite vertices");
+  for (Eigen::Index f = 0; f < surface.triangles.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (surface.triangles(f, k) < 0 || surface.triangles(f, k) >= surface.vertices.rows())
+        return Error::invalid("wrap: triangle " + std::to_string(f) + " refers to a missing vertex");
+  if (!(std::isfinite(options.alpha) && options.alpha >= 0) || !(std::isfinite(options.offset) && options.offset >= 0))
+    return Error::invalid("wrap: alpha and offset must be 0 (chosen from the size) or positive lengths in metres");
+  const Eigen::Vector3d lo = surface.vertices.colwise().minCoeff().transpose(),
+                        hi = surface.vertices.colwise().maxCoeff().transpose();
+  rep.diagonal = (hi - lo).norm();
+  if (!(rep.diagonal > 0)) return Error::invalid("wrap: the surface has no extent");
+  rep.alpha = options.alpha > 0 ? options.alpha : rep.diagonal / 100.0;
+  rep.offset = options.offset > 0 ? options.offset : rep.alpha / 6.0;
+  rep.bound = options.max_error > 0 ? options.max_error * rep.diagonal : rep.alpha + rep.offset;
+
+  std::vector<Point> points;
+  points.reserve(static_cast<size_t>(surface.vertices.rows()));
+  for (Eigen::Index i = 0; i < surface.vertices.rows(); ++i)
+    points.emplace_back(surface.vertices(i, 0), surface.vertices(i, 1), surface.vertices(i, 2));
+  std::vector<std::array<size_t, 3>> faces;
+  faces.reserve(static_cast<size_t>(surface.triangles.rows()));
+  for (Eigen::Index f = 0; f < surface.triangles.rows(); ++f) {
+    const int a = surface.triangles(f, 0), b = surface.triangles(f, 1), c = surface.triangles(f, 2);
+    if (a != b && b != c && a != c) faces.push_back({size_t(a), size_t(b), size_t(c)});
+  }
+  if (faces.empty()) return Error::invalid("wrap: every triangle of the surface is degenerate");
+
+  Mesh wrapped;
+  CancelVisitor visitor;
+  visitor.cancel = options.cancel;
+  visitor.max_points = options.max_vertices;
+  try {
+    CGAL::alpha_wrap_3(points, faces, rep.alpha, rep.offset, wrapped, CGAL::parameters::default_values(),
+                       CGAL::parameters::visitor(visitor));
+  } catch (const Stopped& s) {
+    return Error{s.code, "wrap: " + s.why};
+  } catch (const std::bad_alloc&) {
+    return Error::meshing("wrap: out of memory at alpha " + mm(rep.alpha) + "; give a larger alpha");
+  } catch (const std::exception& e) {
+    return Error::meshing(std::string("wrap: CGAL's alpha wrapping failed (") + e.what() + ")");
+  }
+  if (options.cancel && options.cancel->load()) return Error{ErrorCode::kCancelled, "wrap: cancelled"};
+  SurfaceMesh out = to_surface(wrapped);
+  if (out.triangles.rows() == 0)
+    return Error::meshing("wrap: the alpha wrap came out empty (alpha " + mm(rep.alpha) + "); give a smaller alpha");
+  if (analyze_surface(out, SurfaceCheckOptions{false}).signed_volume < 0) out.triangles.col(1).swap(out.triangles.col(2));
+  if (!clean_solid(out)) {
+    return Error::meshing("wrap: the alpha wrap is not one clean closed solid (" + std::to_string(out.vertices.rows()) +
+                          " vertices); give a different alpha");
+  }
+
+  // back inward by the offset, kept only if it stays a clean solid
+  if (options.compensate) {
+    SurfaceMesh back = moved_along_normals(out, rep.offset);
+    if (clean_solid(back)) {
+      out = std::move(back);
+      rep.compensated = true;
+    }
+  }
+
+  // the distance both ways, sampled
+  const std::vector<Triangle> in_triangles = triangles_of(surface), out_triangles = triangles_of(out);
+  Tree in_tree(in_triangles.begin(), in_triangles.end()), out_tree(out_triangles.begin(), out_triangles.end());
+  in_tree.accelerate_distance_queries();
+  out_tree.accelerate_distance_queries();
+  const int samples = std::max(100, options.samples);
+  rep.wrap_to_input = farthest(sample_surface(out, samples, 1), in_tree);
+  const std::vector<Sample> in_samples = sample_surface(surface, samples, 2);
+  // the input's own outside only: faces inside another part (the winding number just
+  // outside them near 1 or more) were never the body's surface. An inconsistently oriented
+  // input has no meaningful winding number, so all of it counts.
+  const SurfaceReport in_report = analyze_surface(surface, SurfaceCheckOptions{false});
+  // Only the samples far from the wrap can set the distance, so only they are looked at.
+  const bool oriented = in_report.inconsistent_edges == 0;
+  const double near = 2.0 * rep.offset;
+  int inside = 0;
+  const double step = 0.01 * rep.offset;  // off the face, to its outside
+  for (const auto& [p, n] : in_samples) {
+    const double d = std::sqrt(out_tree.squared_distance(Point(p.x(), p.y(), p.z())));
+    if (d > near && oriented && n.allFinite() && std::abs(winding_number(surface, p + step * n)) >= 0.5) {
+      ++inside;
+      continue;
+    }
+    rep.input_to_wrap = std::max(rep.input_to_wrap, d);
+  }
+  rep.inside_fraction = double(inside) / double(std::max<size_t>(1, in_samples.size()));
+  rep.distance = std::max(rep.wrap_to_input, rep.input_to_wrap);
+  rep.vertices = static_cast<int>(out.vertices.rows());
+  rep.triangles = static_cast<int>(out.triangles.rows());
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (report_out) *report_out = rep;
+  if (rep.distance > rep.bound) {
+    return Error::meshing("wrap: the wrapped surface is " + mm(rep.distance) + " (" +
+                          percent(rep.distance / rep.diagonal) + " of the size) from the surface, more than the " +
+                          mm(rep.bound) + " accepted: it fills a gap or cavity narrower than alpha (" + mm(rep.alpha) +
+                          "); give a smaller alpha, or close it in your mesh tool");
+  }
+  return out;
+}
+
+std::string WrapReport::summary() const {
+  std::string s = "wrapped into a solid (CGAL alpha wrap, alpha " + mm(alpha) + ", offset " + mm(offset) + ") in ";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f s", seconds);
+  s += buf;
+  s += ": " + std::to_string(vertices_before) + " -> " + std::to_string(vertices) + " vertices, closed, manifold, " +
+       "no self-intersections\n";
+  s += "shape error: at most " + mm(distance) + " (" + percent(diagonal > 0 ? distance / diagonal : 0) +
+       " of the " + mm(diagonal) + " diagonal; wrap to surface " + mm(wrap_to_input) + ", surface to wrap " +
+       mm(input_to_wrap) + "), accepted up to " + mm(bound) + "\n";
+  if (inside_fraction > 0)
+    s += "the overlapping parts' " + percent(inside_fraction) + " of the surface that lay inside the solid is gone\n";
+  s += compensated ? "moved back inward by the offset: the body keeps its size\n"
+                   : "not moved back inward (that would fold it): the body is about " + mm(offset) +
+                         " larger all round\n";
+  return s;
+}
+
+}  // namespace sinew
