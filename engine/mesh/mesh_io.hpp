@@ -83,6 +83,7 @@ struct SurfaceReport {
   int self_intersections = 0;
   bool self_intersections_capped = false;   // counting stopped at SurfaceCheckOptions::max_intersections
   int first_intersection[2] = {-1, -1};     // the first crossing pair found (triangle indices)
+  std::vector<std::array<int, 2>> crossing_pairs;  // every crossing pair found (triangle indices), to show them
   Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero(), bbox_max = Eigen::Vector3d::Zero();
   std::string summary() const;    // human readable, one line per finding
 };
@@ -143,6 +144,7 @@ struct TetrahedralizeOptions {
 struct TetrahedralizeReport {
   int surface_vertices = 0;             // of the given surface
   int simplified_vertices = 0;          // after simplification (= surface_vertices if none)
+  int kept_for_crossings = 0;           // vertices simplification kept because collapsing them crossed the surface
   std::string switches;                 // TetGen's switches for the mesh returned
   int attempts = 0;                     // TetGen runs
   std::string summary() const;          // one line for a designer
@@ -157,8 +159,15 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
 // a closed surface with at most max_vertices vertices: edges collapsed by quadric error
 // (Garland-Heckbert), never one that would open, fold or turn over the surface, so it may
 // stop above max_vertices. A surface that is not clean and closed is returned unchanged.
+// What placement gave it is kept: the vertices on its lowest level (within 0.1% of the
+// size) never move up, and the extreme vertices in x and z (its length) stay. A
+// simplified surface never crosses itself where the input did not: where one would, the
+// vertices around the crossing are kept and it is simplified again (less there).
 struct SimplifyReport {
   int vertices_before = 0, vertices_after = 0;
+  int rounds = 0;              // simplifications run (1 + those redone around crossings)
+  int kept_for_crossings = 0;  // vertices kept because collapsing them made the surface cross itself
+  bool crossing = false;       // the result still crosses itself (the input did, or the rounds ran out)
 };
 SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, SimplifyReport* report = nullptr);
 // the same closed surface with better shaped triangles and the same vertices: edges flipped

@@ -87,6 +87,7 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
   r.self_intersections = 0;
   r.self_intersections_capped = false;
   r.self_intersections_checked = false;
+  r.crossing_pairs.clear();
   const Eigen::Index nf = F.rows();
   if (nf < 2 || !V.allFinite()) {
     r.self_intersections_checked = nf < 2;
@@ -161,6 +162,7 @@ void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptio
                                              V.row(F(fa, 2)).transpose(), V.row(F(fb, 0)).transpose(),
                                              V.row(F(fb, 1)).transpose(), V.row(F(fb, 2)).transpose());
         if (!hit) continue;
+        r.crossing_pairs.push_back({std::min(fa, fb), std::max(fa, fb)});
         if (r.self_intersections == 0) {
           r.first_intersection[0] = std::min(fa, fb);
           r.first_intersection[1] = std::max(fa, fb);

@@ -2,7 +2,8 @@
 // Heckbert 1997): each vertex carries the sum of its faces' plane quadrics, the edge
 // whose collapse moves the surface least goes first. A collapse is refused when it
 // would break the closed manifold (the link condition; a neighbour left with two
-// faces) or turn a face over, so a clean closed solid stays one.
+// faces) or turn a face over, so a clean closed solid stays one. Kept vertices (the
+// extremes, those around a crossing) never move; vertices on the ground never move up.
 #include <algorithm>
 #include <cmath>
 #include <array>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include "mesh/mesh_io.hpp"
 #include "mesh/surface_query.hpp"
@@ -32,8 +34,13 @@ struct Candidate {
 
 class Simplifier {
  public:
-  explicit Simplifier(const SurfaceMesh& s) {
+  // kept: vertices that never move (a collapse onto one takes its position); ground:
+  // vertices on the lowest level, which never move up (a collapse onto one keeps its height)
+  Simplifier(const SurfaceMesh& s, std::vector<char> kept, std::vector<char> ground)
+      : kept_(std::move(kept)), ground_(std::move(ground)) {
     const int n = static_cast<int>(s.vertices.rows());
+    lo_ = s.vertices.colwise().minCoeff().transpose();
+    hi_ = s.vertices.colwise().maxCoeff().transpose();
     pos_.resize(n);
     for (int i = 0; i < n; ++i) pos_[i] = s.vertices.row(i).transpose();
     faces_.resize(s.triangles.rows());
@@ -113,15 +120,27 @@ class Simplifier {
   void push(int u, int v) {
     const Quadric q = quadric_[u] + quadric_[v];
     const Eigen::Vector3d a = pos_[u], b = pos_[v];
-    // the best of the endpoints, the midpoint and (when it lies near the edge) the quadric's minimum
-    std::vector<Eigen::Vector3d> tries = {a, b, 0.5 * (a + b)};
-    const Eigen::Matrix3d A = q.topLeftCorner<3, 3>();
-    Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
-    if (lu.rank() == 3) {
-      const Eigen::Vector3d opt = lu.solve(-q.topRightCorner<3, 1>());
-      if (opt.allFinite() && (opt - 0.5 * (a + b)).norm() <= (a - b).norm()) tries.push_back(opt);
+    std::vector<Eigen::Vector3d> tries;
+    if (kept_[u] && kept_[v]) return;  // neither may go
+    if (kept_[u] || kept_[v]) {
+      tries = {kept_[u] ? a : b};  // onto the kept one
+    } else if (ground_[u] != ground_[v]) {
+      tries = {ground_[u] ? a : b};  // onto the ground one: the contact stays where it was
+    } else {
+      // the best of the endpoints, the midpoint and (when it lies near the edge) the quadric's minimum
+      tries = {a, b, 0.5 * (a + b)};
+      const Eigen::Matrix3d A = q.topLeftCorner<3, 3>();
+      Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+      if (lu.rank() == 3) {
+        const Eigen::Vector3d opt = lu.solve(-q.topRightCorner<3, 1>());
+        if (opt.allFinite() && (opt - 0.5 * (a + b)).norm() <= (a - b).norm()) tries.push_back(opt);
+      }
+      if (ground_[u])  // both on the ground: on it still, at the lower one's height
+        for (auto& p : tries) p.y() = std::min(a.y(), b.y());
     }
     Candidate c{std::numeric_limits<double>::infinity(), u, v, stamp_[u], stamp_[v], a};
+    // never out of the input's bounding box: not below its lowest level, not past its extremes
+    for (auto& p : tries) p = p.cwiseMax(lo_).cwiseMin(hi_);
     for (const auto& p : tries)
       if (const double e = error(q, p); e < c.cost) c.cost = e, c.position = p;
     heap_.push(c);
@@ -176,6 +195,8 @@ class Simplifier {
     vertex_faces_[u] = std::move(merged);
     vertex_faces_[v].clear();
     alive_[v] = false;
+    kept_[u] = kept_[u] || kept_[v];
+    ground_[u] = ground_[u] || ground_[v];
     --alive_count_;
     pos_[u] = p;
     quadric_[u] += quadric_[v];
@@ -189,6 +210,8 @@ class Simplifier {
 
   std::vector<Eigen::Vector3d> pos_;
   std::vector<std::array<int, 3>> faces_;
+  Eigen::Vector3d lo_, hi_;  // the input's bounding box
+  std::vector<char> kept_, ground_;
   std::vector<bool> face_alive_, alive_;
   std::vector<std::vector<int>> vertex_faces_;
   std::vector<unsigned> stamp_;
@@ -196,6 +219,33 @@ class Simplifier {
   std::priority_queue<Candidate> heap_;
   int alive_count_ = 0;
 };
+
+}  // namespace
+
+namespace {
+
+// the vertices that stay put: the extremes in x and z (the body's length)
+std::vector<char> extreme_vertices(const SurfaceMesh& s) {
+  std::vector<char> kept(static_cast<size_t>(s.vertices.rows()), 0);
+  if (s.vertices.rows() == 0) return kept;
+  for (int axis : {0, 2}) {
+    Eigen::Index lo = 0, hi = 0;
+    s.vertices.col(axis).minCoeff(&lo);
+    s.vertices.col(axis).maxCoeff(&hi);
+    kept[lo] = kept[hi] = 1;
+  }
+  return kept;
+}
+
+// the vertices on the surface's lowest level (within 0.1% of its size)
+std::vector<char> lowest_vertices(const SurfaceMesh& s) {
+  std::vector<char> ground(static_cast<size_t>(s.vertices.rows()), 0);
+  if (s.vertices.rows() == 0) return ground;
+  const double tol = 1e-3 * (s.vertices.colwise().maxCoeff() - s.vertices.colwise().minCoeff()).norm();
+  const double lowest = s.vertices.col(1).minCoeff();
+  for (Eigen::Index i = 0; i < s.vertices.rows(); ++i) ground[i] = s.vertices(i, 1) <= lowest + tol;
+  return ground;
+}
 
 }  // namespace
 
@@ -210,9 +260,45 @@ SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, Simpl
     if (report) *report = rep;
     return surface;
   }
-  Simplifier s(surface);
-  s.run(std::max(max_vertices, 4));
-  SurfaceMesh out = s.result();
+  std::vector<char> kept = extreme_vertices(surface);
+  const std::vector<char> ground = lowest_vertices(surface);
+  const int base_kept = static_cast<int>(std::count(kept.begin(), kept.end(), 1));
+  SurfaceMesh out;
+  // a crossing is undone by keeping the input's vertices around it, in a box that grows
+  // each round, and simplifying again
+  for (int round = 0; round < 8; ++round) {
+    ++rep.rounds;
+    Simplifier s(surface, kept, ground);
+    s.run(std::max(max_vertices, 4));
+    out = s.result();
+    const SurfaceReport r = analyze_surface(out);
+    rep.crossing = r.self_intersections > 0;
+    if (r.self_intersections == 0) break;
+    // the boxes around each crossing pair, grown by the pair's size (more each round)
+    std::vector<Eigen::AlignedBox3d> boxes;
+    for (const auto& pair : r.crossing_pairs) {
+      Eigen::AlignedBox3d box;
+      for (int t : pair)
+        for (int k = 0; k < 3; ++k) box.extend(out.vertices.row(out.triangles(t, k)).transpose());
+      const double grow = (0.5 + round) * box.diagonal().norm();
+      box.min().array() -= grow;
+      box.max().array() += grow;
+      boxes.push_back(box);
+    }
+    int added = 0;
+    for (Eigen::Index v = 0; v < surface.vertices.rows(); ++v) {
+      if (kept[v]) continue;
+      const Eigen::Vector3d p = surface.vertices.row(v).transpose();
+      for (const auto& box : boxes)
+        if (box.contains(p)) {
+          kept[v] = 1;
+          ++added;
+          break;
+        }
+    }
+    if (added == 0) break;  // nothing more to keep: the crossing is the input's own
+  }
+  rep.kept_for_crossings = static_cast<int>(std::count(kept.begin(), kept.end(), 1)) - base_kept;
   rep.vertices_after = static_cast<int>(out.vertices.rows());
   if (report) *report = rep;
   return out;
@@ -302,6 +388,9 @@ SurfaceMesh relax_surface(const SurfaceMesh& surface, const SurfaceMesh& referen
   std::vector<std::array<int, 3>> faces(surface.triangles.rows());
   for (Eigen::Index f = 0; f < surface.triangles.rows(); ++f)
     faces[f] = {surface.triangles(f, 0), surface.triangles(f, 1), surface.triangles(f, 2)};
+  // what placement gave it stays: the extremes do not move, the lowest level does not rise
+  const std::vector<char> extreme = extreme_vertices(surface), ground = lowest_vertices(surface);
+  const double flat = 1e-9 * (surface.vertices.colwise().maxCoeff() - surface.vertices.colwise().minCoeff()).norm();
   for (int it = 0; it < iterations; ++it) {
     for (int k = 0; k < 3 && flip_pass(pos, faces); ++k) {
     }
@@ -315,7 +404,7 @@ SurfaceMesh relax_surface(const SurfaceMesh& surface, const SurfaceMesh& referen
         neighbours[faces[f][k]].insert(faces[f][(k + 2) % 3]);
       }
     for (int v = 0; v < n; ++v) {
-      if (neighbours[v].empty()) continue;
+      if (neighbours[v].empty() || extreme[v]) continue;
       Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
       for (int w : neighbours[v]) centroid += pos[w];
       centroid /= static_cast<double>(neighbours[v].size());
@@ -326,6 +415,7 @@ SurfaceMesh relax_surface(const SurfaceMesh& surface, const SurfaceMesh& referen
       d -= normal * normal.dot(d);
       const Eigen::Vector3d moved =
           closest_surface_point(reference.vertices, reference.triangles, pos[v] + 0.5 * d).position;
+      if (ground[v] && moved.y() > pos[v].y() + flat) continue;
       // refused if a face around it would turn over or collapse
       bool ok = true;
       const Eigen::Vector3d old = pos[v];

@@ -348,9 +348,13 @@ Result<TetMesh> tetrahedralize_with_child(const SurfaceMesh& surface, const Tetr
 
 std::string TetrahedralizeReport::summary() const {
   std::string s;
-  if (simplified_vertices != surface_vertices)
+  if (simplified_vertices != surface_vertices) {
     s += "surface simplified from " + std::to_string(surface_vertices) + " to " + std::to_string(simplified_vertices) +
-         " vertices and relaxed; ";
+         " vertices and relaxed";
+    if (kept_for_crossings > 0)
+      s += " (" + std::to_string(kept_for_crossings) + " vertices kept where collapsing them crossed the surface)";
+    s += "; ";
+  }
   s += "TetGen -" + switches;
   if (attempts > 1) s += " (" + std::to_string(attempts) + " tries to meet the node budget)";
   return s;
@@ -383,6 +387,7 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
   Result<TetMesh> best = Error::meshing("tetrahedralize: no attempt");
   TetrahedralizeOptions best_options = options;
   int best_nodes = -1, fewest_over = INT_MAX, fewest_over_surface = 0;
+  int input_kept = 0;  // of the surface being tried: vertices the simplifier kept around crossings
   const auto attempt = [&](const SurfaceMesh& input, const TetrahedralizeOptions& o) -> Result<int> {
     ++rep.attempts;
     Result<TetMesh> r = tetrahedralize_impl(input, o, nullptr);
@@ -393,6 +398,7 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
       best = std::move(r);
       best_options = o;
       rep.simplified_vertices = static_cast<int>(input.vertices.rows());
+      rep.kept_for_crossings = input_kept;
     } else if (nodes > budget && nodes < fewest_over) {
       fewest_over = nodes;
       fewest_over_surface = static_cast<int>(input.vertices.rows());
@@ -413,10 +419,25 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
     if (cancelled()) return done(cancel_error, base);
     SurfaceMesh input = surface;
     TetrahedralizeOptions o = base;
+    input_kept = 0;
     if (surface.vertices.rows() > surface_budget) {
       SimplifyReport simp;
       input = simplify_surface(surface, surface_budget, &simp);
       if (cancelled()) return done(cancel_error, base);
+      if (simp.crossing) {
+        // the input's own crossings are refused as they are; else say what the budget did
+        const SurfaceReport in = analyze_surface(surface);
+        if (Status st = check_input(surface, o, in); !st) return done(st.error(), o);
+        return done(Error::meshing("tetrahedralize: simplifying the surface from " +
+                                   std::to_string(simp.vertices_before) + " to " + std::to_string(simp.vertices_after) +
+                                   " vertices for a budget of " + std::to_string(budget) +
+                                   " nodes makes it cross itself, even keeping " +
+                                   std::to_string(simp.kept_for_crossings) +
+                                   " vertices around the crossings; give a larger budget, or repair it into a solid "
+                                   "(mesh --repair) first"),
+                    o);
+      }
+      input_kept = simp.kept_for_crossings;
       input = relax_surface(input, surface, 10);
       o.keep_surface = true;
     }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/wrap.hpp"
 #include "test_meshes.hpp"
 
 namespace sinew {
@@ -85,6 +86,33 @@ TEST(SimplifySurface, ATetrahedronCannotBeFoldedFlat) {
   const SurfaceMesh s = simplify_surface(t, 1);
   EXPECT_EQ(s.vertices.rows(), 4);
   EXPECT_TRUE(analyze_surface(s).closed);
+}
+
+// thin legs a few millimetres apart, simplified to the surface budgets of node budgets from
+// 300 to 2,000: never a surface that crosses itself (coarse faces of neighbouring legs would
+// cross; the vertices around such a crossing are kept). The lowest level and the length stay.
+TEST(SimplifySurface, ABudgetSweepOverThinLegsNeverCrossesAndKeepsTheFeetAndTheLength) {
+  const SurfaceMesh parts = test::quadruped_parts(3, 0.004);
+  const Result<SurfaceMesh> w = wrap_surface(placed(parts, place_surface(parts, fit_scale(parts, 0.13), true)));
+  ASSERT_TRUE(w.ok()) << w.error().message;
+  const SurfaceMesh body = placed(*w, place_surface(*w, 1.0, true));
+  ASSERT_EQ(analyze_surface(body).self_intersections, 0);
+  const double length = horizontal_extent(body);
+  int redone = 0;
+  for (int budget : {300, 400, 500, 600, 650, 700, 750, 1000, 1500, 2000}) {
+    SimplifyReport rep;
+    const SurfaceMesh s = simplify_surface(body, budget / 2, &rep);
+    const SurfaceReport r = analyze_surface(s);
+    EXPECT_TRUE(r.closed) << "budget " << budget;
+    EXPECT_TRUE(r.self_intersections_checked) << "budget " << budget;
+    EXPECT_EQ(r.self_intersections, 0) << "budget " << budget << ": " << s.vertices.rows() << " vertices";
+    EXPECT_FALSE(rep.crossing) << "budget " << budget;
+    EXPECT_LE(s.vertices.rows(), budget / 2 + rep.kept_for_crossings + 8) << "budget " << budget;
+    EXPECT_DOUBLE_EQ(horizontal_extent(s), length) << "budget " << budget << ": the extremes stay";
+    EXPECT_DOUBLE_EQ(s.vertices.col(1).minCoeff(), 0.0) << "budget " << budget;
+    redone += rep.rounds > 1;
+  }
+  std::printf("%d of 10 budgets simplified again around a crossing\n", redone);
 }
 
 }  // namespace
