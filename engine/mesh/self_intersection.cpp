@@ -1,6 +1,7 @@
 // Self-intersection search: triangles are binned into a uniform grid by their bounding
 // boxes, each candidate pair is tested once (in the cell holding the low corner of the
-// two boxes' overlap), and the exact test runs within a fixed budget of pairs.
+// two boxes' overlap), and the exact test (triangles_intersect, CGAL's exact predicates,
+// in wrap.cpp) runs within a fixed budget of pairs.
 #include "mesh/self_intersection.hpp"
 
 #include <algorithm>
@@ -12,74 +13,8 @@
 #include <Eigen/Geometry>
 
 namespace sinew::detail {
-namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-// sign of the volume of (a, b, c, d): > 0 when d is above the plane of a, b, c
-double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { return (b - a).cross(c - a).dot(d - a); }
-
-int sign(double v) { return (v > 0) - (v < 0); }
-
-// segment s-e against triangle a-b-c (not coplanar): crosses or touches
-bool segment_hits_triangle(const Vec3& s, const Vec3& e, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const int ss = sign(orient(a, b, c, s)), se = sign(orient(a, b, c, e));
-  if (ss == se) return false;  // both strictly on one side, or both on the plane (coplanar case elsewhere)
-  const int u = sign(orient(s, e, a, b)), v = sign(orient(s, e, b, c)), w = sign(orient(s, e, c, a));
-  const bool nonneg = u >= 0 && v >= 0 && w >= 0, nonpos = u <= 0 && v <= 0 && w <= 0;
-  return (nonneg || nonpos) && (u != 0 || v != 0 || w != 0);
-}
-
-// 2D helpers for coplanar pairs, in the plane's dominant projection
-using Vec2 = Eigen::Vector2d;
-double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-bool segments_cross2(const Vec2& p, const Vec2& q, const Vec2& r, const Vec2& s) {
-  const double d1 = cross2(r, s, p), d2 = cross2(r, s, q), d3 = cross2(p, q, r), d4 = cross2(p, q, s);
-  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
-}
-bool inside2(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
-  const double u = cross2(a, b, p), v = cross2(b, c, p), w = cross2(c, a, p);
-  return (u > 0 && v > 0 && w > 0) || (u < 0 && v < 0 && w < 0);
-}
-bool coplanar_overlap(const Vec3 A[3], const Vec3 B[3], const Vec3& normal) {
-  int drop = 0;
-  normal.cwiseAbs().maxCoeff(&drop);
-  const int i = (drop + 1) % 3, j = (drop + 2) % 3;
-  Vec2 a[3], b[3];
-  for (int k = 0; k < 3; ++k) {
-    a[k] = {A[k](i), A[k](j)};
-    b[k] = {B[k](i), B[k](j)};
-  }
-  for (int x = 0; x < 3; ++x)
-    for (int y = 0; y < 3; ++y)
-      if (segments_cross2(a[x], a[(x + 1) % 3], b[y], b[(y + 1) % 3])) return true;
-  return inside2(a[0], b[0], b[1], b[2]) || inside2(b[0], a[0], a[1], a[2]);
-}
-
-}  // namespace
-
-bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
-                         const Vec3& b2) {
-  const Vec3 A[3] = {a0, a1, a2}, B[3] = {b0, b1, b2};
-  // quick rejection: all of one triangle strictly on one side of the other's plane
-  const int sb0 = sign(orient(a0, a1, a2, b0)), sb1 = sign(orient(a0, a1, a2, b1)), sb2 = sign(orient(a0, a1, a2, b2));
-  if (sb0 == sb1 && sb1 == sb2 && sb0 != 0) return false;
-  const int sa0 = sign(orient(b0, b1, b2, a0)), sa1 = sign(orient(b0, b1, b2, a1)), sa2 = sign(orient(b0, b1, b2, a2));
-  if (sa0 == sa1 && sa1 == sa2 && sa0 != 0) return false;
-  if (sb0 == 0 && sb1 == 0 && sb2 == 0) {
-    const Vec3 n = (a1 - a0).cross(a2 - a0);
-    if (n.squaredNorm() == 0) return false;  // degenerate: reported elsewhere
-    return coplanar_overlap(A, B, n);
-  }
-  // otherwise they cross exactly when an edge of one passes through the other
-  for (int k = 0; k < 3; ++k) {
-    if (segment_hits_triangle(A[k], A[(k + 1) % 3], b0, b1, b2)) return true;
-    if (segment_hits_triangle(B[k], B[(k + 1) % 3], a0, a1, a2)) return true;
-  }
-  return false;
-}
 
 void find_self_intersections(const SurfaceMesh& surface, const SurfaceCheckOptions& options, SurfaceReport& r) {
   const auto& V = surface.vertices;

@@ -1,7 +1,8 @@
 // Repair into a solid: CGAL's 3D alpha wrapping (CGAL 5.5, header-only, Debian's
 // libcgal-dev) puts a watertight, manifold, non-self-intersecting surface around any
 // triangles: overlapping parts, crossing faces, holes, soups. It is the only file that
-// includes CGAL: one translation unit takes about a minute to compile.
+// includes CGAL: one translation unit takes about a minute to compile. The exact
+// triangle-triangle test of the self-intersection search is here too, for CGAL's predicates.
 //
 // The wrap runs `offset` outside the input; it is moved back inward by the offset when
 // that keeps it clean, and the distance between the two surfaces is measured by sampling
@@ -25,6 +26,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/alpha_wrap_3.h>
 
+#include "mesh/self_intersection.hpp"
 #include "mesh/wrap.hpp"
 
 namespace sinew {
@@ -181,11 +183,19 @@ SurfaceMesh moved_along_normals(const SurfaceMesh& s, double distance) {
   return out;
 }
 
-bool clean_solid(const SurfaceMesh& s) {
+// "" for one clean closed solid, else what it is not
+std::string not_clean(const SurfaceMesh& s) {
   const SurfaceReport r = analyze_surface(s);
-  return r.closed && r.outward && !r.zero_volume && r.inconsistent_edges == 0 && r.degenerate_triangles == 0 &&
-         r.self_intersections_checked && r.self_intersections == 0 && r.components == 1;
+  if (r.components > 1)
+    return std::to_string(r.components) + " separate parts: the surface's parts lie farther apart than alpha; join "
+                                          "them in your mesh tool or give a larger alpha";
+  if (!r.closed || r.inconsistent_edges > 0 || r.degenerate_triangles > 0 || !r.outward || r.zero_volume)
+    return "not a clean closed surface";
+  if (!r.self_intersections_checked) return "its self-intersection check ran out of budget";
+  if (r.self_intersections > 0) return std::to_string(r.self_intersections) + " pairs of crossing triangles";
+  return "";
 }
+bool clean_solid(const SurfaceMesh& s) { return not_clean(s).empty(); }
 
 std::string mm(double metres) {
   char buf[48];
@@ -200,6 +210,18 @@ std::string percent(double v) {
 }
 
 }  // namespace
+
+namespace detail {
+
+bool triangles_intersect(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& a2,
+                         const Eigen::Vector3d& b0, const Eigen::Vector3d& b1, const Eigen::Vector3d& b2) {
+  const auto p = [](const Eigen::Vector3d& v) { return Point(v.x(), v.y(), v.z()); };
+  const Triangle a(p(a0), p(a1), p(a2)), b(p(b0), p(b1), p(b2));
+  if (a.is_degenerate() || b.is_degenerate()) return false;
+  return CGAL::do_intersect(a, b);
+}
+
+}  // namespace detail
 
 Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out) {
   const auto start = std::chrono::steady_clock::now();
@@ -254,9 +276,9 @@ Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& 
   if (out.triangles.rows() == 0)
     return Error::meshing("wrap: the alpha wrap came out empty (alpha " + mm(rep.alpha) + "); give a smaller alpha");
   if (analyze_surface(out, SurfaceCheckOptions{false}).signed_volume < 0) out.triangles.col(1).swap(out.triangles.col(2));
-  if (!clean_solid(out)) {
-    return Error::meshing("wrap: the alpha wrap is not one clean closed solid (" + std::to_string(out.vertices.rows()) +
-                          " vertices); give a different alpha");
+  if (const std::string why = not_clean(out); !why.empty()) {
+    return Error::meshing("wrap: the alpha wrap (" + std::to_string(out.vertices.rows()) + " vertices, alpha " +
+                          mm(rep.alpha) + ") is not one clean solid: " + why);
   }
 
   // back inward by the offset, kept only if it stays a clean solid

@@ -115,5 +115,30 @@ TEST(SimplifySurface, ABudgetSweepOverThinLegsNeverCrossesAndKeepsTheFeetAndTheL
   std::printf("%d of 10 budgets simplified again around a crossing\n", redone);
 }
 
+// a blocky animal turned about the vertical, meshed at every budget from 300 to 2,000: its
+// simplified surfaces never cross (its flat faces, coplanar to round-off after the turn,
+// were taken for crossings, and TetGen was refused at 500, 700, 900-1,100 nodes)
+TEST(SimplifySurface, ATurnedBlockyAnimalMeshesAtEveryBudget) {
+  const SurfaceMesh body = test::turned_block_quadruped();
+  const SurfaceReport in = analyze_surface(body);
+  ASSERT_TRUE(in.closed);
+  ASSERT_EQ(in.self_intersections, 0) << "flat faces are not crossings";
+  for (int budget = 300; budget <= 2000; budget += 100) {
+    SimplifyReport rep;
+    const SurfaceMesh s = simplify_surface(body, budget / 2, &rep);
+    const SurfaceReport r = analyze_surface(s);
+    EXPECT_TRUE(r.closed) << "budget " << budget;
+    EXPECT_EQ(r.self_intersections, 0) << "budget " << budget;
+    EXPECT_FALSE(rep.crossing) << "budget " << budget;
+  }
+  for (int budget : {500, 700, 1000}) {
+    TetrahedralizeOptions o;
+    o.max_nodes = budget;
+    const Result<TetMesh> tets = tetrahedralize(body, o);
+    ASSERT_TRUE(tets.ok()) << "budget " << budget << ": " << tets.error().message;
+    EXPECT_LE(tets->nodes.rows(), budget);
+  }
+}
+
 }  // namespace
 }  // namespace sinew

@@ -148,6 +148,70 @@ inline SurfaceMesh quadruped_parts(int levels = 3, double gap = 0.01) {
   return s;
 }
 
+// a blocky four-legged animal of 5 mm cubes (26 x 12 x 10 cells: a body on four 2 x 2 legs
+// 35 mm long), turned 0.37 rad about the vertical: its faces are flat but, after the turn, coplanar
+// only to round-off, which a crossing test must not take for crossings
+inline SurfaceMesh turned_block_quadruped() {
+  const int nx = 26, ny = 12, nz = 10;
+  std::vector<char> filled(nx * ny * nz, 0);
+  auto set = [&](int i, int j, int k) { filled[i + nx * (j + ny * k)] = 1; };
+  for (int i = 0; i < nx; ++i)
+    for (int j = 7; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) set(i, j, k);
+  for (int i : {1, 2, 22, 23})
+    for (int j = 0; j < 7; ++j)
+      for (int k : {1, 2, 7, 8}) set(i, j, k);
+  // the boundary faces of the filled cells, two outward triangles each
+  const double cell = 0.005;
+  std::map<std::array<int, 3>, int> index;
+  std::vector<Eigen::Vector3d> v;
+  std::vector<std::array<int, 3>> f;
+  auto vertex = [&](int i, int j, int k) {
+    auto [it, fresh] = index.emplace(std::array<int, 3>{i, j, k}, static_cast<int>(v.size()));
+    if (fresh) v.push_back(cell * Eigen::Vector3d(i, j, k));
+    return it->second;
+  };
+  auto at = [&](int i, int j, int k) {
+    return i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz && filled[i + nx * (j + ny * k)];
+  };
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) {
+        if (!at(i, j, k)) continue;
+        for (int axis = 0; axis < 3; ++axis)
+          for (int dir : {-1, 1}) {
+            int n[3] = {i, j, k};
+            n[axis] += dir;
+            if (at(n[0], n[1], n[2])) continue;
+            // the face's four corners, counter-clockwise seen from outside
+            const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+            int c[4][3];
+            for (int q = 0; q < 4; ++q) {
+              c[q][0] = i, c[q][1] = j, c[q][2] = k;
+              c[q][axis] += dir > 0 ? 1 : 0;
+            }
+            const int du[4] = {0, 1, 1, 0}, dw[4] = {0, 0, 1, 1};
+            for (int q = 0; q < 4; ++q) c[q][u] += du[q], c[q][w] += dw[q];
+            int id[4];
+            for (int q = 0; q < 4; ++q) id[q] = vertex(c[q][0], c[q][1], c[q][2]);
+            if (dir > 0) {
+              f.push_back({id[0], id[1], id[2]});
+              f.push_back({id[0], id[2], id[3]});
+            } else {
+              f.push_back({id[0], id[2], id[1]});
+              f.push_back({id[0], id[3], id[2]});
+            }
+          }
+      }
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.37, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  SurfaceMesh s;
+  s.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) s.vertices.row(static_cast<Eigen::Index>(i)) = (turn * v[i]).transpose();
+  s.triangles.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t i = 0; i < f.size(); ++i) s.triangles.row(static_cast<Eigen::Index>(i)) << f[i][0], f[i][1], f[i][2];
+  return s;
+}
+
 inline std::string to_obj(const SurfaceMesh& s) {
   std::string out = "# test mesh\n";
   for (Eigen::Index i = 0; i < s.vertices.rows(); ++i)
