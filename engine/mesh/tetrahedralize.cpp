@@ -4,6 +4,7 @@
 // and the output is checked and cleaned up (positive orientation, no unused nodes).
 // One file, read whole: the guard around TetGen (validate, switch choice under a node budget,
 // the child process, the error codes, the output checks) is one sequence of fallbacks.
+#include <chrono>
 #include <climits>
 #include <limits>
 #include <cmath>
@@ -443,7 +444,18 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
     }
     const double volume = std::abs(analyze_surface(input, SurfaceCheckOptions{false}).signed_volume);
     // the coarsest mesh at this quality: no volume bound (or the one asked for)
+    // a simplified surface TetGen's quality refinement cannot finish (it loops on a sharp
+    // angle it may not split) is stopped early and tried again coarser and looser
+    const bool simplified = input.vertices.rows() < surface.vertices.rows();
+    if (simplified) o.time_limit_s = options.time_limit_s > 0 ? std::min(options.time_limit_s, 20.0) : 20.0;
+    const auto started = std::chrono::steady_clock::now();
     Result<int> n0 = attempt(input, o);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (!n0 && simplified && !cancelled() && took >= 0.95 * o.time_limit_s && round < 5) {
+      surface_budget = std::max(8, static_cast<int>(0.9 * surface_budget));
+      base.max_radius_edge_ratio = std::min(4.0, base.max_radius_edge_ratio * 1.25);
+      continue;
+    }
     if (!n0) return done(n0.error(), o);  // an input error, a cancel or a time-out: other settings will not help
     if (*n0 > budget) {
       if (!o.keep_surface) {
