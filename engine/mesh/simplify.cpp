@@ -264,9 +264,9 @@ SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, Simpl
   const std::vector<char> ground = lowest_vertices(surface);
   const int base_kept = static_cast<int>(std::count(kept.begin(), kept.end(), 1));
   SurfaceMesh out;
-  // a crossing is undone by keeping the input's vertices around it, in a box that grows
-  // each round, and simplifying again
-  for (int round = 0; round < 8; ++round) {
+  // a crossing is undone by keeping the input's vertices around it, in a box around the
+  // crossing triangles that grows each round, and simplifying again (four rounds at most)
+  for (int round = 0; round < 4; ++round) {
     ++rep.rounds;
     Simplifier s(surface, kept, ground);
     s.run(std::max(max_vertices, 4));
@@ -280,7 +280,7 @@ SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, Simpl
       Eigen::AlignedBox3d box;
       for (int t : pair)
         for (int k = 0; k < 3; ++k) box.extend(out.vertices.row(out.triangles(t, k)).transpose());
-      const double grow = (0.5 + round) * box.diagonal().norm();
+      const double grow = 0.5 * round * box.diagonal().norm();
       box.min().array() -= grow;
       box.max().array() += grow;
       boxes.push_back(box);

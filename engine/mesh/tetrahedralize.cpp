@@ -426,9 +426,17 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
       input = simplify_surface(surface, surface_budget, &simp);
       if (cancelled()) return done(cancel_error, base);
       if (simp.crossing) {
-        // the input's own crossings are refused as they are; else say what the budget did
+        // the input's own crossings are refused as they are
         const SurfaceReport in = analyze_surface(surface);
         if (Status st = check_input(surface, o, in); !st) return done(st.error(), o);
+      }
+      if (simp.crossing && round < 5) {
+        // simplified this far it crosses itself even keeping vertices around the crossings: less
+        surface_budget = std::min(static_cast<int>(surface.vertices.rows()), static_cast<int>(1.3 * surface_budget) + 1);
+        continue;
+      }
+      if (simp.crossing) {
+        // say what the budget did
         return done(Error::meshing("tetrahedralize: simplifying the surface from " +
                                    std::to_string(simp.vertices_before) + " to " + std::to_string(simp.vertices_after) +
                                    " vertices for a budget of " + std::to_string(budget) +
