@@ -223,7 +223,12 @@ bool triangles_intersect(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, c
 
 }  // namespace detail
 
-Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out) {
+namespace {
+
+// one wrap at the options' alpha and offset (0: from the size); too_far says it was refused
+// for its shape error
+Result<SurfaceMesh> wrap_once(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out,
+                              bool* too_far) {
   const auto start = std::chrono::steady_clock::now();
   WrapReport rep;
   rep.vertices_before = static_cast<int>(surface.vertices.rows());
@@ -322,6 +327,7 @@ Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& 
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report_out) *report_out = rep;
   if (rep.distance > rep.bound) {
+    *too_far = true;
     return Error::meshing("wrap: the wrapped surface is " + mm(rep.distance) + " (" +
                           percent(rep.distance / rep.diagonal) + " of the size) from the surface, more than the " +
                           mm(rep.bound) + " accepted: it fills a gap or cavity narrower than alpha (" + mm(rep.alpha) +
@@ -330,13 +336,37 @@ Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& 
   return out;
 }
 
+}  // namespace
+
+Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out) {
+  // with alpha from the size: halved (twice at most) while the wrap fills a gap or cavity too
+  // far from the surface
+  WrapOptions o = options;
+  double elapsed = 0;
+  for (int attempt = 1;; ++attempt) {
+    bool too_far = false;
+    WrapReport rep;
+    Result<SurfaceMesh> r = wrap_once(surface, o, &rep, &too_far);
+    elapsed += rep.seconds;
+    rep.seconds = elapsed;
+    rep.attempts = attempt;
+    if (report_out) *report_out = rep;
+    if (!too_far || options.alpha > 0 || attempt == 3) return r;
+    o.alpha = 0.5 * rep.alpha;
+    if (options.offset <= 0) o.offset = o.alpha / 6.0;
+  }
+}
+
 std::string WrapReport::summary() const {
   std::string s = "wrapped into a solid (CGAL alpha wrap, alpha " + mm(alpha) + ", offset " + mm(offset) + ") in ";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.2f s", seconds);
   s += buf;
   s += ": " + std::to_string(vertices_before) + " -> " + std::to_string(vertices) + " vertices, closed, manifold, " +
-       "no self-intersections\n";
+       "no self-intersections";
+  if (attempts > 1) s += " (alpha halved " + std::to_string(attempts - 1) + (attempts == 2 ? " time" : " times") +
+                         ": a coarser wrap filled a gap or cavity too far from the surface)";
+  s += "\n";
   s += "shape error: at most " + mm(distance) + " (" + percent(diagonal > 0 ? distance / diagonal : 0) +
        " of the " + mm(diagonal) + " diagonal; wrap to surface " + mm(wrap_to_input) + ", surface to wrap " +
        mm(input_to_wrap) + "), accepted up to " + mm(bound) + "\n";

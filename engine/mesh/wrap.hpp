@@ -12,7 +12,9 @@ namespace sinew {
 // without self-intersections around any triangles (overlapping parts, crossing faces, holes,
 // a soup), within a measured distance of them. For what the safe repairs cannot fix.
 struct WrapOptions {
-  double alpha = 0.0;    // [m] gaps and holes narrower than this are closed over; 0: the bounding box diagonal / 100
+  // [m] gaps and holes narrower than this are closed over; 0: the bounding box diagonal / 100,
+  // halved (twice at most) while the shape error is above max_error
+  double alpha = 0.0;
   double offset = 0.0;   // [m] how far outside the surface the wrap runs; 0: alpha / 6
   bool compensate = true;  // move the wrap back inward by the offset (kept only if it stays a clean solid)
   // refused when the measured shape error is larger than this fraction of the diagonal (0: alpha + offset)
@@ -32,6 +34,7 @@ struct WrapReport {
   double inside_fraction = 0;        // of the surface's samples, inside the solid (overlaps) and left out
   double bound = 0;                  // [m] the distance accepted
   double seconds = 0;
+  int attempts = 1;                  // wraps run: with alpha from the size, halved while too far from the surface
   std::string summary() const;
 };
 Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options = {},
