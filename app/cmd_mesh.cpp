@@ -9,6 +9,8 @@
 
 #include "cli_common.hpp"
 #include "mesh/mesh_io.hpp"
+#include "mesh/placement.hpp"
+#include "mesh/wrap.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew::cli {
@@ -87,16 +89,41 @@ int run_mesh(const MeshOptions& o) {
   import.up_axis = o.up == "z" ? UpAxis::kZ : o.up == "x" ? UpAxis::kX : UpAxis::kY;
   Result<SurfaceMesh> surface = import_surface(o.input, import);
   if (!surface) return report_error(kName, surface.error());
+  const SurfaceMesh imported = *surface;  // as placed: what meshing keeps the contact and length of
+  bool wrapped = false;
   if (o.repair) {
     // the safe repairs: weld, drop collapsed and repeated faces, orient outward
     RepairReport rep;
     RepairOptions ropt;
     ropt.weld_tolerance = o.weld_tolerance;
     *surface = repair_surface(*surface, ropt, &rep);
-    std::printf("%s", rep.summary().c_str());
+    const SurfaceReport after = analyze_surface(*surface);
+    // what they cannot fix (crossings, holes, non-manifold edges, several parts): wrapped into a solid
+    const std::string left = needs_wrap(after);
+    if (left.empty()) {
+      std::printf("%s", rep.summary().c_str());
+    } else {
+      if (rep.changed()) std::printf("%s", rep.summary().c_str());
+      std::printf("repair: the surface has %s: wrapping it into a solid ...\n", left.c_str());
+      std::fflush(stdout);
+      WrapReport wrep;
+      Result<SurfaceMesh> w = wrap_surface(*surface, WrapOptions{}, &wrep);
+      const bool only_parts = after.self_intersections == 0 && after.open_edges == 0 && after.non_manifold_edges == 0;
+      if (!w && !(only_parts && w.error().code == ErrorCode::kMeshing)) return report_error(kName, w.error());
+      if (!w) {
+        // separate closed parts that do not touch: meshed as they are
+        std::printf("repair: not wrapped (%s); meshing the parts as they are\n", w.error().message.c_str());
+      } else {
+        // the wrap is placed as the import was: fitted to the length, on the ground
+        const double fit = o.fit_length > 0 ? fit_scale(*w, o.fit_length) : 1.0;
+        *surface = (fit != 1.0 || o.on_ground) ? placed(*w, place_surface(*w, fit, o.on_ground)) : *w;
+        std::printf("repair: %s", wrep.summary().c_str());
+        wrapped = true;
+      }
+    }
   }
   const SurfaceReport report = analyze_surface(*surface);
-  std::printf("surface %s:\n%s\n", o.input.c_str(), trimmed(report.summary()).c_str());
+  std::printf("surface %s%s:\n%s\n", o.input.c_str(), wrapped ? " (wrapped)" : "", trimmed(report.summary()).c_str());
   std::fflush(stdout);
 
   TetrahedralizeOptions topt;
@@ -112,12 +139,23 @@ int run_mesh(const MeshOptions& o) {
     // the engine's message says what to repair; some of it this command can do
     Error e = tets.error();
     if (!o.repair && e.code == ErrorCode::kMeshing)
-      e.message += "\n(--repair applies the safe repairs first: welding, degenerate and repeated triangles, orientation)";
+      e.message += needs_wrap(report).empty()
+                       ? "\n(--repair applies the safe repairs first: welding, degenerate and repeated triangles, orientation)"
+                       : "\n(--repair wraps it into a solid: a closed surface without crossings, within a measured "
+                         "distance of this one)";
     return report_error(kName, e);
   }
   std::printf("tetrahedralized in %.2f s: %d nodes, %d tets (%s)\n", t.seconds(), static_cast<int>(tets->nodes.rows()),
               static_cast<int>(tets->tets.rows()), treport.summary().c_str());
   std::printf("%s\n", trimmed(analyze_tets(*tets).summary()).c_str());
+  if (o.on_ground || o.fit_length > 0) {
+    // what placement gave the surface, kept: the ground contacts and the fitted length
+    PlacementOptions popt;
+    popt.on_ground = o.on_ground;
+    PlacementReport prep;
+    keep_placement(*tets, imported, popt, &prep);
+    std::printf("placement kept: %s\n", prep.summary().c_str());
+  }
 
   Status written = ok_status();
   switch (kind) {
@@ -172,7 +210,9 @@ std::function<int()> attach_mesh(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--repair", o->repair,
                "apply the safe repairs first: weld duplicate vertices, remove degenerate and repeated triangles, "
-               "orient every part consistently and outward");
+               "orient every part consistently and outward; then, if the surface still crosses itself, has holes or "
+               "non-manifold edges or several parts, wrap it into a solid (CGAL's alpha wrap, alpha = 1% of the "
+               "bounding box diagonal) and print the shape error");
   app.add_option("--weld-tolerance", o->weld_tolerance,
                  "with --repair: weld vertices closer than this fraction of the bounding box diagonal (0: exact "
                  "duplicates only)")

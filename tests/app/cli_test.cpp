@@ -471,5 +471,50 @@ TEST_F(CliTest, CalibrateFitsTheModulusAndAppliesIt) {
   EXPECT_FALSE(contains(table, ",,,")) << table;  // every figure filled
 }
 
+// two boxes exported as one surface cross each other: TetGen refuses them, and --repair,
+// finding that the safe repairs leave the crossings, wraps them into a solid and says the
+// shape error; the fitted length and the ground contact survive meshing at a budget
+TEST_F(CliTest, MeshRepairWrapsOverlappingPartsIntoASolid) {
+  std::string obj;
+  int base = 0;
+  auto box = [&](double x0, double y0, double z0, double x1, double y1, double z1) {
+    for (int i = 0; i < 8; ++i) {
+      char line[128];
+      std::snprintf(line, sizeof line, "v %g %g %g\n", (i & 1) ? x1 : x0, (i & 2) ? y1 : y0, (i & 4) ? z1 : z0);
+      obj += line;
+    }
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& q : quads) {
+      obj += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[1] + 1) + " " +
+             std::to_string(base + q[2] + 1) + "\n";
+      obj += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[2] + 1) + " " +
+             std::to_string(base + q[3] + 1) + "\n";
+    }
+    base += 8;
+  };
+  box(0, 0, 0, 10, 4, 4);
+  box(3, 1, 1, 6, 7, 3);  // a mast through the top
+  write("crossing.obj", obj);
+  const std::string args = " --fit-length 0.13 --on-ground --max-nodes 500";
+  Outcome plain = sinew("--headless mesh " + quote(file("crossing.obj")) + args);
+  EXPECT_EXIT_CODE(plain, 1);
+  EXPECT_TRUE(contains(plain.err, "intersects itself")) << plain.err;
+  EXPECT_TRUE(contains(plain.err, "--repair wraps it into a solid")) << plain.err;
+
+  Outcome fixed = sinew("--headless mesh " + quote(file("crossing.obj")) + args + " --repair --out " +
+                        quote(file("fixed.mesh")));
+  EXPECT_EXIT_CODE(fixed, 0);
+  EXPECT_TRUE(contains(fixed.out, "wrapping it into a solid")) << fixed.out;
+  EXPECT_TRUE(contains(fixed.out, "shape error: at most")) << fixed.out;
+  EXPECT_TRUE(contains(fixed.out, "placement kept")) << fixed.out;
+  auto tets = read_medit(file("fixed.mesh"));
+  ASSERT_TRUE(tets.ok()) << tets.error().message;
+  EXPECT_LE(tets->nodes.rows(), 500);
+  const Eigen::RowVector3d size = tets->nodes.colwise().maxCoeff() - tets->nodes.colwise().minCoeff();
+  EXPECT_NEAR(std::max(size.x(), size.z()), 0.13, 0.01 * 0.13);
+  EXPECT_NEAR(tets->nodes.col(1).minCoeff(), 0.0, 1e-12);
+  EXPECT_EQ(analyze_tets(*tets).inverted_or_flat, 0);
+}
+
 }  // namespace
 }  // namespace sinew
