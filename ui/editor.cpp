@@ -138,12 +138,13 @@ void Editor::poll_background() {
     } else {
       auto body = make_body_mesh(std::move((**r).tets), meshing_.imported, false, meshing_.source_id);
       meshing_.last_report = (**r).report;
+      meshing_.last_placement = (**r).placement;
       const int nodes = static_cast<int>(body->tets.nodes.rows());
       char cost[96];
       std::snprintf(cost, sizeof cost, "; about %.1f s a rollout", estimated_rollout_seconds(nodes, 168));
       log_.add(std::string("meshed: ") + std::to_string(nodes) + std::string(" nodes, ") +
                std::to_string(body->tets.tets.rows()) + " tets (" + meshing_.last_report.summary() + ")" + cost + "; " +
-               body->quality.summary());
+               body->quality.summary() + "; " + meshing_.last_placement.summary());
       // the same surface again (maybe rescaled): the cables and motor nodes move with the body
       const auto& old = doc_.mesh();
       const bool rebind = old && ((old->source_id != 0 && old->source_id == meshing_.source_id) ||
@@ -153,6 +154,17 @@ void Editor::poll_background() {
       meshing_.meshed_placement = meshing_.placement;
       meshing_.adopted_from = nullptr;
       frame_robot();
+    }
+  }
+  if (auto r = meshing_.repair_task.poll()) {
+    if (!*r) {
+      log_.add("repair failed: " + r->error().message, true);
+    } else {
+      std::string summary;  // one line for the log
+      for (char c : (**r).report.summary()) summary += c == '\n' ? std::string("; ") : std::string(1, c);
+      if (summary.size() >= 2) summary.resize(summary.size() - 2);
+      meshing_.take_repair(std::move(**r));
+      log_.add("repaired: " + summary);
     }
   }
   // an opened robot's own surface is the source for meshing it again (or at another scale)

@@ -77,12 +77,19 @@ void build_scene(DrawList& L, const SceneInput& in) {
     grid(coarse, extent, Color{0.6f, 0.62f, 0.68f, 1}, false);
   }
 
-  // the imported surface that is not meshed yet, with its open and non-manifold edges (from its report)
+  // the imported surface that is not meshed yet, with its crossing triangles and its open and
+  // non-manifold edges (from its report)
   if (in.imported && !show_motion) {
     const auto& V = in.imported->vertices;
     const auto& F = in.imported->triangles;
+    std::vector<char> crossing(static_cast<size_t>(F.rows()), 0);
+    if (in.imported_report)
+      for (const auto& pair : in.imported_report->crossing_pairs)
+        for (int t : pair)
+          if (t >= 0 && t < F.rows()) crossing[t] = 1;
     for (Eigen::Index f = 0; f < F.rows(); ++f)
-      L.triangle(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose(), kImported);
+      L.triangle(V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose(),
+                 crossing[f] ? kProblem : kImported);
     if (in.imported_report)
       for (const auto& e : in.imported_report->problem_edges)
         L.tube({V.row(e[0]).transpose(), V.row(e[1]).transpose()}, 4e-4 * w, {kProblem}, false);

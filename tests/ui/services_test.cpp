@@ -81,6 +81,46 @@ TEST(Meshing, AnImportIsScaledAndPutOnTheGroundBeforeItIsMeshed) {
   EXPECT_NEAR(m.imported->vertices.col(0).maxCoeff() - m.imported->vertices.col(0).minCoeff(), 0.13, 1e-12);
 }
 
+// an import of two overlapping boxes (crossing triangles, reported with the triangles to
+// draw) is repaired into a solid on the worker: the imported surface is replaced, fitted and
+// on the ground again, and can be meshed; Undo repair puts the import back
+TEST(Meshing, RepairIntoASolidReplacesTheImportedSurface) {
+  Meshing m;
+  Log log;
+  SurfaceMesh two = box({0, 0, 0}, {10, 4, 4});
+  const SurfaceMesh mast = box({3, 1, 1}, {6, 7, 3});
+  two.vertices.conservativeResize(16, 3);
+  two.vertices.bottomRows(8) = mast.vertices;
+  two.triangles.conservativeResize(24, 3);
+  two.triangles.bottomRows(12) = mast.triangles.array() + 8;
+  m.take_import(two);
+  ASSERT_GT(m.imported_report.self_intersections, 0);
+  EXPECT_EQ(m.imported_report.crossing_pairs.size(), static_cast<size_t>(m.imported_report.self_intersections))
+      << "every crossing pair, to draw its triangles";
+  EXPECT_FALSE(needs_wrap(m.imported_report).empty());
+  m.start_repair(log);
+  auto repaired = wait(m.repair_task);
+  ASSERT_TRUE(repaired.ok()) << repaired.error().message;
+  m.take_repair(std::move(*repaired));
+  ASSERT_TRUE(m.last_wrap);
+  EXPECT_LE(m.last_wrap->distance, m.last_wrap->bound);
+  EXPECT_TRUE(m.imported_report.closed);
+  EXPECT_EQ(m.imported_report.self_intersections, 0);
+  EXPECT_EQ(m.imported_report.components, 1);
+  EXPECT_TRUE(needs_wrap(m.imported_report).empty());
+  const Eigen::Vector3d size = m.imported_report.bbox_max - m.imported_report.bbox_min;
+  EXPECT_NEAR(std::max(size.x(), size.z()), 0.13, 1e-9) << "fitted again";
+  EXPECT_NEAR(m.imported->vertices.col(1).minCoeff(), 0.0, 1e-12) << "on the ground";
+  m.tet_options.max_nodes = 400;
+  m.start_tetrahedralize(log);
+  auto meshed = wait(m.mesh_task);
+  ASSERT_TRUE(meshed.ok()) << meshed.error().message;
+  EXPECT_NEAR(meshed->placement.length_after, 0.13, 1e-3 * 0.13);
+  m.undo_repair();
+  EXPECT_FALSE(m.last_wrap);
+  EXPECT_GT(m.imported_report.self_intersections, 0);
+}
+
 TEST(Meshing, MeshingAgainAtAnotherScaleMovesTheCablesWithTheBody) {
   Meshing m;
   m.take_import(box({0, 0, 0}, {2, 1, 1}));

@@ -1,5 +1,7 @@
 // Body: import a surface, see its report, tetrahedralize it (on a worker, with
 // cancel), see the tets.
+#include <algorithm>
+
 #include <imgui.h>
 
 #include "ui/panels/panels.hpp"
@@ -43,12 +45,52 @@ void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing
     auto problem = [](const char* what, int n) {
       if (n) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%d %s (shown red)", n, what);
     };
-    problem("open edges", r.open_edges);
+    problem(r.self_intersections_capped ? "+ pairs of crossing triangles" : "pairs of crossing triangles",
+            r.self_intersections);
+    probe.item("body.crossings");
+    problem("open edges (holes)", r.open_edges);
     problem("non-manifold edges", r.non_manifold_edges);
     problem("inconsistently oriented edges", r.inconsistent_edges);
     problem("zero-area triangles", r.degenerate_triangles);
+    if (r.components > 1) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%d separate parts", r.components);
     if (r.closed && !r.outward) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "inside out: it is flipped when meshed");
-    if (!r.closed) ImGui::TextWrapped("This surface is not closed, so it has no inside to mesh. Repair it in a mesh tool (close the holes) and import it again.");
+    if (!r.self_intersections_checked && r.triangles > 1)
+      ImGui::TextDisabled("self-intersections not checked (too many candidate pairs)");
+    // what TetGen cannot fill: offered as a repair into a solid (CGAL's alpha wrap, on a worker)
+    const std::string left = needs_wrap(r);
+    if (!left.empty()) {
+      ImGui::TextWrapped("%s", r.closed ? "The surface crosses itself or is in several parts, so TetGen cannot fill it."
+                                        : "This surface is not closed, so it has no inside to mesh.");
+      ImGui::BeginDisabled(meshing.busy());
+      if (tipped(ImGui::Button("Repair into a solid"),
+                 "wrap it in one closed surface without crossings or holes (CGAL's alpha wrap, alpha = 1% of the size, "
+                 "moved back inward by its offset): overlapping parts are joined, gaps narrower than alpha are closed "
+                 "over; the shape error is measured and said"))
+        meshing.start_repair(log);
+      probe.item("body.repair");
+      ImGui::EndDisabled();
+    }
+    if (meshing.repair_task.busy()) {
+      ImGui::Text("repairing ... %.1f s", meshing.repair_task.seconds());
+      ImGui::SameLine();
+      if (tipped(ImGui::Button("Cancel##repair"), "stop the repair (the surface is unchanged)")) {
+        meshing.repair_task.cancel();
+        log.add("repair cancelled");
+      }
+    }
+    if (meshing.last_wrap) {
+      const WrapReport& w = *meshing.last_wrap;
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("repaired into a solid: %d -> %d vertices in %.1f s; shape error %.2f mm (%.2f%% of the size)%s",
+                         w.vertices_before, w.vertices, w.seconds, 1000 * w.distance,
+                         100 * w.distance / std::max(w.diagonal, 1e-300),
+                         w.compensated ? "" : "; about the offset larger all round");
+      ImGui::PopStyleColor();
+      probe.item("body.repaired");
+      tip(w.summary().c_str());
+      ImGui::SameLine();
+      if (tipped(ImGui::SmallButton("Undo repair"), "put the surface back as it was imported")) meshing.undo_repair();
+    }
 
     // the scale: shown at once, applied to the body by Tetrahedralize
     section("scale");

@@ -38,6 +38,9 @@ void Meshing::start_import(const std::string& path, Log& log) {
 
 void Meshing::take_import(SurfaceMesh surface) {
   static std::uint64_t next_source = 0;
+  repair_task.cancel();
+  last_wrap.reset();
+  before_repair.reset();
   raw = std::move(surface);
   raw_report = analyze_surface(*raw);
   source_id = ++next_source + (1ull << 32);  // apart from adopted bodies' ids
@@ -61,6 +64,9 @@ void Meshing::adopt_body(const BodyMesh& body) {
   s.triangles.resize(body.surface.rows(), 3);
   for (Eigen::Index f = 0; f < body.surface.rows(); ++f)
     for (int k = 0; k < 3; ++k) s.triangles(f, k) = index[body.surface(f, k)];
+  repair_task.cancel();
+  last_wrap.reset();
+  before_repair.reset();
   raw = std::move(s);
   raw_report = analyze_surface(*raw);
   imported_path.clear();
@@ -102,17 +108,58 @@ void Meshing::start_tetrahedralize(Log& log) {
     auto tets = tetrahedralize(surface, o, &out.report);
     if (!tets) return tets.error();
     out.tets = std::move(*tets);
-    // on the ground: simplifying the surface may have moved its lowest point a little
-    if (out.tets.nodes.rows() > 0) out.tets.nodes.col(1).array() -= out.tets.nodes.col(1).minCoeff();
+    // on the ground, at the surface's length: every foot that touched it touches it again
+    keep_placement(out.tets, surface, PlacementOptions{}, &out.placement);
     return out;
   });
   log.add(opts.max_nodes > 0 ? "tetrahedralizing (at most " + std::to_string(opts.max_nodes) + " nodes) ..."
                              : std::string("tetrahedralizing ..."));
 }
 
+void Meshing::start_repair(Log& log) {
+  if (!imported) return;
+  SurfaceMesh surface = *imported;
+  repair_task.start("repairing into a solid", [surface](const std::atomic<bool>& cancel) -> Result<RepairedSurface> {
+    WrapOptions o;
+    o.cancel = &cancel;
+    RepairedSurface out;
+    Result<SurfaceMesh> w = wrap_surface(surface, o, &out.report);
+    if (!w) return w.error();
+    out.surface = std::move(*w);
+    return out;
+  });
+  log.add("repairing into a solid (alpha wrap) ...");
+}
+
+void Meshing::take_repair(RepairedSurface repaired) {
+  if (!raw) return;
+  before_repair = raw;
+  last_wrap = repaired.report;
+  // back into the file's units, so the scale can still change; placed again (fitted, on the ground)
+  SurfaceMesh s = std::move(repaired.surface);
+  for (Eigen::Index i = 0; i < s.vertices.rows(); ++i)
+    s.vertices.row(i) = placement.invert(s.vertices.row(i).transpose()).transpose();
+  raw = std::move(s);
+  raw_report = analyze_surface(*raw);
+  if (meshed_source_id == source_id) meshed_source_id = 0;  // the body is not this surface yet
+  apply_scale();
+}
+
+void Meshing::undo_repair() {
+  if (!before_repair || repair_task.busy()) return;
+  raw = std::move(*before_repair);
+  before_repair.reset();
+  last_wrap.reset();
+  raw_report = analyze_surface(*raw);
+  apply_scale();
+}
+
 void Meshing::clear() {
   import_task.cancel();  // a late import or mesh of the previous design is dropped
   mesh_task.cancel();
+  repair_task.cancel();
+  last_wrap.reset();
+  before_repair.reset();
   raw.reset();
   imported.reset();
   raw_report = imported_report = SurfaceReport{};
@@ -120,6 +167,7 @@ void Meshing::clear() {
   source_id = meshed_source_id = 0;
   adopted_from = nullptr;
   last_report = TetrahedralizeReport{};
+  last_placement = PlacementReport{};
 }
 
 double estimated_rollout_seconds(int nodes, int steps) {

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "mesh/mesh_io.hpp"
+#include "mesh/placement.hpp"
+#include "mesh/wrap.hpp"
 #include "ui/background_task.hpp"
 #include "ui/document.hpp"
 #include "ui/services/log.hpp"
@@ -26,6 +28,13 @@ struct ImportScale {
 struct MeshedBody {
   TetMesh tets;
   TetrahedralizeReport report;
+  PlacementReport placement;  // the ground contacts and the length, kept through meshing
+};
+
+// an imported surface repaired into a solid (wrap_surface), and how
+struct RepairedSurface {
+  SurfaceMesh surface;  // [m], as `imported` was
+  WrapReport report;
 };
 
 // the surface the body is meshed from, and meshing it: an imported file, or the body's
@@ -33,6 +42,7 @@ struct MeshedBody {
 struct Meshing {
   BackgroundTask<SurfaceMesh> import_task;
   BackgroundTask<MeshedBody> mesh_task;
+  BackgroundTask<RepairedSurface> repair_task;
   std::optional<SurfaceMesh> raw;       // as read, turned upright, in file units
   SurfaceReport raw_report;             // of `raw`, with its open and non-manifold edges
   ImportScale scale;                    // of this source
@@ -48,6 +58,9 @@ struct Meshing {
   UpAxis up_axis = UpAxis::kY;
   TetrahedralizeOptions tet_options = default_tet_options();
   TetrahedralizeReport last_report;
+  PlacementReport last_placement;
+  std::optional<WrapReport> last_wrap;      // the repair that made this source, if one did
+  std::optional<SurfaceMesh> before_repair; // `raw` before it (Undo repair puts it back)
 
   static TetrahedralizeOptions default_tet_options();
   void start_import(const std::string& path, Log& log);
@@ -60,7 +73,12 @@ struct Meshing {
   // true when the body was meshed from this source at this scale (nothing to apply)
   bool scale_applied() const;
   void start_tetrahedralize(Log& log);
-  bool busy() const { return import_task.busy() || mesh_task.busy(); }
+  // what the safe repairs cannot fix (crossing triangles, holes, non-manifold edges, several
+  // parts) wrapped into a solid on a worker; take_repair replaces the imported surface with it
+  void start_repair(Log& log);
+  void take_repair(RepairedSurface repaired);
+  void undo_repair();
+  bool busy() const { return import_task.busy() || mesh_task.busy() || repair_task.busy(); }
   void clear();  // a new or opened design: nothing of the previous one's surface
 };
 
