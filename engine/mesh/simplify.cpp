@@ -297,6 +297,9 @@ SurfaceMesh simplify_surface(const SurfaceMesh& surface, int max_vertices, Simpl
         }
     }
     if (added == 0) break;  // nothing more to keep: the crossing is the input's own
+    // keeping this much would hardly simplify it: said as a crossing (the caller simplifies less)
+    if (std::count(kept.begin(), kept.end(), 1) > std::max<Eigen::Index>(2 * max_vertices, surface.vertices.rows() / 10))
+      break;
   }
   rep.kept_for_crossings = static_cast<int>(std::count(kept.begin(), kept.end(), 1)) - base_kept;
   rep.vertices_after = static_cast<int>(out.vertices.rows());

@@ -464,6 +464,12 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
       base.max_radius_edge_ratio = std::min(4.0, base.max_radius_edge_ratio * 1.25);
       continue;
     }
+    // TetGen refuses a simplified surface its own tolerances find crossing or too close to
+    // itself: simplified less
+    if (!n0 && simplified && !cancelled() && n0.error().code == ErrorCode::kMeshing && round < 5) {
+      surface_budget = std::min(static_cast<int>(surface.vertices.rows()), static_cast<int>(1.3 * surface_budget) + 1);
+      continue;
+    }
     if (!n0) return done(n0.error(), o);  // an input error, a cancel or a time-out: other settings will not help
     if (*n0 > budget) {
       if (!o.keep_surface) {
