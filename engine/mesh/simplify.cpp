@@ -152,6 +152,45 @@ class Simplifier {
     return (p[1] - p[0]).cross(p[2] - p[0]);
   }
 
+  // would a face around u or v, with v merged into u at p, fold back onto a face across one
+  // of its edges (a fin: the two nearly opposite)? Such faces share vertices, so the crossing
+  // test does not see them, but TetGen refuses the surface.
+  bool folds(int u, int v, const Eigen::Vector3d& p, const std::vector<int>& shared) const {
+    const auto renamed = [&](int f) {
+      std::array<int, 3> t = faces_[f];
+      for (int& w : t)
+        if (w == v) w = u;
+      return t;
+    };
+    const auto face_normal_after = [&](const std::array<int, 3>& t) {
+      Eigen::Vector3d q[3];
+      for (int k = 0; k < 3; ++k) q[k] = t[k] == u ? p : pos_[t[k]];
+      return Eigen::Vector3d((q[1] - q[0]).cross(q[2] - q[0]));
+    };
+    const auto is_shared = [&](int f) { return std::find(shared.begin(), shared.end(), f) != shared.end(); };
+    for (int m : {u, v})
+      for (int f : vertex_faces_[m]) {
+        if (is_shared(f)) continue;
+        const std::array<int, 3> t = renamed(f);
+        const Eigen::Vector3d nf = face_normal_after(t);
+        for (int k = 0; k < 3; ++k) {
+          const int a = t[k], b = t[(k + 1) % 3];
+          // the other face over edge a-b (v's faces count as u's)
+          for (int src : {a == u ? v : -1, a})
+            if (src >= 0)
+              for (int g : vertex_faces_[src]) {
+                if (g == f || is_shared(g) || !face_alive_[g]) continue;
+                const std::array<int, 3> tg = renamed(g);
+                if (std::find(tg.begin(), tg.end(), a) == tg.end() || std::find(tg.begin(), tg.end(), b) == tg.end())
+                  continue;
+                const Eigen::Vector3d ng = face_normal_after(tg);
+                if (nf.dot(ng) < -0.9 * nf.norm() * ng.norm()) return true;
+              }
+        }
+      }
+    return false;
+  }
+
   bool collapse(int u, int v, const Eigen::Vector3d& p) {
     // the faces on the edge, and the vertices opposite it
     std::vector<int> shared, opposite;
@@ -177,6 +216,7 @@ class Simplifier {
         const Eigen::Vector3d before = normal(faces_[f], moved, pos_[moved]), after = normal(faces_[f], moved, p);
         if (!(after.norm() > 1e-3 * before.norm()) || after.dot(before) < 0.2 * after.norm() * before.norm()) return false;
       }
+    if (folds(u, v, p, shared)) return false;
     // collapse v into u at p
     for (int f : shared) face_alive_[f] = false;
     for (int w : opposite) {
