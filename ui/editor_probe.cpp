@@ -41,6 +41,10 @@ void Editor::write_probe_state() {
     const Eigen::Vector3d size = meshing_.imported_report.bbox_max - meshing_.imported_report.bbox_min;
     st["imported_size"] = {size.x(), size.y(), size.z()};
     st["imported_scale"] = meshing_.placement.scale;
+    st["imported_crossings"] = meshing_.imported_report.self_intersections;
+    st["imported_closed"] = meshing_.imported_report.closed;
+    st["repaired"] = meshing_.last_wrap.has_value();
+    st["repairing"] = meshing_.repair_task.busy();
     st["scale_applied"] = meshing_.scale_applied();
   }
   st["tet_budget"] = meshing_.tet_options.max_nodes;

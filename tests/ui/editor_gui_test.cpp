@@ -396,6 +396,57 @@ TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   std::printf("frame times: %s\n", ss.str().c_str());
 }
 
+// a surface of two parts that cross (a box with a mast through it, as an export of separate
+// parts gives it): the Body panel counts the crossing pairs and the viewport draws them red;
+// Repair into a solid (on a worker) replaces it with a closed surface that meshes
+TEST(EditorGui, ACrossingSurfaceIsRepairedIntoASolidAndMeshed) {
+  ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
+  const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_repair";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Xvfb x(1280, 800);
+  ASSERT_FALSE(x.display.empty()) << "Xvfb did not start";
+  const fs::path obj = dir / "crossing.obj";
+  {
+    std::ofstream out(obj);
+    int base = 0;
+    const auto box = [&](double x0, double y0, double z0, double x1, double y1, double z1) {
+      for (int i = 0; i < 8; ++i)
+        out << "v " << ((i & 1) ? x1 : x0) << " " << ((i & 2) ? y1 : y0) << " " << ((i & 4) ? z1 : z0) << "\n";
+      const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+      for (const auto& q : quads)
+        out << "f " << base + q[0] + 1 << " " << base + q[1] + 1 << " " << base + q[2] + 1 << "\nf " << base + q[0] + 1
+            << " " << base + q[2] + 1 << " " << base + q[3] + 1 << "\n";
+      base += 8;
+    };
+    box(0, 0, 0, 10, 4, 4);
+    box(3, 1, 1, 6, 7, 3);
+  }
+  EditorSession ed(x.display, dir);
+  ed.start("");
+  ed.wait_for("the editor to open", [](const Json& p) { return p["state"]["has_mesh"].get<bool>() && !p["camera"].is_null(); });
+  ed.key("ctrl+n");
+  ed.wait_for("a new design", [](const Json& p) { return !p["state"]["has_mesh"].get<bool>() && p["state"]["path"] == ""; });
+  ed.click("body.import");
+  ed.answer_dialog(obj.string());
+  Json j = ed.wait_for("the import", [](const Json& p) { return p["state"]["imported"].get<bool>(); });
+  ASSERT_FALSE(j.empty());
+  EXPECT_GT(j["state"]["imported_crossings"].get<int>(), 0);
+  ed.key("f");
+  ed.screenshot("1_crossing");
+  ed.click("body.repair");
+  j = ed.wait_for("the repair", [](const Json& p) { return p["state"]["repaired"].get<bool>(); }, 120);
+  ASSERT_FALSE(j.empty());
+  EXPECT_EQ(j["state"]["imported_crossings"].get<int>(), 0);
+  EXPECT_TRUE(j["state"]["imported_closed"].get<bool>());
+  EXPECT_NEAR(j["state"]["imported_size"][0].get<double>(), 0.13, 1e-9) << "fitted again";
+  ed.screenshot("2_repaired");
+  ed.click("body.tetrahedralize");
+  j = ed.wait_for("the tet mesh", [](const Json& p) { return p["state"]["has_mesh"].get<bool>(); }, 120);
+  ASSERT_FALSE(j.empty());
+  ed.screenshot("3_meshed");
+}
+
 // From a mesh that is none of the shipped robots, unit-less and about 1.1 units long, to
 // a walking robot, without saving first (issue 13): File > New, import the animal and fit
 // it to 12 cm, tetrahedralize it within a node budget typed into the Body panel, route a

@@ -88,7 +88,6 @@ void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing
       ImGui::PopStyleColor();
       probe.item("body.repaired");
       tip(w.summary().c_str());
-      ImGui::SameLine();
       if (tipped(ImGui::SmallButton("Undo repair"), "put the surface back as it was imported")) meshing.undo_repair();
     }
 
