@@ -227,8 +227,10 @@ namespace {
 
 // one wrap at the options' alpha and offset (0: from the size); too_far says it was refused
 // for its shape error
+// over_holes: alpha was raised to close a hole, whose cap is far from the surface by
+// construction (the missing part is unknown): only the surface's distance to the wrap counts
 Result<SurfaceMesh> wrap_once(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out,
-                              bool* too_far) {
+                              bool* too_far, bool over_holes) {
   const auto start = std::chrono::steady_clock::now();
   WrapReport rep;
   rep.vertices_before = static_cast<int>(surface.vertices.rows());
@@ -286,9 +288,22 @@ Result<SurfaceMesh> wrap_once(const SurfaceMesh& surface, const WrapOptions& opt
                           mm(rep.alpha) + ") is not one clean solid: " + why);
   }
 
-  // back inward by the offset, kept only if it stays a clean solid
+  const std::vector<Triangle> in_triangles = triangles_of(surface);
+  Tree in_tree(in_triangles.begin(), in_triangles.end());
+  in_tree.accelerate_distance_queries();
+  // back inward by the offset, kept only if it stays a clean solid: each vertex towards its
+  // closest point of the surface (along the vertex normal, an inner crease grew spikes), at most
+  // the offset; then, if that folds it, along the normals
   if (options.compensate) {
-    SurfaceMesh back = moved_along_normals(out, rep.offset);
+    SurfaceMesh back = out;
+    for (Eigen::Index i = 0; i < back.vertices.rows(); ++i) {
+      const Point q(out.vertices(i, 0), out.vertices(i, 1), out.vertices(i, 2));
+      const Point c = in_tree.closest_point(q);
+      const Eigen::Vector3d d(c.x() - q.x(), c.y() - q.y(), c.z() - q.z());
+      const double len = d.norm();
+      if (len > 0) back.vertices.row(i) += (std::min(len, rep.offset) / len) * d.transpose();
+    }
+    if (!clean_solid(back)) back = moved_along_normals(out, rep.offset);
     if (clean_solid(back)) {
       out = std::move(back);
       rep.compensated = true;
@@ -296,9 +311,8 @@ Result<SurfaceMesh> wrap_once(const SurfaceMesh& surface, const WrapOptions& opt
   }
 
   // the distance both ways, sampled
-  const std::vector<Triangle> in_triangles = triangles_of(surface), out_triangles = triangles_of(out);
-  Tree in_tree(in_triangles.begin(), in_triangles.end()), out_tree(out_triangles.begin(), out_triangles.end());
-  in_tree.accelerate_distance_queries();
+  const std::vector<Triangle> out_triangles = triangles_of(out);
+  Tree out_tree(out_triangles.begin(), out_triangles.end());
   out_tree.accelerate_distance_queries();
   const int samples = std::max(100, options.samples);
   rep.wrap_to_input = farthest(sample_surface(out, samples, 1), in_tree);
@@ -321,7 +335,7 @@ Result<SurfaceMesh> wrap_once(const SurfaceMesh& surface, const WrapOptions& opt
     rep.input_to_wrap = std::max(rep.input_to_wrap, d);
   }
   rep.inside_fraction = double(inside) / double(std::max<size_t>(1, in_samples.size()));
-  rep.distance = std::max(rep.wrap_to_input, rep.input_to_wrap);
+  rep.distance = over_holes ? rep.input_to_wrap : std::max(rep.wrap_to_input, rep.input_to_wrap);
   rep.vertices = static_cast<int>(out.vertices.rows());
   rep.triangles = static_cast<int>(out.triangles.rows());
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -340,19 +354,47 @@ Result<SurfaceMesh> wrap_once(const SurfaceMesh& surface, const WrapOptions& opt
 
 Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options, WrapReport* report_out) {
   // with alpha from the size: halved (twice at most) while the wrap fills a gap or cavity too
-  // far from the surface
+  // far from the surface; doubled (four times at most) while it goes in through a hole wider
+  // than alpha and comes out a thin shell (less than half the volume the open surface holds)
   WrapOptions o = options;
   double elapsed = 0;
+  const SurfaceReport in = analyze_surface(surface, SurfaceCheckOptions{false});
+  const double held = in.open_edges > 0 && in.inconsistent_edges == 0 ? std::abs(in.signed_volume) : 0.0;
+  int halved = 0, doubled = 0;
+  Result<SurfaceMesh> shell = Error::meshing("wrap: no attempt");
+  WrapReport shell_report;
   for (int attempt = 1;; ++attempt) {
     bool too_far = false;
     WrapReport rep;
-    Result<SurfaceMesh> r = wrap_once(surface, o, &rep, &too_far);
+    Result<SurfaceMesh> r = wrap_once(surface, o, &rep, &too_far, doubled > 0);
     elapsed += rep.seconds;
     rep.seconds = elapsed;
     rep.attempts = attempt;
+    rep.halved = halved;
+    rep.doubled = doubled;
     if (report_out) *report_out = rep;
-    if (!too_far || options.alpha > 0 || attempt == 3) return r;
-    o.alpha = 0.5 * rep.alpha;
+    if (options.alpha > 0) return r;
+    const bool thin = r && held > 0 && analyze_surface(*r, SurfaceCheckOptions{false}).signed_volume < 0.5 * held;
+    if (thin && halved == 0 && doubled < 4) {
+      if (doubled == 0) shell = std::move(r), shell_report = rep;
+      o.alpha = 2.0 * rep.alpha;
+      o.offset = rep.offset;  // as close to the surface as before: only the hole is to be closed
+      ++doubled;
+      continue;
+    } else if (too_far && doubled == 0 && halved < 2) {
+      o.alpha = 0.5 * rep.alpha;
+      ++halved;
+    } else {
+      // a larger alpha that never closed the hole or went too far: the first wrap, said as it is
+      if (doubled > 0 && (!r || thin) && shell) {
+        shell_report.seconds = elapsed;
+        shell_report.attempts = attempt;
+        shell_report.shell = true;
+        if (report_out) *report_out = shell_report;
+        return shell;
+      }
+      return r;
+    }
     if (options.offset <= 0) o.offset = o.alpha / 6.0;
   }
 }
@@ -364,8 +406,13 @@ std::string WrapReport::summary() const {
   s += buf;
   s += ": " + std::to_string(vertices_before) + " -> " + std::to_string(vertices) + " vertices, closed, manifold, " +
        "no self-intersections";
-  if (attempts > 1) s += " (alpha halved " + std::to_string(attempts - 1) + (attempts == 2 ? " time" : " times") +
-                         ": a coarser wrap filled a gap or cavity too far from the surface)";
+  if (halved > 0) s += " (alpha halved " + std::to_string(halved) + (halved == 1 ? " time" : " times") +
+                      ": a coarser wrap filled a gap or cavity too far from the surface)";
+  if (doubled > 0 && !shell)
+    s += " (alpha doubled " + std::to_string(doubled) + (doubled == 1 ? " time" : " times") +
+         ": a finer wrap went in through a hole and came out a thin shell; the caps over the holes, up to " +
+         mm(wrap_to_input) + " from the surface's rims, are not counted in the shape error)";
+  if (shell) s += " (it went in through a hole wider than alpha: a thin shell, not a solid; close the hole in your mesh tool)";
   s += "\n";
   s += "shape error: at most " + mm(distance) + " (" + percent(diagonal > 0 ? distance / diagonal : 0) +
        " of the " + mm(diagonal) + " diagonal; wrap to surface " + mm(wrap_to_input) + ", surface to wrap " +

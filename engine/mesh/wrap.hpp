@@ -34,7 +34,9 @@ struct WrapReport {
   double inside_fraction = 0;        // of the surface's samples, inside the solid (overlaps) and left out
   double bound = 0;                  // [m] the distance accepted
   double seconds = 0;
-  int attempts = 1;                  // wraps run: with alpha from the size, halved while too far from the surface
+  int attempts = 1;                  // wraps run (with alpha from the size)
+  int halved = 0, doubled = 0;       // alpha halved (too far from the surface) or doubled (a thin shell through a hole)
+  bool shell = false;                // it went in through a hole wider than any alpha tried: a thin shell
   std::string summary() const;
 };
 Result<SurfaceMesh> wrap_surface(const SurfaceMesh& surface, const WrapOptions& options = {},

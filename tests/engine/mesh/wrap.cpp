@@ -89,7 +89,13 @@ TEST(WrapSurface, AnOpenSurfaceIsClosedOver) {
   expect_clean_solid(*w);
   EXPECT_LE(rep.distance, rep.bound);
   for (Eigen::Index i = 0; i < w->vertices.rows(); ++i)
-    EXPECT_NEAR(w->vertices.row(i).norm(), 0.05, rep.bound) << "vertex " << i;
+    EXPECT_NEAR(w->vertices.row(i).norm(), 0.05, std::max(rep.bound, rep.wrap_to_input)) << "vertex " << i;
+  // a solid ball, not a thin shell around both sides of the open surface (the hole is wider
+  // than the first alpha: the wrap went in through it until alpha was doubled)
+  const double ball = 4.0 / 3.0 * 3.14159265358979 * 0.05 * 0.05 * 0.05;
+  EXPECT_NEAR(analyze_surface(*w).signed_volume, ball, 0.1 * ball);
+  EXPECT_GT(rep.doubled, 0);
+  EXPECT_FALSE(rep.shell);
 }
 
 // the animal of overlapping parts (its tail through its rump) wraps into one solid
