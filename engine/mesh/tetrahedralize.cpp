@@ -4,6 +4,7 @@
 // and the output is checked and cleaned up (positive orientation, no unused nodes).
 // One file, read whole: the guard around TetGen (validate, switch choice under a node budget,
 // the child process, the error codes, the output checks) is one sequence of fallbacks.
+#include <chrono>
 #include <climits>
 #include <limits>
 #include <cmath>
@@ -348,9 +349,13 @@ Result<TetMesh> tetrahedralize_with_child(const SurfaceMesh& surface, const Tetr
 
 std::string TetrahedralizeReport::summary() const {
   std::string s;
-  if (simplified_vertices != surface_vertices)
+  if (simplified_vertices != surface_vertices) {
     s += "surface simplified from " + std::to_string(surface_vertices) + " to " + std::to_string(simplified_vertices) +
-         " vertices and relaxed; ";
+         " vertices and relaxed";
+    if (kept_for_crossings > 0)
+      s += " (" + std::to_string(kept_for_crossings) + " vertices kept where collapsing them crossed the surface)";
+    s += "; ";
+  }
   s += "TetGen -" + switches;
   if (attempts > 1) s += " (" + std::to_string(attempts) + " tries to meet the node budget)";
   return s;
@@ -383,6 +388,7 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
   Result<TetMesh> best = Error::meshing("tetrahedralize: no attempt");
   TetrahedralizeOptions best_options = options;
   int best_nodes = -1, fewest_over = INT_MAX, fewest_over_surface = 0;
+  int input_kept = 0;  // of the surface being tried: vertices the simplifier kept around crossings
   const auto attempt = [&](const SurfaceMesh& input, const TetrahedralizeOptions& o) -> Result<int> {
     ++rep.attempts;
     Result<TetMesh> r = tetrahedralize_impl(input, o, nullptr);
@@ -393,6 +399,7 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
       best = std::move(r);
       best_options = o;
       rep.simplified_vertices = static_cast<int>(input.vertices.rows());
+      rep.kept_for_crossings = input_kept;
     } else if (nodes > budget && nodes < fewest_over) {
       fewest_over = nodes;
       fewest_over_surface = static_cast<int>(input.vertices.rows());
@@ -413,16 +420,56 @@ Result<TetMesh> tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeO
     if (cancelled()) return done(cancel_error, base);
     SurfaceMesh input = surface;
     TetrahedralizeOptions o = base;
+    input_kept = 0;
     if (surface.vertices.rows() > surface_budget) {
       SimplifyReport simp;
       input = simplify_surface(surface, surface_budget, &simp);
       if (cancelled()) return done(cancel_error, base);
+      if (simp.crossing) {
+        // the input's own crossings are refused as they are
+        const SurfaceReport in = analyze_surface(surface);
+        if (Status st = check_input(surface, o, in); !st) return done(st.error(), o);
+      }
+      if (simp.crossing && round < 5) {
+        // simplified this far it crosses itself even keeping vertices around the crossings: less
+        surface_budget = std::min(static_cast<int>(surface.vertices.rows()), static_cast<int>(1.3 * surface_budget) + 1);
+        continue;
+      }
+      if (simp.crossing) {
+        // say what the budget did
+        return done(Error::meshing("tetrahedralize: simplifying the surface from " +
+                                   std::to_string(simp.vertices_before) + " to " + std::to_string(simp.vertices_after) +
+                                   " vertices for a budget of " + std::to_string(budget) +
+                                   " nodes makes it cross itself, even keeping " +
+                                   std::to_string(simp.kept_for_crossings) +
+                                   " vertices around the crossings; give a larger budget, or repair it into a solid "
+                                   "(mesh --repair) first"),
+                    o);
+      }
+      input_kept = simp.kept_for_crossings;
       input = relax_surface(input, surface, 10);
       o.keep_surface = true;
     }
     const double volume = std::abs(analyze_surface(input, SurfaceCheckOptions{false}).signed_volume);
     // the coarsest mesh at this quality: no volume bound (or the one asked for)
+    // a simplified surface TetGen's quality refinement cannot finish (it loops on a sharp
+    // angle it may not split) is stopped early and tried again coarser and looser
+    const bool simplified = input.vertices.rows() < surface.vertices.rows();
+    if (simplified) o.time_limit_s = options.time_limit_s > 0 ? std::min(options.time_limit_s, 20.0) : 20.0;
+    const auto started = std::chrono::steady_clock::now();
     Result<int> n0 = attempt(input, o);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (!n0 && simplified && !cancelled() && took >= 0.95 * o.time_limit_s && round < 5) {
+      surface_budget = std::max(8, static_cast<int>(0.9 * surface_budget));
+      base.max_radius_edge_ratio = std::min(4.0, base.max_radius_edge_ratio * 1.25);
+      continue;
+    }
+    // TetGen refuses a simplified surface its own tolerances find crossing or too close to
+    // itself: simplified less
+    if (!n0 && simplified && !cancelled() && n0.error().code == ErrorCode::kMeshing && round < 5) {
+      surface_budget = std::min(static_cast<int>(surface.vertices.rows()), static_cast<int>(1.3 * surface_budget) + 1);
+      continue;
+    }
     if (!n0) return done(n0.error(), o);  // an input error, a cancel or a time-out: other settings will not help
     if (*n0 > budget) {
       if (!o.keep_surface) {
