@@ -315,8 +315,9 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
   std::set<std::string> cable_names, motor_names;
   for (const CableSpec& c : spec.cables) cable_names.insert(c.name);
   for (const MotorSpec& m : spec.motors) motor_names.insert(m.name);
-  const double sym_tol = std::max(1e-3, 0.02 * std::max({L, W, H}));
-  r.symmetric = mirror_fraction(mesh, surface, zc, sym_tol) >= 0.97;
+  const double sym_tol = std::max(1e-3, 0.03 * std::max({L, W, H}));
+  // (a simplified surface cuts corners by a few millimetres: most of it, not all, must mirror)
+  r.symmetric = mirror_fraction(mesh, surface, zc, sym_tol) >= 0.9;
 
   // one cable and its motor; returns the motor's index
   auto add_cable = [&](const std::string& base, const std::vector<Eigen::Vector3d>& wanted) {
@@ -400,7 +401,17 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
       const std::vector<Slice>& sl = sw.slices[leg.foot];
       const int top = static_cast<int>(sl.size()) - 1;
       const double y_top = sw.heights[top];
-      const double y_bot = std::max(3.0 * r.foot_tolerance, 0.12 * y_top);
+      double y_bot = std::max(3.0 * r.foot_tolerance, 0.12 * y_top);
+      {
+        // on the leg itself, above a foot that is wider than the leg (a biped's sole)
+        const Slice& mid = sl[sl.size() / 2];
+        const double slack = std::max(1e-3, 0.02 * H);
+        for (int k = 0; k < top / 2; ++k) {
+          if (sw.heights[k] < y_bot) continue;
+          if (sl[k].width_x() <= 1.5 * mid.width_x() + slack && sl[k].width_z() <= 1.5 * mid.width_z() + slack) break;
+          y_bot = sw.heights[k + 1];
+        }
+      }
       auto level_at = [&](double y) {
         int best = 0;
         for (int k = 0; k <= top; ++k)
