@@ -86,6 +86,9 @@ Sweep sweep_legs(const TetMesh& mesh, const std::vector<Foot>& feet, double y_mi
   // slices grow like sqrt(h), is not taken for a hip), and only from that height up
   const int lag = std::max(3, static_cast<int>(std::ceil(0.05 * kLevels)));
   const double slack = std::max(1e-3, 0.02 * height);  // widths within this are equal (mesh resolution)
+  // a foot that meshing lifted starts its window at its own sole
+  std::vector<int> start(nf, 0);
+  for (int f = 0; f < nf; ++f) start[f] = static_cast<int>(std::floor((feet[f].lowest - y_min) / dh));
   size_t next = 0;
   std::vector<int> root_foot(n, -1);
   for (int k = 0; k < kLevels; ++k) {
@@ -159,7 +162,7 @@ Sweep sweep_legs(const TetMesh& mesh, const std::vector<Foot>& feet, double y_mi
       std::vector<Slice>& hist = s.slices[f];
       hist.push_back(c);
       const int m = static_cast<int>(hist.size()) - 1;
-      if (m >= 2 * lag) {
+      if (m >= start[f] + 2 * lag) {
         const Slice& low = hist[m - lag];
         if (c.width_x() > kWiden * low.width_x() + slack || c.width_z() > kWiden * low.width_z() + slack) {
           // the first level of the window that widened
@@ -204,9 +207,14 @@ double mirror_fraction(const TetMesh& mesh, const RowMatrixX3i& surface, double 
   std::vector<char> on(mesh.nodes.rows(), 0);
   for (int f = 0; f < surface.rows(); ++f)
     for (int k = 0; k < 3; ++k) on[surface(f, k)] = 1;
+  std::vector<int> nodes;
+  for (int i = 0; i < mesh.nodes.rows(); ++i)
+    if (on[i]) nodes.push_back(i);
+  // at most about 300 of them, evenly through the list (each query visits every triangle)
+  const size_t stride = std::max<size_t>(1, nodes.size() / 300);
   int n = 0, good = 0;
-  for (int i = 0; i < mesh.nodes.rows(); ++i) {
-    if (!on[i]) continue;
+  for (size_t s = 0; s < nodes.size(); s += stride) {
+    const int i = nodes[s];
     ++n;
     const Eigen::Vector3d p(mesh.nodes(i, 0), mesh.nodes(i, 1), 2 * zc - mesh.nodes(i, 2));
     if (closest_surface_point(mesh.nodes, surface, p).distance <= tol) ++good;
@@ -219,9 +227,14 @@ double mirror_fraction(const TetMesh& mesh, const RowMatrixX3i& surface, double 
 std::string RigResult::summary() const {
   std::string s = fmt("%zu foot contact patch%s at rest (a node within %.1f mm of the ground is on it)\n", feet.size(),
                       feet.size() == 1 ? "" : "es", 1e3 * foot_tolerance);
+  if (lowest > foot_tolerance)
+    s += fmt("(the body's lowest point is %.1f mm above the ground: heights are measured from it, as it settles there)\n",
+             1e3 * lowest);
   for (size_t f = 0; f < feet.size(); ++f) {
     const RigFoot& ft = feet[f];
-    s += fmt("  foot %zu at (%.1f, %.1f) mm, %.0f mm^2: ", f, 1e3 * ft.centroid.x(), 1e3 * ft.centroid.z(), 1e6 * ft.area);
+    s += fmt("  foot %zu at (%.1f, %.1f) mm, %.0f mm^2", f, 1e3 * ft.centroid.x(), 1e3 * ft.centroid.z(), 1e6 * ft.area);
+    if (ft.lifted > 0) s += fmt(" (%.1f mm up: it touches once the body settles)", 1e3 * ft.lifted);
+    s += ": ";
     if (ft.leg >= 0) s += fmt("leg %s, %.1f mm tall\n", legs[ft.leg].name.c_str(), 1e3 * legs[ft.leg].hip_height);
     else s += "no leg: " + ft.why_no_leg + "\n";
   }
@@ -263,22 +276,47 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
 
   RigResult r;
   r.foot_tolerance = std::max(0.5e-3, 0.01 * H);
-  const std::vector<Foot> feet = find_feet(surface, X, r.foot_tolerance);
-  if (feet.empty())
+  // a body a little off the ground (meshing lifts feet by a millimetre or two) drops onto
+  // its lowest point when it settles: the feet are measured from there
+  const double drop_allowance = std::max(5e-3, 0.05 * H);
+  if (lo.y() > r.foot_tolerance && lo.y() > drop_allowance)
     return Error::invalid(fmt("no part of the body touches the ground at rest: its lowest point is %.1f mm above it "
                               "(feet are the surface within %.1f mm of y = 0); put it on the ground (mesh --on-ground, "
                               "or the editor's Body panel) and rig it again",
                               1e3 * lo.y(), 1e3 * r.foot_tolerance));
+  if (lo.y() < -r.foot_tolerance)
+    return Error::invalid(fmt("the body's lowest point is %.1f mm below the ground (y = 0): put it on the ground "
+                              "(mesh --on-ground, or the editor's Body panel) and rig it again", -1e3 * lo.y()));
+  r.lowest = lo.y();
+  Eigen::VectorXd Xg = X;  // heights above the lowest point
+  for (int i = 0; i < n; ++i) Xg[3 * i + 1] -= lo.y();
+  std::vector<Foot> feet = find_feet(surface, Xg, r.foot_tolerance);
+  // feet that meshing lifted a little (up to 5% of the height) still stand once it settles
+  r.lifted_tolerance = std::max(2e-3, 0.05 * H);
+  {
+    std::vector<char> in_foot(n, 0);
+    for (const Foot& f : feet)
+      for (int i : f.nodes) in_foot[i] = 1;
+    for (Foot& f : find_feet(surface, Xg, r.lifted_tolerance)) {
+      bool touches = false;
+      for (int i : f.nodes) touches = touches || in_foot[i];
+      if (touches) continue;
+      f.centroid.y() += lo.y();
+      feet.push_back(f);
+    }
+  }
+  for (Foot& f : feet) f.lowest += lo.y();
   for (const Foot& f : feet) {
     RigFoot rf;
     rf.centroid = f.centroid;
     rf.area = f.area;
     rf.nodes = static_cast<int>(f.nodes.size());
+    rf.lifted = f.lowest - lo.y() > r.foot_tolerance ? f.lowest - lo.y() : 0.0;
     r.feet.push_back(rf);
   }
 
   // ---------------------------------------------------------------- the legs
-  const Sweep sw = sweep_legs(mesh, feet, 0.0, hi.y(), r.foot_tolerance);
+  const Sweep sw = sweep_legs(mesh, feet, lo.y(), H, r.lifted_tolerance);
   const double min_leg = std::max(3e-3, 0.12 * H);
   for (size_t f = 0; f < feet.size(); ++f) {
     RigFoot& rf = r.feet[f];
@@ -353,7 +391,7 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int a, int b) {
       const Eigen::Vector3d &pa = r.legs[a].foot_centroid, &pb = r.legs[b].foot_centroid;
-      if (std::abs(pa.x() - pb.x()) > 1e-6) return pa.x() > pb.x();
+      if (std::abs(pa.x() - pb.x()) > 0.05 * L) return pa.x() > pb.x();  // left before right at about the same x
       return pa.z() > pb.z();
     });
     {

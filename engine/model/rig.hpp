@@ -54,6 +54,7 @@ struct RigFoot {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // [m]
   double area = 0;                                   // [m^2] projected on the ground
   int nodes = 0;
+  double lifted = 0;                                 // [m] how far its lowest node is above the body's lowest (0: on it)
   int leg = -1;                                      // index into RigResult::legs, -1: no leg above it
   double leg_top = 0;                                // [m] where its part of the body stopped being a leg
   std::string why_no_leg;                            // when leg < 0
@@ -66,6 +67,8 @@ struct RigResult {
   bool along_length = false;      // no legs: cables along the body's sides
   bool symmetric = false;         // the body is left-right symmetric (mirror partners were sought)
   double foot_tolerance = 0;      // [m] a node this close to the ground is on it
+  double lifted_tolerance = 0;    // [m] a patch this close is a foot that meshing lifted (it lands when it settles)
+  double lowest = 0;              // [m] the body's lowest point (heights are measured from it)
   int first_new_cable = 0, first_new_motor = 0;  // the added ones start here (0 unless keep_existing)
   std::string summary() const;    // what was found and made, a line each
 };

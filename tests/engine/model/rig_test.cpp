@@ -11,6 +11,7 @@
 
 #include <Eigen/LU>
 
+#include "../../ui/quadruped_mesh.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
@@ -322,6 +323,27 @@ TEST(Rig, RefusesABodyOffTheGroundOrTooFlat) {
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.error().message.find("too flat"), std::string::npos) << b.error().message;
   std::printf("%s\n%s\n", a.error().message.c_str(), b.error().message.c_str());
+}
+
+// the editor GUI test's animal (rounded legs splayed a little, a neck, a head and a tail),
+// fitted to 12 cm and meshed by TetGen on its surface (not simplified: within a 400-node
+// budget the simplified surface lifts its right front foot 3 mm off the ground)
+TEST(Rig, TheGuiTestsAnimal) {
+  const std::string obj = test::quadruped_obj(0.05);
+  ImportOptions io;
+  io.isolate = false;
+  auto surface = import_surface_from_memory(obj.data(), obj.size(), "obj", io);
+  ASSERT_TRUE(surface.ok()) << surface.error().message;
+  const SurfaceMesh placed_surface = placed(*surface, place_surface(*surface, fit_scale(*surface, 0.12), true));
+  auto mesh = tetrahedralize(placed_surface);
+  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+  std::printf("[rig] animal: %d nodes, %d tets\n", static_cast<int>(mesh->nodes.rows()), static_cast<int>(mesh->tets.rows()));
+  const Rigged r = rig("animal", plain_spec("animal"), *mesh);
+  EXPECT_EQ(r.result.feet.size(), 4u);
+  EXPECT_EQ(r.result.legs.size(), 4u);
+  EXPECT_EQ(count_mirrored(r.result), 8);
+  EXPECT_LT(r.seconds, 10);
+  expect_sound(r.result, *mesh);
 }
 
 RobotSpec shipped(const char* name, TetMesh& mesh) {
