@@ -68,5 +68,6 @@ std::function<int()> attach_sweep_task(CLI::App& app);
 std::function<int()> attach_sweep_status(CLI::App& app);
 std::function<int()> attach_sweep_collect(CLI::App& app);
 std::function<int()> attach_reference(CLI::App& app);
+std::function<int()> attach_rig(CLI::App& app);
 
 }  // namespace sinew::cli

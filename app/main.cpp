@@ -28,6 +28,8 @@ const Command kCommands[] = {
     {"mesh", "import a surface mesh, tetrahedralize it and write a tet mesh or a robot file skeleton", attach_mesh},
     {"check", "does the robot stand: settle it, say what it does (stands, squashes, tips, falls, slides) and what makes it stand",
      attach_check},
+    {"rig", "suggest cables: find the feet and legs, a front and a back cable a leg, a motor each, mirror partners",
+     attach_rig},
     {"check-derivatives", "check every energy derivative of a robot against finite differences",
      attach_check_derivatives},
     {"optimize", "optimize a gait (Gauss-Newton on trajectory sensitivities) and write the result", attach_optimize},
@@ -59,6 +61,7 @@ std::string usage_examples() {
          "[--no-settle]\n"
          "  sinew --headless mesh INPUT [--out OUT.vtu|OUT.mesh|OUT.json] [--scale S] [--up y|z|x] [--quality Q] "
          "[--max-volume V] [--keep-surface]\n"
+         "  sinew --headless rig ROBOT.json --out RIGGED.json [--per-leg 1|2] [--keep] [--legs-only]\n"
          "  sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]\n"
          "  sinew --headless optimize ROBOT.json --gait NAME --out RESULT.json [--iterations N] [--warm-start R.json]\n"
          "  sinew --headless plot RESULT.json --out DIR\n"

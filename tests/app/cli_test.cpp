@@ -18,6 +18,7 @@
 #include "common/atomic_file.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/primitives.hpp"
+#include "model/compile.hpp"
 #include "spec/robot_spec.hpp"
 
 #ifndef SINEW_BINARY
@@ -469,6 +470,43 @@ TEST_F(CliTest, CalibrateFitsTheModulusAndAppliesIt) {
   const std::string table = slurp(fs::path(file("calib_runs")) / "table.csv");
   EXPECT_TRUE(contains(table, "rms_error_after_m,youngs_modulus,youngs_modulus_std_error")) << table;
   EXPECT_FALSE(contains(table, ",,,")) << table;  // every figure filled
+}
+
+}  // namespace
+}  // namespace sinew
+
+namespace sinew {
+namespace {
+
+TEST_F(CliTest, RigSuggestsCablesForThePuppyAndRefusesABodyOffTheGround) {
+  const std::string puppy = std::string(SINEW_SOURCE_DIR) + "/robots/puppy.json";
+  Outcome r = sinew("--headless rig " + quote(puppy) + " --out " + quote(file("rigged.json")));
+  EXPECT_EXIT_CODE(r, 0);
+  EXPECT_TRUE(contains(r.out, "4 legs")) << r.out;
+  EXPECT_TRUE(contains(r.out, "8 cables, 8 motors (8 with a mirror partner")) << r.out;
+  EXPECT_TRUE(contains(r.out, ": it stands")) << r.out;
+  auto rigged = load_robot(file("rigged.json"));  // its mesh path is rebased to the new folder
+  ASSERT_TRUE(rigged.ok()) << rigged.error().message;
+  EXPECT_EQ(rigged->cables.size(), 8u);
+  EXPECT_EQ(rigged->cables[0].name, "front_left_fwd");
+  EXPECT_TRUE(compile_model(*rigged).ok());
+  Outcome one = sinew("--headless rig " + quote(puppy) + " --per-leg 1 --no-settle --out " + quote(file("one.json")));
+  EXPECT_EXIT_CODE(one, 0);
+  EXPECT_TRUE(contains(one.out, "4 cables, 4 motors")) << one.out;
+  EXPECT_TRUE(contains(one.out, "back face")) << one.out;
+
+  // a box 1 cm above the ground: no feet, bad input, and what to do
+  RobotSpec lifted = spec_;
+  lifted.body.tet_mesh_path = "lifted.mesh";
+  ASSERT_TRUE(write_medit(file("lifted.mesh"), make_box_tets({0.04, 0.02, 0.03}, 2, 2, 2, Eigen::Vector3d(0, 0.01, 0))).ok());
+  ASSERT_TRUE(save_robot(file("lifted.json"), lifted).ok());
+  Outcome off = sinew("--headless rig " + quote(file("lifted.json")) + " --out " + quote(file("x.json")));
+  EXPECT_EXIT_CODE(off, 2);
+  EXPECT_TRUE(contains(off.err, "touches the ground")) << off.err;
+  EXPECT_TRUE(contains(off.err, "--on-ground")) << off.err;
+  EXPECT_FALSE(fs::exists(file("x.json")));
+  Outcome bad = sinew("--headless rig " + quote(puppy) + " --per-leg 3 --out " + quote(file("y.json")));
+  EXPECT_EXIT_CODE(bad, 2);
 }
 
 }  // namespace
