@@ -198,6 +198,19 @@ void expect_sound(const RigResult& r, const TetMesh& mesh) {
   }
 }
 
+// the rigged robot comes to rest standing (its centre of mass sinks less than a third of its height)
+void expect_settles(const RigResult& r, const TetMesh& mesh) {
+  auto model = compile_model(r.spec, mesh);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  Simulator sim(*model);
+  const SettleResult rest = settle(sim, (*model)->rest_positions());
+  EXPECT_EQ(rest.status, StepStatus::kConverged);
+  EXPECT_LT(rest.max_speed, 1e-3);
+  const double y0 = center_of_mass(**model, (*model)->rest_positions()).y(), y1 = center_of_mass(**model, rest.x).y();
+  EXPECT_GT(y1, y0 - (y0 - mesh.nodes.col(1).minCoeff()) / 3) << "it collapsed";
+  std::printf("[rig] settles in %d steps, the COM from %.1f to %.1f mm\n", rest.steps, 1e3 * y0, 1e3 * y1);
+}
+
 int count_mirrored(const RigResult& r) {
   int n = 0;
   for (const MotorSpec& m : r.spec.motors) n += m.mirror >= 0;
@@ -217,6 +230,7 @@ TEST(Rig, FourLeggedTable) {
   EXPECT_EQ(r.result.spec.cables[0].name, "front_left_fwd");
   EXPECT_EQ(r.result.spec.cables[1].name, "front_left_bwd");
   expect_sound(r.result, mesh);
+  expect_settles(r.result, mesh);
   EXPECT_LT(r.seconds, 10);
 }
 
@@ -326,24 +340,31 @@ TEST(Rig, RefusesABodyOffTheGroundOrTooFlat) {
 }
 
 // the editor GUI test's animal (rounded legs splayed a little, a neck, a head and a tail),
-// fitted to 12 cm and meshed by TetGen on its surface (not simplified: within a 400-node
-// budget the simplified surface lifts its right front foot 3 mm off the ground)
+// fitted to 12 cm and meshed by TetGen: on its surface as it is, and within a 700-node
+// budget (a simplified surface: two feet end up 1-2 mm off the ground). Within 400 nodes
+// the simplified surface lifts its right front foot 3 mm and is no longer left-right
+// symmetric: 3 legs, no mirrors (meshing that keeps feet on the ground is issue 26's item 2).
 TEST(Rig, TheGuiTestsAnimal) {
-  const std::string obj = test::quadruped_obj(0.05);
-  ImportOptions io;
-  io.isolate = false;
-  auto surface = import_surface_from_memory(obj.data(), obj.size(), "obj", io);
-  ASSERT_TRUE(surface.ok()) << surface.error().message;
-  const SurfaceMesh placed_surface = placed(*surface, place_surface(*surface, fit_scale(*surface, 0.12), true));
-  auto mesh = tetrahedralize(placed_surface);
-  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
-  std::printf("[rig] animal: %d nodes, %d tets\n", static_cast<int>(mesh->nodes.rows()), static_cast<int>(mesh->tets.rows()));
-  const Rigged r = rig("animal", plain_spec("animal"), *mesh);
-  EXPECT_EQ(r.result.feet.size(), 4u);
-  EXPECT_EQ(r.result.legs.size(), 4u);
-  EXPECT_EQ(count_mirrored(r.result), 8);
-  EXPECT_LT(r.seconds, 10);
-  expect_sound(r.result, *mesh);
+  for (const auto& [cell, budget] : {std::pair{0.05, 0}, std::pair{0.03, 700}}) {
+    const std::string obj = test::quadruped_obj(cell);
+    ImportOptions io;
+    io.isolate = false;
+    auto surface = import_surface_from_memory(obj.data(), obj.size(), "obj", io);
+    ASSERT_TRUE(surface.ok()) << surface.error().message;
+    const SurfaceMesh placed_surface = placed(*surface, place_surface(*surface, fit_scale(*surface, 0.12), true));
+    TetrahedralizeOptions topt;
+    topt.max_nodes = budget;
+    auto mesh = tetrahedralize(placed_surface, topt);
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    std::printf("[rig] animal: %d nodes, %d tets\n", static_cast<int>(mesh->nodes.rows()), static_cast<int>(mesh->tets.rows()));
+    const Rigged r = rig("animal", plain_spec("animal"), *mesh);
+    EXPECT_EQ(r.result.feet.size(), 4u);
+    EXPECT_EQ(r.result.legs.size(), 4u);
+    EXPECT_EQ(count_mirrored(r.result), 8);
+    EXPECT_LT(r.seconds, 5);
+    expect_sound(r.result, *mesh);
+    if (budget > 0) expect_settles(r.result, *mesh);
+  }
 }
 
 RobotSpec shipped(const char* name, TetMesh& mesh) {
@@ -377,6 +398,7 @@ TEST(Rig, TheTripodGetsItsCentreLeg) {
   EXPECT_EQ(kept->spec.cables.size(), spec.cables.size() + 1);
   EXPECT_EQ(kept->first_new_motor, static_cast<int>(spec.motors.size()));
   EXPECT_EQ(kept->spec.cables.back().name, "middle_bwd");
+  expect_settles(r.result, mesh);
 }
 
 TEST(Rig, ThePuppyIsRiggedAndWalks) {
