@@ -1,6 +1,6 @@
 // Suggested cables (model/rig.hpp) on designs nobody tuned: voxel bodies generated here (a
 // table, a long and a short quadruped, a hexapod with thin legs, a biped on wide feet, a
-// four-armed starfish, an inchworm) and the shipped Puppy and Tripod. Each is rigged, and
+// four- and a five-armed starfish, an inchworm) and the shipped Puppy and Tripod. Each is rigged, and
 // the feet, legs, cables (on the surface, from high to low on their leg), motor ranges and
 // mirror partners are checked; the rigged Puppy settles and walks a little.
 #include <gtest/gtest.h>
@@ -46,8 +46,8 @@ VoxelShape voxels(const std::vector<Block>& blocks, double cell) {
 
 // the tet mesh of a union of blocks of `cell` metres: each cell split into the 6 tets
 // around its main diagonal (conforming across cells), so the body is exactly its cells
-TetMesh voxel_body(const std::vector<Block>& blocks, double cell) {
-  const VoxelShape v = voxels(blocks, cell);
+TetMesh voxel_tets(const VoxelShape& v) {
+  const double cell = v.cell;
   auto grid = [&](int i, int j, int k) { return i + (v.nx + 1) * (j + (v.ny + 1) * k); };
   std::vector<int> index((v.nx + 1) * (v.ny + 1) * (v.nz + 1), -1);
   std::vector<Eigen::Vector3d> nodes;
@@ -86,6 +86,8 @@ TetMesh voxel_body(const std::vector<Block>& blocks, double cell) {
   for (size_t t = 0; t < tets.size(); ++t) m.tets.row(static_cast<Eigen::Index>(t)) = tets[t].transpose();
   return m;
 }
+
+TetMesh voxel_body(const std::vector<Block>& blocks, double cell) { return voxel_tets(voxels(blocks, cell)); }
 
 // the same body meshed by TetGen from its voxel surface (no node budget: the surface is kept)
 TetMesh tetgen_body(const std::vector<Block>& blocks, double cell) {
@@ -300,6 +302,37 @@ TEST(Rig, StarfishMirrorsOnlyItsSideArms) {
   }
   EXPECT_EQ(partners, 2);
   EXPECT_EQ(count_mirrored(r.result), 4);
+  expect_sound(r.result, mesh);
+}
+
+TEST(Rig, FiveArmedStarfish) {
+  // a hub of 2 cm radius, 1.2 cm thick, 1.2 cm up, with five arms (one along +x, then every
+  // 72 degrees), 1.2 cm wide, 5 cm long, each on a 1.2 cm foot at its tip; 4 mm cells
+  VoxelShape v;
+  v.cell = 0.004;
+  v.nx = v.nz = 29;
+  v.ny = 6;
+  v.filled.assign(static_cast<size_t>(v.nx) * v.ny * v.nz, 0);
+  for (int k = 0; k < v.nz; ++k)
+    for (int i = 0; i < v.nx; ++i) {
+      const Eigen::Vector2d c((i + 0.5 - v.nx / 2.0) * v.cell, (k + 0.5 - v.nz / 2.0) * v.cell);
+      bool body = c.norm() < 0.02, foot = false;
+      for (int a = 0; a < 5; ++a) {
+        const Eigen::Vector2d d(std::cos(2 * M_PI * a / 5), std::sin(2 * M_PI * a / 5));
+        const double along = c.dot(d), across = std::abs(c.x() * d.y() - c.y() * d.x());
+        body = body || (along > 0 && along < 0.05 && across < 0.006);
+        foot = foot || (c - 0.044 * d).norm() < 0.006;
+      }
+      for (int j = 0; j < v.ny; ++j)
+        if ((j >= 3 && body) || (j < 3 && foot)) v.set(i, j, k);
+    }
+  const TetMesh mesh = voxel_tets(v);
+  const Rigged r = rig("starfish-5", plain_spec("starfish-5"), mesh);
+  ASSERT_EQ(r.result.feet.size(), 5u);
+  ASSERT_EQ(r.result.legs.size(), 5u);
+  EXPECT_EQ(r.result.legs[0].name, "front");
+  EXPECT_EQ(r.result.legs[0].mirror_leg, -1);
+  EXPECT_EQ(count_mirrored(r.result), 8);
   expect_sound(r.result, mesh);
 }
 
