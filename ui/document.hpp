@@ -43,6 +43,8 @@ class Document {
   std::uint64_t revision() const { return revision_; }
   const std::string& path() const { return path_; }   // "" until saved
   bool dirty() const { return dirty_; }
+  // made by New (not opened): its motor assembly follows the paper's rule as motors come and go
+  bool new_design() const { return new_design_; }
   std::string title() const;
 
   // every design edit goes through here: `label` names it in the undo menu;
@@ -73,6 +75,8 @@ class Document {
   static Result<Document> open_draft(const std::string& path);
   Status save(const std::string& path);    // atomic; writes <stem>.mesh beside it if the mesh is not on disk
   void mark_clean_as(const std::string& path) { path_ = path, mark_clean(); }
+  // the file this work belongs to, though it is not what that file holds (recovered work)
+  void mark_unsaved_as(const std::string& path) { path_ = path, has_clean_ = false, dirty_ = true; }
   // an empty design named `name` (no body yet)
   static Document blank(const std::string& name);
 
@@ -95,6 +99,7 @@ class Document {
   std::uint64_t revision_ = 1;
   std::string path_;
   bool dirty_ = false;
+  bool new_design_ = false;
   // the state last saved or opened: undoing back to it clears the unsaved mark
   RobotSpec clean_spec_;
   std::shared_ptr<const BodyMesh> clean_mesh_;

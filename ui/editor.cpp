@@ -233,7 +233,7 @@ void Editor::draw_panels(Commands& commands) {
   begin_column(s.column);  // the left column: Body, Material, Cables, Motors (widgets.hpp)
   if (open.body) ShowBodyPanel(&open.body, s.column, doc_, meshing_, stand_, s.view, dialog_, probe_, log_);
   if (open.material) ShowMaterialPanel(&open.material, s.column, doc_, s.tool, compiler_.model.get());
-  if (open.cables) ShowCablesPanel(&open.cables, s.column, doc_, s.selection, s.tool, probe_);
+  if (open.cables) ShowCablesPanel(&open.cables, s.column, doc_, s.selection, s.tool, probe_, log_);
   if (open.motors) ShowMotorsPanel(&open.motors, s.column, doc_, s.selection, probe_);
   if (open.path) ShowPathPanel(&open.path, doc_, s.selection, s.tool, probe_, log_);
   if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, probe_, log_);
@@ -301,8 +301,7 @@ void Editor::draw_lifetime_modals() {
       } else {
         doc_ = std::move(*d);
         forget_previous_design();
-        doc_.mark_clean_as(original);
-        doc_.edit("Recover", [](RobotSpec&) {});  // recovered work is unsaved work
+        doc_.mark_unsaved_as(original);  // recovered work is unsaved work
         log_.add("recovered the unsaved design; save it to keep it");
         frame_robot();
       }

@@ -112,4 +112,51 @@ double support_margin(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vec
   return inside ? nearest : -nearest;
 }
 
+Eigen::Vector2d polygon_centroid(const std::vector<Eigen::Vector2d>& h) {
+  if (h.empty()) return Eigen::Vector2d::Zero();
+  if (h.size() < 3) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const auto& p : h) c += p;
+    return c / static_cast<double>(h.size());
+  }
+  double A = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < h.size(); ++i) {
+    const Eigen::Vector2d& a = h[i];
+    const Eigen::Vector2d& b = h[(i + 1) % h.size()];
+    const double w = a.x() * b.y() - b.x() * a.y();
+    A += w;
+    c += w * (a + b);
+  }
+  return std::abs(A) > 1e-300 ? Eigen::Vector2d(c / (3 * A)) : h[0];
+}
+
+std::vector<int> assembly_nodes_over_feet(const RowMatrixX3d& nodes, const RowMatrixX3i& surface, double band) {
+  const int n = static_cast<int>(nodes.rows());
+  if (n == 0) return {};
+  Eigen::VectorXd x(3 * n);
+  const double lowest = nodes.col(1).minCoeff(), highest = nodes.col(1).maxCoeff();
+  for (int i = 0; i < n; ++i) x.segment<3>(3 * i) = Eigen::Vector3d(nodes(i, 0), nodes(i, 1) - lowest, nodes(i, 2));
+  const std::vector<Foot> feet = find_feet(surface, x, std::max(5e-4, 0.01 * (highest - lowest)));
+  std::vector<Eigen::Vector2d> pts;
+  for (const Foot& f : feet)
+    for (int v : f.nodes) pts.emplace_back(x[3 * v], x[3 * v + 2]);
+  const std::vector<Eigen::Vector2d> hull = convex_hull_xz(std::move(pts));
+  if (hull.size() < 3) return {};
+  const Eigen::Vector2d target = polygon_centroid(hull);
+  const double length = nodes.col(0).maxCoeff() - nodes.col(0).minCoeff();
+  const double reach = 0.2 * std::max(length, 1e-3);
+  std::vector<std::pair<double, int>> near;
+  for (int i = 0; i < n; ++i)
+    if ((Eigen::Vector2d(x[3 * i], x[3 * i + 2]) - target).norm() <= reach) near.emplace_back(-x[3 * i + 1], i);
+  if (near.empty()) return {};
+  std::sort(near.begin(), near.end());
+  const double top = -near.front().first;
+  std::vector<int> out;
+  for (const auto& [neg_y, i] : near)
+    if (-neg_y >= top - band && out.size() < 12) out.push_back(i);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace sinew

@@ -37,4 +37,13 @@ std::vector<Eigen::Vector2d> convex_hull_xz(std::vector<Eigen::Vector2d> points)
 // is a point or a segment: everything is outside by its distance.
 double support_margin(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p);
 
+// where a motor assembly sits on a body: the highest nodes (up to 12) over the middle of the
+// hull of its feet at rest (within a fifth of the body's length of the hull's centroid, and
+// within `band` [m] below the highest of them). Not simply the highest nodes: an animal's are
+// its head, and an assembly there tips it over. Empty when the body has no three-cornered support.
+std::vector<int> assembly_nodes_over_feet(const RowMatrixX3d& nodes, const RowMatrixX3i& surface, double band);
+
+// the centroid of a convex polygon in the ground plane (the mean of one or two points)
+Eigen::Vector2d polygon_centroid(const std::vector<Eigen::Vector2d>& hull);
+
 }  // namespace sinew

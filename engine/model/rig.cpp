@@ -521,6 +521,19 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
     for (auto it = gait.initial_keyframes.begin(); it != gait.initial_keyframes.end();)
       it = motor_names.count(it->first) ? std::next(it) : gait.initial_keyframes.erase(it);
 
+  // the motor assembly follows the motor count where it was the paper's for the old count (a new
+  // design's 0 g for none), and a gait is symmetric where the motors now have mirror partners
+  // (only on a body without motors: a robot that has them carries what its designer weighed)
+  if (input.motors.empty()) follow_motor_count(spec, 0);
+  if (spec.motor_mass.mass != input.motor_mass.mass && spec.motor_mass.nodes.empty()) {
+    // an assembly put on by the paper's rule sits over the feet (the highest nodes may be a head)
+    const double height = mesh.nodes.col(1).maxCoeff() - mesh.nodes.col(1).minCoeff();
+    spec.motor_mass.nodes = assembly_nodes_over_feet(mesh.nodes, surface, std::max(spec.motor_mass.top_band, 0.05 * height));
+  }
+  if (std::any_of(spec.motors.begin(), spec.motors.end(), [](const MotorSpec& m) { return m.mirror >= 0; }))
+    for (auto& [name, gait] : spec.gaits)
+      if (input.motors.empty()) gait.symmetric = true;
+
   if (Status s = validate_robot(spec, BodySource::kGiven); !s)
     return Error{ErrorCode::kInternal, "the rigged robot does not validate: " + s.error().message};
   auto model = compile_model(spec, mesh);

@@ -59,25 +59,6 @@ std::vector<Eigen::Vector2d> hull_of(const std::vector<Foot>& feet, const Eigen:
   return convex_hull_xz(std::move(pts));
 }
 
-Eigen::Vector2d polygon_centroid(const std::vector<Eigen::Vector2d>& h) {
-  if (h.empty()) return Eigen::Vector2d::Zero();
-  if (h.size() < 3) {
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (const auto& p : h) c += p;
-    return c / static_cast<double>(h.size());
-  }
-  double A = 0;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (size_t i = 0; i < h.size(); ++i) {
-    const Eigen::Vector2d& a = h[i];
-    const Eigen::Vector2d& b = h[(i + 1) % h.size()];
-    const double w = a.x() * b.y() - b.x() * a.y();
-    A += w;
-    c += w * (a + b);
-  }
-  return std::abs(A) > 1e-300 ? Eigen::Vector2d(c / (3 * A)) : h[0];
-}
-
 double rest_length_of(const Model& m, int c, const Eigen::VectorXd& x) {
   const auto p = cable_point_positions(m, c, x);
   double L = 0;
@@ -237,22 +218,11 @@ std::vector<StandAdvice> stance_advice(const RobotSpec& spec, const Model& m, co
   const Eigen::Vector2d target = polygon_centroid(hull);
   const double depth = support_margin(hull, target);
   if (!(depth > 0)) return {};
-  // carriers: the highest nodes over the support's centre (within a fifth of the body's length of it)
+  // carriers: the highest nodes over the support's centre
   double hi = 0;
   for (int i = 0; i < m.num_nodes(); ++i) hi = std::max(hi, X[3 * i + 1]);
-  const double reach = 0.2 * std::max(m.body_length, 1e-3);
-  std::vector<std::pair<double, int>> near;
-  for (int i = 0; i < m.num_nodes(); ++i) {
-    const Eigen::Vector2d p(X[3 * i], X[3 * i + 2]);
-    if ((p - target).norm() <= reach) near.emplace_back(-X[3 * i + 1], i);
-  }
-  if (near.empty()) return {};
-  std::sort(near.begin(), near.end());
-  const double top = -near.front().first;
-  std::vector<int> nodes;
-  for (const auto& [neg_y, i] : near)
-    if (-neg_y >= top - std::max(spec.motor_mass.top_band, 0.05 * hi) && nodes.size() < 12) nodes.push_back(i);
-  std::sort(nodes.begin(), nodes.end());
+  const std::vector<int> nodes = assembly_nodes_over_feet(m.mesh.nodes, m.surface, std::max(spec.motor_mass.top_band, 0.05 * hi));
+  if (nodes.empty()) return {};
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int n : nodes) p += X.segment<3>(3 * n);
   p /= static_cast<double>(nodes.size());

@@ -22,8 +22,9 @@ ContractionBounds contraction_bounds_for_cable(double cable_length);
 // The paper's motor assemblies: the Tripod's 2 motors weigh 44 g, the Puppy's 8 weigh 140 g,
 // which is a 12 g platform and 16 g a motor (gearmotor, spool, clip). No motors: no assembly.
 double paper_assembly_mass(int motors);  // [kg]
-// after motors were added or removed (the spec had `old_motors`): an assembly mass that was
-// the paper's for the old count follows the new count; one the designer set stays
+// after motors were added to or removed from a new design (the spec had `old_motors`): an
+// assembly mass that was the paper's for the old count follows the new count; one the designer
+// set stays. (Not for an opened robot: the Tripod's weighed 44 g is the paper's for 2 motors.)
 void follow_motor_count(RobotSpec& spec, int old_motors);
 
 // the paper's cast foam (FlexFoam-iT! III as cast): the Puppy's 90 g body over its 596 cm^3

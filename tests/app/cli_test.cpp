@@ -554,5 +554,35 @@ TEST_F(CliTest, RigSuggestsCablesForThePuppyAndRefusesABodyOffTheGround) {
   EXPECT_EXIT_CODE(bad, 2);
 }
 
+TEST_F(CliTest, CheckSaysWhetherItStandsAndApplyWritesAdviceThatWorks) {
+  const std::string puppy = std::string(SINEW_SOURCE_DIR) + "/robots/puppy.json";
+  Outcome ok = sinew("--headless check " + quote(puppy));
+  EXPECT_EXIT_CODE(ok, 0);
+  EXPECT_TRUE(contains(ok.out, "verdict: stands")) << ok.out;
+  // a soft slab under a heavy assembly squashes: the advice, applied, stands
+  RobotSpec slab = spec_;
+  slab.cables.clear();
+  slab.motors.clear();
+  slab.gaits.clear();
+  slab.material.youngs_modulus = 2e3;
+  slab.motor_mass.mass = 0.5;
+  slab.body.tet_mesh_path = "slab.mesh";
+  ASSERT_TRUE(write_medit(file("slab.mesh"), make_box_tets({0.06, 0.015, 0.06}, 4, 2, 4)).ok());
+  ASSERT_TRUE(save_robot(file("slab.json"), slab).ok());
+  Outcome soft = sinew("--headless check " + quote(file("slab.json")) + " --json");
+  EXPECT_EXIT_CODE(soft, 1);
+  const nlohmann::json j = nlohmann::json::parse(soft.out);
+  EXPECT_EQ(j["verdict"], "squashes");
+  ASSERT_FALSE(j["advice"].empty());
+  EXPECT_EQ(j["advice"][0]["field"], "material.youngs_modulus");
+  EXPECT_TRUE(j["advice_verified"].get<bool>());
+  fs::create_directories(file("fixed"));
+  Outcome applied = sinew("--headless check " + quote(file("slab.json")) + " --apply " + quote(file("fixed/slab.json")));
+  EXPECT_EXIT_CODE(applied, 0);
+  Outcome again = sinew("--headless check " + quote(file("fixed/slab.json")) + " --no-advice");  // its mesh path rebased
+  EXPECT_EXIT_CODE(again, 0);
+  EXPECT_TRUE(contains(again.out, "verdict: stands")) << again.out << again.err;
+}
+
 }  // namespace
 }  // namespace sinew

@@ -366,8 +366,11 @@ TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   auto saved_model = compile_model(*saved);
   ASSERT_TRUE(saved_model.ok()) << saved_model.error().message;
   const Eigen::VectorXd rest = (*saved_model)->rest_positions();
+  const auto bound = cable_point_positions(**saved_model, cables_before, rest);  // the editor writes points by position
+  ASSERT_EQ(bound.size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
-    const Eigen::Vector3d p = surface_point_position((*saved_model)->surface, cable.points[i].triangle, cable.points[i].barycentric, rest);
+    ASSERT_TRUE(cable.points[i].position.has_value()) << "point " << i;
+    const Eigen::Vector3d p = bound[i];
     EXPECT_LT((p - clicks[i].second).norm(), 2e-3) << "cable point " << i << " at " << p.transpose() << ", clicked " << clicks[i].second.transpose();
   }
   ASSERT_EQ(static_cast<int>(saved->motors.size()), motors_before + 1);
@@ -624,9 +627,10 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
     EXPECT_NEAR(saved->motors[c].max_contraction, 0.5 * m.cables[c].assembly_length, 2e-4) << "motor " << c;
     EXPECT_NEAR(saved->motors[c].min_contraction, -0.1 * m.cables[c].assembly_length, 2e-4) << "motor " << c;
     ASSERT_EQ(saved->cables[c].points.size(), 3u);
+    const auto bound = cable_point_positions(m, c, rest);
+    ASSERT_EQ(bound.size(), 3u);
     for (int i = 0; i < 3; ++i) {
-      const auto& cp = saved->cables[c].points[i];
-      const Eigen::Vector3d p = surface_point_position(m.surface, cp.triangle, cp.barycentric, rest);
+      const Eigen::Vector3d p = bound[i];
       // the body is the simplified surface: within 2.5% of the length of where the click hit the file's surface
       EXPECT_LT((p - clicked[c][i]).norm(), 0.025 * fit_length) << "cable " << c << " point " << i;
     }

@@ -7,12 +7,13 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "model/rig.hpp"
 #include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
 
 namespace sinew::ui {
 
-void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Tool& tool, Probe& probe) {
+void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log) {
   // in the left column, leaving the Motors panel below at least 230 px
   if (!begin_column_panel(column, "Cables", open, std::max(110.0f, column_room(column) - 230))) return end_panel();
   const RobotSpec& spec = doc.spec();
@@ -36,6 +37,24 @@ void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& 
   if (ImGui::RadioButton("route (C)", tool == Tool::kRouteCable)) tool = tool == Tool::kRouteCable ? Tool::kNavigate : Tool::kRouteCable;
   probe.item("cables.route");
   tip("click on the body to add a point after the selected one; drag a point to move it along the surface");
+  ImGui::SameLine();
+  if (ImGui::Button("Suggest cables") && doc.mesh()) {
+    // the feet at rest, the legs above them, a front and a back cable on each, a motor each,
+    // mirror partners where the body is left-right symmetric (model/rig.hpp); one undo step
+    auto rigged = suggest_cables(doc.spec(), doc.mesh()->tets, RigOptions{});
+    if (!rigged) {
+      log.add("suggest cables: " + rigged.error().message, true);
+    } else {
+      const RobotSpec out = rigged->spec;
+      doc.edit("Suggest cables", [&](RobotSpec& s) { s = out; }, 0);
+      selection.cable = -1;
+      selection.motor = -1;
+      log.add("suggested " + std::to_string(out.cables.size()) + " cables and " + std::to_string(out.motors.size()) +
+              " motors (Ctrl+Z undoes): " + rigged->summary());
+    }
+  }
+  probe.item("cables.suggest");
+  tip("find the feet and the legs above them and route a front and a back cable on each leg, a motor each,\nmirrored where the body is left-right symmetric; it replaces the design's cables and motors (Ctrl+Z undoes)");
   ImGui::EndDisabled();
 
   for (int c = 0; c < n; ++c) {

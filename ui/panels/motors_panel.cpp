@@ -10,6 +10,7 @@
 #include <imgui_stdlib.h>
 
 #include "mesh/surface_query.hpp"
+#include "model/feet.hpp"
 #include "spec/motor_defaults.hpp"
 #include "ui/panels/panels.hpp"
 #include "ui/widgets.hpp"
@@ -63,7 +64,16 @@ void ShowMotorsPanel(bool* open, PanelColumn& column, Document& doc, Selection& 
         m.max_contraction = b.max;
       }
       s.motors.push_back(m);
-      follow_motor_count(s, n);  // the paper's assembly mass for one more motor, unless it was set
+      const double before = s.motor_mass.mass;
+      // a new design's assembly: the paper's mass for one more motor, unless the designer set it
+      // (an opened robot's is what its designer weighed, even where it equals the paper's)
+      if (doc.new_design()) follow_motor_count(s, n);
+      if (s.motor_mass.mass != before && s.motor_mass.nodes.empty() && doc.mesh()) {
+        // on the highest nodes over the feet, not the highest of all (an animal's head)
+        const auto& nodes = doc.mesh()->tets.nodes;
+        const double height = nodes.col(1).maxCoeff() - nodes.col(1).minCoeff();
+        s.motor_mass.nodes = assembly_nodes_over_feet(nodes, doc.mesh()->surface, std::max(s.motor_mass.top_band, 0.05 * height));
+      }
     }, 0);
     selection.motor = n;
   }
@@ -200,7 +210,7 @@ void ShowMotorsPanel(bool* open, PanelColumn& column, Document& doc, Selection& 
           if (o.mirror == m) o.mirror = -1;
           else if (o.mirror > m) --o.mirror;
         }
-        follow_motor_count(s, n);
+        if (doc.new_design()) follow_motor_count(s, n);
       }, 0);
       selection.motor = -1;
     }

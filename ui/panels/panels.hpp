@@ -66,7 +66,7 @@ void ShowBodyPanel(bool* open, PanelColumn& column, const Document& doc, Meshing
 void ShowMaterialPanel(bool* open, PanelColumn& column, Document& doc, Tool& tool, const Model* design_model);
 
 // [SECTION] ui/panels/cables_panel.cpp
-void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Tool& tool, Probe& probe);
+void ShowCablesPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Tool& tool, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/motors_panel.cpp
 void ShowMotorsPanel(bool* open, PanelColumn& column, Document& doc, Selection& selection, Probe& probe);

@@ -112,7 +112,23 @@ RobotSpec plain_spec(const std::string& name) {
   RobotSpec s;
   s.name = name;
   s.ground.friction = 2000;
+  s.motor_mass.mass = 0.001;  // weighed by the designer: the rig leaves it (a new design's follows its motors)
   return s;
+}
+
+TEST(Rig, ANewDesignsAssemblyFollowsItsNewMotors) {
+  auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/puppy.json");
+  ASSERT_TRUE(spec.ok());
+  auto mesh = load_body_mesh(*spec);
+  ASSERT_TRUE(mesh.ok());
+  RobotSpec fresh = new_design_spec("puppy body");  // as 'mesh --out' makes it: no motors, no assembly
+  fresh.body = spec->body;
+  fresh.base_dir = spec->base_dir;
+  auto r = suggest_cables(fresh, *mesh, RigOptions{});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->spec.motors.size(), 8u);
+  EXPECT_NEAR(r->spec.motor_mass.mass, paper_assembly_mass(8), 1e-12);  // the Puppy's 140 g
+  EXPECT_TRUE(r->spec.gaits.at("walk").symmetric);  // mirror partners now exist
 }
 
 struct Rigged {
