@@ -26,6 +26,9 @@ namespace sinew {
 
 enum class JobState { kIdle, kPreparing, kRunning, kFinished, kFailed, kCancelled };
 const char* to_string(JobState state);
+inline bool is_final(JobState s) {
+  return s == JobState::kFinished || s == JobState::kFailed || s == JobState::kCancelled;
+}
 
 // lowers the calling thread's CPU priority by `increment` (Linux nice is per thread, and the
 // threads it starts inherit it); nothing elsewhere
@@ -51,9 +54,14 @@ class JobWorker {
   // publishes `first`, then runs `body` on the worker thread at `nice_increment` lower
   // priority; a failure says `what` is busy when one still runs. If the body throws, the
   // last snapshot is published again as failed, its message the reason and `on_throw`.
+  // A run whose last snapshot is final (finished, failed, cancelled) is over for whoever reads
+  // it, though its thread may still be freeing what it built: a start waits for that thread
+  // instead of calling the run still busy (a caller that saw "finished" and starts again once
+  // got "already running").
   Status start(std::shared_ptr<Snapshot> first, int nice_increment, std::function<void()> body, const std::string& what,
                std::string on_throw) {
-    if (busy_.load()) return Error::invalid(what + " is already running: cancel it first");
+    if (busy_.load() && !is_final(snapshot()->state))
+      return Error::invalid(what + " is already running: cancel it first");
     if (worker_.joinable()) worker_.join();
     cancel_.store(false);
     busy_.store(true);

@@ -67,5 +67,24 @@ TEST(JobWorker, OneRunAtATimeAndCancelReachesTheBody) {
   EXPECT_FALSE(w.busy());
 }
 
+// a body that has published its final snapshot may still be freeing what it built: a start
+// right after the caller saw "finished" waits for it rather than calling it still running
+TEST(JobWorker, AStartAfterTheFinalSnapshotWaitsForTheThreadToEnd) {
+  JobWorker<Snap> w;
+  std::atomic<bool> published{false};
+  ASSERT_TRUE(w.start(std::make_shared<Snap>(), 0, [&] {
+    auto s = std::make_shared<Snap>(*w.snapshot());
+    s->state = JobState::kFinished;
+    w.publish(s);
+    published = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // tearing down
+  }, "a test job", ""));
+  while (!published) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(w.busy());
+  const Status again = w.start(std::make_shared<Snap>(), 0, [] {}, "a test job", "");
+  EXPECT_TRUE(again.ok()) << again.error().message;
+  wait_idle(w);
+}
+
 }  // namespace
 }  // namespace sinew
