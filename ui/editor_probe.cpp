@@ -48,6 +48,11 @@ void Editor::write_probe_state() {
     st["scale_applied"] = meshing_.scale_applied();
   }
   st["tet_budget"] = meshing_.tet_options.max_nodes;
+  // the Body panel's stand check: "" before one finished, else its verdict's word
+  st["stand_busy"] = stand_.task.busy();
+  st["stand_verdict"] = stand_.report ? stance_word(stand_.report->verdict) : "";
+  st["stand_advice"] = stand_.report ? static_cast<int>(stand_.report->advice.size()) : 0;
+  st["stand_stale"] = stand_.stale(doc_);
   st["markers"] = doc_.spec().markers.size();
   st["youngs_modulus"] = doc_.spec().material.youngs_modulus;
   st["selected_marker"] = sel.marker;

@@ -399,31 +399,35 @@ TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   std::printf("frame times: %s\n", ss.str().c_str());
 }
 
-// a surface of two parts that cross (a box with a mast through it, as an export of separate
-// parts gives it): the Body panel counts the crossing pairs and the viewport draws them red;
-// Repair into a solid (on a worker) replaces it with a closed surface that meshes
-TEST(EditorGui, ACrossingSurfaceIsRepairedIntoASolidAndMeshed) {
+// A user's own animal whose export crosses itself (its tail a separate part through the rump,
+// as exports of separate parts give it), all the way to a saved robot that moves: File > New,
+// import (the Body panel counts the crossing pairs, the viewport draws them red), Repair into
+// a solid (on a worker), tetrahedralize at the editor's budget, Suggest cables (a front and a
+// back cable on each of the four legs, a motor each, the motor assembly that many motors weigh),
+// Check stand (and its advice applied when it has some: then it stands), a short Start, save,
+// quit, open it again.
+TEST(EditorGui, ACrossingAnimalIsRepairedMeshedRiggedOptimizedAndSaved) {
   ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
+  const auto t_start = Clock::now();
   const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_repair";
   fs::remove_all(dir);
   fs::create_directories(dir);
   Xvfb x(1280, 800);
   ASSERT_FALSE(x.display.empty()) << "Xvfb did not start";
-  const fs::path obj = dir / "crossing.obj";
+  const fs::path obj = dir / "crossing_animal.obj";
   {
+    int vertices = 0;
     std::ofstream out(obj);
-    int base = 0;
-    const auto box = [&](double x0, double y0, double z0, double x1, double y1, double z1) {
-      for (int i = 0; i < 8; ++i)
-        out << "v " << ((i & 1) ? x1 : x0) << " " << ((i & 2) ? y1 : y0) << " " << ((i & 4) ? z1 : z0) << "\n";
-      const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-      for (const auto& q : quads)
-        out << "f " << base + q[0] + 1 << " " << base + q[1] + 1 << " " << base + q[2] + 1 << "\nf " << base + q[0] + 1
-            << " " << base + q[2] + 1 << " " << base + q[3] + 1 << "\n";
-      base += 8;
-    };
-    box(0, 0, 0, 10, 4, 4);
-    box(3, 1, 1, 6, 7, 3);
+    out << test::quadruped_obj(0.03, &vertices);
+    // the tail: a box through the rump (tests/ui/quadruped_mesh.hpp: the body's back end is
+    // at x = -0.40, its top at y = 0.61), a second closed part crossing the first
+    const double x0 = -0.62, x1 = -0.30, y0 = 0.50, y1 = 0.57, z0 = -0.035, z1 = 0.035;
+    for (int i = 0; i < 8; ++i)
+      out << "v " << ((i & 1) ? x1 : x0) << " " << ((i & 2) ? y1 : y0) << " " << ((i & 4) ? z1 : z0) << "\n";
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    const int b = vertices + 1;
+    for (const auto& q : quads)
+      out << "f " << b + q[0] << " " << b + q[1] << " " << b + q[2] << "\nf " << b + q[0] << " " << b + q[2] << " " << b + q[3] << "\n";
   }
   EditorSession ed(x.display, dir);
   ed.start("");
@@ -437,6 +441,8 @@ TEST(EditorGui, ACrossingSurfaceIsRepairedIntoASolidAndMeshed) {
   EXPECT_GT(j["state"]["imported_crossings"].get<int>(), 0);
   ed.key("f");
   ed.screenshot("1_crossing");
+
+  // repaired into one closed solid, fitted again to the length
   ed.click("body.repair");
   j = ed.wait_for("the repair", [](const Json& p) { return p["state"]["repaired"].get<bool>(); }, 120);
   ASSERT_FALSE(j.empty());
@@ -444,10 +450,99 @@ TEST(EditorGui, ACrossingSurfaceIsRepairedIntoASolidAndMeshed) {
   EXPECT_TRUE(j["state"]["imported_closed"].get<bool>());
   EXPECT_NEAR(j["state"]["imported_size"][0].get<double>(), 0.13, 1e-9) << "fitted again";
   ed.screenshot("2_repaired");
+
+  // meshed at the editor's budget
+  const int budget = j["state"]["tet_budget"].get<int>();
   ed.click("body.tetrahedralize");
   j = ed.wait_for("the tet mesh", [](const Json& p) { return p["state"]["has_mesh"].get<bool>(); }, 120);
   ASSERT_FALSE(j.empty());
+  const int nodes = j["state"]["nodes"].get<int>();
+  EXPECT_LE(nodes, budget);
+  std::printf("repaired and meshed: %d nodes (budget %d)\n", nodes, budget);
   ed.screenshot("3_meshed");
+
+  // a front and a back cable on each of the four legs, a motor each
+  ed.click("cables.suggest");
+  j = ed.wait_for("the suggested cables", [](const Json& p) { return p["state"]["cables"].get<int>() > 0; }, 60);
+  ASSERT_FALSE(j.empty()) << ed.probe()["state"]["status"];
+  EXPECT_EQ(j["state"]["cables"].get<int>(), 8) << "two cables on each of the four legs";
+  EXPECT_EQ(j["state"]["motors"].get<int>(), j["state"]["cables"].get<int>());
+  EXPECT_EQ(j["state"]["design_problem"], "");
+  ed.screenshot("4_rigged");
+
+  // does it stand with its motors? If not, the advice it was given (tried before it was shown)
+  // makes it stand
+  ed.click("body.check_stand");
+  j = ed.wait_for("the stand check", [](const Json& p) {
+    return !p["state"]["stand_busy"].get<bool>() && p["state"]["stand_verdict"] != "";
+  }, 180);
+  ASSERT_FALSE(j.empty());
+  std::printf("stand check: %s, %d advice\n", j["state"]["stand_verdict"].get<std::string>().c_str(),
+              j["state"]["stand_advice"].get<int>());
+  ed.screenshot("5_stand_check");
+  if (j["state"]["stand_verdict"] != "stands") {
+    ASSERT_GT(j["state"]["stand_advice"].get<int>(), 0) << "it " << j["state"]["stand_verdict"] << " and got no advice";
+    const int rev = j["state"]["revision"].get<int>();
+    ed.click("body.apply_stand_advice");
+    j = ed.wait_for("the check of the advised design", [&](const Json& p) {
+      return p["state"]["revision"].get<int>() > rev && !p["state"]["stand_busy"].get<bool>() && !p["state"]["stand_stale"].get<bool>() &&
+             p["state"]["stand_verdict"] != "";
+    }, 180);
+    ASSERT_FALSE(j.empty());
+    EXPECT_EQ(j["state"]["stand_verdict"], "stands") << "after the advice";
+    ed.screenshot("5b_advice_applied");
+  }
+
+  // a short run: few iterations, one generation of gait discovery
+  ed.click("optimize.settings");
+  ed.click("gait.iterations");
+  ed.type("2");
+  ed.hold("Return");
+  ed.click("gait.generations");
+  ed.type("1");
+  ed.hold("Return");
+  ed.click("optimize.settings");
+  const auto t_opt = Clock::now();
+  ed.click("optimize.start");
+  j = ed.wait_for("the result", [](const Json& p) {
+    return p["state"]["job"] == "failed" ||
+           (p["state"]["job"] != "running" && p["state"]["job"] != "preparing" && p["state"]["has_result"].get<bool>());
+  }, 600);
+  ASSERT_FALSE(j.empty());
+  EXPECT_EQ(j["state"]["job"], "finished") << j["state"]["job_message"];
+  std::printf("optimized in %.0f s: %s; %.2f body lengths per minute\n",
+              std::chrono::duration<double>(Clock::now() - t_opt).count(), j["state"]["job_message"].get<std::string>().c_str(),
+              j["state"].value("result_speed", 0.0));
+  ed.key("space");
+  ed.screenshot("6_result");
+
+  // saved, and opened again as it was
+  const fs::path robot_path = dir / "animal_robot.json";
+  ed.key("ctrl+shift+s");
+  ed.answer_dialog(robot_path.string());
+  ed.wait_for("the robot to be saved", [&](const Json& p) { return p["state"]["path"] == robot_path.string() && !p["state"]["dirty"].get<bool>(); });
+  ed.key("ctrl+q");
+  EXPECT_EQ(ed.wait_exit(30), 0) << ed.log();
+  auto saved = load_robot(robot_path.string());
+  ASSERT_TRUE(saved.ok()) << saved.error().message;
+  ASSERT_EQ(saved->cables.size(), 8u);
+  for (const auto& c : saved->cables)
+    for (const auto& p : c.points) EXPECT_TRUE(p.position.has_value()) << c.name << ": the editor writes cable points by position";
+  auto model = compile_model(*saved);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  EXPECT_EQ((*model)->num_nodes(), nodes);
+  EditorSession again(x.display, dir);
+  again.start(robot_path.string());
+  j = again.wait_for("the saved robot", [](const Json& p) { return p["state"]["has_mesh"].get<bool>() && !p["camera"].is_null(); });
+  EXPECT_EQ(j["state"]["nodes"].get<int>(), nodes);
+  EXPECT_EQ(j["state"]["cables"].get<int>(), 8);
+  EXPECT_FALSE(j["state"]["dirty"].get<bool>());
+  EXPECT_EQ(j["state"]["design_problem"], "");
+  again.focus();
+  again.screenshot("7_reopened");
+  again.key("ctrl+q");
+  EXPECT_EQ(again.wait_exit(30), 0) << again.log();
+  std::printf("the scenario took %.0f s\n", std::chrono::duration<double>(Clock::now() - t_start).count());
 }
 
 // From a mesh that is none of the shipped robots, unit-less and about 1.1 units long, to

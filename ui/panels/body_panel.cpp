@@ -13,11 +13,26 @@ namespace {
 // does it stand: the check's verdict, its advice (tried) and the button that applies it
 void ShowStandSection(const Document& doc, StandCheck& stand, Probe& probe) {
   section("stand");
+  // a check that just finished is brought into view: its verdict and the button that applies
+  // its advice come first, the long description after them (the column is short)
+  if (stand.fresh) {
+    ImGui::SetScrollHereY(0.0f);
+    stand.fresh = false;
+  }
   ImGui::BeginDisabled(stand.task.busy());
   if (ImGui::Button("Check stand")) stand.start(doc);
   ImGui::EndDisabled();
   probe.item("body.check_stand");
   tip("settle it with the motors off: does it stand, squash, tip, fall or slide?\nA design that does not stand gets changes\nthat were tried and made it stand.");
+  const StandReport* r = stand.report ? &*stand.report : nullptr;
+  if (r && !r->advice.empty()) {
+    ImGui::SameLine();
+    ImGui::BeginDisabled(stand.task.busy() || stand.stale(doc));
+    if (ImGui::Button("Apply advice")) stand.apply_requested = true;
+    ImGui::EndDisabled();
+    probe.item("body.apply_stand_advice");
+    tip("make the changes listed below to the design (one undo step) and check again");
+  }
   if (stand.task.busy()) {
     ImGui::SameLine();
     ImGui::Text("settling ... %.1f s", stand.task.seconds());
@@ -25,29 +40,25 @@ void ShowStandSection(const Document& doc, StandCheck& stand, Probe& probe) {
     if (ImGui::SmallButton("cancel##stand")) stand.task.cancel();
   }
   if (!stand.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", stand.error.c_str());
-  if (!stand.report) return;
-  const StandReport& r = *stand.report;
-  const bool stands = r.verdict == Stance::kStands;
+  if (!r) return;
+  const bool stands = r->verdict == Stance::kStands;
   if (stand.stale(doc)) ImGui::TextDisabled("(the design changed since this check)");
   ImGui::PushTextWrapPos(0);
-  ImGui::TextColored(stands ? ImVec4(0.55f, 0.9f, 0.55f, 1) : ImVec4(1, 0.7f, 0.35f, 1), "It %s", r.description.c_str());
-  if (!r.advice.empty()) {
-    ImGui::TextUnformatted(r.advice_verified ? "Tried, and with it the robot stands:" : "Tried, but it still does not stand:");
-    for (const StandAdvice& a : r.advice) ImGui::BulletText("%s = %s: %s", a.field.c_str(), a.value.dump().c_str(), a.why.c_str());
-    if (!r.advice_verified) ImGui::TextWrapped("with it: %s", r.stance_after_advice.c_str());
+  ImGui::TextColored(stands ? ImVec4(0.55f, 0.9f, 0.55f, 1) : ImVec4(1, 0.7f, 0.35f, 1), "It %s", stance_word(r->verdict));
+  if (!r->advice.empty()) {
+    ImGui::TextUnformatted(r->advice_verified ? "Tried, and with it the robot stands:" : "Tried, but it still does not stand:");
+    for (const StandAdvice& a : r->advice) {
+      ImGui::Bullet();
+      ImGui::TextWrapped("%s = %s: %s", a.field.c_str(), a.value.dump().c_str(), a.why.c_str());
+    }
+    if (!r->advice_verified) ImGui::TextWrapped("with it: %s", r->stance_after_advice.c_str());
   } else if (!stands) {
     ImGui::TextWrapped("No change of the robot file made it stand: change the body in your mesh tool (wider feet, a lower body).");
   }
+  ImGui::TextDisabled("%s", ("It " + r->description).c_str());
   ImGui::PopTextWrapPos();
-  if (!r.advice.empty()) {
-    ImGui::BeginDisabled(stand.task.busy() || stand.stale(doc));
-    if (ImGui::Button("Apply advice")) stand.apply_requested = true;
-    ImGui::EndDisabled();
-    probe.item("body.apply_stand_advice");
-    tip("make these changes to the design (one undo step) and check again");
-  }
   if (ImGui::TreeNode("details##stand")) {
-    ImGui::TextUnformatted(r.summary().c_str());
+    ImGui::TextUnformatted(r->summary().c_str());
     ImGui::TreePop();
   }
 }

@@ -26,6 +26,7 @@ void StandCheck::poll(const Document&, Log& log) {
       return;
     }
     report = std::move(**r);
+    fresh = true;
     log.add("stand check: the robot " + report->description, report->verdict != Stance::kStands);
   }
 }

@@ -20,6 +20,7 @@ struct StandCheck {
   std::uint64_t revision = 0;         // the document revision it checked
   std::string error;                  // why the last check could not run
   bool apply_requested = false;       // the panel asked for the advice to be applied (editor.cpp does it)
+  bool fresh = false;                 // a check finished since the panel last drew (it scrolls to it)
 
   void start(const Document& doc);    // copies the design; a check already running is replaced
   void poll(const Document& doc, Log& log);
