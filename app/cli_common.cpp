@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "spec/robot_spec.hpp"
+
 namespace sinew::cli {
 
 int exit_code_for(ErrorCode code) {
@@ -30,6 +32,18 @@ int report_error(const std::string& command, const std::string& message, int exi
 
 int report_error(const std::string& command, const Error& error) {
   return report_error(command, error.message, exit_code_for(error.code));
+}
+
+void relocate_body_paths(RobotSpec& spec, const std::string& from_dir, const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::absolute(from_dir.empty() ? fs::path(".") : fs::path(from_dir));
+  const fs::path to_dir = fs::absolute(fs::path(out)).parent_path();
+  for (std::string* path : {&spec.body.tet_mesh_path, &spec.body.surface_mesh_path}) {
+    if (path->empty() || fs::path(*path).is_absolute()) continue;
+    const fs::path abs = (base / *path).lexically_normal();
+    const fs::path rel = abs.lexically_relative(to_dir);
+    *path = rel.empty() ? abs.generic_string() : rel.generic_string();
+  }
 }
 
 Status check_output_file(const std::string& path, const std::string& what) {

@@ -33,6 +33,15 @@ Status check_output_file(const std::string& path, const std::string& what);
 // creates the folder if needed
 Status ensure_output_folder(const std::string& path, const std::string& what);
 
+}  // namespace sinew::cli
+namespace sinew {
+struct RobotSpec;
+}
+namespace sinew::cli {
+// a robot about to be written at `out` (a copy of one read from `spec.base_dir`): its body's
+// relative file paths rewritten to resolve from the new file's folder (absolute ones stay)
+void relocate_body_paths(RobotSpec& spec, const std::string& from_dir, const std::string& out);
+
 // printf-style formatting into a std::string
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 

@@ -112,12 +112,7 @@ int run_calibrate(const CalibrateOptions& o) {
   std::printf("wrote %s and %s", o.out.c_str(), svg.c_str());
   if (!o.apply.empty()) {
     RobotSpec applied = apply_calibration(*spec, *rep);
-    // paths in the copy resolve from where it is written
-    const std::filesystem::path out_dir = std::filesystem::absolute(o.apply).parent_path();
-    const std::filesystem::path base = std::filesystem::absolute(spec->base_dir.empty() ? "." : spec->base_dir);
-    for (std::string* path : {&applied.body.tet_mesh_path, &applied.body.surface_mesh_path})
-      if (!path->empty() && std::filesystem::path(*path).is_relative())
-        *path = std::filesystem::relative(base / *path, out_dir).string();
+    relocate_body_paths(applied, spec->base_dir, o.apply);  // paths in the copy resolve from where it is written
     if (auto st = save_robot(o.apply, applied); !st) return report_error(kName, st.error());
     std::printf(" and %s (the robot with the fitted values)", o.apply.c_str());
   }

@@ -5,7 +5,6 @@
 // A robot that does not stand gets changes to its file that were tried and made it stand;
 // --apply writes the robot with them.
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -28,17 +27,6 @@ struct CheckOptions {
   bool advise = true;
   int max_steps = 400;
 };
-
-// a path of `spec` (relative to its file) as seen from a robot file written at `out`
-std::string relocated_path(const RobotSpec& spec, const std::string& path, const std::string& out) {
-  namespace fs = std::filesystem;
-  if (path.empty() || fs::path(path).is_absolute()) return path;
-  const fs::path from = fs::absolute(fs::path(spec.base_dir.empty() ? "." : spec.base_dir) / path);
-  fs::path dir = fs::absolute(fs::path(out)).parent_path();
-  std::error_code ec;
-  const fs::path rel = fs::relative(from, dir, ec);
-  return ec || rel.empty() ? from.lexically_normal().string() : rel.string();
-}
 
 int run_check(const CheckOptions& o) {
   if (!o.apply.empty())
@@ -73,8 +61,7 @@ int run_check(const CheckOptions& o) {
     Result<RobotSpec> fixed = apply_stand_advice(*spec, report->advice);
     if (!fixed) return report_error(kName, fixed.error());
     // paths inside the file stay relative to where it is written
-    fixed->body.tet_mesh_path = relocated_path(*spec, spec->body.tet_mesh_path, o.apply);
-    fixed->body.surface_mesh_path = relocated_path(*spec, spec->body.surface_mesh_path, o.apply);
+    relocate_body_paths(*fixed, spec->base_dir, o.apply);
     if (Status s = save_robot(o.apply, *fixed); !s) return report_error(kName, s.error().message, kExitFailed);
     std::fprintf(stderr, "check: wrote %s with %zu change%s%s\n", o.apply.c_str(), report->advice.size(),
                  report->advice.size() == 1 ? "" : "s",

@@ -2,7 +2,6 @@
 // Suggested cables (model/rig.hpp): the feet at rest, the legs above them, a front and a
 // back cable a leg with a motor each, mirror partners between left and right legs.
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -26,15 +25,6 @@ struct RigCliOptions {
   bool legs_only = false;
   bool no_settle = false;
 };
-
-// a path the spec holds relative to its own folder, made relative to the output's folder
-std::string rebased(const std::string& path, const std::string& from_dir, const std::string& to_file) {
-  namespace fs = std::filesystem;
-  if (path.empty() || fs::path(path).is_absolute()) return path;
-  const fs::path abs = fs::absolute(fs::path(from_dir.empty() ? "." : from_dir) / path).lexically_normal();
-  fs::path to_dir = fs::absolute(fs::path(to_file)).parent_path();
-  return abs.lexically_relative(to_dir).generic_string();
-}
 
 int run_rig(const RigCliOptions& o) {
   if (Status s = check_output_file(o.out, "--out"); !s) return report_error(kName, s.error());
@@ -69,8 +59,7 @@ int run_rig(const RigCliOptions& o) {
   }
 
   RobotSpec out = rigged->spec;
-  out.body.tet_mesh_path = rebased(out.body.tet_mesh_path, spec->base_dir, o.out);
-  out.body.surface_mesh_path = rebased(out.body.surface_mesh_path, spec->base_dir, o.out);
+  relocate_body_paths(out, spec->base_dir, o.out);
   if (Status s = save_robot(o.out, out); !s) return report_error(kName, s.error().message, kExitFailed);
   std::printf("wrote %s\n", o.out.c_str());
   return kExitOk;
