@@ -154,7 +154,9 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
   out.com.resize(K);
   out.gamma.resize(K);
   out.heading.resize(K);
+  out.up.resize(K);
   const Eigen::VectorXd com_weights = m.node_mass / m.node_mass.sum();
+  const Eigen::VectorXd up_weights = up_vector_weights(m);
 
   RecurrenceInputs in;
   in.columns = P;
@@ -162,12 +164,15 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
   in.direct = [&](int k, const StepProblem&, const Eigen::VectorXd&, const StepCouplings& c) -> Eigen::MatrixXd {
     return c.d_grad_d_controls * param.jacobian(k);
   };
-  // projections the objective needs: COM, cable deformations, heading (each worker writes its own steps)
+  // projections the objective needs: COM, cable deformations, heading, up axis (each worker writes its own steps)
   in.on_state = [&](int k, const Eigen::MatrixXd& Xk) {
     const Eigen::VectorXd& xk = tr.states[k];
     const Eigen::MatrixXd& Sk = param.jacobian(k);
-    Eigen::MatrixXd dcom = Eigen::MatrixXd::Zero(3, P);
-    for (int i = 0; i < m.num_nodes(); ++i) dcom += com_weights[i] * Xk.middleRows<3>(3 * i);
+    Eigen::MatrixXd dcom = Eigen::MatrixXd::Zero(3, P), dup = Eigen::MatrixXd::Zero(3, P);
+    for (int i = 0; i < m.num_nodes(); ++i) {
+      dcom += com_weights[i] * Xk.middleRows<3>(3 * i);
+      dup += up_weights[i] * Xk.middleRows<3>(3 * i);
+    }
     Eigen::MatrixXd length_gradients;
     cable_gradient_tension_derivative(m, xk, length_gradients);
     Eigen::MatrixXd dgamma = length_gradients.transpose() * Xk;  // dL/dz
@@ -175,6 +180,7 @@ Result<TrajectoryJacobians> trajectory_sensitivities(const std::shared_ptr<const
       for (int c = 0; c < C; ++c)
         if (m.cables[c].motor >= 0) dgamma.row(c) += Sk.row(m.cables[c].motor);  // Gamma = L - alpha0 + u
     out.com[k - 1] = std::move(dcom);
+    out.up[k - 1] = std::move(dup);
     out.gamma[k - 1] = std::move(dgamma);
     out.heading[k - 1] = heading_angle_gradient(m, xk).transpose() * Xk;
   };

@@ -26,6 +26,7 @@ struct TrajectoryJacobians {
   std::vector<Eigen::MatrixXd> com;    // per step k = 1..K (index k-1): d COM_k / dz, 3 by #parameters
   std::vector<Eigen::MatrixXd> gamma;  // per step: d Gamma_k / dz, #cables by #parameters
   std::vector<Eigen::RowVectorXd> heading;  // per step: d psi_k / dz (heading_angle, model.hpp), 1 by #parameters
+  std::vector<Eigen::MatrixXd> up;     // per step: d u_k / dz (up_vector, model.hpp), 3 by #parameters
   double seconds = 0;                  // wall time of the whole pass
   double factorization_seconds = 0;    // Hessian assembly and factorization, summed over workers
   int factorizations = 0;              // exact Hessians factorized (one per step)

@@ -1,8 +1,27 @@
 #include "job/result_record.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace sinew {
+namespace {
+
+// the most any node that touched the ground at the start (within 0.5 mm of the lowest) rose
+// above where it started [m]; -1 for an empty motion
+double foot_lift(const Model& model, const Trajectory& tr) {
+  if (tr.states.empty()) return -1;
+  const Eigen::VectorXd& x0 = tr.states.front();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < model.num_nodes(); ++i) lowest = std::min(lowest, x0[3 * i + 1]);
+  double lift = 0;
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    if (x0[3 * i + 1] > lowest + 5e-4) continue;
+    for (const auto& x : tr.states) lift = std::max(lift, x[3 * i + 1] - x0[3 * i + 1]);
+  }
+  return lift;
+}
+
+}  // namespace
 
 ResultRecord make_result_record(const Model& model, const GaitSettings& gait, const ControlParameterization& param,
                                 const OptimizationProblem& problem, const OptimizationResult& result,
@@ -58,6 +77,11 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
     vi.discovery_speed = result.discovery->speed * model.body_length / 60;
   }
   vi.optimized = gait.iterations > 0 || result.discovery.has_value();  // 0 iterations: only evaluated
+  vi.max_tilt_deg = rec.max_tilt_deg;
+  vi.tilt_bound_deg = gait.tilt_weight > 0 ? gait.max_tilt_deg : 180;
+  vi.speed_cycles_12 = result.speed_cycles_12;
+  vi.speed_cycles_34 = result.speed_cycles_34;
+  vi.foot_lift = foot_lift(model, result.trajectory);
   rec.verdict = gait_verdict(vi);
   return rec;
 }

@@ -159,6 +159,28 @@ void refresh_cable_bindings(RobotSpec& spec, const TetMesh& mesh, const RowMatri
     }
 }
 
+Eigen::VectorXd up_vector_weights(const Model& m) {
+  const Eigen::VectorXd X = m.rest_positions();
+  const Eigen::Vector3d c0 = center_of_mass(m, X);
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < m.num_nodes(); ++i) {
+    const Eigen::Vector3d p = X.segment<3>(3 * i) - c0;
+    P += m.node_mass[i] * p * p.transpose();
+  }
+  const Eigen::Vector3d w = P.ldlt().solve(Eigen::Vector3d::UnitY());
+  Eigen::VectorXd a(m.num_nodes());
+  for (int i = 0; i < m.num_nodes(); ++i) a[i] = m.node_mass[i] * (X.segment<3>(3 * i) - c0).dot(w);
+  return a;  // sums to zero: u does not move with the body
+}
+
+Eigen::Vector3d up_vector(const Eigen::VectorXd& a, const Eigen::VectorXd& x) {
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  for (Eigen::Index i = 0; i < a.size(); ++i) u += a[i] * x.segment<3>(3 * i);
+  return u;
+}
+
+Eigen::Vector3d up_vector(const Model& m, const Eigen::VectorXd& x) { return up_vector(up_vector_weights(m), x); }
+
 double tilt_deg(const Model& m, const Eigen::VectorXd& x) {
   // Kabsch: R maximizing sum_i m_i q_i . R p_i, from the SVD of sum_i m_i q_i p_i^T
   const Eigen::VectorXd X = m.rest_positions();

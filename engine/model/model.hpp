@@ -114,6 +114,15 @@ double heading_angle(const Model& model, const Eigen::VectorXd& x);
 // d psi / dx (3N)
 Eigen::VectorXd heading_angle_gradient(const Model& model, const Eigen::VectorXd& x);
 
+// the body's up axis at x: the rest frame's +y carried by the mass-weighted affine map that
+// best fits x to the rest shape (both about their centres of mass), u = sum_i a_i x_i with
+// a_i = m_i p_i . P^-1 e_y, P = sum_i m_i p_i p_i^T. Linear in x, so du/dx_i = a_i I: a rigid
+// rotation R gives R e_y, a squash along y keeps it vertical. The gait objective's upright term
+// bounds the lean 1 - u_y/|u| (1 - cos tilt) with it; `up_vector_weights` are the a_i.
+Eigen::VectorXd up_vector_weights(const Model& model);
+Eigen::Vector3d up_vector(const Model& model, const Eigen::VectorXd& x);
+Eigen::Vector3d up_vector(const Eigen::VectorXd& weights, const Eigen::VectorXd& x);
+
 // tilt of a state from upright: the angle between the rest frame's up axis, carried by the
 // best-fit rotation of the body (mass-weighted, about the COM), and the ground normal [deg]
 double tilt_deg(const Model& model, const Eigen::VectorXd& x);

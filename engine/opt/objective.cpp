@@ -106,6 +106,53 @@ class HeadingTracking final : public ObjectiveTerm {
   }
 };
 
+// upright: O_k = w_tilt max(0, l_k - l_max)^2, with the lean l = 1 - u_y/|u| (1 - cos tilt) of
+// the body's up axis u (up_vector, model.hpp: linear in the positions) and l_max that of the
+// gait's max_tilt_deg. Zero while the body leans less than the bound, so a gait that stays up
+// is untouched; a motion that falls over (the best a design that cannot walk may find: the
+// COM moves forward as it topples) counts against the objective and in discovery's ranking.
+class UprightBound final : public ObjectiveTerm {
+ public:
+  const char* name() const override { return "upright"; }
+  bool active(const GaitSettings& g) const override { return g.tilt_weight > 0 && g.max_tilt_deg < 180; }
+  double value(const ObjectiveInputs& in, int k) const override {
+    const double e = excess(in, up_vector(in.model, in.trajectory.states[k]));
+    return in.gait.tilt_weight * e * e;
+  }
+  void add_gauss_newton(const ObjectiveInputs& in, int k, const TrajectoryJacobians& jac, Eigen::VectorXd& grad,
+                        Eigen::MatrixXd& H) const override {
+    const Eigen::Vector3d u = up_vector(in.model, in.trajectory.states[k]);
+    const double e = excess(in, u);
+    if (e <= 0) return;
+    const Eigen::RowVectorXd J = lean_gradient(u).transpose() * jac.up[k - 1];
+    const double w = 2 * in.gait.tilt_weight;
+    grad.noalias() += w * e * J.transpose();
+    H.noalias() += w * J.transpose() * J;
+  }
+  // dO/dx_i = 2 w e dl/du a_i (du/dx_i = a_i I)
+  void add_partials(const ObjectiveInputs& in, int k, Eigen::VectorXd& dx, Eigen::VectorXd&) const override {
+    const Eigen::VectorXd a = up_vector_weights(in.model);
+    const Eigen::Vector3d u = up_vector(a, in.trajectory.states[k]);
+    const double e = excess(in, u);
+    if (e <= 0) return;
+    const Eigen::Vector3d g = 2 * in.gait.tilt_weight * e * lean_gradient(u);
+    for (Eigen::Index i = 0; i < a.size(); ++i) dx.segment<3>(3 * i) += a[i] * g;
+  }
+
+ private:
+  static double excess(const ObjectiveInputs& in, const Eigen::Vector3d& u) {
+    const double n = u.norm();
+    if (!(n > 0)) return 0;
+    const double lean = 1 - u.y() / n, bound = 1 - std::cos(in.gait.max_tilt_deg * M_PI / 180);
+    return std::max(0.0, lean - bound);
+  }
+  // d(1 - u_y/|u|)/du = -(e_y/|u| - u_y u/|u|^3)
+  static Eigen::Vector3d lean_gradient(const Eigen::Vector3d& u) {
+    const double n = u.norm();
+    return -(Eigen::Vector3d::UnitY() / n - u.y() * u / (n * n * n));
+  }
+};
+
 // the slack-eating regularizer (Eq. 13): O_k = w sum_c Q(eps - Gamma_kc), with Q fully
 // engaged (stiffness 1/eps^2, scale-free) once the cable is eps slack
 class SlackRegularizer final : public ObjectiveTerm {
@@ -174,8 +221,9 @@ class SlackRegularizer final : public ObjectiveTerm {
 const std::vector<const ObjectiveTerm*>& objective_terms() {
   static const ComTracking com;
   static const HeadingTracking heading;
+  static const UprightBound upright;
   static const SlackRegularizer slack;
-  static const std::vector<const ObjectiveTerm*> terms = {&com, &heading, &slack};
+  static const std::vector<const ObjectiveTerm*> terms = {&com, &heading, &upright, &slack};
   return terms;
 }
 

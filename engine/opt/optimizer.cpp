@@ -102,18 +102,24 @@ std::string gait_verdict(const GaitVerdictInputs& in) {
   char buf[640];
   const double ratio = in.target_speed > 0 ? in.speed / in.target_speed : 0;
   std::string s;
+  // a fall is said first: whatever the COM did, the robot ended up over
+  if (in.max_tilt_deg > in.tilt_bound_deg) {
+    std::snprintf(buf, sizeof buf, "falls over (it tilts up to %.0f degrees from upright, beyond the gait's %.0f): ",
+                  in.max_tilt_deg, in.tilt_bound_deg);
+    s = buf;
+  }
   if (!in.optimized) {  // controls evaluated as given (no iterations, no discovery): what they do, no advice
     std::snprintf(buf, sizeof buf,
                   "these controls (evaluated, not optimized) move the robot %.1f mm/s along the target path, %.0f%% of "
                   "its %.1f mm/s",
                   in.speed * 1e3, 100 * ratio, in.target_speed * 1e3);
-    s = buf;
+    s += buf;
   } else if (in.target_speed > 0 && ratio < 0.25) {
     std::snprintf(buf, sizeof buf,
                   "no gait found: the best controls move the robot %.1f mm/s along the target path against its %.1f "
                   "mm/s (%.0f%%).",
                   in.speed * 1e3, in.target_speed * 1e3, 100 * ratio);
-    s = buf;
+    s += buf;
     if (in.discovery_evaluations > 0) {
       std::snprintf(buf, sizeof buf, " Gait discovery tried %d candidate controls; the best (%s) moved it %.1f mm/s.",
                     in.discovery_evaluations, in.discovery_origin.c_str(), in.discovery_speed * 1e3);
@@ -126,7 +132,19 @@ std::string gait_verdict(const GaitVerdictInputs& in) {
   } else {
     std::snprintf(buf, sizeof buf, "walks at %.1f mm/s, %.0f%% of the target's %.1f mm/s", in.speed * 1e3, 100 * ratio,
                   in.target_speed * 1e3);
-    s = buf;
+    s += buf;
+    // how it moves, where that is not walking: a lunge that is not kept up, feet that never lift
+    if (in.speed_cycles_12 > 0 && in.speed_cycles_34 < 0.25 * in.speed_cycles_12) {
+      std::snprintf(buf, sizeof buf,
+                    "; it lunges rather than walks: %.2f body lengths per minute over cycles 1-2, %.2f over cycles 3-4 "
+                    "with the cycle played on",
+                    in.speed_cycles_12, in.speed_cycles_34);
+      s += buf;
+    }
+    if (in.foot_lift >= 0 && in.foot_lift < 1e-3) {
+      std::snprintf(buf, sizeof buf, "; it slides: no foot lifts more than 1 mm (at most %.2f mm)", in.foot_lift * 1e3);
+      s += buf;
+    }
   }
   if (in.target_heading_change_deg != 0) {
     std::snprintf(buf, sizeof buf, "; turns %.0f of the target's %.0f degrees (%s)", in.heading_change_deg,

@@ -148,6 +148,10 @@ struct GaitVerdictInputs {
   std::string discovery_origin;
   double discovery_speed = 0;     // [m/s], the best candidate's
   bool optimized = true;          // false: the controls were evaluated as given (no iterations, no discovery)
+  double max_tilt_deg = 0;        // the motion's largest tilt from upright (tilt_deg)
+  double tilt_bound_deg = 180;    // the gait's max_tilt_deg: beyond it the motion is a fall
+  double speed_cycles_12 = 0, speed_cycles_34 = 0;  // [body lengths / min] with the cycle played four times (0, 0: not run)
+  double foot_lift = -1;          // [m] the most any node that touched the ground at rest rose above it (< 0: not measured)
 };
 std::string gait_verdict(const GaitVerdictInputs& in);
 

@@ -57,6 +57,9 @@ struct GaitSpec {
   double heading_weight = 1.0;    // on the heading error [rad^2]: the body facing along the target path's tangent;
                                   // scale-free like the COM term, 1 rad counting as one body length of COM error
                                   // (0: the paper's objective, COM only)
+  double max_tilt_deg = 30;       // a gait leaning further than this from upright is penalized (the upright term):
+                                  // a fall is not a gait
+  double tilt_weight = 10;        // on the lean beyond the bound, (1 - cos tilt) - (1 - cos max_tilt), squared, per step
   double slack_weight = 1e-3;     // on the slack-eating regularizer Q(eps - Gamma) (Eq. 13): takes in slack, small
                                   // enough that tracking the path dominates the objective
   double slack_epsilon = 1e-3;    // eps [m]
@@ -102,6 +105,8 @@ void visit_fields(V& v, G& g) {
   v(Field("com_height_weight").named("COM height weight").within(0.0, 1e12).about("weight of the COM's height error (0: height is free, as in the paper)"), g.com_height_weight);
   v(Field("com_offset").named("COM offset").words("free", "fixed").about("free: track the path's shape and speed wherever along it the robot stands; fixed: from the rest position, as in the paper"), g.com_offset_free);
   v(Field("heading_weight").named("Heading weight").within(0.0, 1e12).about("weight of the body's heading error against the path's direction, per rad^2 (0: the paper's objective)"), g.heading_weight);
+  v(Field("max_tilt_deg").named("Max tilt").in("deg").within(0.0, 180.0).about("how far the body may lean from upright before the objective counts against it (a fall is not a gait)"), g.max_tilt_deg);
+  v(Field("tilt_weight").named("Tilt weight").within(0.0, 1e12).about("weight of leaning beyond the max tilt, on (1 - cos tilt) beyond (1 - cos max tilt), squared (0: leaning is free)"), g.tilt_weight);
   v(Field("slack_weight").named("Slack weight").within(0.0, 1e12).about("weight of the slack-eating regularizer (keeps cables taut)"), g.slack_weight);
   v(Field("slack_epsilon").named("Slack epsilon").in("m").within(0.0, 1.0).about("the regularizer pulls cables to at least this much stretch"), g.slack_epsilon);
   v(Field("initial_value").named("Initial keyframe value").in("m").within(-1.0, 10.0).about("starting keyframe value for motors without an initial guess ([N] in tension mode)"), g.initial_value);

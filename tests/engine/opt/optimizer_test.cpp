@@ -38,7 +38,9 @@ void expect_descent_within_bounds(const OptimizationResult& res, const ControlPa
 // the objective's gradient (forward sensitivities and adjoint) against finite differences of
 // rollouts, with the COM height free (the default) or weighted too, and the heading term on
 // a turning target, with the COM offset fixed (the paper's) or free
-void check_objective_gradient(double com_height_weight, double heading_weight = 0, bool offset_free = false) {
+// (upright_only: the upright term alone, with its bound at 0 degrees so every step counts)
+void check_objective_gradient(double com_height_weight, double heading_weight = 0, bool offset_free = false,
+                              bool upright_only = false) {
   const TripodSetup t;
   ASSERT_TRUE(t.problem.ok());
   [[maybe_unused]] const auto& model = t.model;
@@ -46,6 +48,11 @@ void check_objective_gradient(double com_height_weight, double heading_weight = 
   g.com_height_weight = com_height_weight;
   g.heading_weight = heading_weight;
   g.com_offset_free = offset_free;
+  if (upright_only) {
+    g.com_weight = g.com_height_weight = g.heading_weight = g.slack_weight = 0;
+    g.max_tilt_deg = 0;
+    g.tilt_weight = 1;
+  }
   Result<OptimizationProblem> problem = t.problem;
   if (heading_weight > 0) {  // a tight left arc, so the target heading changes along the horizon
     g.target.kind = TargetPath::Kind::kArc;
@@ -66,6 +73,9 @@ void check_objective_gradient(double com_height_weight, double heading_weight = 
   };
   const Trajectory tr = simulate(z);
   ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+  if (upright_only) {
+    ASSERT_GT(evaluate_objective(*model, tr, problem->targets, g).term("upright"), 0) << "the term is on";
+  }
   auto jac = trajectory_sensitivities(model, tr, param);
   ASSERT_TRUE(jac.ok()) << jac.error().message;
   Eigen::VectorXd grad;
@@ -99,6 +109,7 @@ void check_objective_gradient(double com_height_weight, double heading_weight = 
     GaitSettings only_com = g;
     only_com.heading_weight = 0;
     only_com.slack_weight = 0;
+    only_com.tilt_weight = 0;
     Eigen::VectorXd unused;
     objective_derivatives(*model, tr, *jac, problem->targets, only_com, unused, Hcom);
     EXPECT_LT((Hcom - expected).norm(), 1e-10 * expected.norm());
@@ -109,6 +120,7 @@ TEST(Optimizer, ObjectiveGradientMatchesFiniteDifferences) { check_objective_gra
 TEST(Optimizer, ObjectiveGradientWithHeightWeightMatchesFiniteDifferences) { check_objective_gradient(0.7); }
 TEST(Optimizer, ObjectiveGradientWithHeadingOnAnArcMatchesFiniteDifferences) { check_objective_gradient(0.0, 0.5); }
 TEST(Optimizer, ObjectiveGradientWithAFreeComOffsetMatchesFiniteDifferences) { check_objective_gradient(0.3, 0.5, true); }
+TEST(Optimizer, TheUprightTermsGradientMatchesFiniteDifferences) { check_objective_gradient(0.0, 0.0, false, true); }
 
 // with a free offset, the COM term sees the path's shape and speed, not where along it the
 // robot stands: shifting the target horizontally leaves it unchanged, and a trajectory that
