@@ -8,7 +8,8 @@
 //   G) time to a gait from the default start (only with --only gaits);
 //   H) sweeps: a 16-task Tripod sweep's speedup on local processes, Slurm's overhead per task (only with --only sweep)
 //   I) calibration: the Puppy's walk from synthetic markers, 3 parameters (only with --only calibration)
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]
+//   K) the zoo: generated and public designs meshed, rigged and stand-checked (only with --only zoo [--design NAME])
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|zoo|sweep|calibration] [--designs-out DIR] [--design NAME] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -46,8 +47,9 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, reuse = false, gaits = false, sweep = false, designs = false, calibration = false;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, reuse = false, gaits = false, sweep = false, designs = false, calibration = false, zoo = false;
   bool designs_files_only = false;
+  std::string zoo_design;  // --only zoo: only this design (--design NAME)
   std::string designs_out = "/tmp/sinew_designs";  // --only designs writes its robot files here
 #ifdef SINEW_BENCH_SINEW
   std::string sinew = SINEW_BENCH_SINEW;  // --only sweep runs it
@@ -64,9 +66,10 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|sweep|calibration] [--designs-out DIR] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|zoo|sweep|calibration] [--designs-out DIR] [--design NAME] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
+      "  --design NAME   with --only zoo: only this design (quadruped-long, hexapod, 'Spider (assimp)', ...)\n"
       "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
       "  --robot NAME    with --only robustness: only tripod, puppy or puppy_fine\n"
@@ -111,15 +114,22 @@ std::optional<Options> parse_args(int argc, char** argv) {
       } else if (std::strcmp(v, "gaits") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.gaits = true;
+      } else if (std::strcmp(v, "zoo") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.zoo = true;
       } else if (std::strcmp(v, "designs") == 0 || std::strcmp(v, "designs-files") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.designs = true;
         o.designs_files_only = std::strcmp(v, "designs-files") == 0;  // write the robot files, optimize nothing
       }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'reuse', 'gaits', 'designs', 'sweep' or 'calibration', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'reuse', 'gaits', 'designs', 'zoo', 'sweep' or 'calibration', not '%s'\n", v);
         return std::nullopt;
       }
+    } else if (a == "--design") {
+      const char* v = value();
+      if (!v) return std::nullopt;
+      o.zoo_design = v;
     } else if (a == "--designs-out") {
       const char* v = value();
       if (!v) return std::nullopt;
@@ -572,6 +582,7 @@ bool run_gaits_bench(const std::string& robots_dir);
 bool run_designs_bench(const std::string& out, bool files_only);
 bool run_sweep_bench(const std::string& robots_dir, const std::string& sinew, bool quick);
 bool run_calibration_bench(const std::string& robots_dir);
+bool run_zoo_bench(bool quick, const std::string& only, Json* out);
 }
 
 int main(int argc, char** argv) {
@@ -627,6 +638,8 @@ int main(int argc, char** argv) {
   if (opt->designs && !run_designs_bench(opt->designs_out, opt->designs_files_only)) failed = true;
   if (opt->sweep && !run_sweep_bench(opt->robots_dir, opt->sinew, opt->quick)) failed = true;
   if (opt->calibration && !run_calibration_bench(opt->robots_dir)) failed = true;
+  Json zoo_rows;
+  if (opt->zoo && !run_zoo_bench(opt->quick, opt->zoo_design, &zoo_rows)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;
@@ -678,6 +691,7 @@ int main(int argc, char** argv) {
       }
       j["beams"].push_back(e);
     }
+    if (opt->zoo) j["zoo"] = zoo_rows;
     if (auto st = write_file_atomic(opt->json_path, j.dump(2) + "\n"); !st) {
       std::fprintf(stderr, "could not write %s: %s\n", opt->json_path.c_str(), st.error().message.c_str());
       failed = true;

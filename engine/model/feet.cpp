@@ -63,6 +63,14 @@ std::vector<Foot> find_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& 
   return feet;
 }
 
+double rest_foot_tolerance(double height) { return std::max(5e-4, 0.01 * height); }
+
+std::vector<Foot> rest_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& X) {
+  double hi = 0;
+  for (Eigen::Index i = 1; i < X.size(); i += 3) hi = std::max(hi, X[i]);
+  return find_feet(surface, X, rest_foot_tolerance(hi));
+}
+
 std::vector<Eigen::Vector2d> convex_hull_xz(std::vector<Eigen::Vector2d> p) {
   // Andrew's monotone chain
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -135,9 +143,9 @@ std::vector<int> assembly_nodes_over_feet(const RowMatrixX3d& nodes, const RowMa
   const int n = static_cast<int>(nodes.rows());
   if (n == 0) return {};
   Eigen::VectorXd x(3 * n);
-  const double lowest = nodes.col(1).minCoeff(), highest = nodes.col(1).maxCoeff();
+  const double lowest = nodes.col(1).minCoeff();
   for (int i = 0; i < n; ++i) x.segment<3>(3 * i) = Eigen::Vector3d(nodes(i, 0), nodes(i, 1) - lowest, nodes(i, 2));
-  const std::vector<Foot> feet = find_feet(surface, x, std::max(5e-4, 0.01 * (highest - lowest)));
+  const std::vector<Foot> feet = rest_feet(surface, x);
   std::vector<Eigen::Vector2d> pts;
   for (const Foot& f : feet)
     for (int v : f.nodes) pts.emplace_back(x[3 * v], x[3 * v + 2]);

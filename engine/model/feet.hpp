@@ -25,6 +25,14 @@ struct Foot {
 // height is at most `tolerance` [m]; nodes joined by a surface edge belong to one foot.
 std::vector<Foot> find_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& x, double tolerance);
 
+// how close to the ground a node of a rest shape `height` [m] tall is on it: 1% of the
+// height, at least 0.5 mm (meshing leaves a sole a little uneven). The stand check, the
+// motor assembly's place and the rig all read the rest shape's feet with it.
+double rest_foot_tolerance(double height);
+// the feet of a rest shape: positions X (3N) measured from its lowest point (y = 0 there),
+// within rest_foot_tolerance of its height
+std::vector<Foot> rest_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& X);
+
 // each surface node's third of the xz-projected area of its triangles (0 for inner nodes) [m^2]
 Eigen::VectorXd projected_node_areas(const RowMatrixX3i& surface, const Eigen::VectorXd& x);
 

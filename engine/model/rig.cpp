@@ -275,7 +275,7 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
   const double zc = 0.5 * (lo.z() + hi.z());
 
   RigResult r;
-  r.foot_tolerance = std::max(0.5e-3, 0.01 * H);
+  r.foot_tolerance = rest_foot_tolerance(H);
   // a body a little off the ground (meshing lifts feet by a millimetre or two) drops onto
   // its lowest point when it settles: the feet are measured from there
   const double drop_allowance = std::max(5e-3, 0.05 * H);
@@ -290,7 +290,7 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
   r.lowest = lo.y();
   Eigen::VectorXd Xg = X;  // heights above the lowest point
   for (int i = 0; i < n; ++i) Xg[3 * i + 1] -= lo.y();
-  std::vector<Foot> feet = find_feet(surface, Xg, r.foot_tolerance);
+  std::vector<Foot> feet = rest_feet(surface, Xg);  // within r.foot_tolerance
   // feet that meshing lifted a little (up to 5% of the height) still stand once it settles
   r.lifted_tolerance = std::max(2e-3, 0.05 * H);
   {

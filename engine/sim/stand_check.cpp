@@ -46,12 +46,6 @@ Eigen::VectorXd grounded_rest(const Model& m, double& lowest) {
   return X;
 }
 
-double rest_foot_tolerance(const Model& m, const Eigen::VectorXd& X) {
-  double hi = 0;
-  for (int i = 0; i < m.num_nodes(); ++i) hi = std::max(hi, X[3 * i + 1]);
-  return std::max(5e-4, 0.01 * hi);
-}
-
 std::vector<Eigen::Vector2d> hull_of(const std::vector<Foot>& feet, const Eigen::VectorXd& x) {
   std::vector<Eigen::Vector2d> pts;
   for (const Foot& f : feet)
@@ -145,9 +139,9 @@ StandReport classify_settling(const Model& m, const SettleResult& settled, const
   for (double t : tilt_history) r.max_tilt_deg = std::max(r.max_tilt_deg, t);
   r.com_travel = xz(c1) - xz(c0);
   // the feet at rest and the centre of mass over them
-  const std::vector<Foot> rest_feet = find_feet(m.surface, X, rest_foot_tolerance(m, X));
-  r.rest_feet = static_cast<int>(rest_feet.size());
-  r.rest_support_margin = support_margin(hull_of(rest_feet, X), xz(c0));
+  const std::vector<Foot> at_rest = rest_feet(m.surface, X);
+  r.rest_feet = static_cast<int>(at_rest.size());
+  r.rest_support_margin = support_margin(hull_of(at_rest, X), xz(c0));
   // the feet settled: the nodes within the contact's smoothing distance of the ground
   const std::vector<Foot> feet = find_feet(m.surface, x, std::max(m.contact.delta, 2e-4));
   for (const Foot& f : feet) {
@@ -188,7 +182,13 @@ StandReport classify_settling(const Model& m, const SettleResult& settled, const
 
 namespace {
 
-Result<StandReport> settle_and_classify(const RobotSpec& spec, const TetMesh& mesh, const StandCheckOptions& o) {
+// a settling's verdict and the model it settled (the next round of advice reads it)
+struct Settled {
+  StandReport report;
+  std::shared_ptr<const Model> model;
+};
+
+Result<Settled> settle_and_classify(const RobotSpec& spec, const TetMesh& mesh, const StandCheckOptions& o) {
   auto model = compile_model(spec, mesh);
   if (!model) return model.error();
   Simulator sim(*model);
@@ -204,7 +204,7 @@ Result<StandReport> settle_and_classify(const RobotSpec& spec, const TetMesh& me
   r.seconds_per_step = record.reports.empty() ? 0 : seconds / static_cast<double>(record.reports.size());
   r.rollout_steps = spec.simulation.steps;
   r.rollout_seconds = r.seconds_per_step * r.rollout_steps;
-  return r;
+  return Settled{std::move(r), *model};
 }
 
 // the motor assembly moved over the support (and made heavy enough to bring the centre of
@@ -212,7 +212,7 @@ Result<StandReport> settle_and_classify(const RobotSpec& spec, const TetMesh& me
 std::vector<StandAdvice> stance_advice(const RobotSpec& spec, const Model& m, const StandReport& r) {
   double lowest = 0;
   const Eigen::VectorXd X = grounded_rest(m, lowest);
-  const std::vector<Foot> feet = find_feet(m.surface, X, rest_foot_tolerance(m, X));
+  const std::vector<Foot> feet = rest_feet(m.surface, X);
   const std::vector<Eigen::Vector2d> hull = hull_of(feet, X);
   if (hull.size() < 3) return {};
   const Eigen::Vector2d target = polygon_centroid(hull);
@@ -281,7 +281,7 @@ std::vector<StandAdvice> propose(const RobotSpec& spec, const Model& m, const St
       // inside it tipped because its legs gave way
       double lowest = 0;
       const Eigen::VectorXd X = grounded_rest(m, lowest);
-      const auto hull = hull_of(find_feet(m.surface, X, rest_foot_tolerance(m, X)), X);
+      const auto hull = hull_of(rest_feet(m.surface, X), X);
       const double depth = hull.size() >= 3 ? support_margin(hull, polygon_centroid(hull)) : 0;
       if (r.rest_support_margin < 0.25 * depth || r.rest_feet < 3) {
         auto a = stance_advice(spec, m, r);
@@ -352,15 +352,13 @@ Result<RobotSpec> apply_stand_advice(const RobotSpec& spec, const std::vector<St
 Result<StandReport> check_stand(const RobotSpec& spec, const TetMesh& mesh, const StandCheckOptions& o) {
   auto first = settle_and_classify(spec, mesh, o);
   if (!first) return first.error();
-  StandReport report = *first;
+  StandReport report = first->report;
   if (!o.advise || report.verdict == Stance::kStands) return report;
   RobotSpec current = spec;
-  StandReport last = report;
+  Settled last = std::move(*first);  // each round proposes on the model the last one settled
   std::vector<StandAdvice> advice;
   for (int round = 0; round < o.advice_rounds; ++round) {
-    auto model = compile_model(current, mesh);
-    if (!model) return model.error();
-    const std::vector<StandAdvice> change = propose(current, **model, last);
+    const std::vector<StandAdvice> change = propose(current, *last.model, last.report);
     if (change.empty()) break;
     for (const StandAdvice& c : change) {  // a later value of a field replaces an earlier one
       auto it = std::find_if(advice.begin(), advice.end(), [&](const StandAdvice& a) { return a.field == c.field; });
@@ -372,12 +370,13 @@ Result<StandReport> check_stand(const RobotSpec& spec, const TetMesh& mesh, cons
     auto tried = settle_and_classify(*next, mesh, o);
     if (!tried) return tried.error();
     current = *next;
-    last = *tried;
-    if (last.verdict == Stance::kStands) break;
+    last = std::move(*tried);
+    report.advice_rounds = round + 1;
+    if (last.report.verdict == Stance::kStands) break;
   }
   report.advice = advice;
-  report.advice_verified = !advice.empty() && last.verdict == Stance::kStands;
-  report.stance_after_advice = advice.empty() ? std::string() : last.description;
+  report.advice_verified = !advice.empty() && last.report.verdict == Stance::kStands;
+  report.stance_after_advice = advice.empty() ? std::string() : last.report.description;
   return report;
 }
 
@@ -451,6 +450,7 @@ Json StandReport::to_json() const {
   for (const StandAdvice& ad : advice) a.push_back({{"field", ad.field}, {"value", ad.value}, {"why", ad.why}});
   j["advice"] = a;
   j["advice_verified"] = advice_verified;
+  j["advice_rounds"] = advice_rounds;
   if (!stance_after_advice.empty()) j["with_advice"] = stance_after_advice;
   return j;
 }

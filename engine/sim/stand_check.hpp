@@ -60,6 +60,7 @@ struct StandReport {
   Stance verdict = Stance::kStands;
   bool advice_verified = false;   // the advised changes were tried and the robot then stood
   std::string stance_after_advice;  // what the last tried change did ("stands", or why it did not help)
+  int advice_rounds = 0;          // re-settlings with advice tried (1: the first change proposed made it stand)
   // the body
   double total_mass = 0, body_mass = 0, motor_mass = 0;  // [kg]
   double youngs_modulus = 0;      // [Pa]
