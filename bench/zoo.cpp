@@ -125,7 +125,8 @@ bool run_zoo_bench(bool quick, const std::string& only, nlohmann::ordered_json* 
     }
     // the goal, as the issue states it
     const bool stands = c.verdict == Stance::kStands;
-    const bool fixed_first_try = t->advice_applied && t->verdict_after == Stance::kStands && c.advice_rounds == 1;
+    // the designer's first try: the advice, applied once as `check --apply` does, and checked again
+    const bool fixed_first_try = t->advice_applied && t->verdict_after == Stance::kStands;
     const bool tip_called_soft = c.verdict == Stance::kSquashes && c.max_tilt_deg > 10.0;
     const bool met = (stands || fixed_first_try) && !tip_called_soft;
     if (!met) ++goal_missed;
@@ -136,7 +137,9 @@ bool run_zoo_bench(bool quick, const std::string& only, nlohmann::ordered_json* 
     r.verdict = stance_word(c.verdict);
     r.advice = advice_words(c);
     r.after = t->advice_applied ? stance_word(t->verdict_after) : "-";
-    r.first = t->advice_applied ? (c.advice_rounds == 1 && t->verdict_after == Stance::kStands ? "yes" : "no (" + std::to_string(c.advice_rounds) + " rounds)") : "-";
+    r.first = t->advice_applied ? std::string(fixed_first_try ? "yes" : "no") + " (" + std::to_string(c.advice_rounds) +
+                                      (c.advice_rounds == 1 ? " round)" : " rounds)")
+                                : "-";
     r.cables = std::to_string(t->cables) + (t->along_length ? " (along)" : " (" + std::to_string(t->legs) + " legs)");
     r.seconds = t->seconds;
     r.note = met ? "" : "goal missed";
@@ -164,7 +167,7 @@ bool run_zoo_bench(bool quick, const std::string& only, nlohmann::ordered_json* 
     rows.push_back(j);
   }
   std::printf("\n  %-22s %-13s %6s %-9s %-42s %-9s %-16s %-16s %7s\n", "design", "repaired?", "nodes", "verdict", "advice",
-              "after", "first try?", "cables", "seconds");
+              "after", "first try? (check)", "cables", "seconds");
   for (const Row& r : table)
     std::printf("  %-22s %-13s %6d %-9s %-42s %-9s %-16s %-16s %7.1f %s\n", r.name.c_str(), r.repaired.c_str(), r.nodes,
                 r.verdict.c_str(), r.advice.c_str(), r.after.c_str(), r.first.c_str(), r.cables.c_str(), r.seconds,

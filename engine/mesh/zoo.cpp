@@ -287,7 +287,13 @@ const ZooDesign* find_zoo_design(const std::vector<ZooDesign>& zoo, const std::s
 
 SurfaceMesh zoo_surface(const ZooDesign& design, double cell_fraction) {
   const double size = (design.hi - design.lo).maxCoeff();
-  return contour_solid(design.solid, design.lo, design.hi, std::max(cell_fraction, 1e-3) * size);
+  // soles cut flat at y = kSole: a plane is contoured exactly (its crossings lie on it), so
+  // every foot touches the ground however coarse the grid (rounded soles on a coarse grid end
+  // millimetres apart in height, and the higher ones never touch)
+  constexpr double kSole = 0.012;
+  const ImplicitSolid& solid = design.solid;
+  return contour_solid([&solid](const Eigen::Vector3d& p) { return std::max(solid(p), kSole - p.y()); }, design.lo,
+                       design.hi, std::max(cell_fraction, 1e-3) * size);
 }
 
 }  // namespace sinew

@@ -45,7 +45,8 @@ struct ZooDesign {
 std::vector<ZooDesign> zoo_designs();
 // one of them by name (nullptr: none)
 const ZooDesign* find_zoo_design(const std::vector<ZooDesign>& zoo, const std::string& name);
-// its surface, with cells of `cell_fraction` of its longest extent
+// its surface, with cells of `cell_fraction` of its longest extent, its soles cut flat (a cast
+// robot's are: it is cast on a flat plate) a little above y = 0
 SurfaceMesh zoo_surface(const ZooDesign& design, double cell_fraction = 0.02);
 
 }  // namespace sinew

@@ -248,6 +248,10 @@ std::vector<StandAdvice> stance_advice(const RobotSpec& spec, const Model& m, co
     mass = hi_m;
   }
   mass = std::ceil(mass * 1e3) / 1e3;  // whole grams
+  // nothing to advise where the assembly already sits there and weighs that (the rig puts it over the feet)
+  std::vector<int> now = spec.motor_mass.nodes;
+  std::sort(now.begin(), now.end());
+  if (now == nodes && std::abs(mass - Mm) <= 1e-9) return {};
   std::vector<StandAdvice> out;
   Json jn = Json::array();
   for (int n : nodes) jn.push_back(n);
@@ -283,16 +287,18 @@ std::vector<StandAdvice> propose(const RobotSpec& spec, const Model& m, const St
       const Eigen::VectorXd X = grounded_rest(m, lowest);
       const auto hull = hull_of(rest_feet(m.surface, X), X);
       const double depth = hull.size() >= 3 ? support_margin(hull, polygon_centroid(hull)) : 0;
-      if (r.rest_support_margin < 0.25 * depth || r.rest_feet < 3) {
+      if (r.rest_support_margin < 0.25 * depth) {
         auto a = stance_advice(spec, m, r);
         // no mass the body could carry brings its centre of mass over its feet: a stiffer body would tip all the same
         if (!a.empty() || r.rest_support_margin < 0) return a;
       }
-      const double E = spec.material.youngs_modulus, E_new = round_up_2(2 * E);
+      // its legs gave way: as stiff as would bring the sag (which grows as 1 / E) down to the
+      // target, at least twice as stiff (a tipped body's sag is partly its turn)
+      const double E = spec.material.youngs_modulus, E_new = round_up_2(E * std::max(2.0, r.strain / kTargetStrain));
       return {{"material.youngs_modulus", E_new,
                fmt("stiffer legs: its centre of mass was %.1f mm inside its feet at rest, yet it tipped as its legs bent "
-                   "(%.0f%% of its height down)",
-                   r.rest_support_margin * 1e3, 100 * r.strain)}};
+                   "(%.0f%% of its height down); at %.3g kPa they would bend about %.0f%% as much",
+                   r.rest_support_margin * 1e3, 100 * r.strain, E_new * 1e-3, 100 * E / E_new)}};
     }
     case Stance::kSlides: {
       if (spec.ground.friction_model == FrictionModel::kCoulomb) {

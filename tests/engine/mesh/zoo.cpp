@@ -49,7 +49,7 @@ TEST(Zoo, EveryDesignIsACleanClosedSolid) {
       EXPECT_LE(r.bbox_max[k], z.hi[k]);
     }
     EXPECT_GT(r.bbox_max.x() - r.bbox_min.x(), 0.7 * (z.hi.x() - z.lo.x()));
-    EXPECT_NEAR(r.bbox_min.y(), 0.0, 0.02);  // built standing on y = 0
+    EXPECT_NEAR(r.bbox_min.y(), 0.012, 1e-9);  // built standing on y = 0, its soles cut flat a little above it
   }
   EXPECT_EQ(find_zoo_design(zoo, "no such design"), nullptr);
 }
