@@ -65,10 +65,21 @@ std::vector<Foot> find_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& 
 
 double rest_foot_tolerance(double height) { return std::max(5e-4, 0.01 * height); }
 
-std::vector<Foot> rest_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& X) {
+double lifted_foot_tolerance(double height) { return std::max(2e-3, 0.05 * height); }
+
+std::vector<Foot> rest_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& X, bool lifted) {
   double hi = 0;
   for (Eigen::Index i = 1; i < X.size(); i += 3) hi = std::max(hi, X[i]);
-  return find_feet(surface, X, rest_foot_tolerance(hi));
+  std::vector<Foot> feet = find_feet(surface, X, rest_foot_tolerance(hi));
+  if (!lifted) return feet;
+  std::vector<char> in_foot(X.size() / 3, 0);
+  for (const Foot& f : feet)
+    for (int i : f.nodes) in_foot[i] = 1;
+  for (Foot& f : find_feet(surface, X, lifted_foot_tolerance(hi))) {
+    const bool touches = std::any_of(f.nodes.begin(), f.nodes.end(), [&](int i) { return in_foot[i] != 0; });
+    if (!touches) feet.push_back(std::move(f));
+  }
+  return feet;
 }
 
 std::vector<Eigen::Vector2d> convex_hull_xz(std::vector<Eigen::Vector2d> p) {

@@ -29,9 +29,15 @@ std::vector<Foot> find_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& 
 // height, at least 0.5 mm (meshing leaves a sole a little uneven). The stand check, the
 // motor assembly's place and the rig all read the rest shape's feet with it.
 double rest_foot_tolerance(double height);
+// how far up a patch of a rest shape `height` [m] tall is still a foot it lands on when it
+// settles: 5% of the height, at least 2 mm (meshing, a scan or a hand-made model leaves the
+// soles of a design a millimetre or two apart in height)
+double lifted_foot_tolerance(double height);
 // the feet of a rest shape: positions X (3N) measured from its lowest point (y = 0 there),
-// within rest_foot_tolerance of its height
-std::vector<Foot> rest_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& X);
+// the patches within rest_foot_tolerance of the ground, and (with `lifted`) after them the
+// patches within lifted_foot_tolerance that touch none of those (a foot's `lowest` says how
+// far up it is)
+std::vector<Foot> rest_feet(const RowMatrixX3i& surface, const Eigen::VectorXd& X, bool lifted = true);
 
 // each surface node's third of the xz-projected area of its triangles (0 for inner nodes) [m^2]
 Eigen::VectorXd projected_node_areas(const RowMatrixX3i& surface, const Eigen::VectorXd& x);

@@ -290,21 +290,11 @@ Result<RigResult> suggest_cables(const RobotSpec& input, const TetMesh& mesh, co
   r.lowest = lo.y();
   Eigen::VectorXd Xg = X;  // heights above the lowest point
   for (int i = 0; i < n; ++i) Xg[3 * i + 1] -= lo.y();
-  std::vector<Foot> feet = rest_feet(surface, Xg);  // within r.foot_tolerance
   // feet that meshing lifted a little (up to 5% of the height) still stand once it settles
-  r.lifted_tolerance = std::max(2e-3, 0.05 * H);
-  {
-    std::vector<char> in_foot(n, 0);
-    for (const Foot& f : feet)
-      for (int i : f.nodes) in_foot[i] = 1;
-    for (Foot& f : find_feet(surface, Xg, r.lifted_tolerance)) {
-      bool touches = false;
-      for (int i : f.nodes) touches = touches || in_foot[i];
-      if (touches) continue;
-      f.centroid.y() += lo.y();
-      feet.push_back(f);
-    }
-  }
+  r.lifted_tolerance = lifted_foot_tolerance(H);
+  std::vector<Foot> feet = rest_feet(surface, Xg);  // within r.foot_tolerance, then the lifted ones
+  for (Foot& f : feet)
+    if (f.lowest > r.foot_tolerance) f.centroid.y() += lo.y();
   for (Foot& f : feet) f.lowest += lo.y();
   for (const Foot& f : feet) {
     RigFoot rf;
