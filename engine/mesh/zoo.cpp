@@ -161,7 +161,9 @@ ZooDesign quadruped_design(const std::string& name, const std::string& what, con
   z.description = what;
   z.solid = quadruped(q);
   const double front = q.head ? 0.5 * q.length + 3.0 * q.head_size : 0.5 * q.length;
-  const double top = q.leg_height + q.body_thickness + (q.head ? 2.3 * q.head_size : 0.0);
+  // (a thick leg's top, its radius over the hip, may stand above the body's back)
+  const double top = std::max(q.leg_height + q.body_thickness + (q.head ? 2.3 * q.head_size : 0.0),
+                              q.leg_height + 0.7 * q.body_thickness + q.leg_radius);
   z.lo = V(-0.5 * q.length - 0.05, -0.05, -0.5 * q.width - 0.05);
   z.hi = V(front + 0.05, top + 0.05, 0.5 * q.width + 0.05);
   z.may_not_stand = may_not_stand;
