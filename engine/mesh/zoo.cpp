@@ -191,8 +191,8 @@ std::vector<ZooDesign> zoo_designs() {
   }
   {
     Quadruped q;
-    q.length = 1.0, q.width = 0.18, q.leg_radius = 0.05, q.leg_height = 0.35;
-    zoo.push_back(quadruped_design("quadruped-narrow", "a narrow body (1.0 x 0.18) on tall legs close together", q));
+    q.length = 1.0, q.width = 0.2, q.leg_radius = 0.035, q.leg_height = 0.35;
+    zoo.push_back(quadruped_design("quadruped-narrow", "a narrow body (1.0 x 0.2) on tall legs close together", q));
   }
   {
     Quadruped q;
@@ -201,7 +201,7 @@ std::vector<ZooDesign> zoo_designs() {
   }
   {
     Quadruped q;
-    q.length = 1.0, q.width = 0.45, q.leg_radius = 0.13, q.leg_height = 0.25;
+    q.length = 1.0, q.width = 0.6, q.leg_radius = 0.13, q.leg_height = 0.25;  // (apart: a leg's width is 4.4 radii of the body's)
     zoo.push_back(quadruped_design("quadruped-thick-legs", "thick short legs (radius 0.13 of a 1.0 body)", q));
   }
   {
