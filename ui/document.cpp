@@ -37,12 +37,39 @@ Document::Document() { spec_.name = "untitled"; }
 
 Document Document::blank(const std::string& name) {
   Document d;
-  // (not yet new_design_spec, the paper's foam, ground and assembly that 'mesh --out' and 'rig'
-  // give: the GUI test's slender quadruped falls over under the paper's assembly at 30 kPa)
-  d.spec_.name = name;
+  // the paper's foam, ground and motor assembly rule, as 'mesh --out' and 'rig' give it
+  // (spec/motor_defaults.hpp): the assembly follows the motor count until the designer sets it
+  d.spec_ = new_design_spec(name);
+  d.new_design_ = true;
   d.mark_clean();
   return d;
 }
+
+std::string result_path_beside(const std::string& robot_path) {
+  const std::filesystem::path p(robot_path);
+  return (p.parent_path() / (p.stem().string() + ".result.json")).string();
+}
+
+namespace {
+
+// the result beside a robot file, and whether it was computed for the file as it is
+SavedResult find_saved_result(const std::string& robot_path) {
+  SavedResult out;
+  out.path = result_path_beside(robot_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(out.path, ec)) return out;
+  auto rec = load_result(out.path);
+  if (!rec) {
+    out.problem = rec.error().message;
+    return out;
+  }
+  auto bytes = read_file(robot_path);
+  out.current = bytes && fnv1a_hex(*bytes) == rec->robot_hash;
+  out.record = std::make_shared<const ResultRecord>(std::move(*rec));
+  return out;
+}
+
+}  // namespace
 
 std::string Document::title() const {
   const std::string file = path_.empty() ? std::string("unsaved") : std::filesystem::path(path_).filename().string();
@@ -170,6 +197,7 @@ Result<Document> Document::open(const std::string& path) {
   d.mesh_ = make_body_mesh(std::move(*tets), std::nullopt, !d.spec_.body.tet_mesh_path.empty());
   refresh_cable_bindings(d.spec_, d.mesh_->tets, d.mesh_->surface);
   d.path_ = path;
+  d.saved_result_ = find_saved_result(path);
   d.mark_clean();
   return d;
 }
@@ -191,7 +219,7 @@ Result<Document> Document::open_draft(const std::string& path) {
   return d;
 }
 
-Status Document::save(const std::string& path) {
+Status Document::save(const std::string& path, const ResultRecord* result) {
   namespace fs = std::filesystem;
   RobotSpec out = spec_;
   const fs::path target(path);
@@ -205,6 +233,16 @@ Status Document::save(const std::string& path) {
     out.body.surface_mesh_path.clear();
   }
   if (auto st = save_robot(path, out); !st) return st;
+  if (result) {
+    // the result names the file's bytes: a later change of the file makes it an earlier version's
+    auto bytes = read_file(path);
+    if (!bytes) return bytes.error();
+    ResultRecord kept = *result;
+    kept.robot_path = target.filename().string();
+    kept.robot_hash = fnv1a_hex(*bytes);
+    if (auto st = save_result(result_path_beside(path), kept); !st) return st;
+    saved_result_ = {std::make_shared<const ResultRecord>(std::move(kept)), result_path_beside(path), true, ""};
+  }
   out.base_dir = dir.string();
   spec_ = out;
   if (mesh_ && !mesh_->saved) {

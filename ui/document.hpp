@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/result.hpp"
+#include "io/result_io.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_io.hpp"
 #include "opt/gait.hpp"
@@ -30,6 +31,16 @@ struct BodyMesh {
 };
 std::shared_ptr<const BodyMesh> make_body_mesh(TetMesh tets, std::optional<SurfaceMesh> imported, bool saved,
                                                std::uint64_t source_id = 0);
+
+// the result kept with a saved design: <stem>.result.json beside the robot file <stem>.json,
+// naming the robot file's bytes it was computed for (its hash)
+std::string result_path_beside(const std::string& robot_path);
+struct SavedResult {
+  std::shared_ptr<const ResultRecord> record;  // null when none is beside the robot file (or it cannot be read)
+  std::string path;                            // where it is
+  bool current = false;                        // computed for the design as the robot file has it now
+  std::string problem;                         // why it could not be read, if it could not
+};
 
 // the first of m1, m2, ... that no marker of `spec` is named
 std::string free_marker_name(const RobotSpec& spec);
@@ -73,7 +84,11 @@ class Document {
   static Result<Document> open(const std::string& path);
   // an autosave: the design may be incomplete (not yet valid)
   static Result<Document> open_draft(const std::string& path);
-  Status save(const std::string& path);    // atomic; writes <stem>.mesh beside it if the mesh is not on disk
+  // atomic; writes <stem>.mesh beside it if the mesh is not on disk, and `result` (the latest
+  // result computed for this design, if any) as <stem>.result.json, naming these bytes
+  Status save(const std::string& path, const ResultRecord* result = nullptr);
+  // the result found beside the robot file when it was opened (open() reads it)
+  const SavedResult& saved_result() const { return saved_result_; }
   void mark_clean_as(const std::string& path) { path_ = path, mark_clean(); }
   // the file this work belongs to, though it is not what that file holds (recovered work)
   void mark_unsaved_as(const std::string& path) { path_ = path, has_clean_ = false, dirty_ = true; }
@@ -100,6 +115,7 @@ class Document {
   std::string path_;
   bool dirty_ = false;
   bool new_design_ = false;
+  SavedResult saved_result_;
   // the state last saved or opened: undoing back to it clears the unsaved mark
   RobotSpec clean_spec_;
   std::shared_ptr<const BodyMesh> clean_mesh_;

@@ -170,7 +170,12 @@ void Editor::poll_background() {
   // an opened robot's own surface is the source for meshing it again (or at another scale)
   if (doc_.mesh() && !meshing_.raw && !meshing_.busy()) meshing_.adopt_body(*doc_.mesh());
   compiler_.poll(doc_);
-  stand_.poll(doc_, log_);
+  if (stand_.poll(doc_, log_)) {
+    // the settling is the motion shown, until an optimization's replaces it
+    optimization_.show_settling(stand_.settling);
+    state_.playback.frame = 0;
+    state_.playback.playing = true;
+  }
   if (stand_.apply_requested) stand_.apply(doc_, log_);
 }
 
@@ -238,12 +243,16 @@ void Editor::draw_panels(Commands& commands) {
   if (open.path) ShowPathPanel(&open.path, doc_, s.selection, s.tool, probe_, log_);
   if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, probe_, log_);
   if (open.optimize)
-    ShowOptimizePanel(&open.optimize, doc_, s.selection, *optimization_.snapshot, busy, &open.gait, probe_, commands);
+    ShowOptimizePanel(&open.optimize, doc_, s.selection, *optimization_.snapshot, optimization_.verdict_result(), busy,
+                      &open.gait, probe_, commands);
   if (open.playback)
-    ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, s.playback, s.view, dialog_, probe_, log_, tracking_);
+    ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, optimization_.shows_settling(), s.playback, s.view, dialog_,
+                      probe_, log_, tracking_);
   if (open.markers) ShowMarkersPanel(&open.markers, doc_, s.selection, s.tool, tracking_, probe_);
-  if (open.calibrate) ShowCalibratePanel(&open.calibrate, doc_, calibration_, tracking_, shown, dialog_, probe_, log_);
-  if (open.hardware) ShowHardwarePanel(&open.hardware, doc_, shown, s.playback.frame, motors_, probe_, log_);
+  // motors and calibration play a run's controls, never the settling's
+  const OptimizationSnapshot* run = optimization_.shown_run();
+  if (open.calibrate) ShowCalibratePanel(&open.calibrate, doc_, calibration_, tracking_, run, dialog_, probe_, log_);
+  if (open.hardware) ShowHardwarePanel(&open.hardware, doc_, run, s.playback.frame, motors_, probe_, log_);
   if (open.fields) ShowAllFieldsPanel(&open.fields, doc_, s.field_filter, probe_);
   if (open.log) ShowLogPanel(&open.log, log_);
   if (open.help) ShowHelpWindow(&open.help);

@@ -42,7 +42,23 @@ void Editor::open_robot(const std::string& path, const std::string& then_result)
     log_.add("opened " + path);
     frame_robot();
     std::error_code ec;
-    if (!then_result.empty() && fs::exists(then_result, ec)) open_result(then_result);
+    if (!then_result.empty() && fs::exists(then_result, ec)) {
+      open_result(then_result);
+      return;
+    }
+    // the result saved with the design: shown again (simulated, not optimized) if it was
+    // computed for the design as the file has it
+    const SavedResult& kept = doc_.saved_result();
+    if (!kept.problem.empty()) {
+      log_.add("the result beside it (" + kept.path + ") cannot be read: " + kept.problem, true);
+    } else if (kept.record && !kept.current) {
+      log_.add("the result beside it (" + kept.path + ") was computed for an earlier version of the design: not shown "
+               "(File > Open result shows it anyway, as computed for another design)", true);
+    } else if (kept.record && optimization_.open_record(kept.record, kept.path, doc_, log_)) {
+      log_.add("restoring the result saved with the design (" + kept.path + ")");
+      state_.playback.frame = 0;
+      state_.playback.playing = true;
+    }
   });
 }
 
@@ -58,13 +74,15 @@ bool Editor::save(bool ask_path) {
 }
 
 void Editor::save_to(const std::string& path) {
-  if (auto st = doc_.save(path); !st) {
+  // the latest result computed for this design is kept with it
+  const ResultRecord* result = optimization_.result_for(doc_);
+  if (auto st = doc_.save(path, result); !st) {
     log_.add("not saved: " + st.error().message + " (your design is unchanged in the editor; try another folder)", true);
     return;
   }
   autosave_.remove();
   settings_.add_recent(path);
-  log_.add("saved " + path);
+  log_.add("saved " + path + (result ? " with its result (" + result_path_beside(path) + ")" : std::string()));
 }
 
 void Editor::frame_robot() {
@@ -154,7 +172,7 @@ void Editor::on_drop(const std::vector<std::string>& paths) {
 
 void Editor::render_viewport(int fb_w, int fb_h) {
   glViewport(0, 0, fb_w, fb_h);
-  glClearColor(0.16f, 0.17f, 0.20f, 1.0f);
+  glClearColor(kBackground[0], kBackground[1], kBackground[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const OptimizationSnapshot* shown = optimization_.shown();
   const SurfaceMesh* imported = pending_surface();

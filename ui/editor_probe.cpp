@@ -72,6 +72,20 @@ void Editor::write_probe_state() {
     st["com_dx"] = b.x() - a.x();
     st["body_length"] = shown->model->body_length;
   }
+  // what is shown: the stand check's settling, a run's (or an opened result's) motion, or none
+  st["motion"] = optimization_.shows_settling() ? "settling" : shown ? "run" : "none";
+  st["motion_frames"] = shown ? static_cast<int>(shown->best->states.size()) : 0;
+  if (const ResultRecord* r = optimization_.verdict_result()) {
+    const RunVerdict v = run_verdict(*r);
+    st["verdict"] = v.headline;
+    st["verdict_walks"] = v.walks;
+  }
+  st["stand"] = stand_.report ? stance_word(stand_.report->verdict) : "";
+  st["stand_busy"] = stand_.task.busy();
+  st["saved_result"] = doc_.saved_result().record ? doc_.saved_result().path : "";
+  st["saved_result_current"] = doc_.saved_result().current;
+  st["new_design"] = doc_.new_design();
+  st["assembly_mass"] = doc_.spec().motor_mass.mass;
   const auto g = selected_gait(doc_, sel);
   st["gait"] = g.name;
   st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included

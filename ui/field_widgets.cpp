@@ -26,6 +26,13 @@ ShownUnit shown_unit(const char* si) {
   return {si, 1.0};
 }
 
+NumberRange field_range(const Field& f, double scale) {
+  NumberRange r;
+  if (f.has_low()) r.lo = f.lo * scale, r.lo_open = f.lo_open;
+  if (f.has_high()) r.hi = f.hi * scale, r.hi_open = f.hi_open;
+  return r;
+}
+
 void field_tip(const Field& f) {
   if (!ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) return;
   std::string text = f.help ? f.help : f.title();
@@ -52,12 +59,14 @@ bool draw_field(const char* id, const Field& f, double& v) {
   const ShownUnit u = shown_unit(f.unit);
   double shown = v * u.scale;
   field_label(id, f, u.label);
-  const bool edited = ImGui::InputScalar(id, ImGuiDataType_Double, &shown, nullptr, nullptr, "%.6g");
+  // keep it in its range (in the unit shown): a closed bound is reached, saying so; an open
+  // one is not (the edit is refused, saying why)
+  const bool edited = input_number(id, shown, field_range(f, u.scale), "%.6g", u.label);
   field_tip(f);
+  show_number_note(id);
   if (!edited || !std::isfinite(shown)) return false;
   double si = shown / u.scale;
-  // keep it in its range: a closed bound is reached, an open one is not (the edit is dropped)
-  if (f.has_low()) si = std::max(si, f.lo);
+  if (f.has_low()) si = std::max(si, f.lo);  // round-off of the unit's scale
   if (f.has_high()) si = std::min(si, f.hi);
   if (!f.in_range(si) || si == v) return false;
   v = si;
@@ -65,10 +74,14 @@ bool draw_field(const char* id, const Field& f, double& v) {
 }
 
 bool draw_field(const char* id, const Field& f, int& v) {
-  int shown = v;
+  double shown = v;
   field_label(id, f, f.unit);
-  const bool edited = ImGui::InputScalar(id, ImGuiDataType_S32, &shown, nullptr, nullptr, "%d");
+  NumberRange range = field_range(f, 1.0);
+  range.integer = true;
+  if (f.has_none) range.lo = std::min(range.lo, static_cast<double>(f.none_value)), range.lo_open = false;
+  const bool edited = input_number(id, shown, range, "%.0f", f.unit);
   field_tip(f);
+  show_number_note(id);
   if (!edited) return false;
   double d = shown;
   if (f.has_low()) d = std::max(d, f.lo);
@@ -143,7 +156,7 @@ bool draw_field(const char* id, const Field& f, std::array<double, 3>& v) {
   const ShownUnit u = shown_unit(f.unit);
   double shown[3] = {v[0] * u.scale, v[1] * u.scale, v[2] * u.scale};
   field_label(id, f, u.label);
-  const bool edited = ImGui::InputScalarN(id, ImGuiDataType_Double, shown, 3, nullptr, nullptr, "%.4g");
+  const bool edited = ImGui::InputScalarN(id, ImGuiDataType_Double, shown, 3, nullptr, nullptr, "%.4g", ImGuiInputTextFlags_CharsScientific);
   field_tip(f);
   if (!edited) return false;
   std::array<double, 3> next;

@@ -7,6 +7,7 @@
 
 #include "common/json_archive.hpp"
 #include "ui/document.hpp"
+#include "ui/number_entry.hpp"
 
 namespace sinew::ui {
 
@@ -16,6 +17,8 @@ struct ShownUnit {
   double scale;  // shown = stored * scale
 };
 ShownUnit shown_unit(const char* si_unit);
+// a field's range in the unit shown (stored * scale)
+NumberRange field_range(const Field& f, double scale);
 
 // one widget per kind of member; `id` keeps ImGui's ids apart; true when the value changed
 bool draw_field(const char* id, const Field& f, double& v);

@@ -288,6 +288,15 @@ void Renderer::draw(const DrawList& list, const Eigen::Matrix4d& view_projection
   glUseProgram(0);
 }
 
+double contrast_ratio(const Color& a, const Color& b) {
+  const auto luminance = [](const Color& c) {
+    const auto lin = [](float v) { return v <= 0.04045f ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
+    return 0.2126 * lin(c[0]) + 0.7152 * lin(c[1]) + 0.0722 * lin(c[2]);
+  };
+  const double la = luminance(a), lb = luminance(b);
+  return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
 Color diverging(double t) {
   t = std::clamp(t, -1.0, 1.0);
   if (t < 0) return {float(1 + t * 0.8), float(1 + t * 0.6), 1.0f, 1.0f};

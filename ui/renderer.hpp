@@ -52,6 +52,11 @@ class Renderer {
   int u_mvp_ = -1, u_model_ = -1, u_lit_ = -1, u_point_ = -1;
 };
 
+// the viewport's background (glClearColor)
+inline constexpr Color kBackground{0.16f, 0.17f, 0.20f, 1.0f};
+// WCAG's contrast ratio of two colours' relative luminances (1: none, 21: black on white)
+double contrast_ratio(const Color& a, const Color& b);
+
 // colour ramps: blue -> white -> red for t in [-1, 1]; viridis-like for [0, 1]
 Color diverging(double t);
 Color sequential(double t);

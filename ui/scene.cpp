@@ -28,9 +28,13 @@ const Color kCom{0.95f, 0.2f, 0.6f, 1.0f};
 const Color kGrid{0.45f, 0.47f, 0.52f, 1.0f};
 const Color kProblem{1.0f, 0.15f, 0.1f, 1.0f};
 
+const Color kWire{0.74f, 0.82f, 0.95f, 1.0f}, kWireOverFaces{0.10f, 0.10f, 0.13f, 1.0f};
+
 Eigen::Vector3d node(const Eigen::VectorXd& x, int i) { return x.segment<3>(3 * i); }
 
 }  // namespace
+
+Color wire_color(bool over_faces) { return over_faces ? kWireOverFaces : kWire; }
 
 void build_scene(DrawList& L, const SceneInput& in) {
   L.clear();
@@ -38,9 +42,8 @@ void build_scene(DrawList& L, const SceneInput& in) {
   const EditorState& state = in.state;
   const OptimizationSnapshot* shown = in.shown;
   const int frame = state.playback.frame;
-  // the motion is shown when there is one and no cable is being routed
-  const bool show_motion = shown && state.tool != Tool::kRouteCable && state.tool != Tool::kSelectNodes &&
-                           state.tool != Tool::kPlaceMarker;
+  // the motion is shown while the playback plays it, or away from its start (shows_motion)
+  const bool show_motion = shows_motion(state, shown);
 
   // line widths follow the robot's size: they were chosen for the shipped robots' 13 cm,
   // so a 1 cm body keeps its legs visible and a 70 cm one its path
@@ -124,6 +127,7 @@ void build_scene(DrawList& L, const SceneInput& in) {
       // cut-away: only tets whose centroid is below the cut (along z, the robot's width), with their faces
       const double zlo = tets.nodes.col(2).minCoeff(), zhi = tets.nodes.col(2).maxCoeff();
       const double zc = state.view.show_cut ? zlo + state.view.cut_height * (zhi - zlo) : 1e30;
+      const Color wire = wire_color(!state.view.show_tets);
       for (Eigen::Index t = 0; t < tets.tets.rows(); ++t) {
         Eigen::Vector3d cen = Eigen::Vector3d::Zero();
         for (int c = 0; c < 4; ++c) cen += node(x, tets.tets(t, c)) / 4;
@@ -132,9 +136,9 @@ void build_scene(DrawList& L, const SceneInput& in) {
         for (const auto& f : faces) {
           const int a = tets.tets(t, f[0]), b = tets.tets(t, f[1]), c = tets.tets(t, f[2]);
           if (!state.view.show_tets) L.triangle(node(x, a), node(x, b), node(x, c), color_of(a, b, c));
-          L.line(node(x, a), node(x, b), {0.2f, 0.2f, 0.25f, 1});
-          L.line(node(x, b), node(x, c), {0.2f, 0.2f, 0.25f, 1});
-          L.line(node(x, c), node(x, a), {0.2f, 0.2f, 0.25f, 1});
+          L.line(node(x, a), node(x, b), wire);
+          L.line(node(x, b), node(x, c), wire);
+          L.line(node(x, c), node(x, a), wire);
         }
       }
     } else {

@@ -87,12 +87,15 @@ bool pick_ground(const Camera& camera, const Eigen::Matrix4d& world_from_robot, 
 }
 
 // a motion is shown instead of the design (the scene's rule), so the design's markers are not
-bool shown_only_motion(const SceneInput& in) {
-  return in.shown && in.state.tool != Tool::kRouteCable && in.state.tool != Tool::kSelectNodes &&
-         in.state.tool != Tool::kPlaceMarker;
-}
+bool shown_only_motion(const SceneInput& in) { return shows_motion(in.state, in.shown); }
 
 }  // namespace
+
+bool shows_motion(const EditorState& state, const OptimizationSnapshot* shown) {
+  if (!shown || !shown->best || shown->best->states.empty() || !shown->model) return false;
+  const bool edits_body = state.tool == Tool::kRouteCable || state.tool == Tool::kSelectNodes || state.tool == Tool::kPlaceMarker;
+  return !edits_body || state.playback.playing || state.playback.frame > 0;
+}
 
 namespace {
 const Eigen::Vector2f kLabelOffset(7, -7);  // a label's place beside its point, before spreading [px]
@@ -142,8 +145,7 @@ void draw_marker_labels(const Camera& camera, const Eigen::Matrix4d& world, cons
     pending.push_back({text, color});
   };
   const OptimizationSnapshot* shown = in.shown;
-  const bool motion = shown && in.state.tool != Tool::kRouteCable && in.state.tool != Tool::kSelectNodes &&
-                      in.state.tool != Tool::kPlaceMarker && !shown->model->markers.empty();
+  const bool motion = shows_motion(in.state, shown) && !shown->model->markers.empty();
   if (motion) {
     const int k = std::clamp<int>(in.state.playback.frame, 0, static_cast<int>(shown->best->states.size()) - 1);
     const MarkerComparison cmp = compare_markers(*shown->model, shown->best->states[k], k, in.tracking);
@@ -181,6 +183,7 @@ void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, co
   Tool& tool = state.tool;
   Selection& sel = state.selection;
   ViewportDrag& drag = state.drag;
+  const std::uint64_t revision_before = doc.revision();
   ImGuiIO& io = ImGui::GetIO();
   const double W = io.DisplaySize.x, H = io.DisplaySize.y;
   const Eigen::Vector2d mouse(io.MousePos.x, io.MousePos.y);
@@ -363,6 +366,8 @@ void handle_viewport_input(Camera& camera, Document& doc, EditorState& state, co
       }
     }
   }
+  // an edit with a tool: the playback goes back to its start, so the design being edited is what is seen
+  if (doc.revision() != revision_before) state.playback.playing = false, state.playback.frame = 0;
   probe.camera(camera.view(), camera.projection(W / std::max(H, 1.0)), world, int(W), int(H));
 }
 

@@ -22,6 +22,12 @@ namespace sinew::ui {
 // the robot's frame in the world: an incline (gravity rotated about +z) shown as the ground tilted
 Eigen::Matrix4d world_transform(const Document& doc, const Selection& selection, const OptimizationSnapshot* shown);
 
+// Whether the viewport shows the shown motion (else the design at rest). Playback shows it
+// whatever the tool: while it plays, or scrubbed past its first step. Paused at its start,
+// the tools that edit the body (routing cables, selecting motor nodes, placing markers) see
+// the design they edit; an edit made with them rewinds the playback to that.
+bool shows_motion(const EditorState& state, const OptimizationSnapshot* shown);
+
 // points the camera at the body (or the imported surface), with room for the path ahead
 void frame_robot(Camera& camera, const Document& doc, const SurfaceMesh* imported);
 
@@ -36,6 +42,9 @@ struct SceneInput {
   const TrackingData* tracking = nullptr;  // tracked markers drawn beside the simulated ones, if opened
 };
 void build_scene(DrawList& list, const SceneInput& in);
+// the tets' edges: light on the background when drawn alone (the wireframe), dark over the
+// body's faces (the cut-away); both read at a contrast ratio of 4.5 or more
+Color wire_color(bool over_faces);
 
 // text labels beside points on the screen, moved apart so none covers another: each is
 // tried at its anchor (+7, -7 px) and then, while it overlaps one already placed, one line

@@ -204,6 +204,10 @@ Result<StandReport> settle_and_classify(const RobotSpec& spec, const TetMesh& me
   r.seconds_per_step = record.reports.empty() ? 0 : seconds / static_cast<double>(record.reports.size());
   r.rollout_steps = spec.simulation.steps;
   r.rollout_seconds = r.seconds_per_step * r.rollout_steps;
+  if (o.keep_frames) {  // the settling as it went, for the editor's playback
+    r.frames.push_back((*model)->rest_positions());
+    for (auto& x : record.states) r.frames.push_back(std::move(x));
+  }
   return r;
 }
 

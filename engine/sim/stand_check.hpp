@@ -87,6 +87,9 @@ struct StandReport {
   std::vector<CableStandCheck> cables;
   std::vector<StandAdvice> advice;
   std::string description;        // the verdict in one sentence with its numbers
+  // the settling of the design as given, frame by frame (the rest shape first, then each
+  // step's state), with StandCheckOptions::keep_frames; not written by to_json
+  std::vector<Eigen::VectorXd> frames;
   std::string summary() const;    // the report for a terminal, several lines
   Json to_json() const;
 };
@@ -97,6 +100,7 @@ struct StandCheckOptions {
   bool advise = true;             // work out (and try) the changes that make it stand
   int advice_rounds = 3;          // re-settlings while looking for a change that works
   const std::atomic<bool>* cancel = nullptr;
+  bool keep_frames = false;       // fill StandReport::frames (the editor plays the settling)
 };
 
 // settles the compiled design and says what it did; with options.advise, the advised

@@ -13,7 +13,7 @@
 namespace sinew::ui {
 
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& s,
-                       bool busy, bool* show_gait, Probe& probe, Commands& commands) {
+                       const ResultRecord* result, bool busy, bool* show_gait, Probe& probe, Commands& commands) {
   if (!begin_panel("Optimize", open, 0, 237, 350, 330, true)) return end_panel();
   ImGui::Text("gait '%s'", selected_gait_name(doc, selection).c_str());
   ImGui::SameLine();
@@ -51,6 +51,19 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
     if (s.design_revision != doc.revision())
       ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1),
                          "stale: the design changed since this run started;\nit keeps working on its own copy");
+  }
+  // the finished run's verdict: does it walk, how fast, which way, and what was tried
+  if (result && (s.state == JobState::kFinished || s.state == JobState::kCancelled)) {
+    const RunVerdict v = run_verdict(*result);
+    section("verdict");
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextColored(v.walks ? ImVec4(0.55f, 0.9f, 0.55f, 1) : ImVec4(1, 0.7f, 0.35f, 1), "%s", v.headline.c_str());
+    probe.item("optimize.verdict");
+    tip(v.verdict.c_str());
+    ImGui::TextUnformatted(v.heading.c_str());
+    ImGui::TextDisabled("%s", v.tried.c_str());
+    if (!v.walks && !v.evaluated) ImGui::TextWrapped("%s", v.verdict.c_str());
+    ImGui::PopTextWrapPos();
   }
   if (s.iterations.size() > 0) {
     std::vector<float> obj, speed;

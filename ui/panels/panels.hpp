@@ -78,12 +78,14 @@ void ShowPathPanel(bool* open, Document& doc, Selection& selection, Tool& tool, 
 void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe& probe, Log& log);
 
 // [SECTION] ui/panels/optimize_panel.cpp
+// `result`: the finished result whose verdict is shown (an opened file's own record), if any
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& snapshot,
-                       bool optimizing, bool* show_gait, Probe& probe, Commands& commands);
+                       const ResultRecord* result, bool optimizing, bool* show_gait, Probe& probe, Commands& commands);
 
 // [SECTION] ui/panels/playback_panel.cpp
+// `settling`: the motion shown is the stand check's settling, not a gait
 void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* shown,
-                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
+                       bool settling, Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
                        const Tracking& tracking);
 
 // [SECTION] ui/panels/hardware_panel.cpp

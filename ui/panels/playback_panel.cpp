@@ -11,11 +11,11 @@
 namespace sinew::ui {
 
 void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, const OptimizationSnapshot* s,
-                       Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
+                       bool settling, Playback& playback, ViewOptions& view, FileDialog& dialog, Probe& probe, Log& log,
                        const Tracking& tracking) {
   if (!begin_panel("Playback", open, 0, 569, 350, 207, true)) return end_panel();
   if (!s) {
-    ImGui::TextWrapped("No motion yet: start an optimization, or File > Open result.");
+    ImGui::TextWrapped("No motion yet: start an optimization, File > Open result, or Check stand (Body panel) to see it settle.");
     end_panel();
     return;
   }
@@ -35,7 +35,14 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
   if (tipped(ImGui::SliderInt("##frame", &playback.frame, 0, frames - 1, "step %d"), "scrub through the motion, one simulation step at a time")) playback.playing = false;
   probe.item("playback.timeline");
   ImGui::Text("t = %.2f s of %.2f s", playback.frame * dt, (frames - 1) * dt);
-  if (!s->speeds.empty()) ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
+  if (settling) {
+    ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "showing the settling of Check stand");
+    probe.item("playback.settling");
+    tip("the robot settling on the ground under its weight with the motors off, as Check stand (Body panel) saw it;
+an optimization's motion replaces it");
+  } else if (!s->speeds.empty()) {
+    ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
+  }
   if (tracking.data) {
     // the tracked markers beside the simulated ones, at this frame
     const int k = std::clamp<int>(playback.frame, 0, frames - 1);

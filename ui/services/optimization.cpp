@@ -1,9 +1,48 @@
 // The optimization service (ui/services/optimization.hpp): the optimization job and the motion it shows.
 #include "ui/services/optimization.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "io/result_io.hpp"
 
 namespace sinew::ui {
+
+RunVerdict run_verdict(const ResultRecord& r) {
+  RunVerdict v;
+  v.verdict = r.verdict;
+  const double target = r.gait ? r.gait->target.speed : 0;           // [m/s]
+  const double speed = r.speed_body_lengths_per_min * r.body_length / 60;  // [m/s] along the target
+  const double ratio = target > 0 ? speed / target : 0;
+  // the verdict's own threshold (opt/optimizer.cpp gait_verdict): a quarter of the target's speed
+  v.walks = target > 0 ? ratio >= 0.25 : speed > 0;
+  v.evaluated = r.gait && r.gait->iterations == 0 && r.discovery_evaluations == 0;
+  char b[320];
+  if (v.walks)
+    std::snprintf(b, sizeof b, "walks at %.1f mm/s, %.0f%% of the target's %.1f mm/s (%.2f body lengths a minute)",
+                  speed * 1e3, 100 * ratio, target * 1e3, r.speed_body_lengths_per_min);
+  else
+    std::snprintf(b, sizeof b, "does not walk: %.1f mm/s along the target path against its %.1f mm/s (%.0f%%)",
+                  speed * 1e3, target * 1e3, 100 * ratio);
+  v.headline = b;
+  std::snprintf(b, sizeof b, "heading: turned %.0f deg (the target %.0f deg)", r.heading_change_deg, r.target_heading_change_deg);
+  v.heading = b;
+  if (v.evaluated) {
+    v.tried = "tried: the controls as given (simulated, not optimized)";
+  } else {
+    const int iterations = r.iterations.empty() ? 0 : r.iterations.back().iteration;
+    std::snprintf(b, sizeof b, "tried: %d Gauss-Newton iteration%s", iterations, iterations == 1 ? "" : "s");
+    v.tried = b;
+    if (!r.stop_reason.empty()) v.tried += " (" + r.stop_reason + ")";
+    if (r.discovery_evaluations > 0) {
+      std::snprintf(b, sizeof b, " after gait discovery: %d candidate controls, the best from %s", r.discovery_evaluations,
+                    r.discovery_origin.empty() ? "?" : r.discovery_origin.c_str());
+      v.tried += b;
+    }
+  }
+  return v;
+}
 
 void Optimization::poll(Log& log) {
   auto s = job.snapshot();
@@ -16,6 +55,18 @@ void Optimization::poll(Log& log) {
     log.add("optimization failed: " + s->message, true);
     logged_sequence = s->sequence;
   }
+  // a finished (or cancelled) run's verdict, once
+  if ((s->state == JobState::kFinished || s->state == JobState::kCancelled) && s->result && s->sequence > verdict_sequence) {
+    verdict_sequence = s->sequence;
+    const ResultRecord& r = *verdict_result();
+    const RunVerdict v = run_verdict(r);
+    std::string line = shown_is_loaded ? "result '" + r.gait_name + "' (" + loaded_path + "): "
+                                       : "optimization of gait '" + r.gait_name + "' " +
+                                             (s->state == JobState::kCancelled ? "cancelled" : "finished") + ": ";
+    line += v.headline + "; " + v.heading + "; " + v.tried;
+    if (!v.walks && !v.evaluated) line += ". " + v.verdict;
+    log.add(line);
+  }
 }
 
 void Optimization::forget() {
@@ -23,6 +74,25 @@ void Optimization::forget() {
   forgotten_sequence = job.snapshot()->sequence;
   snapshot = std::make_shared<OptimizationSnapshot>();
   shown_is_loaded = false;
+  loaded.reset();
+  loaded_path.clear();
+  settling.reset();
+}
+
+void Optimization::show_settling(std::shared_ptr<const OptimizationSnapshot> motion) {
+  settling = std::move(motion);
+  settling_since = std::max(snapshot ? snapshot->sequence : 0, job.snapshot()->sequence);
+}
+
+const ResultRecord* Optimization::verdict_result() const {
+  if (!snapshot || !snapshot->result) return nullptr;
+  return shown_is_loaded && loaded ? loaded.get() : snapshot->result.get();
+}
+
+const ResultRecord* Optimization::result_for(const Document& doc) const {
+  if (!snapshot || !snapshot->result || snapshot->design_revision != doc.revision()) return nullptr;
+  if (snapshot->state != JobState::kFinished && snapshot->state != JobState::kCancelled) return nullptr;
+  return verdict_result();
 }
 
 bool Optimization::start(const Document& doc, const GaitSettings& gait, bool warm_start, Log& log) {
@@ -45,7 +115,8 @@ bool Optimization::start(const Document& doc, const GaitSettings& gait, bool war
   // and takes them back between frames, which the editor draws only when needed
   req.nice_increment = 10;
   if (warm_start) {
-    const OptimizationSnapshot* s = shown();
+    // the run's (or the opened result's) motion, even while the settling is shown
+    const OptimizationSnapshot* s = shown_run();
     if (!s || !s->result) {
       log.add("no result to continue from: start an optimization first", true);
       return false;
@@ -57,6 +128,8 @@ bool Optimization::start(const Document& doc, const GaitSettings& gait, bool war
     req.warm_keyframes = s->result->keyframes;
   }
   shown_is_loaded = false;
+  loaded.reset();
+  loaded_path.clear();
   if (auto st = job.start(std::move(req)); !st) {
     log.add(st.error().message, true);
     return false;
@@ -71,6 +144,11 @@ bool Optimization::open_result(const std::string& path, const Document& doc, Log
     log.add("could not open result: " + rec.error().message, true);
     return false;
   }
+  return open_record(std::make_shared<const ResultRecord>(std::move(*rec)), path, doc, log);
+}
+
+bool Optimization::open_record(std::shared_ptr<const ResultRecord> rec, const std::string& path, const Document& doc,
+                               Log& log) {
   if (!doc.mesh()) {
     log.add("open the robot the result was computed for first (" + rec->robot_path + ")", true);
     return false;
@@ -99,6 +177,8 @@ bool Optimization::open_result(const std::string& path, const Document& doc, Log
     return false;
   }
   shown_is_loaded = true;
+  loaded = std::move(rec);
+  loaded_path = path;
   log.add("simulating result " + path);
   return true;
 }

@@ -1,8 +1,25 @@
 #include "ui/services/stand.hpp"
 
+#include "model/compile.hpp"
 #include "ui/services/log.hpp"
 
 namespace sinew::ui {
+
+std::shared_ptr<const OptimizationSnapshot> settling_motion(const StandReport& report, std::shared_ptr<const Model> model,
+                                                            std::uint64_t revision) {
+  if (!model || report.frames.empty()) return nullptr;
+  auto tr = std::make_shared<Trajectory>();
+  tr->states = report.frames;
+  tr->controls = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(report.frames.size()) - 1, model->num_motors());
+  auto s = std::make_shared<OptimizationSnapshot>();
+  s->state = JobState::kFinished;
+  s->message = "settling (Check stand, motors off): the robot " + std::string(stance_word(report.verdict));
+  s->design_revision = revision;
+  s->controls = tr->controls;
+  s->best = std::move(tr);
+  s->model = std::move(model);
+  return s;
+}
 
 void StandCheck::start(const Document& doc) {
   if (!doc.mesh()) return;
@@ -10,24 +27,35 @@ void StandCheck::start(const Document& doc) {
   TetMesh mesh = doc.mesh()->tets;
   revision = doc.revision();
   error.clear();
-  task.start("checking whether it stands", [spec = std::move(spec), mesh = std::move(mesh)](const std::atomic<bool>& cancel) {
-    StandCheckOptions o;
-    o.cancel = &cancel;
-    return check_stand(spec, mesh, o);
-  });
+  task.start("checking whether it stands",
+             [spec = std::move(spec), mesh = std::move(mesh)](const std::atomic<bool>& cancel) -> Result<StandOutcome> {
+               StandCheckOptions o;
+               o.cancel = &cancel;
+               o.keep_frames = true;  // the editor plays the settling
+               auto r = check_stand(spec, mesh, o);
+               if (!r) return r.error();
+               StandOutcome out{std::move(*r), nullptr};
+               if (auto m = compile_model(spec, mesh)) out.model = *m;  // it compiled for the check
+               return out;
+             });
 }
 
-void StandCheck::poll(const Document&, Log& log) {
-  if (auto r = task.poll()) {
-    if (!*r) {
-      error = r->error().message;
-      report.reset();
-      log.add("stand check: " + error, true);
-      return;
-    }
-    report = std::move(**r);
-    log.add("stand check: the robot " + report->description, report->verdict != Stance::kStands);
+bool StandCheck::poll(const Document&, Log& log) {
+  auto r = task.poll();
+  if (!r) return false;
+  if (!*r) {
+    error = r->error().message;
+    report.reset();
+    log.add("stand check: " + error, true);
+    return false;
   }
+  StandOutcome& out = **r;
+  settling = settling_motion(out.report, out.model, revision);
+  out.report.frames.clear();  // kept once, in the motion
+  out.report.frames.shrink_to_fit();
+  report = std::move(out.report);
+  log.add("stand check: the robot " + report->description, report->verdict != Stance::kStands);
+  return settling != nullptr;
 }
 
 void StandCheck::apply(Document& doc, Log& log) {
