@@ -65,6 +65,7 @@ endif()
 if(TARGET sinew_ui)
   # the document model of the editor needs no display
   sinew_test(test_ui_document SOURCES ui/document_test.cpp ui/concurrent_edit_test.cpp ui/renderer_test.cpp ui/editor_state_test.cpp ui/viewport_test.cpp
+             ui/number_entry_test.cpp ui/panel_layout_test.cpp
              ui/services_test.cpp ui/settings_test.cpp
              LIBS sinew_ui)
 endif()

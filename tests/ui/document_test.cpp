@@ -15,6 +15,7 @@
 
 #include "common/atomic_file.hpp"
 #include "mesh/primitives.hpp"
+#include "spec/motor_defaults.hpp"
 
 namespace sinew::ui {
 namespace {
@@ -88,6 +89,104 @@ TEST(Document, AMeshMadeInTheEditorIsSavedWithTheDesign) {
   auto back = Document::open(path);
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back->mesh()->tets.tets.rows(), d.mesh()->tets.tets.rows());
+  fs::remove_all(dir);
+}
+
+TEST(Document, NewAdoptsThePapersDefaultsAndItsAssemblyFollowsTheMotors) {
+  Document d = Document::blank("untitled");
+  EXPECT_TRUE(d.new_design()) << "the motors panel's follow rule is on for a design made by New";
+  EXPECT_FALSE(d.dirty());
+  const RobotSpec paper = new_design_spec("untitled");
+  EXPECT_EQ(d.spec(), paper) << "as 'sinew --headless mesh --out X.json' makes it";
+  EXPECT_EQ(d.spec().material.density, 151.0);
+  EXPECT_EQ(d.spec().material.youngs_modulus, 3.0e4);
+  EXPECT_EQ(d.spec().ground.friction, 2000.0);
+  EXPECT_EQ(d.spec().ground.stiffness, 2000.0);
+  EXPECT_TRUE(d.gaits().count("walk"));
+  // the motors panel's rule: the paper's 12 g + 16 g a motor, until the designer sets it
+  for (int n = 0; n < 2; ++n)
+    d.edit("New motor", [&](RobotSpec& s) {
+      s.motors.push_back(MotorSpec{});
+      s.motors.back().name = "m" + std::to_string(n);
+      follow_motor_count(s, n);
+    }, 0);
+  EXPECT_NEAR(d.spec().motor_mass.mass, 0.044, 1e-12) << "the Tripod's two motors weigh 44 g";
+  d.edit("Assembly mass", [](RobotSpec& s) { s.motor_mass.mass = 0.030; }, 0);
+  d.edit("New motor", [&](RobotSpec& s) {
+    s.motors.push_back(MotorSpec{});
+    follow_motor_count(s, 2);
+  }, 0);
+  EXPECT_NEAR(d.spec().motor_mass.mass, 0.030, 1e-12) << "the designer's mass stays";
+  // an opened robot is not a new design
+  auto tripod = Document::open(shipped("tripod"));
+  ASSERT_TRUE(tripod.ok());
+  EXPECT_FALSE(tripod->new_design());
+}
+
+// a small result for the Tripod's two motors, as the optimizer would write it
+ResultRecord tripod_result() {
+  ResultRecord r;
+  r.robot_name = "tripod";
+  r.gait_name = "walk";
+  GaitSettings g;
+  g.name = "walk";
+  r.gait = g;
+  r.dt = 0.01;
+  r.motor_names = {"front", "back"};
+  r.controls = Eigen::MatrixXd::Constant(4, 2, 0.002);
+  r.controls_post = r.controls;
+  r.z = Eigen::VectorXd::Constant(8, 0.002);
+  r.keyframes = Eigen::MatrixXd::Constant(2, 4, 0.002);
+  r.speed_body_lengths_per_min = 1.5;
+  r.body_length = 0.13;
+  r.verdict = "walks at 3.3 mm/s";
+  return r;
+}
+
+TEST(Document, SaveKeepsTheResultWithTheDesignAndReopeningRestoresIt) {
+  const fs::path dir = fs::temp_directory_path() / ("sinew_doc_result_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto d = Document::open(shipped("tripod"));
+  ASSERT_TRUE(d.ok());
+  const std::string path = (dir / "walker.json").string();
+  // saved without a result: none beside it
+  ASSERT_TRUE(d->save(path).ok());
+  EXPECT_FALSE(fs::exists(dir / "walker.result.json"));
+  auto plain = Document::open(path);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain->saved_result().record);
+
+  // saved with its result: beside it, naming the robot file, restored by opening it
+  const ResultRecord result = tripod_result();
+  ASSERT_TRUE(d->save(path, &result).ok());
+  EXPECT_EQ(result_path_beside(path), (dir / "walker.result.json").string());
+  ASSERT_TRUE(fs::exists(dir / "walker.result.json"));
+  auto back = Document::open(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  const SavedResult& kept = back->saved_result();
+  ASSERT_TRUE(kept.record) << kept.problem;
+  EXPECT_TRUE(kept.current) << "computed for the design as the file has it";
+  EXPECT_EQ(kept.record->motor_names, result.motor_names);
+  EXPECT_EQ(kept.record->keyframes, result.keyframes);
+  EXPECT_EQ(kept.record->verdict, result.verdict);
+  EXPECT_EQ(kept.record->robot_path, "walker.json");
+
+  // the design changed and saved again without a result: the one beside it is an earlier version's
+  back->edit("Young's modulus", [](RobotSpec& s) { s.material.youngs_modulus *= 2; }, 0);
+  ASSERT_TRUE(back->save(path).ok());
+  auto changed = Document::open(path);
+  ASSERT_TRUE(changed.ok());
+  ASSERT_TRUE(changed->saved_result().record);
+  EXPECT_FALSE(changed->saved_result().current) << "not restored as if current";
+
+  // saved unchanged: the result still names these bytes
+  auto again = Document::open(path);
+  ASSERT_TRUE(again->save(path, &result).ok());
+  ASSERT_TRUE(again->save(path).ok());
+  auto same = Document::open(path);
+  ASSERT_TRUE(same.ok());
+  EXPECT_TRUE(same->saved_result().current);
   fs::remove_all(dir);
 }
 

@@ -201,6 +201,23 @@ TEST(Optimization, AnUnsavedDesignMeshedInTheEditorStarts) {
   EXPECT_FALSE(log.status_is_error()) << log.status();
   EXPECT_TRUE(doc.dirty()) << "still unsaved: nothing was written";
   EXPECT_TRUE(doc.path().empty());
+  // the run's verdict: in the Optimize panel (verdict_result) and in the log, once
+  opt.poll(log);
+  ASSERT_TRUE(opt.verdict_result());
+  EXPECT_EQ(opt.result_for(doc), opt.verdict_result()) << "the result Save keeps with the design";
+  int verdicts = 0;
+  for (const auto& [line, error] : log.lines())
+    if (line.find("optimization of gait 'walk' finished: ") == 0) {
+      ++verdicts;
+      EXPECT_NE(line.find(run_verdict(*opt.verdict_result()).headline), std::string::npos) << line;
+      EXPECT_NE(line.find("tried: "), std::string::npos) << line;
+    }
+  EXPECT_EQ(verdicts, 1) << "written to the log once";
+  {
+    Document changed = doc;
+    changed.edit("Density", [](RobotSpec& s) { s.material.density *= 2; });
+    EXPECT_FALSE(opt.result_for(changed)) << "a result for an earlier version is not saved with the design";
+  }
 
   // a run that fails: its message goes to the log in full, once
   Document bad = doc;
@@ -221,6 +238,82 @@ TEST(Optimization, AnUnsavedDesignMeshedInTheEditorStarts) {
   opt.forget();
   opt.poll(log);
   EXPECT_EQ(opt.snapshot->state, JobState::kIdle);
+  EXPECT_FALSE(opt.shown());
+}
+
+TEST(Optimization, TheVerdictSaysWhetherItWalksHowFastAndWhatWasTried) {
+  ResultRecord r;
+  GaitSettings g;
+  g.name = "walk";
+  g.target.speed = 0.002;  // [m/s]
+  g.iterations = 20;
+  r.gait = g;
+  r.gait_name = "walk";
+  r.body_length = 0.13;
+  r.speed_body_lengths_per_min = 1.2;  // 2.6 mm/s
+  r.iterations.resize(6);
+  r.iterations.back().iteration = 5;
+  r.stop_reason = "converged";
+  r.discovery_evaluations = 40;
+  r.discovery_origin = "sine";
+  r.heading_change_deg = 3;
+  RunVerdict v = run_verdict(r);
+  EXPECT_TRUE(v.walks);
+  EXPECT_FALSE(v.evaluated);
+  EXPECT_EQ(v.headline.rfind("walks at 2.6 mm/s, 130% of the target's 2.0 mm/s", 0), 0u) << v.headline;
+  EXPECT_NE(v.heading.find("turned 3 deg"), std::string::npos) << v.heading;
+  EXPECT_NE(v.tried.find("5 Gauss-Newton iterations (converged)"), std::string::npos) << v.tried;
+  EXPECT_NE(v.tried.find("40 candidate controls, the best from sine"), std::string::npos) << v.tried;
+  r.speed_body_lengths_per_min = 0.1;  // 0.2 mm/s: a tenth of the target's
+  v = run_verdict(r);
+  EXPECT_FALSE(v.walks);
+  EXPECT_EQ(v.headline.rfind("does not walk", 0), 0u) << v.headline;
+}
+
+TEST(StandCheck, TheSettlingIsPlayedUntilARunsMotionReplacesIt) {
+  auto tripod = Document::open(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
+  ASSERT_TRUE(tripod.ok()) << tripod.error().message;
+  StandCheck stand;
+  Log log;
+  stand.start(*tripod);
+  const auto t0 = Clock::now();
+  bool settled = false;
+  while (!settled && std::chrono::duration<double>(Clock::now() - t0).count() < 120) {
+    settled = stand.poll(*tripod, log);
+    if (!settled && !stand.task.busy()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(settled) << stand.error << log.status();
+  ASSERT_TRUE(stand.report);
+  EXPECT_TRUE(stand.report->frames.empty()) << "kept once, in the motion";
+  ASSERT_TRUE(stand.settling);
+  const OptimizationSnapshot& m = *stand.settling;
+  ASSERT_TRUE(m.model && m.best);
+  EXPECT_EQ(static_cast<int>(m.best->states.size()), stand.report->steps + 1) << "the rest shape, then every step";
+  EXPECT_EQ(m.best->states.front(), m.model->rest_positions());
+  EXPECT_NE(m.best->states.back(), m.best->states.front()) << "it came down on the ground";
+  EXPECT_EQ(m.design_revision, tripod->revision());
+  EXPECT_FALSE(m.result) << "no result to save, continue from or play on motors";
+
+  Optimization opt;
+  EXPECT_FALSE(opt.shown());
+  opt.show_settling(stand.settling);
+  EXPECT_EQ(opt.shown(), stand.settling.get());
+  EXPECT_TRUE(opt.shows_settling());
+  EXPECT_FALSE(opt.shown_run()) << "motors and calibration never play the settling";
+  // a run publishes a motion: it replaces the settling
+  auto run = std::make_shared<OptimizationSnapshot>();
+  run->state = JobState::kRunning;
+  run->sequence = opt.settling_since + 1;
+  run->model = m.model;
+  run->best = m.best;
+  opt.snapshot = run;
+  EXPECT_EQ(opt.shown(), run.get());
+  EXPECT_FALSE(opt.shows_settling());
+  // a later check's settling is shown over the run's motion; a new design shows neither
+  opt.show_settling(stand.settling);
+  EXPECT_TRUE(opt.shows_settling());
+  opt.forget();
   EXPECT_FALSE(opt.shown());
 }
 
