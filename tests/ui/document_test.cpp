@@ -107,7 +107,7 @@ TEST(Document, NewAdoptsThePapersDefaultsAndItsAssemblyFollowsTheMotors) {
   for (int n = 0; n < 2; ++n)
     d.edit("New motor", [&](RobotSpec& s) {
       s.motors.push_back(MotorSpec{});
-      s.motors.back().name = "m" + std::to_string(n);
+      s.motors.back().name = std::string(n == 0 ? "front" : "back");
       follow_motor_count(s, n);
     }, 0);
   EXPECT_NEAR(d.spec().motor_mass.mass, 0.044, 1e-12) << "the Tripod's two motors weigh 44 g";

@@ -62,7 +62,9 @@ TEST(SelectedGait, FallsBackToWalkThenTheFirst) {
   s.gait = "no such gait";
   EXPECT_EQ(selected_gait_name(*d, s), "walk");
   Document blank = Document::blank("b");
-  EXPECT_EQ(selected_gait(blank, s).name, "no such gait");  // nothing to fall back on: a default gait of that name
+  EXPECT_EQ(selected_gait_name(blank, s), "walk") << "a new design has the paper's walk";
+  const Document none;  // no gait at all
+  EXPECT_EQ(selected_gait(none, s).name, "no such gait");  // nothing to fall back on: a default gait of that name
 }
 
 }  // namespace

@@ -38,8 +38,7 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
   if (settling) {
     ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "showing the settling of Check stand");
     probe.item("playback.settling");
-    tip("the robot settling on the ground under its weight with the motors off, as Check stand (Body panel) saw it;
-an optimization's motion replaces it");
+    tip("the robot settling on the ground under its weight with the motors off, as Check stand (Body panel) saw it;\nan optimization's motion replaces it");
   } else if (!s->speeds.empty()) {
     ImGui::Text("gait speed %.2f body lengths per minute", s->speeds.back());
   }
