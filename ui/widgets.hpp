@@ -180,6 +180,9 @@ inline bool begin_column_panel(PanelColumn& column, const char* name, bool* open
     ImGui::SetNextWindowSize(ImVec2(kColumnWidth, std::max(120.0f, column_room(column))), ImGuiCond_Always);
     flags |= ImGuiWindowFlags_NoResize;
   } else {
+    // a window shorter than the design's 800 px: the column's panels shorter by as much (they scroll)
+    const float room = ImGui::GetIO().DisplaySize.y - kMenuBarHeight - kStatusBarHeight;
+    max_height *= std::min(1.0f, room / (kDesignHeight - kMenuBarHeight - kStatusBarHeight));
     ImGui::SetNextWindowSizeConstraints(ImVec2(kColumnWidth, 40), ImVec2(kColumnWidth, std::max(60.0f, max_height)));
     flags |= ImGuiWindowFlags_AlwaysAutoResize;
   }
