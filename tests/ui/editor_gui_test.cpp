@@ -271,6 +271,30 @@ struct ProbeCamera {
   }
 };
 
+// Check stand in the Body panel; when the design does not stand, Apply advice, and the check
+// that follows says it stands (the advice was tried before it was shown)
+void check_stand_and_follow_advice(EditorSession& ed, const std::string& stage) {
+  ed.click("body.check_stand");
+  Json j = ed.wait_for("the stand check", [](const Json& p) {
+    return !p["state"]["stand_busy"].get<bool>() && p["state"]["stand_verdict"] != "";
+  }, 180);
+  ASSERT_FALSE(j.empty());
+  std::printf("stand check: %s, %d advice\n", j["state"]["stand_verdict"].get<std::string>().c_str(),
+              j["state"]["stand_advice"].get<int>());
+  ed.screenshot(stage);
+  if (j["state"]["stand_verdict"] == "stands") return;
+  ASSERT_GT(j["state"]["stand_advice"].get<int>(), 0) << "it " << j["state"]["stand_verdict"] << " and got no advice";
+  const int rev = j["state"]["revision"].get<int>();
+  ed.click("body.apply_stand_advice");
+  j = ed.wait_for("the check of the advised design", [&](const Json& p) {
+    return p["state"]["revision"].get<int>() > rev && !p["state"]["stand_busy"].get<bool>() && !p["state"]["stand_stale"].get<bool>() &&
+           p["state"]["stand_verdict"] != "";
+  }, 180);
+  ASSERT_FALSE(j.empty());
+  EXPECT_EQ(j["state"]["stand_verdict"], "stands") << "after the advice";
+  ed.screenshot(stage + "_advice_applied");
+}
+
 TEST(EditorGui, RouteACableDrawAPathOptimizeAndSave) {
   ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
   const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_run";
@@ -472,26 +496,7 @@ TEST(EditorGui, ACrossingAnimalIsRepairedMeshedRiggedOptimizedAndSaved) {
 
   // does it stand with its motors? If not, the advice it was given (tried before it was shown)
   // makes it stand
-  ed.click("body.check_stand");
-  j = ed.wait_for("the stand check", [](const Json& p) {
-    return !p["state"]["stand_busy"].get<bool>() && p["state"]["stand_verdict"] != "";
-  }, 180);
-  ASSERT_FALSE(j.empty());
-  std::printf("stand check: %s, %d advice\n", j["state"]["stand_verdict"].get<std::string>().c_str(),
-              j["state"]["stand_advice"].get<int>());
-  ed.screenshot("5_stand_check");
-  if (j["state"]["stand_verdict"] != "stands") {
-    ASSERT_GT(j["state"]["stand_advice"].get<int>(), 0) << "it " << j["state"]["stand_verdict"] << " and got no advice";
-    const int rev = j["state"]["revision"].get<int>();
-    ed.click("body.apply_stand_advice");
-    j = ed.wait_for("the check of the advised design", [&](const Json& p) {
-      return p["state"]["revision"].get<int>() > rev && !p["state"]["stand_busy"].get<bool>() && !p["state"]["stand_stale"].get<bool>() &&
-             p["state"]["stand_verdict"] != "";
-    }, 180);
-    ASSERT_FALSE(j.empty());
-    EXPECT_EQ(j["state"]["stand_verdict"], "stands") << "after the advice";
-    ed.screenshot("5b_advice_applied");
-  }
+  check_stand_and_follow_advice(ed, "5_stand_check");
 
   // a short run: few iterations, one generation of gait discovery
   ed.click("optimize.settings");
@@ -538,6 +543,9 @@ TEST(EditorGui, ACrossingAnimalIsRepairedMeshedRiggedOptimizedAndSaved) {
   EXPECT_EQ(j["state"]["cables"].get<int>(), 8);
   EXPECT_FALSE(j["state"]["dirty"].get<bool>());
   EXPECT_EQ(j["state"]["design_problem"], "");
+  EXPECT_TRUE(j["state"]["saved_result_current"].get<bool>()) << "Save kept the result with the design";
+  j = again.wait_for("the kept result, simulated again", [](const Json& p) { return p["state"]["has_result"].get<bool>(); }, 120);
+  EXPECT_FALSE(j.empty());
   again.focus();
   again.screenshot("7_reopened");
   again.key("ctrl+q");
@@ -662,6 +670,8 @@ TEST(EditorGui, AnyMeshToAWalkingRobotWithoutSavingFirst) {
   }
   ed.key("Escape");
   ed.screenshot("4_cables");
+  // a new design carries the paper's motor assembly for its motors: does it stand with it?
+  check_stand_and_follow_advice(ed, "4b_stand_check");
 
   // a short gait: few iterations and one generation of gait discovery
   ed.click("optimize.settings");
