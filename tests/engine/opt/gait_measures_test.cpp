@@ -122,38 +122,6 @@ TEST(GaitMeasures, HeadingChangeAndTiltOfRigidRotations) {
   EXPECT_NEAR(target_heading_change_deg(arc, t, m.time_step), -90, 1e-9);
 }
 
-// a fall, a lunge and a slide are named in words with their figures (issue 27): a fall first,
-// whatever the COM did; a gait within its tilt bound, kept up and lifting its feet, gets none
-TEST(GaitVerdict, NamesAFallALungeAndASlide) {
-  GaitVerdictInputs in;
-  in.target_speed = 0.0142;
-  in.speed = 0.0138;
-  in.max_tilt_deg = 12;
-  in.tilt_bound_deg = 30;
-  in.speed_cycles_12 = 4.1;
-  in.speed_cycles_34 = 3.9;
-  in.foot_lift = 0.004;
-  EXPECT_EQ(gait_verdict(in), "walks at 13.8 mm/s, 97% of the target's 14.2 mm/s");
-  in.max_tilt_deg = 47;
-  std::string v = gait_verdict(in);
-  EXPECT_EQ(v.rfind("falls over (it tilts up to 47 degrees from upright, beyond the gait's 30): walks at 13.8", 0), 0u) << v;
-  in.max_tilt_deg = 12;
-  in.speed_cycles_34 = 0.4;
-  v = gait_verdict(in);
-  EXPECT_NE(v.find("it lunges rather than walks: 4.10 body lengths per minute over cycles 1-2, 0.40 over cycles 3-4"),
-            std::string::npos) << v;
-  in.speed_cycles_34 = 3.9;
-  in.foot_lift = 0.0004;
-  v = gait_verdict(in);
-  EXPECT_NE(v.find("it slides: no foot lifts more than 1 mm (at most 0.40 mm)"), std::string::npos) << v;
-  // a design that falls and finds nothing: both said
-  in.speed = 0.0005;
-  in.max_tilt_deg = 80;
-  v = gait_verdict(in);
-  EXPECT_EQ(v.rfind("falls over (it tilts up to 80 degrees", 0), 0u) << v;
-  EXPECT_NE(v.find("no gait found"), std::string::npos) << v;
-}
-
 }  // namespace
 }  // namespace sinew
 

@@ -256,12 +256,12 @@ TEST(RobotJson, GaitsKeepEveryField) {
     "aa": {"description": "a \"quoted\" gait", "prep_steps": 12, "cycle_steps": 40, "keyframes": 2,
            "symmetric": false, "control": "tension",
            "target": {"type": "arc", "speed": 0.0125, "radius": 0.2, "turn": "left"},
-           "incline_deg": -3.5, "com_weight": 0.5, "com_height_weight": 0.75, "com_offset": "free", "heading_weight": 0.3, "slack_weight": 0.25, "slack_epsilon": 0.002,
+           "incline_deg": -3.5, "com_weight": 0.5, "com_height_weight": 0.75, "com_offset": "free", "heading_weight": 0.3, "max_tilt_deg": 45.0, "tilt_weight": 2.5, "slack_weight": 0.25, "slack_epsilon": 0.002,
            "initial_value": 0.5, "initial_keyframes": {"m0": [0.5, 1.25], "m1": [0.0, 2.0]},
            "max_tension": 4.0, "iterations": 7, "warm_start": "zz", "search_seed": 17, "search_generations": 3},
     "zz": {"prep_steps": 24, "cycle_steps": 72, "keyframes": 4, "symmetric": true, "control": "contraction",
            "target": {"type": "polyline", "speed": 0.02, "points": [[0.0, 0.0], [0.05, -0.01], [0.1, 0.02]]},
-           "incline_deg": 0.0, "com_weight": 1.0, "com_height_weight": 0.0, "com_offset": "fixed", "heading_weight": 0.0, "slack_weight": 0.01, "slack_epsilon": 0.001,
+           "incline_deg": 0.0, "com_weight": 1.0, "com_height_weight": 0.0, "com_offset": "fixed", "heading_weight": 0.0, "max_tilt_deg": 30.0, "tilt_weight": 10.0, "slack_weight": 0.01, "slack_epsilon": 0.001,
            "initial_value": 0.002, "max_tension": 2.0, "iterations": 10, "search_seed": 1, "search_generations": 6}})");
   Result<RobotSpec> r = parse_robot_json(j.dump(4));
   ASSERT_TRUE(r.ok()) << r.error().message;
