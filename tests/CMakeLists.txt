@@ -75,24 +75,30 @@ if(TARGET sinew_ui AND TARGET sinew)
   target_compile_definitions(test_ui PRIVATE SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SINEW_BINARY="$<TARGET_FILE:sinew>"
                                              SINEW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(test_ui sinew)
-  add_test(NAME editor_gui COMMAND test_ui)
-  set_tests_properties(editor_gui PROPERTIES TIMEOUT 600 LABELS gui RUN_SERIAL TRUE)
-  add_test(NAME editor_self_test
-           COMMAND xvfb-run -a -s "-screen 0 1280x800x24" $<TARGET_FILE:sinew> --self-test
-                   --config-dir ${CMAKE_CURRENT_BINARY_DIR}/self_test_config ${PROJECT_SOURCE_DIR}/robots/puppy.json)
-  set_tests_properties(editor_self_test PROPERTIES TIMEOUT 120 LABELS gui PASS_REGULAR_EXPRESSION "self-test: passed")
+  # one ctest entry a scenario (editor_gui.<Scenario>), each with its own time limit: five
+  # scenarios in one process took 310 s idle and ran past a single 600 s limit at a load of 10
+  set(gui_timeout 600)
+  set(gui_environment "SINEW_GUI_TEST=1")
   if(SINEW_SANITIZE)
+    # the GUI scenarios wait on rollouts (gait discovery, Gauss-Newton) that run about
+    # 4-6x slower under ASan + UBSan: their waits and the test's time limit stretch with them
+    # (the four scenarios took 1,870 s under the sanitizers on 2 cores, 312 s in Release)
+    target_compile_definitions(test_ui PRIVATE SINEW_TEST_TIME_SCALE=6)
+    set(gui_timeout 3600)
     # Mesa's driver (swrast_dri.so, dlopened and closed again by libGL) leaks 112 bytes
     # that LeakSanitizer can only attribute to an "unknown module" once it is unloaded,
     # so no suppression can name it: the processes that load a GL driver run without
     # leak checking (every memory-error check stays on; the editor's own code is
     # leak-checked in test_ui_document)
-    set_tests_properties(editor_gui editor_self_test PROPERTIES
-                         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-    # the GUI scenarios wait on rollouts (gait discovery, Gauss-Newton) that run about
-    # 4-6x slower under ASan + UBSan: their waits and the test's time limit stretch with them
-    # (the four scenarios took 1,870 s under the sanitizers on 2 cores, 312 s in Release)
-    target_compile_definitions(test_ui PRIVATE SINEW_TEST_TIME_SCALE=6)
-    set_tests_properties(editor_gui PROPERTIES TIMEOUT 3600)
+    set(gui_environment "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+  gtest_discover_tests(test_ui TEST_PREFIX "editor_gui." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${gui_timeout} LABELS gui RUN_SERIAL TRUE ENVIRONMENT "${gui_environment}")
+  add_test(NAME editor_self_test
+           COMMAND xvfb-run -a -s "-screen 0 1280x800x24" $<TARGET_FILE:sinew> --self-test
+                   --config-dir ${CMAKE_CURRENT_BINARY_DIR}/self_test_config ${PROJECT_SOURCE_DIR}/robots/puppy.json)
+  set_tests_properties(editor_self_test PROPERTIES TIMEOUT 120 LABELS gui PASS_REGULAR_EXPRESSION "self-test: passed")
+  if(SINEW_SANITIZE)
+    set_tests_properties(editor_self_test PROPERTIES ENVIRONMENT "${gui_environment}")
   endif()
 endif()

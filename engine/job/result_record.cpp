@@ -82,6 +82,8 @@ ResultRecord make_result_record(const Model& model, const GaitSettings& gait, co
   vi.speed_cycles_12 = result.speed_cycles_12;
   vi.speed_cycles_34 = result.speed_cycles_34;
   vi.foot_lift = foot_lift(model, result.trajectory);
+  vi.paced_by_discovery = result.paced_by_discovery;
+  vi.kept_discovery = result.kept_discovery;
   rec.verdict = gait_verdict(vi);
   return rec;
 }

@@ -146,6 +146,12 @@ std::string gait_verdict(const GaitVerdictInputs& in) {
       s += buf;
     }
   }
+  if (in.kept_discovery)
+    s += "; Gauss-Newton's controls walked slower over cycles 3-4 than gait discovery's candidate, so discovery's "
+         "were kept";
+  else if (in.paced_by_discovery)
+    s += "; the target was faster than gait discovery found this design can walk, so Gauss-Newton tracked the "
+         "path's pace (a free COM offset) rather than its position";
   if (in.target_heading_change_deg != 0) {
     std::snprintf(buf, sizeof buf, "; turns %.0f of the target's %.0f degrees (%s)", in.heading_change_deg,
                   in.target_heading_change_deg,
@@ -182,6 +188,41 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
 }
 
 namespace {
+
+constexpr double kPacedBelow = 0.75;  // discovery's speed under this fraction of the target's: Gauss-Newton tracks the pace
+
+// never less than discovery found: discovery's candidate played over four cycles; when it walks
+// faster over cycles 3-4 than the result, the result becomes discovery's candidate (its objective
+// on the gait's own terms), and why is said in stop_detail
+template <class Simulate>
+void keep_discovery_if_faster(OptimizationResult& res, Simulate&& simulate_controls, const OptimizationProblem& prob,
+                              const ControlParameterization& param) {
+  const Model& m = *prob.model;
+  const GaitSettings& g = prob.gait;
+  const Eigen::MatrixXd controls = param.controls(res.discovery->z);
+  const Trajectory four = simulate_controls(repeat_cycles(controls, param.timing(), 4));
+  if (!four.ok()) return;
+  const double d12 = speed_over_cycles(m, four, param.timing(), 1, 2, &g.target);
+  const double d34 = speed_over_cycles(m, four, param.timing(), 3, 4, &g.target);
+  res.discovery_speed_cycles_34 = d34;
+  if (!(d34 > res.speed_cycles_34 + 1e-9) || res.z == res.discovery->z) return;
+  Trajectory tr = simulate_controls(controls);
+  if (!tr.ok()) return;
+  char note[240];
+  std::snprintf(note, sizeof note,
+                "Gauss-Newton's controls walked %.2f body lengths per minute over cycles 3-4, discovery's candidate %.2f: "
+                "discovery's are kept",
+                res.speed_cycles_34, d34);
+  res.stop_detail = res.stop_detail.empty() ? note : res.stop_detail + "; " + note;
+  res.z = res.discovery->z;
+  res.objective = evaluate_objective(m, tr, prob.targets, g);
+  res.controls = controls;
+  res.controls_post = g.mode == ControlMode::kContraction ? zero_slack_controls(m, controls, tr.states) : controls;
+  res.trajectory = std::move(tr);
+  res.speed_cycles_12 = d12;
+  res.speed_cycles_34 = d34;
+  res.kept_discovery = true;
+}
 
 // the local method (after discovery, if asked) on the problem's own targets; `last_stage`
 // false skips what only the final result needs (the four-cycle rollout)
@@ -240,6 +281,25 @@ Result<OptimizationResult> optimize_targets(const OptimizationProblem& prob, con
     res.discovery = *found;
     res.z = found->z;
     if (found->cancelled) return Error{ErrorCode::kCancelled, "optimization cancelled during gait discovery"};
+    // against a target it cannot keep up with, the fixed-offset COM term is nearly as low
+    // standing near the start as walking slowly, and Gauss-Newton handed discovery's walk back
+    // (a quadruped: 1.16 BL/min found, 0.49 kept); with a free offset it asks for the path's
+    // pace (discovery's own ranking). The user's target is kept where discovery came near it.
+    const double found_speed = found->speed * m.body_length / 60;  // [m/s]
+    if (opt.keep_discovery_floor && !g.com_offset_free && g.target.speed > 0 && found_speed < kPacedBelow * g.target.speed) {
+      OptimizationProblem paced = prob;
+      paced.gait.com_offset_free = true;
+      OptimizerOptions o = opt;
+      o.discover = false;
+      auto r = optimize_targets(paced, param, found->z, o, last_stage);
+      if (!r) return r;
+      r->discovery = *found;
+      r->paced_by_discovery = true;
+      r->objective = evaluate_objective(m, r->trajectory, prob.targets, g);  // on the gait's own objective
+      if (last_stage && !cancelled()) keep_discovery_if_faster(*r, simulate_controls, prob, param);
+      r->total_seconds = since(t_start);
+      return r;
+    }
   }
   res.trajectory = simulate(res.z);
   if (res.trajectory.cancelled) return Error{ErrorCode::kCancelled, "optimization cancelled before its first rollout finished"};
@@ -490,6 +550,8 @@ Result<OptimizationResult> optimize_targets(const OptimizationProblem& prob, con
                               std::to_string(four.steps()) + " of the four-cycle rollout";
     }
   }
+  if (opt.keep_discovery_floor && last_stage && res.discovery && !cancelled())
+    keep_discovery_if_faster(res, simulate_controls, prob, param);
   res.total_seconds = since(t_start);
   res.mean_rollout_seconds = rollouts ? rollout_time / rollouts : 0;
   res.mean_sensitivity_seconds = iters_done ? sens_time / iters_done : 0;

@@ -76,6 +76,10 @@ struct OptimizerOptions {
   // candidates; its cancel flag is `cancel`
   bool discover = false;
   DiscoveryOptions discovery;
+  // after discovery: Gauss-Newton tracks the path's pace when discovery walked slower than the
+  // target, and discovery's candidate is kept when it walks faster over cycles 3-4 than the
+  // result (OptimizationResult::paced_by_discovery, kept_discovery); false: neither (for tests)
+  bool keep_discovery_floor = true;
   std::function<void(const DiscoveryProgress&)> on_discovery;
   std::function<void(const IterationReport&, const Eigen::VectorXd& z, const Trajectory& best)> on_iteration;
   const std::atomic<bool>* cancel = nullptr;
@@ -109,6 +113,13 @@ struct OptimizationResult {
   // the best controls with the cycle played four times (prep + 4 cycles): speeds of cycles
   // 1-2 and 3-4 [body lengths / min]; a gait that keeps walking has sustained >= 0.9 first
   double speed_cycles_12 = 0, speed_cycles_34 = 0;
+  // never less than discovery found (issue 27): discovery's candidate walked slower than the
+  // target, so Gauss-Newton tracked the path's pace (a free COM offset, as discovery ranks)
+  // rather than standing near a path it cannot keep up with; and when Gauss-Newton's controls
+  // still walked slower over cycles 3-4 than discovery's, discovery's were kept
+  bool paced_by_discovery = false;
+  bool kept_discovery = false;
+  double discovery_speed_cycles_34 = 0;   // [body lengths / min] discovery's candidate over cycles 3-4 (when it ran)
   std::string sustained_failure;          // why the four-cycle rollout did not simulate, if it did not
   double total_seconds = 0;
   double mean_rollout_seconds = 0, mean_sensitivity_seconds = 0, mean_iteration_seconds = 0;
@@ -151,6 +162,8 @@ struct GaitVerdictInputs {
   double max_tilt_deg = 0;        // the motion's largest tilt from upright (tilt_deg)
   double tilt_bound_deg = 180;    // the gait's max_tilt_deg: beyond it the motion is a fall
   double speed_cycles_12 = 0, speed_cycles_34 = 0;  // [body lengths / min] with the cycle played four times (0, 0: not run)
+  bool paced_by_discovery = false;  // Gauss-Newton tracked the path's pace (OptimizationResult)
+  bool kept_discovery = false;      // discovery's candidate was kept: Gauss-Newton's walked slower
   double foot_lift = -1;          // [m] the most any node that touched the ground at rest rose above it (< 0: not measured)
 };
 std::string gait_verdict(const GaitVerdictInputs& in);

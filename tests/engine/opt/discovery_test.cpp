@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "../test_robots.hpp"
 #include "opt/optimizer.hpp"
 #include "spec/motor_defaults.hpp"
@@ -169,6 +171,35 @@ TEST(Discovery, OnAnUntunedLeggedDesignTheBestSeedWalksForward) {
   EXPECT_GT(best->speed, 0.15) << "body lengths per minute over the two screened cycles";
   EXPECT_GT(best->speed_last_cycle, 0.15) << "and over the last one: it keeps walking, it did not lunge once";
   EXPECT_LE(found->score, found->default_score);
+}
+
+// never less than discovery found (issue 27): on the untuned legged design against a 20 mm/s
+// target (far faster than it walks), Gauss-Newton tracks the pace discovery found and the
+// result walks at least as fast over cycles 3-4 as discovery's candidate. (Seen with the
+// editor's gait: discovery's candidate 0.26 BL/min, Gauss-Newton 0.82 without the floor and
+// 0.94 with it, in 130 s; this is the short gait.)
+TEST(Discovery, TheResultNeverWalksSlowerThanDiscoverysCandidate) {
+  const LeggedTable t;
+  ASSERT_GT(t.mesh.nodes.rows(), 0);
+  auto model = testing::compile_or_die(t.spec, t.mesh);
+  ASSERT_TRUE(model);
+  GaitSettings gait = testing::short_gait();
+  gait.iterations = 2;
+  auto problem = make_problem(model, gait);
+  ASSERT_TRUE(problem.ok()) << problem.error().message;
+  const ControlParameterization param(*model, gait.timing, gait.symmetric);
+  OptimizerOptions opt;
+  opt.max_iterations = gait.iterations;
+  opt.discover = true;
+  opt.discovery.generations = 0;
+  auto kept = optimize(*problem, param, Eigen::VectorXd::Constant(param.num_parameters(), 0.002), opt);
+  ASSERT_TRUE(kept.ok()) << kept.error().message;
+  ASSERT_TRUE(kept->discovery);
+  std::printf("discovery's candidate %.2f BL/min over cycles 3-4, the result %.2f (paced %d, kept discovery's %d)\n",
+              kept->discovery_speed_cycles_34, kept->speed_cycles_34, kept->paced_by_discovery, kept->kept_discovery);
+  EXPECT_TRUE(kept->paced_by_discovery) << "discovery walked far slower than the target";
+  EXPECT_GE(kept->speed_cycles_34, kept->discovery_speed_cycles_34 - 1e-9);
+  EXPECT_LT(kept->objective.total, std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

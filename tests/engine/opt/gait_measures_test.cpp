@@ -194,6 +194,13 @@ TEST(GaitVerdict, NamesAFallALungeAndASlide) {
   in.foot_lift = 0.0004;
   v = gait_verdict(in);
   EXPECT_NE(v.find("it slides: no foot lifts more than 1 mm (at most 0.40 mm)"), std::string::npos) << v;
+  in.foot_lift = 0.004;
+  in.paced_by_discovery = true;
+  EXPECT_NE(gait_verdict(in).find("Gauss-Newton tracked the path's pace"), std::string::npos);
+  in.kept_discovery = true;
+  v = gait_verdict(in);
+  EXPECT_NE(v.find("so discovery's were kept"), std::string::npos) << v;
+  EXPECT_EQ(v.find("tracked the path's pace"), std::string::npos) << "one of the two is said";
   // a design that falls and finds nothing: both said
   in.speed = 0.0005;
   in.max_tilt_deg = 80;
