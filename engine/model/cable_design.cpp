@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <Eigen/Dense>
 
@@ -148,6 +149,19 @@ RobotSpec cable_design_spec(const RobotSpec& spec, const Model& m, const CableDe
     }
   }
   return s;
+}
+
+RobotSpec perturb_cable_points(const RobotSpec& spec, const Model& m, double distance, unsigned seed) {
+  const CableDesign design = cable_design(m);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+  Eigen::VectorXd d(design.num_parameters());
+  for (int i = 0; i < design.num_parameters() / 2; ++i) {
+    const double a = angle(rng);
+    d[2 * i] = distance * std::cos(a);
+    d[2 * i + 1] = distance * std::sin(a);
+  }
+  return cable_design_spec(spec, m, design, d, true);
 }
 
 }  // namespace sinew

@@ -83,3 +83,9 @@ RobotSpec cable_design_spec(const RobotSpec& spec, const Model& model, const Cab
                             bool by_position);
 
 }  // namespace sinew
+
+namespace sinew {
+// every cable point moved by `distance` [m] along the rest surface in a random tangent direction
+// (seeded), bound to the closest surface point: a start for co-design measurements
+RobotSpec perturb_cable_points(const RobotSpec& spec, const Model& model, double distance, unsigned seed);
+}  // namespace sinew
