@@ -1,4 +1,4 @@
-// sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S]
+// sinew --headless check-derivatives ROBOT.json [--columns N] [--seed S] [--trajectory] [--design]
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -8,8 +8,10 @@
 
 #include "cli_common.hpp"
 #include "control/parameterization.hpp"
+#include "diff/design_check.hpp"
 #include "diff/finite_difference.hpp"
 #include "diff/trajectory_check.hpp"
+#include "model/cable_design.hpp"
 #include "model/compile.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -25,7 +27,46 @@ struct CheckOptions {
   bool trajectory = false;
   int prep = 4, cycle = 12;
   bool symmetric = false;
+  bool design = false;
+  int design_columns = 4;
 };
+
+// the cable points' design derivatives: the cable energy's mixed derivative d(grad E)/dd and
+// dGamma/dd against central differences, and dx_k/dd of whole rollouts (through the settling)
+int check_design(const std::shared_ptr<const Model>& model, const CheckOptions& o) {
+  const Stopwatch sw;
+  std::printf("\ndesign derivatives (cable points, 2 tangent-plane offsets each: %d parameters)\n",
+              cable_design(*model).num_parameters());
+  double worst = 0;
+  for (ControlMode mode : {ControlMode::kContraction, ControlMode::kTension}) {
+    DesignEnergyCheckOptions e;
+    e.seed = o.seed;
+    e.mode = mode;
+    const DesignEnergyCheck c = check_design_energy_derivatives(*model, e);
+    std::printf("cable energy (%s): d(grad E)/dd error %.3e, dGamma/dd error %.3e over %d columns\n",
+                mode == ControlMode::kContraction ? "contraction" : "tension", c.gradient_error, c.gamma_error, c.columns);
+    worst = std::max({worst, c.gradient_error, c.gamma_error});
+  }
+  DesignTrajectoryCheckOptions t;
+  t.timing = {o.prep, o.cycle, 4};
+  t.seed = o.seed;
+  t.max_columns = o.design_columns;
+  std::printf("trajectory dx/dd: %d steps after the settling, central differences of whole rollouts\n", t.timing.total_steps());
+  std::fflush(stdout);
+  auto checks = check_design_trajectory_sensitivities(model, t);
+  if (!checks) return report_error(kName, checks.error());
+  const CableDesign design = cable_design(*model);
+  std::printf("%-28s  %12s  %12s  %12s\n", "design parameter", "dx/dd error", "dCOM/dd", "dGamma/dd");
+  for (const DesignTrajectoryCheck& c : *checks) {
+    std::printf("%-28s  %12.3e  %12.3e  %12.3e\n", c.column < 0 ? "random direction" : design.parameter_name(c.column).c_str(),
+                c.state_error, c.com_error, c.gamma_error);
+    worst = std::max({worst, c.state_error, c.com_error, c.gamma_error});
+  }
+  const double tol = 1e-4;
+  std::printf("design: worst relative error %.3e (tolerance %.0e): %s (%.1f s)\n", worst, tol, worst <= tol ? "PASS" : "FAIL",
+              sw.seconds());
+  return worst <= tol ? kExitOk : report_error(kName, "design derivatives disagree with finite differences", kExitFailed);
+}
 
 // dx/dz of whole rollouts against fourth-order finite differences (every parameter)
 int check_trajectory(const std::shared_ptr<const Model>& model, const CheckOptions& o) {
@@ -88,7 +129,9 @@ int run_check(const CheckOptions& o) {
                                "differences (a bug in the engine, or a badly conditioned robot; try another --seed)",
                                failed, failed == 1 ? "" : "s"),
                         kExitFailed);
-  if (o.trajectory) return check_trajectory(*model, o);
+  if (o.trajectory)
+    if (const int rc = check_trajectory(*model, o); rc != kExitOk) return rc;
+  if (o.design) return check_design(*model, o);
   return kExitOk;
 }
 
@@ -107,6 +150,12 @@ std::function<int()> attach_check_derivatives(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(2, 1000));
   app.add_flag("--symmetric", o->symmetric, "use the bilateral-symmetry parameterization");
+  app.add_flag("--design", o->design,
+               "also check the design derivatives of the cable points (the cable energy's mixed derivative and dx/dd of "
+               "whole rollouts through the settling)");
+  app.add_option("--design-columns", o->design_columns, "design parameters checked on whole rollouts (plus a random direction)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   return [o] { return run_check(*o); };
 }
 

@@ -1,14 +1,24 @@
 // sinew --headless optimize ROBOT.json --gait NAME [--iterations N] [--warm-start RESULT.json] --out RESULT.json
+//   [--design cable_points --robot-out NEW.json] [--perturb-points MM --perturb-seed S]
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
 #include "job/optimize_task.hpp"
+#include "model/cable_design.hpp"
+#include "model/compile.hpp"
+#include "opt/codesign.hpp"
 #include "opt/optimizer.hpp"
+#include "sim/simulator.hpp"
 #include "spec/robot_spec.hpp"
 
 namespace sinew::cli {
@@ -23,7 +33,142 @@ struct OptimizeOptions {
   double turn_per_stage_deg = -1;  // < 0: the optimizer's default
   std::string method = "gauss-newton";
   bool verbose = false;
+  // co-design (opt/codesign.hpp)
+  std::string design, robot_out;
+  double perturb_points_mm = 0;
+  unsigned perturb_seed = 1;
+  double trust_radius_mm = 3;
+  double turning_weight = 1e-4;
 };
+
+// the design section of a result file: the start and the design found, cable by cable
+nlohmann::json design_json(const std::vector<CableDesignReport>& cables) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const CableDesignReport& c : cables) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const Eigen::Vector3d& p : c.points) pts.push_back({p.x(), p.y(), p.z()});
+    nlohmann::json j = {{"name", c.name},           {"points", pts},
+                        {"rest_length_m", c.length}, {"turning_deg", c.turning_deg},
+                        {"min_spacing_m", c.min_spacing}, {"leaves_surface_by_m", c.departure.distance}};
+    if (c.departure.segment >= 0) j["leaves_surface_at_segment"] = c.departure.segment;
+    out.push_back(j);
+  }
+  return out;
+}
+
+void print_design(const char* label, const std::vector<CableDesignReport>& cables) {
+  for (const CableDesignReport& c : cables)
+    std::printf("  %s cable %s: %zu points, rest length %.1f mm, turning %.0f deg, closest points %.1f mm apart, "
+                "leaves the surface by %.1f mm%s\n",
+                label, c.name.c_str(), c.points.size(), c.length * 1e3, c.turning_deg, c.min_spacing * 1e3,
+                c.departure.distance * 1e3, c.departure.segment >= 0 ? (" (segment " + std::to_string(c.departure.segment) + ")").c_str() : "");
+}
+
+// --design cable_points: gait discovery (as the control-only run), then Gauss-Newton over the
+// keyframes and the cable points jointly
+int run_codesign(const OptimizeOptions& o, const RobotSpec& spec, const TetMesh& mesh, const GaitSettings& gait,
+                 const std::string& text) {
+  const Stopwatch sw;
+  auto prepared = prepare_optimization(spec, &mesh, gait, std::nullopt);
+  if (!prepared) return report_error(kName, prepared.error());
+  Eigen::VectorXd z0 = prepared->z0;
+  std::optional<DiscoveryReport> discovery;
+  OptimizerOptions oo = optimizer_options_for(gait, false, o.threads);
+  if (oo.discover) {
+    auto found = discover_gait(prepared->problem, *prepared->param, z0, oo.discovery, [](const DiscoveryProgress& p) {
+      std::printf("%s\n", discovery_progress_text(p).c_str());
+      std::fflush(stdout);
+    });
+    if (!found) return report_error(kName, found.error());
+    discovery = *found;
+    z0 = found->z;
+  }
+  CodesignOptions co;
+  co.max_iterations = gait.iterations;
+  co.threads = o.threads;
+  co.trust_radius = o.trust_radius_mm * 1e-3;
+  co.turning_weight = o.turning_weight;
+  co.on_iteration = [](const CodesignIteration& it) {
+    std::printf("co-design iteration %d: objective %.5e (gait %.5e, regularizer %.3e)%s, largest point move %.2f mm, "
+                "%d rebound, %d trials, %.2f s (sensitivities %.2f s)\n",
+                it.iteration, it.objective, it.gait_objective, it.regularizer, it.accepted ? "" : " not improved",
+                it.max_point_move * 1e3, it.rebound, it.trials, it.seconds, it.sensitivity_seconds);
+    std::fflush(stdout);
+  };
+  auto res = codesign(spec, mesh, gait, z0, co);
+  if (!res) return report_error(kName, res.error());
+
+  // the result record of the found design and controls, as a control-only run writes it
+  const ControlParameterization param(*res->model, gait.timing, gait.symmetric);
+  OptimizationProblem prob = prepared->problem;
+  prob.model = res->model;
+  prob.rest_state = res->rest_state;
+  prob.targets = res->targets;
+  OptimizationResult r;
+  r.z = res->z;
+  r.controls = res->controls;
+  r.controls_post = gait.mode == ControlMode::kContraction ? zero_slack_controls(*res->model, r.controls, res->trajectory.states) : r.controls;
+  r.trajectory = res->trajectory;
+  r.objective = res->objective;
+  r.discovery = discovery;
+  r.stop_detail = "co-design: " + res->stop;
+  for (const CodesignIteration& it : res->iterations) {
+    IterationReport ir;
+    ir.iteration = it.iteration;
+    ir.objective = it.objective;
+    ir.accepted = it.accepted;
+    ir.line_search_trials = it.trials;
+    ir.seconds = it.seconds;
+    ir.sensitivity_seconds = it.sensitivity_seconds;
+    ir.rollout_seconds = it.rollout_seconds;
+    r.iterations.push_back(ir);
+  }
+  {
+    Simulator sim(res->model);
+    const Trajectory four = rollout(sim, res->rest_state, res->rest_state, repeat_cycles(r.controls, gait.timing, 4), {}, gait.mode);
+    if (four.ok()) {
+      r.speed_cycles_12 = speed_over_cycles(*res->model, four, gait.timing, 1, 2, &gait.target);
+      r.speed_cycles_34 = speed_over_cycles(*res->model, four, gait.timing, 3, 4, &gait.target);
+    }
+  }
+  r.total_seconds = sw.seconds();
+  r.mean_iteration_seconds = res->mean_iteration_seconds;
+  r.mean_sensitivity_seconds = res->mean_sensitivity_seconds;
+  const ResultRecord rec = make_result_record(*res->model, gait, param, prob, r, ResultSource{o.robot, text});
+  std::string csv_path;
+  if (auto st = save_optimization_result(o.out, rec, &csv_path); !st) return report_error(kName, st.error());
+  // the design: where it started and what it found, in the same file
+  auto written = read_file(o.out);
+  if (!written) return report_error(kName, written.error());
+  nlohmann::json j = nlohmann::json::parse(*written, nullptr, false);
+  if (j.is_object()) {
+    j["design"] = {{"variables", o.design},
+                   {"start", design_json(res->start_design)},
+                   {"found", design_json(res->found_design)},
+                   {"regularizer", res->regularizer},
+                   {"notes", res->notes}};
+    if (auto st = write_file_atomic(o.out, j.dump(2) + "\n"); !st) return report_error(kName, st.error());
+  }
+  if (!o.robot_out.empty()) {
+    RobotSpec out = res->found_spec;
+    relocate_body_paths(out, spec.base_dir, o.robot_out);
+    if (auto st = save_robot(o.robot_out, out); !st) return report_error(kName, st.error());
+  }
+  const int its = static_cast<int>(res->iterations.size()) - 1;
+  std::printf("\nco-design done after %d iteration%s (%s)\n", its, its == 1 ? "" : "s", res->stop.c_str());
+  std::printf("  objective %.5e (%s), regularizer %.3e\n", res->objective.total, objective_terms_text(res->objective.terms).c_str(),
+              res->regularizer);
+  std::printf("  speed over the cyclic phase: %.2f body lengths per minute (%.1f mm/s)\n", rec.speed_body_lengths_per_min,
+              rec.speed_body_lengths_per_min * rec.body_length / 60 * 1e3);
+  print_design("start", res->start_design);
+  print_design("found", res->found_design);
+  for (const std::string& n : res->notes) std::printf("  %s\n", n.c_str());
+  std::printf("  %s\n", rec.verdict.c_str());
+  std::printf("  seconds per iteration %.2f (sensitivity pass %.2f), total %.1f s\n", res->mean_iteration_seconds,
+              res->mean_sensitivity_seconds, sw.seconds());
+  std::printf("  wrote %s and %s%s\n", o.out.c_str(), csv_path.c_str(), o.robot_out.empty() ? "" : (" and " + o.robot_out).c_str());
+  return kExitOk;
+}
 
 int run_optimize(const OptimizeOptions& o) {
   auto text = read_file(o.robot);
@@ -40,6 +185,35 @@ int run_optimize(const OptimizeOptions& o) {
   GaitSettings gait = gaits.at(o.gait);
   if (o.iterations >= 0) gait.iterations = o.iterations;
   if (auto st = check_output_file(o.out, "--out"); !st) return report_error(kName, st.error());
+  if (!o.robot_out.empty() && o.design.empty())
+    return report_error(kName, Error::invalid("--robot-out writes the design --design found: give --design cable_points"));
+  if (!o.robot_out.empty())
+    if (auto st = check_output_file(o.robot_out, "--robot-out"); !st) return report_error(kName, st.error());
+  if (o.perturb_points_mm > 0 || !o.design.empty()) {
+    auto mesh = load_body_mesh(*spec);
+    if (!mesh) return report_error(kName, mesh.error());
+    if (o.perturb_points_mm > 0) {  // the same moved start for a control-only and a co-design run
+      auto model = compile_model(*spec, *mesh);
+      if (!model) return report_error(kName, model.error());
+      const std::string base_dir = spec->base_dir;
+      *spec = perturb_cable_points(*spec, **model, o.perturb_points_mm * 1e-3, o.perturb_seed);
+      spec->base_dir = base_dir;
+      std::printf("cable points moved %.1f mm along the surface (seed %u)\n", o.perturb_points_mm, o.perturb_seed);
+    }
+    if (!o.design.empty()) {
+      std::vector<std::string> names;
+      for (size_t a = 0; a <= o.design.size();) {
+        const size_t b = std::min(o.design.find(',', a), o.design.size());
+        names.push_back(o.design.substr(a, b - a));
+        a = b + 1;
+      }
+      for (const std::string& v : names)
+        if (v != "cable_points")
+          return report_error(kName, Error::invalid("--design " + v + ": only cable_points can be designed so far "
+                                                    "(spool_radius and motor_range are not design variables yet)"));
+      return run_codesign(o, *spec, *mesh, gait, *text);
+    }
+  }
 
   OptimizeTaskRequest req;
   req.spec = *spec;
@@ -144,6 +318,20 @@ std::function<int()> attach_optimize(CLI::App& app) {
                  "direct run only)")
       ->check(CLI::Range(0.0, 360.0));
   app.add_flag("--verbose", o->verbose, "also list gait discovery's structured seeds as screened");
+  app.add_option("--design", o->design,
+                 "co-design: also optimize these design variables jointly with the controls (cable_points: the cable "
+                 "attachment points slide on the body's surface)");
+  app.add_option("--robot-out", o->robot_out, "with --design: write the robot with the design found (points by position)");
+  app.add_option("--perturb-points", o->perturb_points_mm,
+                 "move every cable point this many mm along the surface in a random direction first (measurements)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--perturb-seed", o->perturb_seed, "seed of --perturb-points")->capture_default_str();
+  app.add_option("--trust-radius", o->trust_radius_mm, "with --design: a point moves at most this many mm per axis per iteration")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 50.0));
+  app.add_option("--turning-weight", o->turning_weight, "with --design: weight of the squared total turning of each cable [1/rad^2]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   return [o] { return run_optimize(*o); };
 }
 
