@@ -275,6 +275,21 @@ Result<CodesignResult> codesign(const RobotSpec& spec_in, const TetMesh& mesh, c
         lambda *= 100;
         continue;
       }
+      // the spacing floor holds outright: a step that brings a cable's points closer than
+      // min_spacing (where they were not already) is refused, whatever the penalty says
+      bool too_close = false;
+      {
+        const Eigen::VectorXd X = model->rest_positions();
+        for (int ci = 0; ci < static_cast<int>(model->cables.size()); ++ci) {
+          const double before = cable_min_spacing(cable_point_positions(*model, ci, X));
+          const double after = cable_min_spacing(cable_point_positions(**next_model, ci, X));
+          if (after < o.min_spacing && after < before) too_close = true;
+        }
+      }
+      if (too_close) {
+        lambda *= 100;
+        continue;
+      }
       CableDesign next_design = cable_design(**next_model);
       Evaluation next = left ? evaluate(*next_model, next_design, Eigen::VectorXd::Zero(next_design.num_parameters()),
                                         trials[best].head(P))

@@ -9,7 +9,9 @@
 // iteration each point moves at most `trust_radius` along each tangent axis; after an accepted
 // step a point that left its triangle is bound afresh to the closest surface point (and the
 // result simulated again: the step is kept only if F still decreased), every offset restarts
-// from zero. Gauss-Newton only (no L-BFGS hand-over, no turn continuation).
+// from zero. Points closer than min_spacing are penalized, and a step that would bring a cable's
+// points closer than it (where they were not already) is refused. Gauss-Newton only (no L-BFGS
+// hand-over, no turn continuation).
 #include <atomic>
 #include <functional>
 #include <memory>
