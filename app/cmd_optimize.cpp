@@ -69,11 +69,16 @@ void print_design(const char* label, const std::vector<CableDesignReport>& cable
 int run_codesign(const OptimizeOptions& o, const RobotSpec& spec, const TetMesh& mesh, const GaitSettings& gait,
                  const std::string& text) {
   const Stopwatch sw;
-  auto prepared = prepare_optimization(spec, &mesh, gait, std::nullopt);
+  OptimizeTaskRequest warm;
+  if (!o.warm_start.empty()) {
+    if (Status st = load_warm_start(o.warm_start, warm); !st) return report_error(kName, st.error());
+    std::printf("warm start from %s\n", o.warm_start.c_str());
+  }
+  auto prepared = prepare_optimization(spec, &mesh, gait, warm.warm_keyframes, nullptr, warm.warm_motor_names);
   if (!prepared) return report_error(kName, prepared.error());
   Eigen::VectorXd z0 = prepared->z0;
   std::optional<DiscoveryReport> discovery;
-  OptimizerOptions oo = optimizer_options_for(gait, false, o.threads);
+  OptimizerOptions oo = optimizer_options_for(gait, warm.warm_keyframes.has_value(), o.threads);
   if (oo.discover) {
     auto found = discover_gait(prepared->problem, *prepared->param, z0, oo.discovery, [](const DiscoveryProgress& p) {
       std::printf("%s\n", discovery_progress_text(p).c_str());
