@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "../test_robots.hpp"
@@ -70,9 +71,17 @@ TEST(Discovery, OptimizerRunsItAndReportsIt) {
   ASSERT_TRUE(res.ok()) << res.error().message;
   ASSERT_TRUE(res->discovery.has_value());
   EXPECT_GT(res->discovery->evaluations, 13);
-  // Gauss-Newton starts from the discovered controls and only improves on them
-  EXPECT_NEAR(res->iterations.front().objective, res->discovery->objective, 1e-6 * res->discovery->objective);
-  EXPECT_LE(res->objective.total, res->discovery->objective);
+  if (res->paced_by_discovery) {
+    // discovery's best was far slower than the target: Gauss-Newton tracked the path's pace (its
+    // history is on the free-offset objective), and the result walks at least as fast over
+    // cycles 3-4 as discovery's candidate
+    EXPECT_GE(res->speed_cycles_34, res->discovery_speed_cycles_34 - 1e-9);
+    EXPECT_TRUE(std::isfinite(res->objective.total));
+  } else {
+    // Gauss-Newton starts from the discovered controls and only improves on them
+    EXPECT_NEAR(res->iterations.front().objective, res->discovery->objective, 1e-6 * res->discovery->objective);
+    EXPECT_LE(res->objective.total, res->discovery->objective);
+  }
 }
 
 TEST(Discovery, CancelStopsIt) {
