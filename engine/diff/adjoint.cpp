@@ -1,5 +1,6 @@
 #include "diff/adjoint.hpp"
 
+#include "sim/step_jacobian.hpp"
 #include "sim/cholesky.hpp"
 #include "sim/step_problem.hpp"
 
@@ -40,7 +41,8 @@ Result<Eigen::VectorXd> adjoint_gradient(const std::shared_ptr<const Model>& mod
     if (!m.pinned.empty())
       for (int d = 0; d < n; ++d)
         if (m.pinned[d]) rhs[d] = 0;
-    const Eigen::VectorXd lam = chol.solve(rhs);
+    // A_k^T lambda = rhs (A_k = H_k plus the Coulomb law's load columns)
+    const Eigen::VectorXd lam = StepJacobian(m, chol, c.d_grad_d_load).solve_transpose(rhs);
     // dO/dz += S_k^T (dO/du_k + B_k^T lambda_k)
     const Eigen::VectorXd du = d_controls + c.d_grad_d_controls.transpose() * lam;
     grad.noalias() += param.jacobian(k).transpose() * du;

@@ -212,6 +212,35 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
                                                                   fd_jacobian(grad_of_prev2, x_prev2, eps, cols)),
                      opt.hessian_tolerance});
     }
+    // loaded by other positions than the previous state's (the Coulomb law's implicit load):
+    // the derivative in those positions, and the previous state's without the load's part
+    {
+      const Eigen::VectorXd x_load = x;
+      StepInputs loaded = in;
+      loaded.friction_load = &x_load;
+      NodeBlocks d_load(model.num_nodes(), Eigen::Matrix3d::Zero());
+      if (term->add_gradient_load_derivatives(loaded, x, d_load)) {
+        auto grad_of_load = [&](const Eigen::VectorXd& xl) {
+          StepInputs q = loaded;
+          q.friction_load = &xl;
+          return gradient_at(q, x);
+        };
+        out.push_back({name + ": d grad / d x_load", relative_error(node_block_columns(d_load, prev_cols, n),
+                                                                   fd_jacobian(grad_of_load, x_load, eps, prev_cols)),
+                       opt.hessian_tolerance});
+        NodeBlocks lp(model.num_nodes(), Eigen::Matrix3d::Zero()), lp2 = lp;
+        if (term->add_gradient_prev_derivatives(loaded, x, lp, lp2)) {
+          auto grad_of_prev = [&](const Eigen::VectorXd& xp) {
+            StepInputs q = loaded;
+            q.x_prev = &xp;
+            return gradient_at(q, x);
+          };
+          out.push_back({name + ": d grad / d x_prev (loaded by x_load)",
+                         relative_error(node_block_columns(lp, prev_cols, n), fd_jacobian(grad_of_prev, x_prev, eps, prev_cols)),
+                         opt.hessian_tolerance});
+        }
+      }
+    }
   }
 
   // mixed derivatives of the assembled step gradient, in both control modes
@@ -271,6 +300,26 @@ std::vector<DerivativeCheck> check_all_derivatives(const Model& model, const Der
     };
     out.push_back({tag + ": hessian", relative_error(hessian_columns(H, cols, n), fd_jacobian(grad_x, x, eps, cols)),
                    opt.hessian_tolerance});
+    // the step's total Jacobian where the friction's load is the solution itself (the
+    // Coulomb law): the Hessian plus d_grad_d_load, against grad Phi(x; load = x)
+    if (p.implicit_load()) {
+      StepProblem loaded = p;
+      loaded.friction_load = &x;
+      const StepCouplings lc = step_couplings(loaded, x);
+      auto grad_self_loaded = [&](const Eigen::VectorXd& q) {
+        StepProblem r = p;
+        r.friction_load = &q;
+        Eigen::VectorXd gq = Eigen::VectorXd::Zero(n);
+        r.evaluate(q, &gq, nullptr);
+        return gq;
+      };
+      BlockMatrix HL(model.pattern.get());
+      loaded.evaluate(x, nullptr, &HL);
+      Eigen::MatrixXd J = hessian_columns(HL, prev_cols, n);
+      if (!lc.d_grad_d_load.empty()) J += node_block_columns(lc.d_grad_d_load, prev_cols, n);
+      out.push_back({tag + ": step Jacobian with its own load", relative_error(J, fd_jacobian(grad_self_loaded, x, eps, prev_cols)),
+                     opt.hessian_tolerance});
+    }
   }
   return out;
 }

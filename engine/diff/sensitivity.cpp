@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "sim/step_jacobian.hpp"
 #include "energy/cable.hpp"
 #include "sim/cholesky.hpp"
 #include "sim/simulator.hpp"
@@ -97,8 +98,8 @@ Status solve_sensitivity_recurrence(const Model& m, const Trajectory& tr, const 
       if (!m.pinned.empty())
         for (int d = 0; d < n; ++d)
           if (m.pinned[d]) rhs.row(d).setZero();
-      // A_k X_k = rhs
-      Eigen::MatrixXd Xk = wk.cholesky.solve(rhs);
+      // A_k X_k = rhs, A_k = H_k (+ the friction load's columns under the Coulomb law)
+      Eigen::MatrixXd Xk = StepJacobian(m, wk.cholesky, couplings.d_grad_d_load).solve(rhs);
       if (in.on_state) in.on_state(k, Xk);
       if (options.on_state) options.on_state(k, Xk);  // in order: k follows k-1
       {

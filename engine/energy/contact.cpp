@@ -19,7 +19,7 @@ struct NodeFriction {
   Eigen::Matrix2d hess = Eigen::Matrix2d::Zero();
 };
 
-NodeFriction node_friction(const Model& m, double n, const Eigen::Vector2d& u) {
+NodeFriction node_friction(const Model& m, double n, const Eigen::Vector2d& u, double slip_scale = 1) {
   NodeFriction f;
   if (!m.coulomb) {  // the paper's viscous law: mu n |u|^2
     const double k = 2 * m.friction * n;
@@ -30,7 +30,7 @@ NodeFriction node_friction(const Model& m, double n, const Eigen::Vector2d& u) {
   }
   // smoothed Coulomb (Li et al., "Incremental Potential Contact", 2020, eq. 14-16): mu_c n F(|u|),
   // F(y) = y^2/eps - y^3/(3 eps^2) + eps/3 below eps, y above; F' <= 1, so |force| <= mu_c n
-  const double c = m.coulomb_friction * n, eps = m.coulomb_slip, y = u.norm();
+  const double c = m.coulomb_friction * n, eps = m.coulomb_slip * slip_scale, y = u.norm();
   if (y < eps) {
     const double s = 2 / eps - y / (eps * eps);  // F'(y) / y
     f.energy = c * (y * y / eps - y * y * y / (3 * eps * eps) + eps / 3);
@@ -51,10 +51,11 @@ bool has_friction(const Model& m) { return m.coulomb ? m.coulomb_friction > 0 : 
 }  // namespace
 
 double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd* x_prev,
-                      Eigen::VectorXd* grad, BlockMatrix* hess) {
+                      Eigen::VectorXd* grad, BlockMatrix* hess, const Eigen::VectorXd* x_load, double slip_scale) {
   if (!model.ground) return 0;
   double energy = 0;
   const bool friction = x_prev && has_friction(model);
+  const Eigen::VectorXd* load = x_load ? x_load : x_prev;
   for (int i : model.contact_nodes) {
     const double y = x[3 * i + 1];
     // normal: Q(-y); d/dy = -Q'(-y); d2/dy2 = Q''(-y)
@@ -62,12 +63,12 @@ double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen:
     if (grad) (*grad)[3 * i + 1] -= model.contact.first(-y);
     Eigen::Matrix3d blk = Eigen::Matrix3d::Zero();
     blk(1, 1) = model.contact.second(-y);
-    // friction on the tangential (x, z) slip since the anchor, with the anchor's normal force
+    // friction on the tangential (x, z) slip since the anchor, with the load's normal force
     if (friction) {
-      const double n_prev = model.contact.first(-(*x_prev)[3 * i + 1]);
+      const double n_prev = model.contact.first(-(*load)[3 * i + 1]);
       if (n_prev > 0) {
         const Eigen::Vector2d u(x[3 * i] - (*x_prev)[3 * i], x[3 * i + 2] - (*x_prev)[3 * i + 2]);
-        const NodeFriction f = node_friction(model, n_prev, u);
+        const NodeFriction f = node_friction(model, n_prev, u, slip_scale);
         energy += f.energy;
         if (grad) {
           (*grad)[3 * i] += f.grad[0];
@@ -85,24 +86,38 @@ double contact_energy(const Model& model, const Eigen::VectorXd& x, const Eigen:
 }
 
 void contact_gradient_prev_derivative(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
-                                      NodeBlocks& out) {
+                                      NodeBlocks& out, const Eigen::VectorXd* x_load) {
   out.assign(model.num_nodes(), Eigen::Matrix3d::Zero());
   if (!model.ground || !has_friction(model)) return;
+  const Eigen::VectorXd& load = x_load ? *x_load : x_prev;
   for (int i : model.contact_nodes) {
-    const double y_prev = x_prev[3 * i + 1];
-    const double n_prev = model.contact.first(-y_prev);
-    if (n_prev <= 0) continue;
-    const double dn_dyprev = -model.contact.second(-y_prev);  // dN/dy_prev
+    const double n = model.contact.first(-load[3 * i + 1]);
+    if (n <= 0) continue;
     const Eigen::Vector2d u(x[3 * i] - x_prev[3 * i], x[3 * i + 2] - x_prev[3 * i + 2]);
-    const NodeFriction f = node_friction(model, n_prev, u);
-    // the gradient is f.grad(u) with u = x_t - x_prev_t, and linear in N_prev
+    const NodeFriction f = node_friction(model, n, u);
+    // the gradient is f.grad(u) with u = x_t - x_prev_t
     Eigen::Matrix3d& B = out[i];  // rows: gradient component, columns: x_prev component
     B(0, 0) = -f.hess(0, 0);
     B(0, 2) = -f.hess(0, 1);
     B(2, 0) = -f.hess(1, 0);
     B(2, 2) = -f.hess(1, 1);
-    B(0, 1) = dn_dyprev * f.grad[0] / n_prev;
-    B(2, 1) = dn_dyprev * f.grad[1] / n_prev;
+  }
+  if (!x_load) contact_gradient_load_derivative(model, x, x_prev, x_prev, out);
+}
+
+void contact_gradient_load_derivative(const Model& model, const Eigen::VectorXd& x, const Eigen::VectorXd& x_prev,
+                                      const Eigen::VectorXd& x_load, NodeBlocks& out) {
+  if (!model.ground || !has_friction(model)) return;
+  for (int i : model.contact_nodes) {
+    const double y_load = x_load[3 * i + 1];
+    const double n = model.contact.first(-y_load);
+    if (n <= 0) continue;
+    const double dn_dy = -model.contact.second(-y_load);  // dN/dy_load
+    const Eigen::Vector2d u(x[3 * i] - x_prev[3 * i], x[3 * i + 2] - x_prev[3 * i + 2]);
+    // the friction's gradient is linear in N
+    const NodeFriction f = node_friction(model, n, u);
+    out[i](0, 1) += dn_dy * f.grad[0] / n;
+    out[i](2, 1) += dn_dy * f.grad[1] / n;
   }
 }
 
@@ -113,15 +128,21 @@ class ContactTerm final : public EnergyTerm {
   bool active(const StepInputs& in) const override { return in.model->ground; }
   double evaluate(const StepInputs& in, const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
                   bool) const override {
-    return contact_energy(*in.model, x, in.anchor(), grad, hess);
+    return contact_energy(*in.model, x, in.anchor(), grad, hess, in.friction_load, in.slip_scale);
   }
   bool add_gradient_prev_derivatives(const StepInputs& in, const Eigen::VectorXd& x, NodeBlocks& d_prev,
                                      NodeBlocks&) const override {
-    // friction anchored at x^{k-1} couples to it; a separate anchor is a constant
+    // friction anchored at x^{k-1} couples to it (and, in the paper's law, so does its load);
+    // a separate anchor is a constant
     if (!in.anchor_is_prev()) return false;
     NodeBlocks friction;
-    contact_gradient_prev_derivative(*in.model, x, *in.x_prev, friction);
+    contact_gradient_prev_derivative(*in.model, x, *in.x_prev, friction, in.friction_load);
     for (size_t i = 0; i < friction.size(); ++i) d_prev[i] += friction[i];
+    return true;
+  }
+  bool add_gradient_load_derivatives(const StepInputs& in, const Eigen::VectorXd& x, NodeBlocks& d_load) const override {
+    if (!in.friction_load || !in.anchor()) return false;
+    contact_gradient_load_derivative(*in.model, x, *in.anchor(), *in.friction_load, d_load);
     return true;
   }
   // the normal penalty and the lagged normal force are linear in the contact stiffness, the
@@ -132,7 +153,7 @@ class ContactTerm final : public EnergyTerm {
     if (p == ModelParameter::kContactStiffness) {
       if (!(m.contact.stiffness > 0)) return false;
       Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
-      contact_energy(m, x, in.anchor(), &g, nullptr);
+      contact_energy(m, x, in.anchor(), &g, nullptr, in.friction_load);
       out += g / m.contact.stiffness;
       return true;
     }
@@ -140,7 +161,7 @@ class ContactTerm final : public EnergyTerm {
       const double mu = m.coulomb ? m.coulomb_friction : m.friction;
       if (!(mu > 0) || !in.anchor()) return false;
       Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size()), g_normal = g;
-      contact_energy(m, x, in.anchor(), &g, nullptr);
+      contact_energy(m, x, in.anchor(), &g, nullptr, in.friction_load);
       contact_energy(m, x, nullptr, &g_normal, nullptr);
       out += (g - g_normal) / mu;
       return true;

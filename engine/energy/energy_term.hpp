@@ -24,6 +24,10 @@ struct StepInputs {
   const Eigen::VectorXd* x_prev = nullptr;           // x^{k-1} (3N); nullptr for a quasi-static solve
   const Eigen::VectorXd* x_prev2 = nullptr;          // x^{k-2} (3N)
   const Eigen::VectorXd* friction_anchor = nullptr;  // friction's reference; nullptr: x_prev
+  // positions whose normal forces load the friction; nullptr: the anchor's (lagged, the paper's
+  // law). The Coulomb law's dynamic steps load it with the step's own solution (sim/simulator.hpp)
+  const Eigen::VectorXd* friction_load = nullptr;
+  double slip_scale = 1;  // multiplies the Coulomb law's slip width (the simulator's continuation)
   Eigen::VectorXd cable_values;                      // per cable: u [m] (contraction) or tau [N] (tension)
   ControlMode mode = ControlMode::kContraction;
 
@@ -31,6 +35,7 @@ struct StepInputs {
   const Eigen::VectorXd* anchor() const { return friction_anchor ? friction_anchor : x_prev; }
   // friction anchored at x^{k-1} itself (not a separate anchor): it then couples to x^{k-1}
   bool anchor_is_prev() const { return friction_anchor == nullptr && x_prev != nullptr; }
+  const Eigen::VectorXd* load() const { return friction_load ? friction_load : anchor(); }
 };
 
 class EnergyTerm {
@@ -58,6 +63,13 @@ class EnergyTerm {
   // need full blocks: none does.
   virtual bool add_gradient_prev_derivatives(const StepInputs&, const Eigen::VectorXd& /*x*/, NodeBlocks& /*d_prev*/,
                                              NodeBlocks& /*d_prev2*/) const {
+    return false;
+  }
+  // adds d(grad E)_i / d x_i of the positions that load the friction (StepInputs::friction_load)
+  // per node; returns false if E does not depend on them. Where that load is the step's own
+  // solution, the step's total Jacobian is the Hessian plus these blocks (not symmetric).
+  virtual bool add_gradient_load_derivatives(const StepInputs&, const Eigen::VectorXd& /*x*/,
+                                             NodeBlocks& /*d_load*/) const {
     return false;
   }
   // adds the part of d(grad E)/d x^{k-1} that couples different nodes (a viscous term on

@@ -15,6 +15,8 @@ StepProblem step_problem(const Model& model, const Trajectory& tr, int k) {
   p.x_prev2 = &tr.prev_of(k - 1);
   p.motor_controls = tr.controls.row(k - 1).transpose();
   p.mode = tr.mode;
+  // the Coulomb law's friction is loaded by the step's own solution
+  if (p.implicit_load()) p.friction_load = &tr.states[k];
   return p;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/step_jacobian.hpp"
+
 namespace sinew {
 namespace {
 
@@ -39,6 +41,9 @@ Simulator::Simulator(std::shared_ptr<const Model> model)
   options_.tolerance = model_->newton_tolerance;
   const double w = model_->total_mass() * model_->gravity.norm();
   weight_scale_ = w > 0 ? w : 1.0;
+  double volume = 0;
+  for (double v : model_->rest_volume) volume += v;
+  elastic_round_off_ = 1e3 * std::numeric_limits<double>::epsilon() * std::abs(model_->mu) * volume;
 }
 
 double Simulator::residual(const Eigen::VectorXd& g) const {
@@ -83,7 +88,95 @@ StepReport Simulator::step(const Eigen::VectorXd& x_prev, const Eigen::VectorXd&
     }
   }
   x = std::move(candidates[pick]);
+  if (p.implicit_load()) return implicit_load_step(p, x);
   return minimize(p, x);
+}
+
+StepReport Simulator::implicit_load_step(StepProblem p, Eigen::VectorXd& x) {
+  const Eigen::VectorXd guess = x;
+  StepReport rep = implicit_load_solve(p, x);
+  if (succeeded(rep.status) || rep.status == StepStatus::kCancelled || !(model_->coulomb_slip > 0)) return rep;
+  // a hard step (feet that switch between sticking and sliding in a stick zone a fraction of a
+  // micrometre wide): continuation in the slip width, from a thousand times it down to it, each
+  // stage started from the last stage's solution
+  StepReport total = rep;
+  x = guess;
+  for (double scale : {1000.0, 100.0, 10.0, 1.0}) {
+    p.slip_scale = scale;
+    const StepReport r = implicit_load_solve(p, x);
+    total.iterations += r.iterations;
+    total.factorizations += r.factorizations;
+    total.line_search_halvings += r.line_search_halvings;
+    total.load_passes += r.load_passes;
+    total.factorization_seconds += r.factorization_seconds;
+    total.projected = total.projected || r.projected;
+    total.converged_factorization = r.converged_factorization;
+    total.status = r.status;
+    total.residual = r.residual;
+    total.energy = r.energy;
+    total.seconds += r.seconds;
+    if (!succeeded(r.status)) break;
+  }
+  return total;
+}
+
+StepReport Simulator::implicit_load_solve(StepProblem p, Eigen::VectorXd& x) {
+  const auto t0 = Clock::now();
+  const Model& m = *model_;
+  Eigen::VectorXd load = x;  // the initial guess's normal forces first
+  p.friction_load = &load;
+  StepReport total;
+  Eigen::VectorXd g(x.size());
+  for (int pass = 0;; ++pass) {
+    const StepReport r = minimize(p, x);
+    total.iterations += r.iterations;
+    total.factorizations += r.factorizations;
+    total.line_search_halvings += r.line_search_halvings;
+    total.projected = total.projected || r.projected;
+    total.factorization_seconds += r.factorization_seconds;
+    total.converged_factorization = r.converged_factorization;
+    total.residual = r.residual;
+    total.energy = r.energy;
+    total.status = r.status;
+    total.load_passes = pass + 1;
+    // a solve that needed no iteration: x solves the step with its own load
+    if (!succeeded(r.status) || (pass > 0 && r.iterations == 0)) break;
+    if (pass + 1 >= options_.max_load_passes) {
+      total.status = StepStatus::kIterationLimit;
+      break;
+    }
+    // the next load: a Newton step on the step's own equation grad Phi(x; N(x)) = 0, whose
+    // Jacobian is the Hessian plus the load's columns (sim/step_jacobian.hpp), with the
+    // factor the solve ended with. Moving the load to x alone (IPC's lagged iterations)
+    // converges linearly, at the rate the load feeds back into the body's pitch, and not at
+    // all where that is above one (a tall body on high friction).
+    load = x;
+    if (factor_valid_) {
+      g.setZero();
+      p.evaluate(x, &g, nullptr);
+      zero_pinned(m, g);
+      const NodeBlocks d_load = load_derivative(p, x);
+      Eigen::VectorXd dx = StepJacobian(m, *cholesky_, d_load).solve(Eigen::MatrixXd(-g));
+      zero_pinned(m, dx);
+      if (dx.allFinite()) {
+        // the predicted solution, if its own equation's residual is smaller (near a switch
+        // between sticking and sliding the linearization can overshoot); the solve then
+        // starts there too
+        Eigen::VectorXd predicted = x + dx, g_predicted = Eigen::VectorXd::Zero(x.size());
+        StepProblem q = p;
+        q.friction_load = &predicted;
+        if (std::isfinite(q.evaluate(predicted, &g_predicted, nullptr)) && g_predicted.allFinite()) {
+          zero_pinned(m, g_predicted);
+          if (residual(g_predicted) < residual(g)) {
+            load = predicted;
+            x = std::move(predicted);
+          }
+        }
+      }
+    }
+  }
+  total.seconds = seconds_since(t0);
+  return total;
 }
 
 StepReport Simulator::solve_static(const Eigen::VectorXd& controls, Eigen::VectorXd& x,
@@ -117,7 +210,8 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
 
   Eigen::VectorXd g(x.size()), g_trial(x.size()), x_trial(x.size());
   g.setZero();
-  double energy = p.evaluate(x, &g, nullptr);
+  double magnitude = 0;
+  double energy = p.evaluate(x, &g, nullptr, false, &magnitude);
   if (!std::isfinite(energy) || !g.allFinite()) return finish(StepStatus::kNonFinite);
   zero_pinned(m, g);
   rep.energy = energy;
@@ -144,8 +238,12 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
   // at round-off. Cheap iterations that reuse a factorization are capped at four times the
   // factorizations.
   const int hard_cap = 4 * options_.max_iterations;
-  // an energy change within this fraction of the energy is round-off: the floating-point floor
-  constexpr double kEnergyFloor = 1e-11;
+  // an energy change this small is round-off: the floating-point floor. It is a fraction of
+  // the terms' absolute values (they cancel: a body near the origin of gravity's potential has
+  // a net Phi far below their round-off), and at least a thousand times the elastic energy's
+  // own round-off: near F = I a tet's neo-Hookean energy is a difference of O(mu) terms, so it
+  // carries mu V eps whatever its value.
+  const double energy_floor = 1e-11 * std::max(magnitude, std::abs(energy)) + elastic_round_off_;
   bool progressing = true;  // the last factorized iteration lowered the energy or cut the residual by a tenth
   for (int it = 0; (rep.factorizations < options_.max_iterations || (progressing && rep.factorizations < hard_cap)) &&
                    it < 5 * hard_cap;
@@ -169,7 +267,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
           zero_pinned(m, g_trial);
           const double r_trial = residual(g_trial);
           const bool decrease = e_trial <= energy + options_.armijo * slope ||
-                                std::abs(e_trial - energy) <= kEnergyFloor * std::abs(energy);
+                                std::abs(e_trial - energy) <= energy_floor;
           if (decrease && r_trial <= 0.5 * rep.residual) {
             ++rep.iterations;
             take_trial(e_trial, r_trial);
@@ -210,7 +308,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
     // progress, judged once this iteration has moved x: the energy fell beyond round-off, or
     // (at the floor) the residual fell by a tenth
     auto made_progress = [&] {
-      return energy_before - energy > kEnergyFloor * std::abs(energy_before) || rep.residual <= 0.9 * residual_before;
+      return energy_before - energy > energy_floor || rep.residual <= 0.9 * residual_before;
     };
 
     // the full Newton step first, with its gradient (reused when accepted)
@@ -224,7 +322,7 @@ StepReport Simulator::minimize(const StepProblem& p, Eigen::VectorXd& x) {
       const bool decrease = e_trial <= energy + options_.armijo * slope;
       // at the floating-point floor the energy no longer resolves the decrease
       // (its change is roundoff); Newton's step is then judged by the residual
-      const bool at_floor = std::abs(e_trial - energy) <= kEnergyFloor * std::abs(energy);
+      const bool at_floor = std::abs(e_trial - energy) <= energy_floor;
       if (decrease || (at_floor && r_trial < rep.residual)) {
         take_trial(e_trial, r_trial);
         progressing = made_progress();

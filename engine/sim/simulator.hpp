@@ -39,6 +39,7 @@ struct StepReport {
   double seconds = 0;        // wall time of the step
   double factorization_seconds = 0;
   bool converged_factorization = false;  // NewtonOptions::factorize_at_convergence factorized the returned x
+  int load_passes = 0;       // Newton solves with the friction's load moved to the last solution (Coulomb law)
   bool operator==(const StepReport&) const = default;
 };
 
@@ -51,6 +52,9 @@ struct NewtonOptions {
   double tolerance = 1e-6;      // max_i |grad_i| / (total mass * |g|), pinned DOFs excluded
   double armijo = 1e-4;
   int max_halvings = 40;
+  // the Coulomb law's normal load is the step's own solution: Newton solves with the load
+  // fixed, each from the last (StepProblem::implicit_load), at most this many
+  int max_load_passes = 40;
   // try the last factorization (previous iteration or time step) before factorizing anew
   bool reuse_factorization = true;
   // on convergence, also factorize the exact Hessian at the converged state: the matrix a
@@ -70,7 +74,9 @@ class Simulator {
 
   // one implicit Euler step: x (out) from x_prev = x^{k-1}, x_prev2 = x^{k-2} and the
   // motors' controls at step k. The initial guess is the inertial prediction;
-  // pinned DOFs keep their x_prev values.
+  // pinned DOFs keep their x_prev values. With the Coulomb law the friction's normal load
+  // is x itself: Newton with the load fixed, the load moved to the solution, again, until a
+  // solve needs no iteration (its residual with the load at x is below the tolerance).
   StepReport step(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& x_prev2, const Eigen::VectorXd& controls,
                   Eigen::VectorXd& x, ControlMode mode = ControlMode::kContraction);
 
@@ -95,8 +101,11 @@ class Simulator {
   std::shared_ptr<const Model> model_;
   NewtonOptions options_;
   BlockMatrix hessian_;
+  StepReport implicit_load_step(StepProblem problem, Eigen::VectorXd& x);
+  StepReport implicit_load_solve(StepProblem problem, Eigen::VectorXd& x);
   std::unique_ptr<SparseCholesky> cholesky_;
   double weight_scale_ = 1;
+  double elastic_round_off_ = 0;  // [J] 1000 mu V eps: a thousand times the elastic energy's round-off
   bool factor_valid_ = false;  // cholesky_ holds a successful factorization (of some nearby Hessian)
 };
 

@@ -22,21 +22,41 @@ StepInputs StepProblem::inputs() const {
   in.x_prev = x_prev;
   in.x_prev2 = x_prev2;
   in.friction_anchor = friction_anchor;
+  in.friction_load = friction_load;
+  in.slip_scale = slip_scale;
   in.cable_values = cable_values_from_motors(*model, motor_controls);
   in.mode = mode;
   return in;
 }
 
 double StepProblem::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess,
-                             bool project_psd) const {
+                             bool project_psd, double* magnitude) const {
   const StepInputs in = inputs();
   double e = 0;
+  if (magnitude) *magnitude = 0;
   for (const EnergyTerm* term : energy_terms()) {
     if (!term->active(in)) continue;
-    e += term->evaluate(in, x, grad, hess, project_psd);
+    const double t = term->evaluate(in, x, grad, hess, project_psd);
+    e += t;
     if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+    if (magnitude) *magnitude += std::abs(t);
   }
   return e;
+}
+
+bool StepProblem::implicit_load() const {
+  return model && model->coulomb && model->ground && dynamic() && friction_anchor == nullptr &&
+         model->coulomb_friction > 0;
+}
+
+NodeBlocks load_derivative(const StepProblem& p, const Eigen::VectorXd& x) {
+  const StepInputs in = p.inputs();
+  NodeBlocks out(p.model->num_nodes(), Eigen::Matrix3d::Zero());
+  bool any = false;
+  for (const EnergyTerm* term : energy_terms())
+    if (term->active(in)) any = term->add_gradient_load_derivatives(in, x, out) || any;
+  if (!any) out.clear();
+  return out;
 }
 
 StepCouplings step_couplings(const StepProblem& p, const Eigen::VectorXd& x) {
@@ -56,6 +76,7 @@ StepCouplings step_couplings(const StepProblem& p, const Eigen::VectorXd& x) {
       if (term->add_gradient_prev_coupling(in, x, *coupled)) out.d_grad_d_prev_coupled = coupled;
     }
   }
+  if (p.implicit_load()) out.d_grad_d_load = load_derivative(p, x);
   // per-cable columns summed into their motor's column (a tendon pair shares one)
   out.d_grad_d_controls.setZero(x.size(), m.num_motors());
   for (int mi = 0; mi < m.num_motors(); ++mi)

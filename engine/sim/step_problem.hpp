@@ -26,18 +26,31 @@ struct StepProblem {
   const Eigen::VectorXd* x_prev = nullptr;   // x^{k-1} (3N); nullptr for quasi-static
   const Eigen::VectorXd* x_prev2 = nullptr;  // x^{k-2} (3N)
   const Eigen::VectorXd* friction_anchor = nullptr;  // friction's x^{k-1}; defaults to x_prev
+  // the positions whose normal forces load the friction; nullptr: the anchor's (StepInputs)
+  const Eigen::VectorXd* friction_load = nullptr;
+  // multiplies the Coulomb law's slip width eps: above 1 only inside the simulator's
+  // continuation for a hard step (Simulator::implicit_load_step); the step's solution is at 1
+  double slip_scale = 1;
   Eigen::VectorXd motor_controls;            // #motors, meaning set by mode
   ControlMode mode = ControlMode::kContraction;
 
   bool dynamic() const { return x_prev != nullptr; }
   const Eigen::VectorXd* anchor() const { return friction_anchor ? friction_anchor : x_prev; }
+  // whether the friction's normal load is the step's own solution: the Coulomb law's dynamic
+  // steps (the simulator iterates the load to its fixed point; step_problem(trajectory, k)
+  // points it at x_k). The step's equation is then grad Phi(x; load = x) = 0, whose Jacobian
+  // is the Hessian plus StepCouplings::d_grad_d_load.
+  bool implicit_load() const;
   // what the energy terms see (controls mapped to cables)
   StepInputs inputs() const;
 
   // Phi(x), the sum of the active registered energy terms (energy/registry.cpp); adds
   // grad Phi and its Hessian when given (outputs must be zeroed by the caller).
   // +inf when a tet is inverted.
-  double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess, bool project_psd = false) const;
+  // magnitude, if given, gets the sum of the terms' absolute values: the scale of Phi's
+  // round-off (the terms cancel, so Phi itself can be far smaller than its error)
+  double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad, BlockMatrix* hess, bool project_psd = false,
+                  double* magnitude = nullptr) const;
 };
 
 // couplings of grad Phi at x to the step's inputs
@@ -47,10 +60,17 @@ struct StepCouplings {
   NodeBlocks d_grad_d_prev2;          // per node: d(grad Phi)_i / d x_i^{k-2} (inertia)
   // the part of d(grad Phi)/d x^{k-1} coupling different nodes (damping), if any term has one
   std::shared_ptr<const BlockMatrix> d_grad_d_prev_coupled;
+  // per node: d(grad Phi)_i / d x_i through the friction's normal load, where the load is the
+  // solution itself (StepProblem::implicit_load); empty otherwise
+  NodeBlocks d_grad_d_load;
   // (d grad Phi / d x^{k-1}) X for X with 3N rows
   Eigen::MatrixXd prev_product(const Eigen::MatrixXd& X) const;
 };
 StepCouplings step_couplings(const StepProblem& problem, const Eigen::VectorXd& x);
+
+// d(grad Phi)_i / d x_i through the friction's normal load at x (StepCouplings::d_grad_d_load);
+// empty where no term depends on the load
+NodeBlocks load_derivative(const StepProblem& problem, const Eigen::VectorXd& x);
 
 // d(grad Phi)/d(parameter) at x (3N): what calibration's sensitivities need
 Eigen::VectorXd step_parameter_derivative(const StepProblem& problem, const Eigen::VectorXd& x, ModelParameter parameter);

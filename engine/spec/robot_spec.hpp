@@ -131,9 +131,10 @@ struct GroundSpec {
   double friction = 50.0;          // mu [1/m]: tangential energy mu * N_prev * |dx_t|^2 (the paper's law)
   double coulomb_friction = 0.6;   // mu_c, dimensionless (the Coulomb law): |friction force| <= mu_c N
   // [m/s] below which the Coulomb force is smoothed to zero at rest (IPC's eps_v): a body held
-  // by friction creeps at most about half of it; smaller holds tighter and costs Newton
-  // iterations (BENCHMARKS.md has what it costs)
-  double coulomb_slip_speed = 1e-4;
+  // by friction creeps at most about it (1e-5: under 0.05 mm in 5 s, the 200 random blocks of
+  // tests/engine/sim/coulomb_test.cpp); smaller holds tighter and costs Newton iterations
+  // (BENCHMARKS.md has what it costs)
+  double coulomb_slip_speed = 1e-5;
   double stiffness = 2000.0;       // [N/m] of the one-sided normal penalty per node
   double incline_deg = 0.0;        // ground tilt, realized by rotating gravity about +z
   bool operator==(const GroundSpec&) const = default;

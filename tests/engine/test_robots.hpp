@@ -1,5 +1,6 @@
 #pragma once
 // Small robots built inline for the physics tests.
+#include <functional>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -66,13 +67,15 @@ inline std::shared_ptr<const Model> compile_or_die(const RobotSpec& spec, const 
   return *m;
 }
 
-// a shipped robot from robots/NAME.json, compiled
-inline std::shared_ptr<const Model> load_shipped(const std::string& name) {
+// a shipped robot from robots/NAME.json, compiled (its spec changed by `edit` first, if given)
+inline std::shared_ptr<const Model> load_shipped(const std::string& name,
+                                                 const std::function<void(RobotSpec&)>& edit = {}) {
   auto spec = load_robot(std::string(SINEW_SOURCE_DIR) + "/robots/" + name + ".json");
   if (!spec) {
     ADD_FAILURE() << spec.error().message;
     return nullptr;
   }
+  if (edit) edit(*spec);
   auto model = compile_model(*spec);
   if (!model) {
     ADD_FAILURE() << model.error().message;

@@ -126,11 +126,17 @@ class EditorSession {
     Json j = Json::parse(ss.str(), nullptr, false);
     return j.is_discarded() ? Json::object() : j;
   }
-  // waits until the probe satisfies `ok`
+  // waits until the probe satisfies `ok`. It waits on progress, not on a clock: `seconds` is
+  // how long the editor may show no change at all (its state, less the playback frame and the
+  // screenshot count, or its log) before the wait fails, so a busy machine that slows every
+  // stage does not fail a run that is still moving; ten times that is the hard limit.
   Json wait_for(const std::string& what, const std::function<bool(const Json&)>& ok, double seconds = 60) {
     const auto t0 = Clock::now();
     seconds *= kTimeScale;
-    while (std::chrono::duration<double>(Clock::now() - t0).count() < seconds) {
+    auto last_change = t0;
+    std::string last_signature;
+    auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+    while (since(last_change) < seconds && since(t0) < 10 * seconds) {
       Json j = probe();
       if (j.contains("state") && ok(j)) return j;
       int status = 0;
@@ -139,9 +145,22 @@ class EditorSession {
         ADD_FAILURE() << "the editor exited while waiting for: " << what << "\n" << log();
         return Json::object();
       }
+      if (j.contains("state")) {
+        Json st = j["state"];
+        st.erase("frame");
+        st.erase("screenshots");
+        std::error_code ec;
+        std::string signature = st.dump() + std::to_string(fs::file_size(dir_ / "editor.log", ec));
+        if (signature != last_signature) {
+          last_signature = std::move(signature);
+          last_change = Clock::now();
+        }
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    ADD_FAILURE() << "timed out waiting for: " << what << "\nlast probe state: " << probe()["state"].dump() << "\n" << log();
+    ADD_FAILURE() << (since(last_change) >= seconds ? "no progress for " + std::to_string(int(since(last_change))) + " s"
+                                                    : "still not done after " + std::to_string(int(since(t0))) + " s")
+                  << " waiting for: " << what << "\nlast probe state: " << probe()["state"].dump() << "\n" << log();
     return Json::object();
   }
   bool xdo(const std::string& args) const {

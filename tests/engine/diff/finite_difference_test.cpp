@@ -62,13 +62,17 @@ TEST(FiniteDifference, CoulombFrictionSlidingAndSticking) {
     DerivativeCheckOptions opt;
     opt.max_columns = 1000;
     const auto checks = check_all_derivatives(*model, opt);
-    bool saw_prev = false;
+    bool saw_prev = false, saw_load = false, saw_own_load = false;
     for (const auto& c : checks) {
       if (c.term == "contact: d grad / d x_prev") saw_prev = true;
+      if (c.term == "contact: d grad / d x_load") saw_load = true;
+      if (c.term.find("step Jacobian with its own load") != std::string::npos) saw_own_load = true;
       EXPECT_TRUE(c.passed()) << "slip speed " << slip_speed << ": " << c.term << ": relative error " << c.error << " > "
                               << c.tolerance;
     }
     EXPECT_TRUE(saw_prev);
+    EXPECT_TRUE(saw_load) << "the friction load's derivative is checked";
+    EXPECT_TRUE(saw_own_load) << "the Coulomb step's total Jacobian is checked";
   }
 }
 

@@ -17,8 +17,10 @@ namespace {
 // worst relative error over the checked parameters of dx/dz and dCOM/dz (whole
 // trajectories stacked) against fourth-order central differences
 double check_sensitivities(const std::shared_ptr<const Model>& model, const GaitTiming& timing, bool symmetric,
-                           unsigned seed, int threads, int max_params = 1000, double eps = 1e-6) {
+                           unsigned seed, int threads, int max_params = 1000, double eps = 1e-6,
+                           double newton_tolerance = TrajectoryCheckOptions{}.newton_tolerance) {
   TrajectoryCheckOptions o;
+  o.newton_tolerance = newton_tolerance;
   o.timing = timing;
   o.symmetric = symmetric;
   o.seed = seed;
@@ -51,6 +53,24 @@ TEST(Sensitivity, TripodMatchesFiniteDifferences) {
 
 TEST(Sensitivity, SymmetricPuppyMatchesFiniteDifferences) {
   EXPECT_LT(check_sensitivities(testing::load_shipped("puppy"), GaitTiming{4, 12, 4}, true, 7, 2, 4), 1e-5);
+}
+
+// the Coulomb law loads each step's friction with the step's own solution, so a step's Jacobian
+// is its Hessian plus the load's columns (sim/step_jacobian.hpp). At slip speeds of 1e-4 and
+// 1e-3 m/s: at the default 1e-5 the stick zone is 0.33 um wide a step and central differences
+// of a micrometre cross it (3.5e-3 there, measured 2026-12-22; the derivative is the same code)
+void coulomb(RobotSpec& s, double slip) {
+  s.ground.friction_model = FrictionModel::kCoulomb;
+  s.ground.coulomb_friction = 0.6;
+  s.ground.coulomb_slip_speed = slip;
+}
+TEST(Sensitivity, CoulombTripodMatchesFiniteDifferences) {
+  for (double slip : {1e-4, 1e-3}) {
+    auto model = testing::load_shipped("tripod", [&](RobotSpec& s) { coulomb(s, slip); });
+    ASSERT_TRUE(model && model->coulomb);
+    EXPECT_LT(check_sensitivities(model, GaitTiming{4, 12, 4}, false, 5, 2, 2, slip < 1e-3 ? 2e-7 : 1e-6, 1e-10), 1e-5)
+        << "slip speed " << slip;
+  }
 }
 
 // tension control (paper appendix A): the controls are cable tensions

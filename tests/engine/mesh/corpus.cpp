@@ -14,6 +14,7 @@
 
 #include "mesh/mesh_io.hpp"
 #include "test_meshes.hpp"
+#include "../test_speed.hpp"
 
 namespace sinew {
 namespace {
@@ -136,7 +137,7 @@ TEST(HugeInput, LargeFileIsRefusedQuicklyWithWhatToDo) {
   EXPECT_NE(s.error().message.find("327680 faces, more than the limit of 200000"), std::string::npos)
       << s.error().message;
   EXPECT_NE(s.error().message.find("decimate"), std::string::npos);
-  EXPECT_LT(seconds, 10.0);
+  EXPECT_LT(seconds, 10.0 * testing::slowness());
   std::printf("refused a %d-face binary STL in %.2f s\n", static_cast<int>(sphere.triangles.rows()), seconds);
 
   // tetrahedralize refuses before any work too

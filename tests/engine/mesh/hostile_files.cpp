@@ -8,6 +8,7 @@
 
 #include "mesh/mesh_io.hpp"
 #include "test_meshes.hpp"
+#include "../test_speed.hpp"
 
 namespace sinew {
 namespace {
@@ -130,7 +131,7 @@ TEST(HostileMeshFiles, LyingHeadersAreRefusedBeforeParsing) {
   const auto t0 = std::chrono::steady_clock::now();
   auto a = import_surface(dir.write("lie.ply", ply));
   auto b = import_surface(dir.write("lie.off", off));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0 * testing::slowness());
   ASSERT_FALSE(a.ok());
   ASSERT_FALSE(b.ok());
   EXPECT_TRUE(contains(a.error().message, "900000000 faces, more than the limit")) << a.error().message;

@@ -14,6 +14,7 @@
 
 #include "mesh/tetrahedralize_detail.hpp"
 #include "test_meshes.hpp"
+#include "../test_speed.hpp"
 
 namespace sinew {
 namespace {
@@ -71,7 +72,7 @@ TEST(TetgenGuard, EndlessLoopIsStoppedAtTheTimeLimit) {
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().code, ErrorCode::kMeshing);
   EXPECT_TRUE(contains(m.error().message, "did not finish within the time limit of 0.3 s")) << m.error().message;
-  EXPECT_LT(seconds, 2.0);
+  EXPECT_LT(seconds, 2.0 * testing::slowness());
   expect_meshing_still_works();
 }
 

@@ -7,6 +7,7 @@
 #include "mesh/mesh_io.hpp"
 #include "mesh/self_intersection.hpp"
 #include "test_meshes.hpp"
+#include "../test_speed.hpp"
 
 namespace sinew {
 namespace {
@@ -74,7 +75,7 @@ TEST(SurfaceReport, IntersectionSearchIsBoundedOnLargeSurfaces) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(r.self_intersections_checked);
   EXPECT_EQ(r.self_intersections, 0);
-  EXPECT_LT(seconds, 10.0);  // about 0.2 s in Release; generous for sanitizers on a loaded machine
+  EXPECT_LT(seconds, 10.0 * testing::slowness());  // about 0.2 s in Release
   // a tiny budget leaves the check incomplete, and says so
   const auto partial = analyze_surface(s, {.max_pair_tests = 10});
   EXPECT_FALSE(partial.self_intersections_checked);

@@ -19,6 +19,7 @@
 #include "model/rig.hpp"
 #include "sim/rollout.hpp"
 #include "spec/motor_defaults.hpp"
+#include "../test_speed.hpp"
 
 namespace sinew {
 namespace {
@@ -249,7 +250,7 @@ TEST(Rig, FourLeggedTable) {
   EXPECT_EQ(r.result.spec.cables[1].name, "front_left_bwd");
   expect_sound(r.result, mesh);
   expect_settles(r.result, mesh);
-  EXPECT_LT(r.seconds, 10);
+  EXPECT_LT(r.seconds, 10 * testing::slowness());
 }
 
 TEST(Rig, LongAndShortQuadrupeds) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <random>
 
 #include <Eigen/Dense>
@@ -21,6 +22,8 @@ using testing::short_gait;
 
 // the Tripod on the short gait, settled, with its parameterization
 struct TripodSetup {
+  TripodSetup() = default;
+  explicit TripodSetup(const std::function<void(RobotSpec&)>& edit) : model(testing::load_shipped("tripod", edit)) {}
   std::shared_ptr<const Model> model = testing::load_shipped("tripod");
   GaitSettings gait = short_gait();
   Result<OptimizationProblem> problem = make_problem(model, gait);
@@ -121,6 +124,46 @@ TEST(Optimizer, ObjectiveGradientWithHeightWeightMatchesFiniteDifferences) { che
 TEST(Optimizer, ObjectiveGradientWithHeadingOnAnArcMatchesFiniteDifferences) { check_objective_gradient(0.0, 0.5); }
 TEST(Optimizer, ObjectiveGradientWithAFreeComOffsetMatchesFiniteDifferences) { check_objective_gradient(0.3, 0.5, true); }
 TEST(Optimizer, TheUprightTermsGradientMatchesFiniteDifferences) { check_objective_gradient(0.0, 0.0, false, true); }
+// under the Coulomb law (whose steps' Jacobians are not symmetric: sim/step_jacobian.hpp) the
+// forward and the adjoint gradient agree, and match central differences of whole rollouts
+// along random directions of z
+TEST(Optimizer, TheObjectiveGradientUnderCoulombFrictionMatchesFiniteDifferences) {
+  const TripodSetup t([](RobotSpec& s) {
+    s.ground.friction_model = FrictionModel::kCoulomb;
+    s.ground.coulomb_friction = 0.6;
+  });
+  ASSERT_TRUE(t.problem.ok()) << t.problem.error().message;
+  ASSERT_TRUE(t.model->coulomb);
+  GaitSettings g = t.gait;
+  g.com_height_weight = 0.3;
+  const ControlParameterization& param = t.param;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> pick(0.0, 0.01);
+  Eigen::VectorXd z(param.num_parameters());
+  for (int p = 0; p < z.size(); ++p) z[p] = pick(rng);
+  Simulator sim(t.model);
+  sim.options().tolerance = 1e-11;
+  auto simulate = [&](const Eigen::VectorXd& q) {
+    return rollout(sim, t.problem->rest_state, t.problem->rest_state, param.controls(q));
+  };
+  const Trajectory tr = simulate(z);
+  ASSERT_TRUE(tr.ok()) << testing::describe(tr);
+  auto jac = trajectory_sensitivities(t.model, tr, param);
+  ASSERT_TRUE(jac.ok()) << jac.error().message;
+  Eigen::VectorXd grad;
+  Eigen::MatrixXd H;
+  objective_derivatives(*t.model, tr, *jac, t.problem->targets, g, grad, H);
+  auto adj = objective_adjoint_gradient(t.model, tr, param, t.problem->targets, g);
+  ASSERT_TRUE(adj.ok()) << adj.error().message;
+  EXPECT_LT(relative_error(*adj, grad), 1e-8);
+  for (int d = 0; d < 2; ++d) {
+    Eigen::VectorXd v = Eigen::VectorXd::Random(z.size()).normalized();
+    const double e = 1e-7;
+    auto f = [&](double s) { return evaluate_objective(*t.model, simulate(z + s * v), t.problem->targets, g).total; };
+    const double fd = (f(e) - f(-e)) / (2 * e), analytic = grad.dot(v);
+    EXPECT_NEAR(analytic, fd, 1e-5 * std::max(std::abs(fd), grad.norm() * 1e-3)) << "direction " << d;
+  }
+}
 
 // with a free offset, the COM term sees the path's shape and speed, not where along it the
 // robot stands: shifting the target horizontally leaves it unchanged, and a trajectory that

@@ -41,7 +41,7 @@ double yaw(const Eigen::VectorXd& x, int nx) {
 // the friction's own yaw damping C r^2 omega / v, which vanishes as the speed grows. Per
 // step the yaw rate grows by 1 + C delta h^2 / I = 1 + 3 mu^2 g cos(theta) H h^2 / L^2
 // (1.31 for this block).
-TEST(SimulatorCoulomb, DISABLED_Issue28StiffBlockSlidesDown40Degrees) {
+TEST(SimulatorCoulomb, Issue28StiffBlockSlidesDown40Degrees) {
   auto robot = testing::make_box_robot({0.02, 0.02, 0.02}, 2, 2, 2, false, 0.0);
   robot.spec.material.youngs_modulus = 1e6;
   coulomb(robot.spec, 0.5);
@@ -112,7 +112,7 @@ BlockOutcome run_block(const BlockCase& c, int steps) {
 // to the slip speed, 0.75 mm in 7.5 s) and one line search at step 8; at 1e-6 m/s, 8 of 200 fail
 // by the iteration limit or the line search, at the onset of sliding (steps 4-12) or late in a
 // fast slide (steps 80-126, the yaw growth above).
-TEST(SimulatorCoulomb, DISABLED_TwoHundredRandomBlocksHoldOrSlide) {
+TEST(SimulatorCoulomb, TwoHundredRandomBlocksHoldOrSlide) {
   const int count = std::getenv("SINEW_COULOMB_BLOCKS") ? std::atoi(std::getenv("SINEW_COULOMB_BLOCKS")) : 200;
   std::mt19937 rng(28);
   auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
@@ -121,6 +121,7 @@ TEST(SimulatorCoulomb, DISABLED_TwoHundredRandomBlocksHoldOrSlide) {
   for (int i = 0; i < count; ++i) {
     const BlockCase c{uniform(0.01, 0.05), std::exp(uniform(std::log(1e4), std::log(1e6))), uniform(0.2, 1.0),
                       uniform(0, 60), 1.0 / uniform(20, 60)};
+    if (const char* only = std::getenv("SINEW_COULOMB_BLOCK"); only && std::atoi(only) != i) continue;
     const BlockOutcome o = run_block(c, 150);
     steps += o.steps;
     iterations += o.iterations;
