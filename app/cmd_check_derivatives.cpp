@@ -35,6 +35,9 @@ struct CheckOptions {
 // dGamma/dd against central differences, and dx_k/dd of whole rollouts (through the settling)
 int check_design(const std::shared_ptr<const Model>& model, const CheckOptions& o) {
   const Stopwatch sw;
+  if (model->cables.empty())
+    return report_error(kName, Error::invalid("--design checks the derivatives in the cable points, and the robot has no "
+                                              "cables: add one, or leave out --design"));
   std::printf("\ndesign derivatives (cable points, 2 tangent-plane offsets each: %d parameters)\n",
               cable_design(*model).num_parameters());
   double worst = 0;

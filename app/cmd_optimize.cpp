@@ -13,6 +13,7 @@
 
 #include "cli_common.hpp"
 #include "common/atomic_file.hpp"
+#include "job/codesign_task.hpp"
 #include "job/optimize_task.hpp"
 #include "model/cable_design.hpp"
 #include "model/compile.hpp"
@@ -39,6 +40,8 @@ struct OptimizeOptions {
   unsigned perturb_seed = 1;
   double trust_radius_mm = 3;
   double turning_weight = 1e-4;
+  bool codesign_option_given = false;  // --trust-radius or --turning-weight was given
+  bool perturb_seed_given = false;
 };
 
 // the design section of a result file: the start and the design found, cable by cable
@@ -65,81 +68,39 @@ void print_design(const char* label, const std::vector<CableDesignReport>& cable
 }
 
 // --design cable_points: gait discovery (as the control-only run), then Gauss-Newton over the
-// keyframes and the cable points jointly
+// keyframes and the cable points jointly (job/codesign_task.hpp)
 int run_codesign(const OptimizeOptions& o, const RobotSpec& spec, const TetMesh& mesh, const GaitSettings& gait,
                  const std::string& text) {
   const Stopwatch sw;
-  OptimizeTaskRequest warm;
+  OptimizeTaskRequest req;
+  req.spec = spec;
+  req.mesh = std::make_shared<const TetMesh>(mesh);
+  req.gait = gait;
+  req.threads = o.threads;
+  req.source = ResultSource{o.robot, text};
   if (!o.warm_start.empty()) {
-    if (Status st = load_warm_start(o.warm_start, warm); !st) return report_error(kName, st.error());
+    if (Status st = load_warm_start(o.warm_start, req); !st) return report_error(kName, st.error());
     std::printf("warm start from %s\n", o.warm_start.c_str());
   }
-  auto prepared = prepare_optimization(spec, &mesh, gait, warm.warm_keyframes, nullptr, warm.warm_motor_names);
-  if (!prepared) return report_error(kName, prepared.error());
-  Eigen::VectorXd z0 = prepared->z0;
-  std::optional<DiscoveryReport> discovery;
-  OptimizerOptions oo = optimizer_options_for(gait, warm.warm_keyframes.has_value(), o.threads);
-  if (oo.discover) {
-    auto found = discover_gait(prepared->problem, *prepared->param, z0, oo.discovery, [](const DiscoveryProgress& p) {
-      std::printf("%s\n", discovery_progress_text(p).c_str());
-      std::fflush(stdout);
-    });
-    if (!found) return report_error(kName, found.error());
-    discovery = *found;
-    z0 = found->z;
-  }
   CodesignOptions co;
-  co.max_iterations = gait.iterations;
-  co.threads = o.threads;
   co.trust_radius = o.trust_radius_mm * 1e-3;
   co.turning_weight = o.turning_weight;
-  co.on_iteration = [](const CodesignIteration& it) {
-    std::printf("co-design iteration %d: objective %.5e (gait %.5e, regularizer %.3e)%s, largest point move %.2f mm, "
-                "%d rebound, %d trials, %.2f s (sensitivities %.2f s)\n",
-                it.iteration, it.objective, it.gait_objective, it.regularizer, it.accepted ? "" : " not improved",
-                it.max_point_move * 1e3, it.rebound, it.trials, it.seconds, it.sensitivity_seconds);
+  CodesignTaskSink sink;
+  sink.discovery = [](const DiscoveryProgress& p) {
+    std::printf("%s\n", discovery_progress_text(p).c_str());
     std::fflush(stdout);
   };
-  auto res = codesign(spec, mesh, gait, z0, co);
-  if (!res) return report_error(kName, res.error());
-
-  // the result record of the found design and controls, as a control-only run writes it
-  const ControlParameterization param(*res->model, gait.timing, gait.symmetric);
-  OptimizationProblem prob = prepared->problem;
-  prob.model = res->model;
-  prob.rest_state = res->rest_state;
-  prob.targets = res->targets;
-  OptimizationResult r;
-  r.z = res->z;
-  r.controls = res->controls;
-  r.controls_post = gait.mode == ControlMode::kContraction ? zero_slack_controls(*res->model, r.controls, res->trajectory.states) : r.controls;
-  r.trajectory = res->trajectory;
-  r.objective = res->objective;
-  r.discovery = discovery;
-  r.stop_detail = "co-design: " + res->stop;
-  for (const CodesignIteration& it : res->iterations) {
-    IterationReport ir;
-    ir.iteration = it.iteration;
-    ir.objective = it.objective;
-    ir.accepted = it.accepted;
-    ir.line_search_trials = it.trials;
-    ir.seconds = it.seconds;
-    ir.sensitivity_seconds = it.sensitivity_seconds;
-    ir.rollout_seconds = it.rollout_seconds;
-    r.iterations.push_back(ir);
+  sink.iteration = [&](const CodesignIteration& it) {
+    std::printf("%s\n", codesign_progress_text(it, gait.iterations).c_str());
+    std::fflush(stdout);
+  };
+  auto task = run_codesign_task(req, co, sink);
+  if (!task) {
+    const Error& e = task.error();
+    return report_error(kName, Error{e.code, (o.warm_start.empty() ? o.robot : "--warm-start " + o.warm_start) + ": " + e.message});
   }
-  {
-    Simulator sim(res->model);
-    const Trajectory four = rollout(sim, res->rest_state, res->rest_state, repeat_cycles(r.controls, gait.timing, 4), {}, gait.mode);
-    if (four.ok()) {
-      r.speed_cycles_12 = speed_over_cycles(*res->model, four, gait.timing, 1, 2, &gait.target);
-      r.speed_cycles_34 = speed_over_cycles(*res->model, four, gait.timing, 3, 4, &gait.target);
-    }
-  }
-  r.total_seconds = sw.seconds();
-  r.mean_iteration_seconds = res->mean_iteration_seconds;
-  r.mean_sensitivity_seconds = res->mean_sensitivity_seconds;
-  const ResultRecord rec = make_result_record(*res->model, gait, param, prob, r, ResultSource{o.robot, text});
+  const CodesignResult* res = &task->codesign;
+  const ResultRecord& rec = task->record;
   std::string csv_path;
   if (auto st = save_optimization_result(o.out, rec, &csv_path); !st) return report_error(kName, st.error());
   // the design: where it started and what it found, in the same file
@@ -165,6 +126,8 @@ int run_codesign(const OptimizeOptions& o, const RobotSpec& spec, const TetMesh&
               res->regularizer);
   std::printf("  speed over the cyclic phase: %.2f body lengths per minute (%.1f mm/s)\n", rec.speed_body_lengths_per_min,
               rec.speed_body_lengths_per_min * rec.body_length / 60 * 1e3);
+  std::printf("  with the cycle played four times: cycles 1-2 %.2f, cycles 3-4 %.2f body lengths per minute; largest tilt %.0f deg\n",
+              rec.speed_cycles_1_2, rec.speed_cycles_3_4, rec.max_tilt_deg);
   print_design("start", res->start_design);
   print_design("found", res->found_design);
   for (const std::string& n : res->notes) std::printf("  %s\n", n.c_str());
@@ -190,6 +153,21 @@ int run_optimize(const OptimizeOptions& o) {
   GaitSettings gait = gaits.at(o.gait);
   if (o.iterations >= 0) gait.iterations = o.iterations;
   if (auto st = check_output_file(o.out, "--out"); !st) return report_error(kName, st.error());
+  // the design variables, checked before anything is loaded
+  for (size_t a = 0; a <= o.design.size() && !o.design.empty();) {
+    const size_t b = std::min(o.design.find(',', a), o.design.size());
+    const std::string v = o.design.substr(a, b - a);
+    a = b + 1;
+    if (v == "cable_points") continue;
+    if (v == "spool_radius" || v == "motor_range")
+      return report_error(kName, Error::invalid("--design " + v + ": only cable_points can be designed so far "
+                                                "(spool_radius and motor_range are not design variables yet)"));
+    return report_error(kName, Error::invalid("--design: '" + v + "' is not a design variable; give cable_points"));
+  }
+  if (o.codesign_option_given && o.design.empty())
+    return report_error(kName, Error::invalid("--trust-radius and --turning-weight shape a co-design: give --design cable_points"));
+  if (o.perturb_seed_given && o.perturb_points_mm <= 0)
+    return report_error(kName, Error::invalid("--perturb-seed seeds --perturb-points: give --perturb-points MM too"));
   if (!o.robot_out.empty() && o.design.empty())
     return report_error(kName, Error::invalid("--robot-out writes the design --design found: give --design cable_points"));
   if (!o.robot_out.empty())
@@ -206,16 +184,6 @@ int run_optimize(const OptimizeOptions& o) {
       std::printf("cable points moved %.1f mm along the surface (seed %u)\n", o.perturb_points_mm, o.perturb_seed);
     }
     if (!o.design.empty()) {
-      std::vector<std::string> names;
-      for (size_t a = 0; a <= o.design.size();) {
-        const size_t b = std::min(o.design.find(',', a), o.design.size());
-        names.push_back(o.design.substr(a, b - a));
-        a = b + 1;
-      }
-      for (const std::string& v : names)
-        if (v != "cable_points")
-          return report_error(kName, Error::invalid("--design " + v + ": only cable_points can be designed so far "
-                                                    "(spool_radius and motor_range are not design variables yet)"));
       return run_codesign(o, *spec, *mesh, gait, *text);
     }
   }
@@ -325,19 +293,28 @@ std::function<int()> attach_optimize(CLI::App& app) {
   app.add_flag("--verbose", o->verbose, "also list gait discovery's structured seeds as screened");
   app.add_option("--design", o->design,
                  "co-design: also optimize these design variables jointly with the controls (cable_points: the cable "
-                 "attachment points slide on the body's surface)");
+                 "attachment points slide on the body's surface)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v.empty() ? std::string("give the design variables to optimize: cable_points") : std::string();
+          },
+          "LIST"));
   app.add_option("--robot-out", o->robot_out, "with --design: write the robot with the design found (points by position)");
   app.add_option("--perturb-points", o->perturb_points_mm,
                  "move every cable point this many mm along the surface in a random direction first (measurements)")
       ->check(CLI::Range(0.0, 100.0));
-  app.add_option("--perturb-seed", o->perturb_seed, "seed of --perturb-points")->capture_default_str();
-  app.add_option("--trust-radius", o->trust_radius_mm, "with --design: a point moves at most this many mm per axis per iteration")
+  CLI::Option* seed = app.add_option("--perturb-seed", o->perturb_seed, "seed of --perturb-points")->capture_default_str();
+  CLI::Option* trust = app.add_option("--trust-radius", o->trust_radius_mm, "with --design: a point moves at most this many mm per axis per iteration")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 50.0));
-  app.add_option("--turning-weight", o->turning_weight, "with --design: weight of the squared total turning of each cable [1/rad^2]")
+  CLI::Option* turning = app.add_option("--turning-weight", o->turning_weight, "with --design: weight of the squared total turning of each cable [1/rad^2]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
-  return [o] { return run_optimize(*o); };
+  return [o, seed, trust, turning] {
+    o->perturb_seed_given = seed->count() > 0;
+    o->codesign_option_given = trust->count() > 0 || turning->count() > 0;
+    return run_optimize(*o);
+  };
 }
 
 }  // namespace sinew::cli

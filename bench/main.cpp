@@ -9,7 +9,8 @@
 //   H) sweeps: a 16-task Tripod sweep's speedup on local processes, Slurm's overhead per task (only with --only sweep)
 //   I) calibration: the Puppy's walk from synthetic markers, 3 parameters (only with --only calibration)
 //   K) the zoo: generated and public designs meshed, rigged and stand-checked (only with --only zoo [--design NAME])
-// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|zoo|sweep|calibration] [--designs-out DIR] [--design NAME] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]
+//   L) co-design of the cable points against control-only optimization (only with --only codesign [--design NAME])
+// Usage: sinew_bench [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|zoo|codesign|sweep|calibration] [--designs-out DIR] [--design NAME] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -47,9 +48,9 @@ constexpr int kGaitPeriod = 72;
 
 struct Options {
   bool quick = false;
-  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, reuse = false, gaits = false, sweep = false, designs = false, calibration = false, zoo = false;
+  bool robots = true, beams = true, optimization = true, motors = true, robustness = false, reuse = false, gaits = false, sweep = false, designs = false, calibration = false, zoo = false, codesign = false;
   bool designs_files_only = false;
-  std::string zoo_design;  // --only zoo: only this design (--design NAME)
+  std::string zoo_design;  // --only zoo or codesign: only this design (--design NAME)
   std::string designs_out = "/tmp/sinew_designs";  // --only designs writes its robot files here
 #ifdef SINEW_BENCH_SINEW
   std::string sinew = SINEW_BENCH_SINEW;  // --only sweep runs it
@@ -66,10 +67,11 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|zoo|sweep|calibration] [--designs-out DIR] [--design NAME] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]\n"
+      "usage: %s [--quick] [--only robots|beams|optimization|motors|robustness|reuse|gaits|designs|zoo|codesign|sweep|calibration] [--designs-out DIR] [--design NAME] [--sinew PATH] [--trajectories N] [--robot NAME] [--draws uniform|extremes] [--robots DIR] [--json FILE] [--blas-threads N]\n"
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
-      "  --design NAME   with --only zoo: only this design (quadruped-long, hexapod, 'Spider (assimp)', ...)\n"
+      "  --design NAME   with --only zoo: only this design (quadruped-long, hexapod, 'Spider (assimp)', ...);\n"
+      "                  with --only codesign: only tripod, puppy or this zoo design\n"
       "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
       "  --robot NAME    with --only robustness: only tripod, puppy or puppy_fine\n"
@@ -117,13 +119,16 @@ std::optional<Options> parse_args(int argc, char** argv) {
       } else if (std::strcmp(v, "zoo") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.zoo = true;
+      } else if (std::strcmp(v, "codesign") == 0) {
+        o.robots = o.beams = o.optimization = o.motors = false;
+        o.codesign = true;
       } else if (std::strcmp(v, "designs") == 0 || std::strcmp(v, "designs-files") == 0) {
         o.robots = o.beams = o.optimization = o.motors = false;
         o.designs = true;
         o.designs_files_only = std::strcmp(v, "designs-files") == 0;  // write the robot files, optimize nothing
       }
       else {
-        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'reuse', 'gaits', 'designs', 'zoo', 'sweep' or 'calibration', not '%s'\n", v);
+        std::fprintf(stderr, "--only takes 'robots', 'beams', 'optimization', 'motors', 'robustness', 'reuse', 'gaits', 'designs', 'zoo', 'codesign', 'sweep' or 'calibration', not '%s'\n", v);
         return std::nullopt;
       }
     } else if (a == "--design") {
@@ -583,6 +588,7 @@ bool run_designs_bench(const std::string& out, bool files_only);
 bool run_sweep_bench(const std::string& robots_dir, const std::string& sinew, bool quick);
 bool run_calibration_bench(const std::string& robots_dir);
 bool run_zoo_bench(bool quick, const std::string& only, Json* out);
+bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::string& only, Json* out);
 }
 
 int main(int argc, char** argv) {
@@ -640,6 +646,8 @@ int main(int argc, char** argv) {
   if (opt->calibration && !run_calibration_bench(opt->robots_dir)) failed = true;
   Json zoo_rows;
   if (opt->zoo && !run_zoo_bench(opt->quick, opt->zoo_design, &zoo_rows)) failed = true;
+  Json codesign_rows;
+  if (opt->codesign && !run_codesign_bench(opt->robots_dir, opt->quick, opt->zoo_design, &codesign_rows)) failed = true;
   if (opt->robots) print_robots(robots, robot_dt);
   if (opt->beams) print_beams(beams);
   std::vector<const CaseFigures*> cases;
@@ -692,6 +700,7 @@ int main(int argc, char** argv) {
       j["beams"].push_back(e);
     }
     if (opt->zoo) j["zoo"] = zoo_rows;
+    if (opt->codesign) j["codesign"] = codesign_rows;
     if (auto st = write_file_atomic(opt->json_path, j.dump(2) + "\n"); !st) {
       std::fprintf(stderr, "could not write %s: %s\n", opt->json_path.c_str(), st.error().message.c_str());
       failed = true;

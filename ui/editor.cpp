@@ -244,7 +244,7 @@ void Editor::draw_panels(Commands& commands) {
   if (open.gait) ShowGaitPanel(&open.gait, doc_, s.selection, probe_, log_);
   if (open.optimize)
     ShowOptimizePanel(&open.optimize, doc_, s.selection, *optimization_.snapshot, optimization_.verdict_result(), busy,
-                      &open.gait, probe_, commands);
+                      &open.gait, &optimization_.optimize_cables, optimization_.design_pending(doc_), probe_, commands);
   if (open.playback)
     ShowPlaybackPanel(&open.playback, doc_, s.selection, shown, optimization_.shows_settling(), s.playback, s.view, dialog_,
                       probe_, log_, tracking_);
@@ -274,6 +274,8 @@ void Editor::run(const Command& c) {
     case K::kStartOptimization: start_optimization(false); break;
     case K::kContinueOptimization: start_optimization(true); break;
     case K::kCancelOptimization: optimization_.job.cancel(); break;
+    case K::kAcceptDesign: optimization_.accept_design(doc_, log_); break;
+    case K::kDiscardDesign: optimization_.discard_design(doc_, log_); break;
     case K::kOpenSweepTask: open_robot(c.path, fs::path(c.path).parent_path().string() + "/result.json"); break;
   }
 }

@@ -177,7 +177,7 @@ void Editor::render_viewport(int fb_w, int fb_h) {
   const OptimizationSnapshot* shown = optimization_.shown();
   const SurfaceMesh* imported = pending_surface();
   build_scene(scene_, {doc_, state_, compiler_.model.get(), shown, imported, imported ? &meshing_.imported_report : nullptr,
-                       tracking_.data.get()});
+                       tracking_.data.get(), optimization_.candidate_cables(doc_)});
   const Eigen::Matrix4d vp = camera_.projection(double(fb_w) / std::max(fb_h, 1)) * camera_.view();
   renderer_.draw(scene_, vp, world_transform(doc_, state_.selection, shown));
 }

@@ -90,6 +90,30 @@ void Editor::write_probe_state() {
   st["saved_result_current"] = doc_.saved_result().current;
   st["new_design"] = doc_.new_design();
   st["assembly_mass"] = doc_.spec().motor_mass.mass;
+  // co-design: the checkbox, the run, the cables it found and whether they wait for a decision;
+  // the design's cable points at rest (by position where given, else where they bind) [m]
+  st["optimize_cables"] = optimization_.optimize_cables;
+  st["codesign_run"] = snap.codesign;
+  st["design_pending"] = optimization_.design_pending(doc_);
+  st["candidate_cables_shown"] = optimization_.candidate_cables(doc_) != nullptr;
+  st["point_displacement_mm"] = snap.max_point_displacement * 1e3;
+  st["can_undo"] = doc_.can_undo();
+  st["undo_label"] = doc_.undo_label();
+  {
+    Json pts = Json::array();
+    for (const auto& c : cables)
+      for (const auto& p : c.points) {
+        if (p.position) pts.push_back({(*p.position)[0], (*p.position)[1], (*p.position)[2]});
+        else if (doc_.mesh() && p.triangle >= 0 && p.triangle < doc_.mesh()->surface.rows()) {
+          const auto& N = doc_.mesh()->tets.nodes;
+          const auto& F = doc_.mesh()->surface;
+          Eigen::Vector3d q = Eigen::Vector3d::Zero();
+          for (int a = 0; a < 3; ++a) q += p.barycentric[a] * N.row(F(p.triangle, a)).transpose();
+          pts.push_back({q.x(), q.y(), q.z()});
+        }
+      }
+    st["cable_points"] = pts;
+  }
   const auto g = selected_gait(doc_, sel);
   st["gait"] = g.name;
   st["target_points"] = g.target.kind == TargetPath::Kind::kPolyline ? g.target.polyline.size() : 0;  // start included

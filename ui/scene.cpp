@@ -23,6 +23,7 @@ const Color kBodyEdit{0.85f, 0.80f, 0.72f, 1.0f};
 const Color kImported{0.55f, 0.70f, 0.90f, 1.0f};
 const Color kCable{0.15f, 0.55f, 0.95f, 1.0f};
 const Color kCableSelected{1.0f, 0.85f, 0.1f, 1.0f};
+const Color kCableCandidate{0.2f, 0.85f, 0.35f, 1.0f}, kCableReplaced{0.55f, 0.57f, 0.62f, 1.0f};
 const Color kTarget{0.1f, 0.8f, 0.3f, 1.0f};
 const Color kCom{0.95f, 0.2f, 0.6f, 1.0f};
 const Color kGrid{0.45f, 0.47f, 0.52f, 1.0f};
@@ -164,6 +165,19 @@ void build_scene(DrawList& L, const SceneInput& in) {
           col = gamma >= 0 ? sequential(0.35 + 0.65 * std::min(1.0, cm.spring.stiffness * gamma / 1.0)) : Color{0.4f, 0.6f, 1.0f, 1};
         }
         L.tube(poly, 7e-4 * w, {col});
+      }
+    } else if (body && in.candidate_cables) {
+      // a co-design's cables where it has moved them (green), the design's own thin and grey
+      for (const auto& poly : *in.candidate_cables) {
+        L.tube(poly, 8e-4 * w, {kCableCandidate});
+        for (const Eigen::Vector3d& p : poly) L.point(p, kCableCandidate);
+      }
+      for (const auto& cable : doc.spec().cables) {
+        std::vector<Eigen::Vector3d> poly;
+        for (const auto& p : cable.points)
+          if (p.triangle >= 0 && p.triangle < surface.rows())
+            poly.push_back(surface_point_position(surface, p.triangle, p.barycentric, x));
+        L.tube(poly, 3e-4 * w, {kCableReplaced});
       }
     } else if (body) {
       for (int c = 0; c < static_cast<int>(doc.spec().cables.size()); ++c) {

@@ -40,6 +40,9 @@ struct SceneInput {
   const SurfaceMesh* imported;          // a surface imported but not meshed yet (or rescaled): shown instead of the body
   const SurfaceReport* imported_report; // its report (open and non-manifold edges)
   const TrackingData* tracking = nullptr;  // tracked markers drawn beside the simulated ones, if opened
+  // a co-design run's cables where it has moved them, point by point at rest (Optimization::
+  // candidate_cables): drawn at rest instead of the design's, which stay as thin grey lines
+  const std::vector<std::vector<Eigen::Vector3d>>* candidate_cables = nullptr;
 };
 void build_scene(DrawList& list, const SceneInput& in);
 // the tets' edges: light on the background when drawn alone (the wireframe), dark over the

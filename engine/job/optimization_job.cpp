@@ -1,5 +1,6 @@
 #include "job/optimization_job.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ bool OptimizationJob::busy() const { return worker_.busy(); }
 std::shared_ptr<const OptimizationSnapshot> OptimizationJob::snapshot() const { return worker_.snapshot(); }
 
 void OptimizationJob::run(const OptimizationRequest& request) {
+  if (request.codesign) return run_codesign(request);
   const std::atomic<bool>* cancel = &worker_.cancel_flag();
   // the worker's own working snapshot; every publish hands out an immutable copy
   OptimizationSnapshot work;
@@ -102,6 +104,99 @@ void OptimizationJob::run(const OptimizationRequest& request) {
     msg += buf;
   }
   publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished, msg);
+}
+
+}  // namespace sinew
+
+namespace sinew {
+
+// the cables of a model at rest, point by point [m]
+static std::vector<std::vector<Eigen::Vector3d>> rest_cables(const Model& m) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  const Eigen::VectorXd X = m.rest_positions();
+  for (int c = 0; c < static_cast<int>(m.cables.size()); ++c) out.push_back(cable_point_positions(m, c, X));
+  return out;
+}
+
+void OptimizationJob::run_codesign(const OptimizationRequest& request) {
+  const std::atomic<bool>* cancel = &worker_.cancel_flag();
+  OptimizationSnapshot work;
+  work.design_revision = request.design_revision;
+  work.codesign = true;
+  auto publish_copy = [&](JobState state, std::string message) {
+    work.state = state;
+    work.message = std::move(message);
+    worker_.publish(std::make_shared<OptimizationSnapshot>(work));
+  };
+  const GaitSettings& gait = request.gait;
+  std::vector<std::vector<Eigen::Vector3d>> start;  // the cables where they started
+  auto show_design = [&](const Model& m) {
+    work.design_cables = rest_cables(m);
+    if (start.empty()) start = work.design_cables;
+    work.max_point_displacement = 0;
+    for (size_t c = 0; c < start.size() && c < work.design_cables.size(); ++c)
+      for (size_t i = 0; i < start[c].size() && i < work.design_cables[c].size(); ++i)
+        work.max_point_displacement = std::max(work.max_point_displacement, (work.design_cables[c][i] - start[c][i]).norm());
+  };
+  CodesignTaskSink sink;
+  sink.prepared = [&](const PreparedOptimization& p) {
+    work.model = p.model;
+    work.targets = p.problem.targets;
+    show_design(*p.model);
+    if (!cancel->load()) publish_copy(JobState::kRunning, "co-design: initial rollout");
+  };
+  sink.discovery = [&](const DiscoveryProgress& p) { publish_copy(JobState::kRunning, discovery_progress_text(p)); };
+  sink.iteration = [&](const CodesignIteration& it) {
+    if (!it.model || !it.trajectory) return;
+    // the design reached and its motion: the viewport draws the cables where they are now
+    work.model = it.model;
+    const ControlParameterization param(*it.model, gait.timing, gait.symmetric);
+    work.controls = param.controls(it.z);
+    work.best = std::make_shared<const Trajectory>(*it.trajectory);
+    if (!work.best->states.empty()) {
+      // the gait's targets start at the settled COM, which moves with the design
+      work.targets = target_com(gait.target, center_of_mass(*it.model, work.best->states.front()), gait.timing,
+                                it.model->time_step);
+    }
+    show_design(*it.model);
+    IterationReport r;
+    r.iteration = it.iteration;
+    r.objective = it.objective;
+    r.com = it.com;
+    r.slack = it.slack;
+    r.terms = it.terms;
+    r.accepted = it.accepted;
+    r.line_search_trials = it.trials;
+    r.seconds = it.seconds;
+    r.sensitivity_seconds = it.sensitivity_seconds;
+    r.rollout_seconds = it.rollout_seconds;
+    work.iterations.push_back(r);
+    work.speeds.push_back(speed_body_lengths_per_minute(*it.model, *work.best, gait.timing, &gait.target));
+    char moved[80];
+    std::snprintf(moved, sizeof moved, "; points moved up to %.1f mm", work.max_point_displacement * 1e3);
+    publish_copy(JobState::kRunning, codesign_progress_text(it, gait.iterations) + moved);
+  };
+  auto out = run_codesign_task(request, request.codesign_options, sink, cancel);
+  if (!out) {
+    publish_copy(out.error().code == ErrorCode::kCancelled ? JobState::kCancelled : JobState::kFailed,
+                 out.error().message);
+    return;
+  }
+  const CodesignResult& cd = out->codesign;
+  work.model = cd.model;
+  work.best = std::make_shared<const Trajectory>(cd.trajectory);
+  work.controls = cd.controls;
+  work.targets = cd.targets;
+  show_design(*cd.model);
+  work.result = std::make_shared<const ResultRecord>(std::move(out->record));
+  work.found_spec = std::make_shared<const RobotSpec>(cd.found_spec);
+  work.design_notes = cd.notes;
+  const bool cancelled = out->result.stop == OptimizerStop::kCancelled;
+  char moved[120];
+  std::snprintf(moved, sizeof moved, "; cable points moved up to %.1f mm: accept or discard the new cables",
+                work.max_point_displacement * 1e3);
+  publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished,
+               (cancelled ? std::string("cancelled; best design so far kept") : "done: " + out->result.stop_message()) + moved);
 }
 
 }  // namespace sinew

@@ -21,6 +21,7 @@
 
 #include "common/result.hpp"
 #include "io/result_io.hpp"
+#include "job/codesign_task.hpp"
 #include "job/job_worker.hpp"
 #include "job/optimize_task.hpp"
 #include "job/result_record.hpp"
@@ -35,6 +36,10 @@ namespace sinew {
 struct OptimizationRequest : OptimizeTaskRequest {
   std::uint64_t design_revision = 0;     // the editor's edit counter when the request was made
   int nice_increment = 0;                // lower the worker's CPU priority (Linux nice) so a UI stays smooth
+  // co-design: move the cable points jointly with the controls (job/codesign_task.hpp) instead
+  // of optimizing the controls alone
+  bool codesign = false;
+  CodesignOptions codesign_options;
 };
 
 struct OptimizationSnapshot {
@@ -49,6 +54,14 @@ struct OptimizationSnapshot {
   Eigen::MatrixXd controls;              // K by #motors: u of the best motion
   std::vector<Eigen::Vector3d> targets;  // per step
   std::shared_ptr<const ResultRecord> result;  // when finished or cancelled after at least one rollout
+  // co-design runs: `model` is the design reached so far (its cable points moved), and
+  bool codesign = false;
+  std::vector<std::vector<Eigen::Vector3d>> design_cables;  // its cables' points at rest, per cable [m]
+  // when finished or cancelled: the robot with the design found (cable points by position, motor
+  // ranges refitted), to replace the design's cables and motor ranges with; and what changed
+  std::shared_ptr<const RobotSpec> found_spec;
+  std::vector<std::string> design_notes;
+  double max_point_displacement = 0;     // [m] the farthest any cable point is from where it started
   bool finished() const { return state == JobState::kFinished || state == JobState::kFailed || state == JobState::kCancelled; }
 };
 
@@ -71,6 +84,7 @@ class OptimizationJob {
 
  private:
   void run(const OptimizationRequest& request);
+  void run_codesign(const OptimizationRequest& request);
 
   JobWorker<OptimizationSnapshot> worker_;
 };

@@ -162,10 +162,19 @@ Result<CodesignResult> codesign(const RobotSpec& spec_in, const TetMesh& mesh, c
     it0.objective = cur.total;
     it0.gait_objective = cur.gait.total;
     it0.regularizer = cur.regularizer;
+    it0.terms = cur.gait.terms;
+    it0.com = cur.gait.com;
+    it0.slack = cur.gait.slack;
     it0.accepted = true;
     it0.seconds = since(t_start);
     res.iterations.push_back(it0);
-    if (o.on_iteration) o.on_iteration(it0);
+    if (o.on_iteration) {
+      it0.model = model;
+      it0.z = z;
+      it0.trajectory = &cur.rollout.trajectory;
+      o.on_iteration(it0);
+      it0.trajectory = nullptr;
+    }
   }
   double lambda = -1, sens_time = 0, iter_time = 0;
   int iters = 0;
@@ -322,6 +331,9 @@ Result<CodesignResult> codesign(const RobotSpec& spec_in, const TetMesh& mesh, c
     rep.objective = cur.total;
     rep.gait_objective = cur.gait.total;
     rep.regularizer = cur.regularizer;
+    rep.terms = cur.gait.terms;
+    rep.com = cur.gait.com;
+    rep.slack = cur.gait.slack;
     rep.seconds = since(t_it);
     rep.rollout_seconds = rollouts ? rollout_time / rollouts : 0;
     sens_time += rep.sensitivity_seconds;
@@ -329,7 +341,12 @@ Result<CodesignResult> codesign(const RobotSpec& spec_in, const TetMesh& mesh, c
     ++iters;
     const double previous = res.iterations.back().objective;
     res.iterations.push_back(rep);
-    if (o.on_iteration) o.on_iteration(rep);
+    if (o.on_iteration) {
+      rep.model = model;
+      rep.z = z;
+      rep.trajectory = &cur.rollout.trajectory;
+      o.on_iteration(rep);
+    }
     if (cancelled()) {
       res.stop = "cancelled";
       break;

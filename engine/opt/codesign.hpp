@@ -50,11 +50,19 @@ struct CodesignIteration {
   double objective = 0;        // F
   double gait_objective = 0;   // O_gait
   double regularizer = 0;      // the turning and spacing terms
+  std::vector<ObjectiveTermValue> terms;  // O_gait per term
+  double com = 0, slack = 0;   // its "com" and "slack" terms
   double max_point_move = 0;   // [m] the largest point displacement of the accepted step
   int rebound = 0;             // points bound to another triangle after it
   bool accepted = false;
   int trials = 0;
   double seconds = 0, sensitivity_seconds = 0, rollout_seconds = 0;
+  // the design and controls after this iteration (the start's for iteration 0), for a caller
+  // that shows them: the bound design's model (compiled with the gait's incline), the keyframe
+  // parameters, and the motion from its settled state (valid during the callback only)
+  std::shared_ptr<const Model> model;
+  Eigen::VectorXd z;
+  const Trajectory* trajectory = nullptr;
 };
 
 // what a maker needs to know about one cable of a design

@@ -18,6 +18,7 @@
 #include "common/atomic_file.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/primitives.hpp"
+#include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -582,6 +583,160 @@ TEST_F(CliTest, CheckSaysWhetherItStandsAndApplyWritesAdviceThatWorks) {
   Outcome again = sinew("--headless check " + quote(file("fixed/slab.json")) + " --no-advice");  // its mesh path rebased
   EXPECT_EXIT_CODE(again, 0);
   EXPECT_TRUE(contains(again.out, "verdict: stands")) << again.out << again.err;
+}
+
+
+// ---- co-design: optimize --design cable_points, --robot-out, --perturb-points, and their checks ----
+
+// the box with a short walk (a given start: no gait discovery), as walk.json beside box.mesh
+std::string write_walking_box(const fs::path& dir, RobotSpec spec, int iterations) {
+  GaitSettings g = testing::short_gait();
+  g.name = "walk";
+  g.iterations = iterations;
+  g.initial_keyframes = {{"m0", {0.004, 0.008, 0.004, 0.0}}};
+  spec.gaits["walk"] = g;
+  const std::string path = (dir / "walk.json").string();
+  EXPECT_TRUE(save_robot(path, spec).ok());
+  return path;
+}
+
+std::vector<Eigen::Vector3d> design_points(const nlohmann::json& cables) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& c : cables)
+    for (const auto& p : c.at("points")) out.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  return out;
+}
+
+TEST_F(CliTest, CodesignWritesTheDesignItFoundAndTheRobotFile) {
+  const std::string robot = write_walking_box(dir_, spec_, 2);
+  Outcome r = sinew("--headless optimize " + quote(robot) + " --gait walk --design cable_points --robot-out " +
+                    quote(file("new.json")) + " --out " + quote(file("r.json")));
+  EXPECT_EXIT_CODE(r, 0);
+  EXPECT_TRUE(contains(r.out, "co-design iteration 1 of at most 2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "co-design done after")) << r.out;
+  EXPECT_TRUE(contains(r.out, "cycles 3-4")) << r.out;
+  // the result: the usual record plus the design, where it started and what it found
+  const auto j = nlohmann::json::parse(slurp(file("r.json")));
+  ASSERT_TRUE(j.contains("design")) << j.dump(1);
+  EXPECT_EQ(j["design"]["variables"], "cable_points");
+  const auto start = design_points(j["design"]["start"]), found = design_points(j["design"]["found"]);
+  ASSERT_EQ(start.size(), 3u);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_TRUE(j.contains("controls") || j.contains("keyframes")) << "a result file the editor and play can read";
+  EXPECT_TRUE(fs::exists(file("r.csv")));
+  // the robot file: loads, finds its mesh, its points are the design found, on the surface
+  auto spec = load_robot(file("new.json"));
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  auto mesh = load_body_mesh(*spec);
+  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+  ASSERT_EQ(spec->cables.size(), 1u);
+  ASSERT_EQ(spec->cables[0].points.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const auto& p = spec->cables[0].points[i].position;
+    ASSERT_TRUE(p.has_value()) << "written by position";
+    const Eigen::Vector3d q((*p)[0], (*p)[1], (*p)[2]);
+    EXPECT_LT((q - found[i]).norm(), 1e-9);
+    EXPECT_LT(closest_surface_point(mesh->nodes, boundary_triangles(*mesh), q).distance, 1e-9);
+  }
+  EXPECT_TRUE(compile_model(*spec, *mesh).ok());
+  // the rest of the robot is the one optimized
+  EXPECT_EQ(spec->material, spec_.material);
+  EXPECT_EQ(spec->motors.size(), spec_.motors.size());
+}
+
+TEST_F(CliTest, CodesignFlagsAreCheckedBeforeAnythingRuns) {
+  const std::string robot = write_walking_box(dir_, spec_, 2);
+  const std::string base = "--headless optimize " + quote(robot) + " --gait walk --out " + quote(file("r.json"));
+  struct Case {
+    std::string args, says;
+  };
+  const std::vector<Case> cases = {
+      {" --design spool_radius", "spool_radius and motor_range are not design variables yet"},
+      {" --design cable_points,motor_range", "not design variables yet"},
+      {" --design cable_pints", "'cable_pints' is not a design variable"},
+      {" --design ''", "give the design variables"},
+      {" --robot-out " + quote(file("new.json")), "give --design cable_points"},
+      {" --trust-radius 1", "give --design cable_points"},
+      {" --turning-weight 0.01", "give --design cable_points"},
+      {" --perturb-seed 4", "give --perturb-points"},
+      {" --design cable_points --trust-radius 0", "--trust-radius"},
+      {" --design cable_points --turning-weight -1", "--turning-weight"},
+      {" --perturb-points -2", "--perturb-points"},
+      {" --design cable_points --robot-out " + quote(file("no/such/folder/new.json")), "does not exist"},
+  };
+  for (const Case& c : cases) {
+    Outcome r = sinew(base + c.args);
+    EXPECT_EXIT_CODE(r, 2) << c.args;
+    EXPECT_TRUE(contains(r.err, c.says)) << c.args << ": " << r.err;
+    EXPECT_FALSE(contains(r.out, "iteration")) << c.args << ": refused before optimizing\n" << r.out;
+    EXPECT_FALSE(fs::exists(file("r.json"))) << c.args;
+    EXPECT_FALSE(fs::exists(file("new.json"))) << c.args;
+  }
+  // a robot without cables has nothing to co-design
+  RobotSpec bare = spec_;
+  bare.cables.clear();
+  bare.motors.clear();
+  const std::string bare_robot = write_walking_box(dir_, bare, 1);
+  Outcome r = sinew("--headless optimize " + quote(bare_robot) + " --gait walk --design cable_points --out " +
+                    quote(file("r.json")));
+  EXPECT_EXIT_CODE(r, 2);
+  EXPECT_TRUE(contains(r.err, "no cables")) << r.err;
+  Outcome check = sinew("--headless check-derivatives " + quote(bare_robot) + " --design");
+  EXPECT_EXIT_CODE(check, 2);
+  EXPECT_TRUE(contains(check.err, "no cables")) << check.err;
+}
+
+TEST_F(CliTest, TheTrustRadiusBoundsHowFarAPointMovesAnIteration) {
+  const std::string robot = write_walking_box(dir_, spec_, 2);
+  const double radius_mm = 0.05;
+  Outcome r = sinew("--headless optimize " + quote(robot) + " --gait walk --design cable_points --trust-radius 0.05 --out " +
+                    quote(file("r.json")));
+  EXPECT_EXIT_CODE(r, 0);
+  const auto j = nlohmann::json::parse(slurp(file("r.json")));
+  const auto start = design_points(j["design"]["start"]), found = design_points(j["design"]["found"]);
+  ASSERT_EQ(start.size(), found.size());
+  const int iterations = static_cast<int>(j["iterations"].size()) - 1;
+  ASSERT_GE(iterations, 1);
+  double farthest = 0;
+  for (size_t i = 0; i < start.size(); ++i) farthest = std::max(farthest, (found[i] - start[i]).norm());
+  // per iteration at most the radius along each of a point's two tangent axes
+  EXPECT_LE(farthest, iterations * std::sqrt(2.0) * radius_mm * 1e-3 + 1e-9) << r.out;
+}
+
+TEST_F(CliTest, PerturbPointsGivesBothRunsTheSameSeededStart) {
+  const std::string robot = write_walking_box(dir_, spec_, 0);
+  auto run = [&](const std::string& extra, const std::string& out) {
+    Outcome r = sinew("--headless optimize " + quote(robot) + " --gait walk --design cable_points --out " + quote(file(out)) +
+                      extra);
+    EXPECT_EXIT_CODE(r, 0) << extra;
+    EXPECT_TRUE(contains(r.out, "cable points moved")) << r.out;
+    return design_points(nlohmann::json::parse(slurp(file(out)))["design"]["start"]);
+  };
+  const auto a = run(" --perturb-points 5 --perturb-seed 3", "a.json");
+  const auto b = run(" --perturb-points 5 --perturb-seed 3", "b.json");
+  const auto c = run(" --perturb-points 5 --perturb-seed 4", "c.json");
+  // where the file puts them
+  auto model = compile_model(spec_, *load_body_mesh(*load_robot(file("box.json"))));
+  ASSERT_TRUE(model.ok());
+  std::vector<Eigen::Vector3d> shipped = cable_point_positions(**model, 0, (*model)->rest_positions());
+  ASSERT_EQ(a.size(), shipped.size());
+  double differs = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_LT((a[i] - b[i]).norm(), 1e-12) << "the same seed, the same start";
+    differs = std::max(differs, (a[i] - c[i]).norm());
+    const double moved = (a[i] - shipped[i]).norm();
+    EXPECT_LE(moved, 5e-3 + 1e-9) << "along the surface, so no farther in a straight line";
+    EXPECT_GT(moved, 1e-3) << "point " << i;
+  }
+  EXPECT_GT(differs, 1e-4) << "another seed, another start";
+}
+
+TEST_F(CliTest, CheckDerivativesOfTheDesignPassesOnTheBox) {
+  Outcome r = sinew("--headless check-derivatives " + quote(file("box.json")) + " --design --design-columns 2");
+  EXPECT_EXIT_CODE(r, 0);
+  EXPECT_TRUE(contains(r.out, "design derivatives (cable points, 2 tangent-plane offsets each: 6 parameters)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "design: worst relative error")) << r.out;
+  EXPECT_TRUE(contains(r.out, "PASS")) << r.out;
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // length, units, a factor) and placed on the ground before it is meshed, meshed
 // within a node budget and meshed again at another scale with the cables moving
 // along, an unsaved design optimized, failures logged in full, and nothing of a
-// previous design left after New.
+// previous design left after New; a co-design's cables accepted as one undo step, or discarded.
 #include "ui/services.hpp"
 
 #include <chrono>
@@ -15,6 +15,7 @@
 #include "mesh/primitives.hpp"
 #include "mesh/surface_query.hpp"
 #include "model/compile.hpp"
+#include "../engine/test_robots.hpp"
 #include "ui/panels/panels.hpp"
 
 namespace sinew::ui {
@@ -377,6 +378,110 @@ TEST(Tracking, ATrackedMarkerIsInterpolatedBetweenFramesAndMissingWhereOccluded)
 // the Tripod simulated for 20 steps (the shown motion), "real" tracking made from the same
 // controls at a stiffer foam: the fit runs in the background, the design does not change
 // until Apply, Apply is one undo step, and earlier results are stale afterwards
+// the test box with its side cable, made in the editor; a co-design run of its walk to the end
+struct CodesignedBox {
+  Document doc = Document::blank("box");
+  Optimization opt;
+  Log log;
+  GaitSettings gait;
+};
+void codesign_box(CodesignedBox& b) {
+  const sinew::testing::BoxRobot box = sinew::testing::make_box_robot();
+  if (!b.doc.mesh()) {
+    b.doc.set_mesh(make_body_mesh(box.mesh, std::nullopt, false), "Tetrahedralize");
+    b.doc.edit("Cables", [&](RobotSpec& s) {
+      s.cables = box.spec.cables;
+      s.motors = box.spec.motors;
+      s.material = box.spec.material;
+      s.motor_mass = box.spec.motor_mass;
+    }, 0);
+  }
+  b.gait = sinew::testing::short_gait();
+  b.gait.name = "walk";
+  b.gait.iterations = 3;
+  b.gait.initial_keyframes = {{"m0", {0.004, 0.008, 0.004, 0.0}}};
+  b.opt.optimize_cables = true;
+  ASSERT_TRUE(b.opt.start(b.doc, b.gait, false, b.log)) << b.log.status();
+  const auto t0 = Clock::now();
+  while (b.opt.busy() && std::chrono::duration<double>(Clock::now() - t0).count() < 120)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  b.opt.poll(b.log);
+  ASSERT_EQ(b.opt.snapshot->state, JobState::kFinished) << b.opt.snapshot->message;
+}
+
+TEST(Optimization, CodesignedCablesAreAcceptedAsOneUndoStep) {
+  CodesignedBox b;
+  codesign_box(b);
+  Document& doc = b.doc;
+  Optimization& opt = b.opt;
+  ASSERT_TRUE(opt.design_pending(doc));
+  ASSERT_TRUE(opt.candidate_cables(doc)) << "the viewport shows the cables found until they are accepted or discarded";
+  EXPECT_FALSE(opt.result_for(doc)) << "the motion is of other cables than the design's";
+  const RobotSpec before = doc.spec();
+  const RobotSpec found = *opt.snapshot->found_spec;
+  const std::uint64_t revision = doc.revision();
+  ASSERT_TRUE(opt.accept_design(doc, b.log)) << b.log.status();
+  EXPECT_GT(doc.revision(), revision);
+  EXPECT_EQ(doc.undo_label(), "Accept co-designed cables");
+  ASSERT_EQ(doc.spec().cables.size(), 1u);
+  EXPECT_EQ(doc.spec().cables[0].points, found.cables[0].points);
+  EXPECT_EQ(doc.spec().cables[0].assembly_length, found.cables[0].assembly_length);
+  EXPECT_EQ(doc.spec().motors[0].min_contraction, found.motors[0].min_contraction);
+  EXPECT_EQ(doc.spec().motors[0].max_contraction, found.motors[0].max_contraction);
+  EXPECT_NE(doc.spec().cables[0].points, before.cables[0].points) << "by position now, where the run left them";
+  EXPECT_EQ(doc.spec().material, before.material) << "nothing else changed";
+  // decided: nothing pending, the design's own cables drawn, and the run's motion is the design's now
+  EXPECT_FALSE(opt.design_pending(doc));
+  EXPECT_FALSE(opt.candidate_cables(doc));
+  opt.poll(b.log);
+  EXPECT_EQ(opt.snapshot->design_revision, doc.revision()) << "still after the next poll";
+  EXPECT_TRUE(opt.result_for(doc)) << "Save keeps the co-design's result with the accepted design";
+  EXPECT_FALSE(opt.accept_design(doc, b.log)) << "accepted once";
+  // one undo brings the old cables and motor ranges back
+  doc.undo();
+  EXPECT_EQ(doc.spec().cables, before.cables);
+  EXPECT_EQ(doc.spec().motors, before.motors);
+  EXPECT_EQ(doc.undo_label(), "Cables");
+  EXPECT_FALSE(opt.result_for(doc)) << "the motion is of the accepted cables, not these";
+  doc.redo();
+  EXPECT_EQ(doc.spec().cables[0].points, found.cables[0].points);
+}
+
+TEST(Optimization, DiscardedCodesignedCablesLeaveTheDesignAsItWas) {
+  CodesignedBox b;
+  codesign_box(b);
+  ASSERT_TRUE(b.opt.design_pending(b.doc));
+  const RobotSpec before = b.doc.spec();
+  const std::uint64_t revision = b.doc.revision();
+  b.opt.discard_design(b.doc, b.log);
+  EXPECT_EQ(b.doc.spec(), before);
+  EXPECT_EQ(b.doc.revision(), revision);
+  EXPECT_FALSE(b.opt.design_pending(b.doc));
+  EXPECT_FALSE(b.opt.candidate_cables(b.doc));
+  EXPECT_FALSE(b.opt.shown()) << "the motion was of the discarded cables";
+  EXPECT_NE(b.log.status().find("discarded"), std::string::npos) << b.log.status();
+  // an edit after a run: its cables are for an earlier design and cannot be accepted
+  codesign_box(b);
+  ASSERT_TRUE(b.opt.design_pending(b.doc));
+  b.doc.edit("Density", [](RobotSpec& s) { s.material.density *= 2; });
+  EXPECT_FALSE(b.opt.design_pending(b.doc));
+  EXPECT_FALSE(b.opt.candidate_cables(b.doc));
+  EXPECT_FALSE(b.opt.accept_design(b.doc, b.log));
+  EXPECT_TRUE(b.log.status_is_error());
+}
+
+TEST(Optimization, CodesignWithoutCablesIsRefusedBeforeItStarts) {
+  Document doc = Document::blank("box");
+  doc.set_mesh(make_body_mesh(sinew::testing::make_box_robot().mesh, std::nullopt, false), "Tetrahedralize");
+  Optimization opt;
+  Log log;
+  opt.optimize_cables = true;
+  EXPECT_FALSE(opt.start(doc, sinew::testing::short_gait(), false, log));
+  EXPECT_TRUE(log.status_is_error());
+  EXPECT_NE(log.status().find("no cables"), std::string::npos) << log.status();
+  EXPECT_FALSE(opt.busy());
+}
+
 TEST(Calibration, FitsInTheBackgroundAndAppliesAsOneUndoStep) {
   auto tripod = Document::open(std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json");
   ASSERT_TRUE(tripod.ok()) << tripod.error().message;

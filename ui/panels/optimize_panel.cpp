@@ -13,13 +13,18 @@
 namespace sinew::ui {
 
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& s,
-                       const ResultRecord* result, bool busy, bool* show_gait, Probe& probe, Commands& commands) {
+                       const ResultRecord* result, bool busy, bool* show_gait, bool* optimize_cables, bool design_pending,
+                       Probe& probe, Commands& commands) {
   if (!begin_panel("Optimize", open, 0, 237, 350, 330, true)) return end_panel();
   ImGui::Text("gait '%s'", selected_gait_name(doc, selection).c_str());
   ImGui::SameLine();
   if (tipped(ImGui::SmallButton("settings..."), "show or hide the gait settings: phases, keyframes, symmetry, weights, iterations")) *show_gait = !*show_gait;
   probe.item("optimize.settings");
   ImGui::BeginDisabled(busy || !doc.mesh());
+  ImGui::Checkbox("Optimize the cables too", optimize_cables);
+  probe.item("optimize.cables_too");
+  tip("co-design: the cable attachment points slide on the body's surface jointly with the motor signals (Gauss-Newton "
+      "over both); at the end, accept the new cable points (one undo step) or discard them");
   if (ImGui::Button("Start")) commands.push_back({Command::Kind::kStartOptimization, ""});
   probe.item("optimize.start");
   tip("optimize the motor signals so the COM follows the target path (F5); runs in the background");
@@ -51,6 +56,23 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
     if (s.design_revision != doc.revision())
       ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1),
                          "stale: the design changed since this run started;\nit keeps working on its own copy");
+  }
+  // a finished co-design: its cables replace the design's, or are dropped
+  if (design_pending) {
+    section("cables found");
+    ImGui::PushTextWrapPos(0);
+    ImGui::Text("cable points moved up to %.1f mm (the viewport shows them in green)", s.max_point_displacement * 1e3);
+    for (const std::string& n : s.design_notes) ImGui::TextDisabled("%s", n.c_str());
+    ImGui::PopTextWrapPos();
+    if (ImGui::Button("Accept")) commands.push_back({Command::Kind::kAcceptDesign, ""});
+    probe.item("optimize.accept_design");
+    tip("the new cable points (and the motor ranges refitted to them) replace the design's: one undo step");
+    ImGui::SameLine();
+    if (ImGui::Button("Discard")) commands.push_back({Command::Kind::kDiscardDesign, ""});
+    probe.item("optimize.discard_design");
+    tip("keep the design's own cables; the run's motion, computed for the new ones, is dropped");
+  } else if (s.codesign && busy && !s.design_cables.empty()) {
+    ImGui::TextDisabled("cables shown where the run has moved them (green): up to %.1f mm", s.max_point_displacement * 1e3);
   }
   // the finished run's verdict: does it walk, how fast, which way, and what was tried
   if (result && (s.state == JobState::kFinished || s.state == JobState::kCancelled)) {

@@ -21,6 +21,7 @@ struct Command {
   enum class Kind {
     kNew, kOpenRobot, kSave, kSaveAs, kQuit, kUndo, kRedo, kFrameRobot,
     kStartOptimization, kContinueOptimization, kCancelOptimization,
+    kAcceptDesign, kDiscardDesign,  // a finished co-design's cables: replace the design's, or drop them
     kOpenSweepTask,
   };
   Kind kind;
@@ -79,8 +80,11 @@ void ShowGaitPanel(bool* open, Document& doc, const Selection& selection, Probe&
 
 // [SECTION] ui/panels/optimize_panel.cpp
 // `result`: the finished result whose verdict is shown (an opened file's own record), if any
+// optimize_cables: the "Optimize the cables too" checkbox; design_pending: a finished co-design's
+// cables wait to be accepted or discarded (Optimization::design_pending)
 void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selection, const OptimizationSnapshot& snapshot,
-                       const ResultRecord* result, bool optimizing, bool* show_gait, Probe& probe, Commands& commands);
+                       const ResultRecord* result, bool busy, bool* show_gait, bool* optimize_cables, bool design_pending,
+                       Probe& probe, Commands& commands);
 
 // [SECTION] ui/panels/playback_panel.cpp
 // `settling`: the motion shown is the stand check's settling, not a gait

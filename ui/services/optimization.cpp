@@ -50,7 +50,8 @@ void Optimization::poll(Log& log) {
     if (!snapshot || snapshot->state != JobState::kIdle) snapshot = std::make_shared<OptimizationSnapshot>();
     return;
   }
-  snapshot = s;
+  // an accepted co-design's snapshot names the design revision the acceptance made
+  snapshot = adopted && adopted->sequence == s->sequence ? adopted : s;
   if (s->state == JobState::kFailed && s->sequence > logged_sequence) {
     log.add("optimization failed: " + s->message, true);
     logged_sequence = s->sequence;
@@ -77,6 +78,70 @@ void Optimization::forget() {
   loaded.reset();
   loaded_path.clear();
   settling.reset();
+  adopted.reset();
+}
+
+bool Optimization::design_pending(const Document& doc) const {
+  return snapshot && snapshot->codesign && snapshot->found_spec && snapshot->result && !shown_is_loaded &&
+         (snapshot->state == JobState::kFinished || snapshot->state == JobState::kCancelled) &&
+         snapshot->design_revision == doc.revision() && snapshot->sequence > decided_sequence;
+}
+
+const std::vector<std::vector<Eigen::Vector3d>>* Optimization::candidate_cables(const Document& doc) const {
+  if (!snapshot || !snapshot->codesign || snapshot->design_cables.empty() || shown_is_loaded) return nullptr;
+  if (snapshot->design_revision != doc.revision() || snapshot->sequence <= decided_sequence) return nullptr;
+  if (snapshot->state == JobState::kFailed) return nullptr;
+  if (snapshot->finished() && !design_pending(doc)) return nullptr;
+  return &snapshot->design_cables;
+}
+
+bool Optimization::accept_design(Document& doc, Log& log) {
+  if (!design_pending(doc)) {
+    log.add("no co-designed cables to accept: run Optimize with \"Optimize the cables too\" first", true);
+    return false;
+  }
+  const RobotSpec& found = *snapshot->found_spec;
+  const RobotSpec& now = doc.spec();
+  // the run worked on a copy of this very revision: the same cables and motors, by name
+  bool fits = found.cables.size() == now.cables.size() && found.motors.size() == now.motors.size();
+  for (size_t c = 0; fits && c < now.cables.size(); ++c) fits = found.cables[c].name == now.cables[c].name;
+  for (size_t m = 0; fits && m < now.motors.size(); ++m) fits = found.motors[m].name == now.motors[m].name;
+  if (!fits) {
+    log.add("the co-designed cables do not fit this design (its cables or motors differ): discard them", true);
+    return false;
+  }
+  doc.edit(
+      "Accept co-designed cables",
+      [&](RobotSpec& s) {
+        for (size_t c = 0; c < s.cables.size(); ++c) {
+          s.cables[c].points = found.cables[c].points;
+          s.cables[c].assembly_length = found.cables[c].assembly_length;
+        }
+        for (size_t m = 0; m < s.motors.size(); ++m) {
+          s.motors[m].min_contraction = found.motors[m].min_contraction;
+          s.motors[m].max_contraction = found.motors[m].max_contraction;
+        }
+      },
+      0);
+  decided_sequence = snapshot->sequence;
+  // the motion was computed for the cables just accepted: it belongs to the new revision
+  auto a = std::make_shared<OptimizationSnapshot>(*snapshot);
+  a->design_revision = doc.revision();
+  a->design_cables.clear();
+  adopted = a;
+  snapshot = adopted;
+  char b[160];
+  std::snprintf(b, sizeof b, "accepted the co-designed cables (points moved up to %.1f mm); Undo restores the old ones",
+                a->max_point_displacement * 1e3);
+  log.add(b);
+  for (const std::string& n : a->design_notes) log.add(n);
+  return true;
+}
+
+void Optimization::discard_design(const Document& doc, Log& log) {
+  if (!design_pending(doc)) return;
+  forget();
+  log.add("discarded the co-designed cables; the design keeps its own");
 }
 
 void Optimization::show_settling(std::shared_ptr<const OptimizationSnapshot> motion) {
@@ -114,6 +179,11 @@ bool Optimization::start(const Document& doc, const GaitSettings& gait, bool war
   // is made (p99 29 ms against 35 ms at +5, Puppy, two cores, bench/editor_frame_time.sh)
   // and takes them back between frames, which the editor draws only when needed
   req.nice_increment = 10;
+  req.codesign = optimize_cables;
+  if (optimize_cables && doc.spec().cables.empty()) {
+    log.add("\"Optimize the cables too\" moves cable points, and the design has no cables: add a cable first", true);
+    return false;
+  }
   if (warm_start) {
     // the run's (or the opened result's) motion, even while the settling is shown
     const OptimizationSnapshot* s = shown_run();
@@ -134,7 +204,8 @@ bool Optimization::start(const Document& doc, const GaitSettings& gait, bool war
     log.add(st.error().message, true);
     return false;
   }
-  log.add(std::string(warm_start ? "continuing" : "started") + " optimizing gait '" + gait.name + "'");
+  log.add(std::string(warm_start ? "continuing" : "started") + " optimizing gait '" + gait.name + "'" +
+          (optimize_cables ? " and the cable points" : ""));
   return true;
 }
 

@@ -30,6 +30,10 @@ struct Optimization {
   bool shown_is_loaded = false;  // the motion is a result opened from a file (simulated by job)
   std::shared_ptr<const ResultRecord> loaded;  // that result as its file has it (its verdict, its iterations)
   std::string loaded_path;
+  bool optimize_cables = false;          // "Optimize the cables too": co-design (job/codesign_task.hpp)
+  std::uint64_t decided_sequence = 0;    // the last co-design snapshot accepted or discarded
+  // an accepted co-design: the run's snapshot, now naming the design revision the acceptance made
+  std::shared_ptr<const OptimizationSnapshot> adopted;
   std::uint64_t forgotten_sequence = 0;  // snapshots up to this one belong to a design no longer open
   std::uint64_t logged_sequence = 0;     // the last snapshot whose failure was logged
   std::uint64_t verdict_sequence = 0;    // the last snapshot whose verdict was logged
@@ -61,7 +65,19 @@ struct Optimization {
   const ResultRecord* result_for(const Document& doc) const;
   // the verdict of the result shown in the Optimize panel (the opened file's own), if any
   const ResultRecord* verdict_result() const;
-  // starts optimizing `gait` of the design (from the shown result with warm_start); false if not started
+  // a co-design run has finished (or was cancelled) for the design as it is now and found cables
+  // not accepted or discarded yet
+  bool design_pending(const Document& doc) const;
+  // the cables the co-design run shown has reached (while it runs, and until accepted or
+  // discarded), point by point at rest [m]; null when there are none to show for this design
+  const std::vector<std::vector<Eigen::Vector3d>>* candidate_cables(const Document& doc) const;
+  // the found cable points (and the motor ranges refitted to them) replace the design's, as one
+  // undo step; the run's motion then belongs to the new design. False (and why, in the log) if
+  // nothing is pending or the found design does not fit this one
+  bool accept_design(Document& doc, Log& log);
+  // the found cables are dropped, and the run's motion with them (it was for those cables)
+  void discard_design(const Document& doc, Log& log);
+  // starts optimizing `gait` of the design (with optimize_cables: the cable points too) (from the shown result with warm_start); false if not started
   bool start(const Document& doc, const GaitSettings& gait, bool warm_start, Log& log);
   // simulates a result file's controls on the design; false if not started
   bool open_result(const std::string& path, const Document& doc, Log& log);
