@@ -1,4 +1,4 @@
-// L) Co-design (sinew_bench --only codesign [--quick] [--design NAME]): control-only
+// L) Co-design (sinew_bench --only codesign [--quick] [--design NAME[,NAME...]]): control-only
 // optimization against co-design of the cable points (job/codesign_task.hpp) from the same
 // start, the one each command-line run makes (`optimize --gait walk` and `optimize --gait
 // walk --design cable_points`: gait discovery from the default start, then Gauss-Newton alone
@@ -209,7 +209,15 @@ std::optional<Case> zoo_case(const ZooDesign& z, std::string& error) {
 
 }  // namespace
 
-bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::string& only, Json* out) {
+bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::string& only_list, Json* out) {
+  // --design: one name or a comma-separated list
+  std::vector<std::string> only;
+  for (size_t a = 0; a < only_list.size();) {
+    const size_t b = std::min(only_list.find(',', a), only_list.size());
+    if (b > a) only.push_back(only_list.substr(a, b - a));
+    a = b + 1;
+  }
+  auto asked = [&](const std::string& name) { return std::find(only.begin(), only.end(), name) != only.end(); };
   std::printf("\nL) co-design of the cable points against control-only optimization, from the same start%s\n",
               quick ? " (--quick: the Tripod, discovery's seeds only, 2 iterations each)" : "");
   std::fflush(stdout);
@@ -224,7 +232,7 @@ bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::st
   for (const Robot& r : {Robot{"tripod.json", 6.26}, Robot{"puppy.json", 8.63}}) {
     const std::string name = std::filesystem::path(r.file).stem().string();
     if (quick && name != "tripod") continue;
-    if (!only.empty() && only != name) continue;
+    if (!only.empty() && !asked(name)) continue;
     std::string error;
     auto c = moved_robot(robots_dir, r.file, 10.0, 1, r.shipped, error);
     if (!c) {
@@ -239,8 +247,7 @@ bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::st
   const std::vector<std::string> standing = {"quadruped-short", "quadruped-wide", "quadruped-thick-legs"};
   if (!quick)
     for (const ZooDesign& z : zoo_designs()) {
-      const bool asked = !only.empty() && only == z.name;
-      if (!asked && (!only.empty() || std::find(standing.begin(), standing.end(), z.name) == standing.end())) continue;
+      if (only.empty() ? std::find(standing.begin(), standing.end(), z.name) == standing.end() : !asked(z.name)) continue;
       std::printf("  %s: meshing, rigging, checking ...\n", z.name.c_str());
       std::fflush(stdout);
       std::string error;
@@ -253,7 +260,7 @@ bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::st
       cases.push_back(std::move(*c));
     }
   if (cases.empty() && !only.empty()) {
-    std::printf("  no case named '%s' (tripod, puppy, or a zoo design)\n", only.c_str());
+    std::printf("  no case named '%s' (tripod, puppy, or a zoo design)\n", only_list.c_str());
     return false;
   }
 

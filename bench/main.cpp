@@ -71,7 +71,7 @@ void usage(const char* argv0) {
       "  --quick         fewer repetitions, skip the 3321-node beam (CI smoke runs)\n"
       "  --only WHAT     run only the robot table, the SOFA beams, the optimization or the motors section\n"
       "  --design NAME   with --only zoo: only this design (quadruped-long, hexapod, 'Spider (assimp)', ...);\n"
-      "                  with --only codesign: only tripod, puppy or this zoo design\n"
+      "                  with --only codesign: only these cases, comma-separated (tripod, puppy, zoo designs)\n"
       "  --sinew PATH    with --only sweep: the sinew binary to run (default: the one built beside this)\n"
       "  --trajectories N  with --only robustness: random control trajectories per robot (default 1000; a tenth on the fine Puppy)\n"
       "  --robot NAME    with --only robustness: only tripod, puppy or puppy_fine\n"

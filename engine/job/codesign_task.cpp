@@ -85,7 +85,9 @@ Result<CodesignTaskOutcome> run_codesign_task(const OptimizeTaskRequest& request
   r.objective = cd->objective;
   r.discovery = discovery;
   r.stop = codesign_stop(cd->stop);
-  r.stop_detail = r.stop == OptimizerStop::kDerivativesFailed ? "co-design: " + cd->stop : "co-design of the cable points";
+  r.stop_detail = r.stop == OptimizerStop::kDerivativesFailed
+                      ? "co-design: " + cd->stop.substr(std::string("derivatives failed: ").size())
+                      : "co-design of the cable points";
   for (const CodesignIteration& it : cd->iterations) {
     IterationReport ir;
     ir.iteration = it.iteration;

@@ -196,7 +196,8 @@ Result<CodesignResult> codesign(const RobotSpec& spec_in, const TetMesh& mesh, c
     auto jac = design_trajectory_sensitivities(cur.rollout, design, &param, so);
     rep.sensitivity_seconds = since(ts);
     if (!jac) {
-      res.stop = "derivatives failed: " + jac.error().message;
+      // a cancel lands in the sensitivity pass too: that is a cancel, not a failure
+      res.stop = cancelled() ? std::string("cancelled") : "derivatives failed: " + jac.error().message;
       break;
     }
     // the targets follow the settled COM: the COM residuals' Jacobian is dCOM_k - dCOM_settled

@@ -32,6 +32,7 @@
 #include "io/result_io.hpp"
 #include "mesh/mesh_io.hpp"
 #include "mesh/surface_query.hpp"
+#include "model/cable_design.hpp"
 #include "model/compile.hpp"
 #include "opt/gait.hpp"
 #include "spec/robot_spec.hpp"
@@ -794,6 +795,78 @@ TEST(EditorGui, AutosavedWorkIsOfferedBackAfterACrash) {
   EXPECT_EQ(j["state"]["path"], robot) << "it belongs to the file it came from";
 }
 
+
+// Co-design in the editor (issue 27, item 3): on a Tripod whose cable points were moved 10 mm
+// (a copy with a short walk), tick "Optimize the cables too", Start, and watch the cables move
+// while it runs; when it ends, Accept makes the found points the design's in one undo step, and
+// Ctrl+Z brings the old ones back.
+TEST(EditorGui, CodesignTheCablesThenAcceptAndUndo) {
+  ASSERT_TRUE(have("Xvfb") && have("xdotool")) << "the GUI test needs Xvfb and xdotool: run scripts/setup.sh";
+  const fs::path dir = fs::path(SINEW_TEST_OUTPUT_DIR) / "gui_codesign";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Xvfb x(1280, 800);
+  ASSERT_FALSE(x.display.empty()) << "Xvfb did not start";
+  const std::string shipped = std::string(SINEW_SOURCE_DIR) + "/robots/tripod.json";
+  auto spec = load_robot(shipped);
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  auto model = compile_model(*spec);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  RobotSpec moved = perturb_cable_points(*spec, **model, 0.01, 1);
+  moved.body.tet_mesh_path = (fs::path(SINEW_SOURCE_DIR) / "robots" / spec->body.tet_mesh_path).lexically_normal().string();
+  GaitSettings& g = moved.gaits.at("walk");
+  g.timing = {6, 12, 4};
+  g.iterations = 2;
+  g.initial_keyframes = {{"front", {0.010, 0.004, 0.010, 0.004}}, {"back", {0.004, 0.010, 0.004, 0.010}}};
+  const std::string robot = (dir / "tripod_moved.json").string();
+  ASSERT_TRUE(save_robot(robot, moved).ok());
+
+  EditorSession ed(x.display, dir);
+  ed.start(robot);
+  Json j = ed.wait_for("the moved Tripod to open", [](const Json& p) { return p["state"]["has_mesh"].get<bool>(); });
+  ASSERT_FALSE(j.empty());
+  const Json before = j["state"]["cable_points"];
+  ASSERT_GT(before.size(), 0u);
+  ed.click("optimize.cables_too");
+  ed.wait_for("the co-design box ticked", [](const Json& p) { return p["state"]["optimize_cables"].get<bool>(); });
+  ed.click("optimize.start");
+  ed.wait_for("a co-design iteration", [](const Json& p) {
+    return p["state"]["codesign_run"].get<bool>() && p["state"]["iterations"].get<int>() >= 1;
+  }, 300);
+  ed.screenshot("codesign_running");
+  j = ed.wait_for("the cables found", [](const Json& p) { return p["state"]["design_pending"].get<bool>(); }, 600);
+  ASSERT_FALSE(j.empty());
+  EXPECT_TRUE(j["state"]["candidate_cables_shown"].get<bool>());
+  EXPECT_EQ(j["state"]["cable_points"], before) << "nothing changes before Accept";
+  const double moved_mm = j["state"]["point_displacement_mm"].get<double>();
+  // stop the motion at its start, so the viewport shows the found cables at rest over the old ones
+  ed.focus();
+  ed.key("space");
+  ed.screenshot("codesign_found");
+  ed.click("optimize.accept_design");
+  j = ed.wait_for("the accepted cables", [](const Json& p) {
+    return p["state"]["undo_label"] == "Accept co-designed cables" && !p["state"]["design_pending"].get<bool>();
+  });
+  ASSERT_FALSE(j.empty());
+  const Json after = j["state"]["cable_points"];
+  ASSERT_EQ(after.size(), before.size());
+  double farthest = 0;
+  for (size_t i = 0; i < after.size(); ++i) {
+    const Eigen::Vector3d a(after[i][0].get<double>(), after[i][1].get<double>(), after[i][2].get<double>());
+    const Eigen::Vector3d b(before[i][0].get<double>(), before[i][1].get<double>(), before[i][2].get<double>());
+    farthest = std::max(farthest, (a - b).norm());
+  }
+  EXPECT_NEAR(farthest * 1e3, moved_mm, 1e-6) << "the points the panel said moved are the design's now";
+  EXPECT_GT(farthest, 1e-5) << "co-design moved no point";
+  EXPECT_FALSE(j["state"]["candidate_cables_shown"].get<bool>());
+  EXPECT_TRUE(j["state"]["dirty"].get<bool>());
+  ed.screenshot("codesign_accepted");
+  // one undo step
+  ed.focus();
+  ed.key("ctrl+z");
+  j = ed.wait_for("the old cables back", [&](const Json& p) { return p["state"]["cable_points"] == before; });
+  EXPECT_FALSE(j.empty());
+}
 
 // Markers, tracking and calibration (issue 14), on the Tripod: three markers clicked on the
 // body, undone and redone, one deleted and brought back; a short optimization gives a motion;
