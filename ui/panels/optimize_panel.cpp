@@ -29,7 +29,7 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
   probe.item("optimize.start");
   tip("optimize the motor signals so the COM follows the target path (F5); runs in the background");
   ImGui::SameLine();
-  const bool can_continue = s.result && s.design_revision == doc.revision();
+  const bool can_continue = s.result && s.design_revision == doc.revision() && !design_pending;
   ImGui::BeginDisabled(!can_continue);
   if (ImGui::Button("Continue")) commands.push_back({Command::Kind::kContinueOptimization, ""});
   probe.item("optimize.continue");

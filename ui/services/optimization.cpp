@@ -157,6 +157,8 @@ const ResultRecord* Optimization::verdict_result() const {
 const ResultRecord* Optimization::result_for(const Document& doc) const {
   if (!snapshot || !snapshot->result || snapshot->design_revision != doc.revision()) return nullptr;
   if (snapshot->state != JobState::kFinished && snapshot->state != JobState::kCancelled) return nullptr;
+  // a co-design's result is of the cables it found: the design's only once they are accepted
+  if (snapshot->codesign && snapshot != adopted) return nullptr;
   return verdict_result();
 }
 
@@ -193,6 +195,10 @@ bool Optimization::start(const Document& doc, const GaitSettings& gait, bool war
     }
     if (s->design_revision != doc.revision()) {
       log.add("the result was computed for an earlier version of the design: start a new optimization", true);
+      return false;
+    }
+    if (s->codesign && s != adopted.get()) {
+      log.add("the result is of the co-designed cables: accept or discard them first", true);
       return false;
     }
     req.warm_keyframes = s->result->keyframes;
