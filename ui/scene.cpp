@@ -165,6 +165,9 @@ void build_scene(DrawList& L, const SceneInput& in) {
           col = gamma >= 0 ? sequential(0.35 + 0.65 * std::min(1.0, cm.spring.stiffness * gamma / 1.0)) : Color{0.4f, 0.6f, 1.0f, 1};
         }
         L.tube(poly, 7e-4 * w, {col});
+        // a co-design's cables are the run's, not the design's: their points marked green
+        if (in.candidate_cables)
+          for (const Eigen::Vector3d& p : poly) L.point(p, kCableCandidate);
       }
     } else if (body && in.candidate_cables) {
       // a co-design's cables where it has moved them (green), the design's own thin and grey

@@ -196,7 +196,7 @@ void OptimizationJob::run_codesign(const OptimizationRequest& request) {
   std::snprintf(moved, sizeof moved, "; cable points moved up to %.1f mm: accept or discard the new cables",
                 work.max_point_displacement * 1e3);
   publish_copy(cancelled ? JobState::kCancelled : JobState::kFinished,
-               (cancelled ? std::string("cancelled; best design so far kept") : "done: " + out->result.stop_message()) + moved);
+               (cancelled ? std::string("best design so far kept") : "done: " + out->result.stop_message()) + moved);
 }
 
 }  // namespace sinew

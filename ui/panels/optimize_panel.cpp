@@ -61,7 +61,8 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
   if (design_pending) {
     section("cables found");
     ImGui::PushTextWrapPos(0);
-    ImGui::Text("cable points moved up to %.1f mm (the viewport shows them in green)", s.max_point_displacement * 1e3);
+    ImGui::Text("cable points moved up to %.1f mm; the viewport marks them in green (at rest with an editing tool, "
+                "over the design's own in grey)", s.max_point_displacement * 1e3);
     for (const std::string& n : s.design_notes) ImGui::TextDisabled("%s", n.c_str());
     ImGui::PopTextWrapPos();
     if (ImGui::Button("Accept")) commands.push_back({Command::Kind::kAcceptDesign, ""});
@@ -72,7 +73,10 @@ void ShowOptimizePanel(bool* open, const Document& doc, const Selection& selecti
     probe.item("optimize.discard_design");
     tip("keep the design's own cables; the run's motion, computed for the new ones, is dropped");
   } else if (s.codesign && busy && !s.design_cables.empty()) {
-    ImGui::TextDisabled("cables shown where the run has moved them (green): up to %.1f mm", s.max_point_displacement * 1e3);
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled("the viewport shows the cables where the run has moved them, their points in green: up to %.1f mm "
+                        "so far", s.max_point_displacement * 1e3);
+    ImGui::PopTextWrapPos();
   }
   // the finished run's verdict: does it walk, how fast, which way, and what was tried
   if (result && (s.state == JobState::kFinished || s.state == JobState::kCancelled)) {

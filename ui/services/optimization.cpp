@@ -128,6 +128,10 @@ bool Optimization::accept_design(Document& doc, Log& log) {
   auto a = std::make_shared<OptimizationSnapshot>(*snapshot);
   a->design_revision = doc.revision();
   a->design_cables.clear();
+  char m[160];
+  std::snprintf(m, sizeof m, "%s; the cables it found are the design's now (points moved up to %.1f mm)",
+                a->state == JobState::kCancelled ? "cancelled" : "done", a->max_point_displacement * 1e3);
+  a->message = m;
   adopted = a;
   snapshot = adopted;
   char b[160];
