@@ -338,16 +338,22 @@ bool run_codesign_bench(const std::string& robots_dir, bool quick, const std::st
       std::printf("  %-20s %-12s %9.2f %9.2f %6.1f %10.4g %5d %8.1f %9.1f\n", r.name.c_str(), run, f.speed, f.speed_34,
                   f.tilt, f.objective, f.iterations, f.seconds, f.discovery_seconds);
     }
-  std::printf("\n  cost of a Gauss-Newton iteration (means over each run's Gauss-Newton iterations; trials differ)\n");
-  std::printf("  %-20s %6s %18s %18s %8s %16s %16s %8s\n", "case", "design", "control s/it (tr.)", "co-design s/it (tr.)",
-              "ratio", "control sens. s", "co-design sens.", "ratio");
+  std::printf("\n  cost of a Gauss-Newton iteration (means over each run's Gauss-Newton iterations; their trial counts "
+              "differ, so the rest of an iteration is also given per trial rollout)\n");
+  std::printf("  %-20s %6s %18s %18s %8s %16s %16s %8s %14s %14s\n", "case", "design", "control s/it (tr.)",
+              "co-design s/it (tr.)", "ratio", "control sens. s", "co-design sens.", "ratio", "control s/trial",
+              "co-design s/tr.");
   for (const Row& r : table) {
     if (!r.control.ok || !r.codesign.ok || r.control.gn_iterations == 0 || r.codesign.gn_iterations == 0) continue;
     const double ratio = r.codesign.gn_iteration_seconds / r.control.gn_iteration_seconds;
     const double sratio = r.control.sensitivity_seconds > 0 ? r.codesign.sensitivity_seconds / r.control.sensitivity_seconds : 0;
-    std::printf("  %-20s %6d %11.2f (%4.1f) %12.2f (%4.1f) %7.2fx %16.2f %16.2f %7.2fx\n", r.name.c_str(), r.design_parameters,
-                r.control.gn_iteration_seconds, r.control.trials, r.codesign.gn_iteration_seconds, r.codesign.trials, ratio,
-                r.control.sensitivity_seconds, r.codesign.sensitivity_seconds, sratio);
+    auto per_trial = [](const RunFigures& f) {
+      return f.trials > 0 ? (f.gn_iteration_seconds - f.sensitivity_seconds) / f.trials : 0.0;
+    };
+    std::printf("  %-20s %6d %11.2f (%4.1f) %12.2f (%4.1f) %7.2fx %16.2f %16.2f %7.2fx %14.2f %14.2f\n", r.name.c_str(),
+                r.design_parameters, r.control.gn_iteration_seconds, r.control.trials, r.codesign.gn_iteration_seconds,
+                r.codesign.trials, ratio, r.control.sensitivity_seconds, r.codesign.sensitivity_seconds, sratio,
+                per_trial(r.control), per_trial(r.codesign));
   }
   // the goals, met or missed
   std::printf("\n  goals (issue 27, item 4):\n");
