@@ -78,7 +78,8 @@ void ShowPlaybackPanel(bool* open, Document& doc, const Selection& selection, co
   }
   if (ImGui::Button("VTU...")) dialog.open(FileDialog::Mode::kFolder, FilePurpose::kExportVtu, "Export motion to folder", {}, design_folder(doc));
   tip("the motion as a ParaView animation (motion.pvd)");
-  if (s->result && s->design_revision == doc.revision() && s->state == JobState::kFinished) {
+  // (a co-design's keyframes are for the cables it found: not before they are the design's)
+  if (s->result && s->design_revision == doc.revision() && s->state == JobState::kFinished && s->design_cables.empty()) {
     if (tipped(ImGui::Button("Use as the gait's initial guess"), "store this result's keyframes in the gait: later optimizations start from them")) {
       GaitSettings g = selected_gait(doc, selection);
       g.initial_keyframes.clear();
