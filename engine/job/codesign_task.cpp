@@ -11,6 +11,11 @@
 namespace sinew {
 namespace {
 
+// discovery's candidate walking slower than this fraction of the target's speed: the joint run
+// tracks the path's pace, as the control-only Gauss-Newton does (opt/optimizer.cpp kPacedBelow;
+// the same value, kept beside each use until both read one declaration)
+constexpr double kPacedBelowTarget = 0.75;
+
 // codesign()'s stop, in the optimizer's words (CodesignResult::stop)
 OptimizerStop codesign_stop(const std::string& stop) {
   auto starts = [&](const char* p) { return stop.rfind(p, 0) == 0; };
@@ -59,14 +64,26 @@ Result<CodesignTaskOutcome> run_codesign_task(const OptimizeTaskRequest& request
     z0 = found->z;
   }
 
+  // never less than discovery found, as a control-only run: against a target discovery could not
+  // keep up with, the joint run tracks the path's pace (a free COM offset) rather than its position
+  // (kPacedBelowTarget above); the objective reported is the gait's own
+  GaitSettings run_gait = gait;
+  bool paced = false;
+  if (discovery && !gait.com_offset_free && gait.target.speed > 0 &&
+      discovery->speed * prepared->model->body_length / 60 < kPacedBelowTarget * gait.target.speed) {
+    run_gait.com_offset_free = true;
+    paced = true;
+  }
+
   // the joint iterations
   CodesignOptions co = options;
   co.max_iterations = gait.iterations;
   co.threads = request.threads;
   co.cancel = cancel;
   co.on_iteration = sink.iteration;
-  auto cd = codesign(request.spec, *mesh, gait, z0, co);
+  auto cd = codesign(request.spec, *mesh, run_gait, z0, co);
   if (!cd) return cd.error();
+  if (paced) cd->objective = evaluate_objective(*cd->model, cd->trajectory, cd->targets, gait);
 
   // the found design's result, as a control-only run reports its own
   CodesignTaskOutcome out;
@@ -84,6 +101,7 @@ Result<CodesignTaskOutcome> run_codesign_task(const OptimizeTaskRequest& request
   r.trajectory = cd->trajectory;
   r.objective = cd->objective;
   r.discovery = discovery;
+  r.paced_by_discovery = paced;
   r.stop = codesign_stop(cd->stop);
   r.stop_detail = r.stop == OptimizerStop::kDerivativesFailed
                       ? "co-design: " + cd->stop.substr(std::string("derivatives failed: ").size())

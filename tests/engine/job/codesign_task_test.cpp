@@ -100,6 +100,28 @@ TEST(CodesignTask, IsADirectCodesignRunWithTheFoundDesignsRecord) {
   }
 }
 
+TEST(CodesignTask, AgainstATargetDiscoveryCannotKeepUpWithItTracksThePace) {
+  // from the default start: gait discovery runs, and the box is nowhere near 20 mm/s (30 BL/min)
+  OptimizeTaskRequest req = box_request(2);
+  req.gait.initial_keyframes.clear();
+  req.gait.search_generations = 1;
+  ASSERT_GT(req.gait.target.speed, 0.0);
+  auto out = run_codesign_task(req, CodesignOptions{}, {});
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  ASSERT_TRUE(out->result.discovery);
+  const double found = out->result.discovery->speed * out->codesign.model->body_length / 60;
+  ASSERT_LT(found, 0.75 * req.gait.target.speed) << "the premise: discovery walked slower than the target";
+  EXPECT_TRUE(out->result.paced_by_discovery);
+  // the objective reported is the gait's own (a fixed COM offset), not the paced one minimized
+  const CodesignResult& cd = out->codesign;
+  EXPECT_DOUBLE_EQ(out->record.objective, evaluate_objective(*cd.model, cd.trajectory, cd.targets, req.gait).total);
+  GaitSettings paced = req.gait;
+  paced.com_offset_free = true;
+  EXPECT_NE(out->record.objective, evaluate_objective(*cd.model, cd.trajectory, cd.targets, paced).total);
+  EXPECT_DOUBLE_EQ(cd.iterations.back().gait_objective, evaluate_objective(*cd.model, cd.trajectory, cd.targets, paced).total)
+      << "the joint run minimized the paced objective";
+}
+
 TEST(CodesignTask, ARobotWithoutCablesIsRefusedInWords) {
   OptimizeTaskRequest req = box_request(1);
   req.spec.cables.clear();
