@@ -75,9 +75,11 @@ if(TARGET sinew_ui AND TARGET sinew)
   target_compile_definitions(test_ui PRIVATE SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SINEW_BINARY="$<TARGET_FILE:sinew>"
                                              SINEW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(test_ui sinew)
-  # one ctest entry a scenario (editor_gui.<Scenario>), each with its own time limit: five
-  # scenarios in one process took 310 s idle and ran past a single 600 s limit at a load of 10
-  set(gui_timeout 600)
+  # one ctest entry a scenario (editor_gui.<Scenario>), each with its own time limit. A
+  # scenario's waits fail when the editor stops making progress (editor_gui_test.cpp wait_for),
+  # so this limit is only the backstop for a hang: RouteACableDrawAPathOptimizeAndSave took
+  # 110 s in CI and 759 s beside a second CI run (load 6-8, 2026-12-22)
+  set(gui_timeout 1800)
   set(gui_environment "SINEW_GUI_TEST=1")
   if(SINEW_SANITIZE)
     # the GUI scenarios wait on rollouts (gait discovery, Gauss-Newton) that run about
