@@ -11,10 +11,6 @@
 namespace sinew {
 namespace {
 
-// discovery's candidate walking slower than this fraction of the target's speed: the joint run
-// tracks the path's pace, as the control-only Gauss-Newton does (opt/optimizer.cpp kPacedBelow;
-// the same value, kept beside each use until both read one declaration)
-constexpr double kPacedBelowTarget = 0.75;
 
 // codesign()'s stop, in the optimizer's words (CodesignResult::stop)
 OptimizerStop codesign_stop(const std::string& stop) {
@@ -66,11 +62,11 @@ Result<CodesignTaskOutcome> run_codesign_task(const OptimizeTaskRequest& request
 
   // never less than discovery found, as a control-only run: against a target discovery could not
   // keep up with, the joint run tracks the path's pace (a free COM offset) rather than its position
-  // (kPacedBelowTarget above); the objective reported is the gait's own
+  // (kPacedBelow above); the objective reported is the gait's own
   GaitSettings run_gait = gait;
   bool paced = false;
   if (discovery && !gait.com_offset_free && gait.target.speed > 0 &&
-      discovery->speed * prepared->model->body_length / 60 < kPacedBelowTarget * gait.target.speed) {
+      discovery->speed * prepared->model->body_length / 60 < kPacedBelow * gait.target.speed) {
     run_gait.com_offset_free = true;
     paced = true;
   }
@@ -106,20 +102,7 @@ Result<CodesignTaskOutcome> run_codesign_task(const OptimizeTaskRequest& request
   r.stop_detail = r.stop == OptimizerStop::kDerivativesFailed
                       ? "co-design: " + cd->stop.substr(std::string("derivatives failed: ").size())
                       : "co-design of the cable points";
-  for (const CodesignIteration& it : cd->iterations) {
-    IterationReport ir;
-    ir.iteration = it.iteration;
-    ir.objective = it.objective;
-    ir.com = it.com;
-    ir.slack = it.slack;
-    ir.terms = it.terms;
-    ir.accepted = it.accepted;
-    ir.line_search_trials = it.trials;
-    ir.seconds = it.seconds;
-    ir.sensitivity_seconds = it.sensitivity_seconds;
-    ir.rollout_seconds = it.rollout_seconds;
-    r.iterations.push_back(ir);
-  }
+  for (const CodesignIteration& it : cd->iterations) r.iterations.push_back(iteration_report(it));
   // cycles 1-2 and 3-4 with the cycle played four times
   {
     Simulator sim(cd->model);

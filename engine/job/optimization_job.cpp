@@ -159,18 +159,7 @@ void OptimizationJob::run_codesign(const OptimizationRequest& request) {
                                 it.model->time_step);
     }
     show_design(*it.model);
-    IterationReport r;
-    r.iteration = it.iteration;
-    r.objective = it.objective;
-    r.com = it.com;
-    r.slack = it.slack;
-    r.terms = it.terms;
-    r.accepted = it.accepted;
-    r.line_search_trials = it.trials;
-    r.seconds = it.seconds;
-    r.sensitivity_seconds = it.sensitivity_seconds;
-    r.rollout_seconds = it.rollout_seconds;
-    work.iterations.push_back(r);
+    work.iterations.push_back(iteration_report(it));
     work.speeds.push_back(speed_body_lengths_per_minute(*it.model, *work.best, gait.timing, &gait.target));
     char moved[80];
     std::snprintf(moved, sizeof moved, "; points moved up to %.1f mm", work.max_point_displacement * 1e3);

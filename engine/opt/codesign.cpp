@@ -398,4 +398,19 @@ Result<CodesignResult> codesign(const RobotSpec& spec_in, const TetMesh& mesh, c
   return res;
 }
 
+IterationReport iteration_report(const CodesignIteration& it) {
+  IterationReport r;
+  r.iteration = it.iteration;
+  r.objective = it.objective;
+  r.com = it.com;
+  r.slack = it.slack;
+  r.terms = it.terms;
+  r.accepted = it.accepted;
+  r.line_search_trials = it.trials;
+  r.seconds = it.seconds;
+  r.sensitivity_seconds = it.sensitivity_seconds;
+  r.rollout_seconds = it.rollout_seconds;
+  return r;
+}
+
 }  // namespace sinew

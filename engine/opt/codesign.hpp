@@ -27,6 +27,7 @@
 #include "model/model.hpp"
 #include "opt/gait.hpp"
 #include "opt/objective.hpp"
+#include "opt/report.hpp"
 #include "sim/rollout.hpp"
 #include "spec/robot_spec.hpp"
 
@@ -96,6 +97,9 @@ struct CodesignResult {
 // spec: the robot (its incline is the gait's); z0 within the parameterization's bounds
 Result<CodesignResult> codesign(const RobotSpec& spec, const TetMesh& mesh, const GaitSettings& gait,
                                 const Eigen::VectorXd& z0, const CodesignOptions& options = {});
+
+// the optimizer's iteration record of a co-design iteration (what the result file and the editor show)
+IterationReport iteration_report(const CodesignIteration& iteration);
 
 // the regularizer of a design and, if asked, its gradient and Gauss-Newton Hessian in d
 double design_regularizer(const CableDesign& design, const Eigen::VectorXd& d, const CodesignOptions& options,

@@ -189,7 +189,6 @@ Result<OptimizationProblem> make_problem(std::shared_ptr<const Model> model, con
 
 namespace {
 
-constexpr double kPacedBelow = 0.75;  // discovery's speed under this fraction of the target's: Gauss-Newton tracks the pace
 
 // never less than discovery found: discovery's candidate played over four cycles; when it walks
 // faster over cycles 3-4 than the result, the result becomes discovery's candidate (its objective

@@ -50,6 +50,10 @@ enum class OptimizerMethod {
   kLbfgs,        // adjoint gradients and limited-memory BFGS steps
 };
 
+// discovery's candidate walking slower than this fraction of the target's speed: Gauss-Newton
+// (and co-design, job/codesign_task.cpp) tracks the path's pace instead of the path
+constexpr double kPacedBelow = 0.75;
+
 struct OptimizerOptions {
   OptimizerMethod method = OptimizerMethod::kGaussNewton;
   int max_iterations = 10;

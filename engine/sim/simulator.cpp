@@ -20,6 +20,19 @@ void zero_pinned(const Model& m, Eigen::VectorXd& v) {
     if (m.pinned[d]) v[d] = 0;
 }
 
+// adds a solve's counts and times to a step's, and takes its outcome
+void add_solve(StepReport& total, const StepReport& r) {
+  total.iterations += r.iterations;
+  total.factorizations += r.factorizations;
+  total.line_search_halvings += r.line_search_halvings;
+  total.projected = total.projected || r.projected;
+  total.factorization_seconds += r.factorization_seconds;
+  total.converged_factorization = r.converged_factorization;
+  total.residual = r.residual;
+  total.energy = r.energy;
+  total.status = r.status;
+}
+
 }  // namespace
 
 const char* to_string(StepStatus s) {
@@ -104,16 +117,8 @@ StepReport Simulator::implicit_load_step(StepProblem p, Eigen::VectorXd& x) {
   for (double scale : {1000.0, 100.0, 10.0, 1.0}) {
     p.slip_scale = scale;
     const StepReport r = implicit_load_solve(p, x);
-    total.iterations += r.iterations;
-    total.factorizations += r.factorizations;
-    total.line_search_halvings += r.line_search_halvings;
+    add_solve(total, r);
     total.load_passes += r.load_passes;
-    total.factorization_seconds += r.factorization_seconds;
-    total.projected = total.projected || r.projected;
-    total.converged_factorization = r.converged_factorization;
-    total.status = r.status;
-    total.residual = r.residual;
-    total.energy = r.energy;
     total.seconds += r.seconds;
     if (!succeeded(r.status)) break;
   }
@@ -129,15 +134,7 @@ StepReport Simulator::implicit_load_solve(StepProblem p, Eigen::VectorXd& x) {
   Eigen::VectorXd g(x.size());
   for (int pass = 0;; ++pass) {
     const StepReport r = minimize(p, x);
-    total.iterations += r.iterations;
-    total.factorizations += r.factorizations;
-    total.line_search_halvings += r.line_search_halvings;
-    total.projected = total.projected || r.projected;
-    total.factorization_seconds += r.factorization_seconds;
-    total.converged_factorization = r.converged_factorization;
-    total.residual = r.residual;
-    total.energy = r.energy;
-    total.status = r.status;
+    add_solve(total, r);
     total.load_passes = pass + 1;
     // a solve that needed no iteration: x solves the step with its own load
     if (!succeeded(r.status) || (pass > 0 && r.iterations == 0)) break;
